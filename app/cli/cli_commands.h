@@ -1,0 +1,12 @@
+#pragma once
+#include <QStringList>
+
+namespace cw::app::cli {
+
+/** Each subcommand takes its own arguments (without the subcommand name) and returns the exit
+ *  status: 0 success, 1 bad input or failure (one line on stderr), 2 wrong usage. */
+int runInfo(const QStringList& args);
+int runRender(const QStringList& args);
+int runDemo(const QStringList& args);
+
+}  // namespace cw::app::cli

@@ -1,0 +1,54 @@
+// curvework-cli: the batch interface. Subcommands, each with --help; JSON where it reports
+// figures; exit 1 and one line on stderr on bad input.
+#include "app/cli/cli_commands.h"
+
+#include <QCoreApplication>
+#include <cstdio>
+#include <cstring>
+#include <map>
+
+namespace {
+
+struct Subcommand {
+  int (*run)(const QStringList&);
+  const char* summary;
+};
+
+const std::map<std::string, Subcommand>& subcommands() {
+  static const std::map<std::string, Subcommand> table{
+      {"info", {cw::app::cli::runInfo, "JSON facts about a mesh or project"}},
+      {"render", {cw::app::cli::runRender, "offscreen render of a mesh or project to PNG"}},
+      {"demo", {cw::app::cli::runDemo, "the headless main job on the bundled sample"}},
+  };
+  return table;
+}
+
+void printUsage(std::FILE* to) {
+  std::fprintf(to, "usage: curvework-cli <command> [options]\n\ncommands:\n");
+  for (const auto& [name, sub] : subcommands()) std::fprintf(to, "  %-8s %s\n", name.c_str(), sub.summary);
+  std::fprintf(to, "\n'curvework-cli <command> --help' describes each one.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QCoreApplication app(argc, argv);
+  QCoreApplication::setApplicationName("curvework-cli");
+  QCoreApplication::setApplicationVersion(CURVEWORK_VERSION);
+  const QStringList args = QCoreApplication::arguments().mid(1);
+  if (args.isEmpty() || args.first() == "--help" || args.first() == "-h" || args.first() == "help") {
+    printUsage(args.isEmpty() ? stderr : stdout);
+    return args.isEmpty() ? 2 : 0;
+  }
+  if (args.first() == "--version") {
+    std::printf("curvework-cli %s\n", CURVEWORK_VERSION);
+    return 0;
+  }
+  const auto it = subcommands().find(args.first().toStdString());
+  if (it == subcommands().end()) {
+    std::fprintf(stderr, "curvework-cli: unknown command '%s'\n", qPrintable(args.first()));
+    printUsage(stderr);
+    return 2;
+  }
+  return it->second.run(args.mid(1));
+}

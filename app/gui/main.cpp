@@ -1,0 +1,48 @@
+// The Curvework workstation: a window around the document. Wiring only.
+#include "app/gui/main_window.h"
+
+#include <QApplication>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <cstdio>
+#include <cstdlib>
+
+int main(int argc, char** argv) {
+  const char* display = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  const char* platform = std::getenv("QT_QPA_PLATFORM");
+  if ((!display || !*display) && (!wayland || !*wayland) && !platform) {
+    std::fprintf(stderr,
+                 "curvework: no display found (DISPLAY is not set), so the window cannot open.\n"
+                 "  on a headless machine:  xvfb-run -a curvework [file]\n"
+                 "  or use the batch CLI:   curvework-cli --help\n");
+    return 2;
+  }
+  // VTK needs a desktop OpenGL 3.2+ core context with a depth buffer.
+  QSurfaceFormat format;
+  format.setRenderableType(QSurfaceFormat::OpenGL);
+  format.setVersion(3, 2);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  format.setStencilBufferSize(8);
+  format.setSamples(0);
+  QSurfaceFormat::setDefaultFormat(format);
+
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("Curvework");
+  QApplication::setApplicationName("Curvework");
+  QApplication::setApplicationVersion(CURVEWORK_VERSION);
+
+  cw::app::MainWindow window;
+  window.show();
+  const QStringList args = QApplication::arguments().mid(1);
+  QTimer::singleShot(0, &window, [&window, args] {
+    window.offerRecovery();
+    if (!args.isEmpty()) {
+      QString error;
+      if (!window.openPath(args.first(), &error))
+        std::fprintf(stderr, "curvework: %s\n", error.toLocal8Bit().constData());
+    }
+  });
+  return QApplication::exec();
+}

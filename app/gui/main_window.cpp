@@ -1,0 +1,409 @@
+#include "app/gui/main_window.h"
+
+#include "commands/autosave.h"
+#include "commands/document.h"
+#include "core/mesh/mesh_import.h"
+#include "core/mesh/mesh_topology.h"
+#include "core/util/input_error.h"
+#include "views/properties_panel.h"
+#include "views/surface_view.h"
+
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDateTime>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QSettings>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QUndoView>
+
+namespace cw::app {
+namespace {
+
+constexpr int kMaxRecent = 8;
+constexpr int kDefaultAutosaveMinutes = 3;
+
+QString meshFilter() {
+  return QObject::tr("Meshes (*.obj *.off *.ply *.stl *.OBJ *.OFF *.PLY *.STL)");
+}
+
+QDockWidget* makeDock(QMainWindow* w, const QString& title, const QString& name, QWidget* content,
+                      Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(title, w);
+  dock->setObjectName(name);
+  dock->setWidget(content);
+  w->addDockWidget(area, dock);
+  return dock;
+}
+
+QLabel* placeholder(const QString& text) {
+  auto* l = new QLabel(text);
+  l->setWordWrap(true);
+  l->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+  l->setMargin(8);
+  l->setEnabled(false);
+  return l;
+}
+
+}  // namespace
+
+MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
+    : QMainWindow(parent), document_(std::make_unique<commands::Document>()),
+      modes_(plugins::ModeRegistry::withBuiltIns()) {
+  setObjectName("MainWindow");
+  view_ = new views::SurfaceView(this);
+  view_->setObjectName("surfaceView");
+  setCentralWidget(view_);
+
+  const int minutes = QSettings().value("autosave/intervalMinutes", kDefaultAutosaveMinutes).toInt();
+  autosave_ = new commands::Autosave(*document_,
+                                     recoveryFolder.isEmpty() ? commands::Autosave::defaultFolder() : recoveryFolder,
+                                     std::max(1, minutes) * 60 * 1000, this);
+  connect(autosave_, &commands::Autosave::autosaveFailed, this,
+          [this](const QString& why) { statusBar()->showMessage(tr("Autosave failed: %1").arg(why), 8000); });
+
+  buildActions();
+  buildDocks();
+  buildModeToolbar();
+  wireDocument();
+  meshStatus_ = new QLabel(this);
+  statusBar()->addPermanentWidget(meshStatus_);
+  refreshMesh();
+  refreshTitle();
+  resize(1400, 900);
+  statusBar()->showMessage(tr("Ready"));
+}
+
+MainWindow::~MainWindow() {
+  if (modes_.active()) modes_.active()->deactivate();
+}
+
+void MainWindow::buildActions() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&New"), QKeySequence::New, this, &MainWindow::onNew);
+  file->addAction(tr("&Open..."), QKeySequence::Open, this, &MainWindow::onOpen);
+  recentMenu_ = file->addMenu(tr("Open &Recent"));
+  file->addAction(tr("&Save"), QKeySequence::Save, this, &MainWindow::onSave);
+  file->addAction(tr("Save &As..."), QKeySequence::SaveAs, this, &MainWindow::onSaveAs);
+  file->addSeparator();
+  file->addAction(tr("&Import Mesh..."), QKeySequence(tr("Ctrl+I")), this, &MainWindow::onImportMesh);
+  file->addSeparator();
+  file->addAction(tr("&Preferences..."), QKeySequence::Preferences, this, &MainWindow::onPreferences);
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  refreshRecentMenu();
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
+  redo->setShortcuts({QKeySequence::Redo, QKeySequence(tr("Ctrl+Y"))});
+  edit->addAction(undo);
+  edit->addAction(redo);
+
+  viewMenu_ = menuBar()->addMenu(tr("&View"));
+  showControlMesh_ = viewMenu_->addAction(tr("Show &Control Mesh"));
+  showControlMesh_->setCheckable(true);
+  showControlMesh_->setShortcut(QKeySequence(tr("Ctrl+W")));
+  connect(showControlMesh_, &QAction::toggled, view_, &views::SurfaceView::setControlMeshVisible);
+  viewMenu_->addAction(tr("&Reset Camera"), QKeySequence(tr("Ctrl+R")), view_, &views::SurfaceView::resetCamera);
+  viewMenu_->addAction(tr("Save &Screenshot..."), QKeySequence(tr("Ctrl+Shift+P")), this, &MainWindow::onScreenshot);
+  viewMenu_->addSeparator();
+}
+
+void MainWindow::buildDocks() {
+  properties_ = new views::PropertiesPanel(this);
+  connect(properties_, &views::PropertiesPanel::parametersEdited, this, [this](const core::ProjectParameters& p) {
+    try {
+      document_->setParameters(p);
+    } catch (const core::InputError& e) {
+      properties_->setParameters(document_->project().parameters);
+      showError(tr("Parameters"), QString::fromUtf8(e.what()));
+    }
+  });
+  undoView_ = new QUndoView(document_->undoStack(), this);
+  undoView_->setEmptyLabel(tr("<opened>"));
+  QDockWidget* library = makeDock(this, tr("Curve Library"), "curveLibraryDock",
+                                  placeholder(tr("The curve library and 2D spline editor live here.")),
+                                  Qt::LeftDockWidgetArea);
+  QDockWidget* props = makeDock(this, tr("Properties"), "propertiesDock", properties_, Qt::RightDockWidgetArea);
+  QDockWidget* analysis = makeDock(this, tr("Analysis"), "analysisDock",
+                                   placeholder(tr("Structural analysis results appear here.")),
+                                   Qt::RightDockWidgetArea);
+  QDockWidget* history = makeDock(this, tr("Undo History"), "undoHistoryDock", undoView_, Qt::LeftDockWidgetArea);
+  for (QDockWidget* d : {library, history, props, analysis}) viewMenu_->addAction(d->toggleViewAction());
+}
+
+void MainWindow::buildModeToolbar() {
+  QToolBar* bar = addToolBar(tr("Modes"));
+  bar->setObjectName("modeToolbar");
+  modeActions_ = new QActionGroup(this);
+  modeActions_->setExclusive(true);
+  modeContext_.document = document_.get();
+  modeContext_.showStatus = [this](const QString& s) { statusBar()->showMessage(s, 10000); };
+  modeContext_.requestRedraw = [this] { view_->update(); };
+  for (const auto& mode : modes_.modes()) {
+    QAction* a = bar->addAction(QIcon::fromTheme(mode->iconName()), mode->name());
+    a->setToolTip(mode->toolTip());
+    a->setCheckable(true);
+    a->setData(mode->id());
+    modeActions_->addAction(a);
+    connect(a, &QAction::triggered, this, [this, id = mode->id()] { modes_.activate(id, modeContext_); });
+  }
+  if (!modes_.modes().empty()) {
+    modeActions_->actions().first()->setChecked(true);
+    modes_.activate(modes_.modes().front()->id(), modeContext_);
+  }
+  view_->setPointerHandler([this](const views::PointerEvent& e) {
+    plugins::LayoutMode* mode = modes_.active();
+    if (!mode) return false;
+    plugins::ViewEvent ev;
+    ev.hit = e.hit;
+    ev.position = e.position;
+    ev.button = e.button;
+    ev.buttons = e.buttons;
+    ev.modifiers = e.modifiers;
+    switch (e.kind) {
+      case views::PointerEvent::Kind::Press: return mode->press(ev);
+      case views::PointerEvent::Kind::Move: return e.buttons != Qt::NoButton && mode->drag(ev);
+      case views::PointerEvent::Kind::Release: return mode->release(ev);
+    }
+    return false;
+  });
+}
+
+void MainWindow::wireDocument() {
+  connect(document_.get(), &commands::Document::meshChanged, this, &MainWindow::refreshMesh);
+  connect(document_.get(), &commands::Document::documentReset, this, [this] {
+    refreshMesh();
+    properties_->setParameters(document_->project().parameters);
+  });
+  connect(document_.get(), &commands::Document::parametersChanged, this, [this] {
+    properties_->setParameters(document_->project().parameters);
+    refreshMesh();
+  });
+  connect(document_.get(), &commands::Document::modifiedChanged, this, &MainWindow::refreshTitle);
+  connect(document_.get(), &commands::Document::filePathChanged, this, &MainWindow::refreshTitle);
+  connect(document_->undoStack(), &QUndoStack::indexChanged, this, &MainWindow::refreshTitle);
+}
+
+void MainWindow::refreshMesh() {
+  const core::ControlMesh& mesh = document_->mesh();
+  view_->setMesh(mesh, document_->project().parameters.displaySubdivisionLevel);
+  if (mesh.empty()) {
+    meshStatus_->setText(tr("No mesh"));
+    properties_->setMeshSummary(tr("No mesh loaded. Use File > Import Mesh."));
+    return;
+  }
+  const core::MeshTopology t = core::analyzeTopology(mesh);
+  QString summary = tr("%1\n%2 vertices, %3 faces, %4 edges\n")
+                        .arg(QString::fromStdString(document_->project().meshSource))
+                        .arg(t.vertexCount).arg(t.faceCount).arg(t.edgeCount);
+  summary += t.closed ? tr("closed, genus %1").arg(t.genus.value_or(0))
+                      : tr("open, %1 boundary loop(s)").arg(t.boundaryLoops);
+  if (t.components > 1) summary += tr(", %1 components").arg(t.components);
+  properties_->setMeshSummary(summary);
+  meshStatus_->setText(tr("%1 vertices  %2 faces").arg(t.vertexCount).arg(t.faceCount));
+}
+
+void MainWindow::refreshTitle() {
+  setWindowTitle(QStringLiteral("%1[*] - Curvework").arg(document_->displayName()));
+  setWindowModified(document_->isModified());
+}
+
+void MainWindow::showError(const QString& title, const QString& message) {
+  statusBar()->showMessage(message, 10000);
+  QMessageBox::warning(this, title, message);
+}
+
+bool MainWindow::openPath(const QString& path, QString* error) {
+  try {
+    if (QFileInfo(path).suffix().compare("cwk", Qt::CaseInsensitive) == 0) {
+      document_->open(path);
+      rememberRecent(document_->filePath());
+      statusBar()->showMessage(tr("Opened %1").arg(document_->displayName()), 5000);
+      return true;
+    }
+  } catch (const core::InputError& e) {
+    if (error) *error = QString::fromUtf8(e.what());
+    return false;
+  }
+  // A mesh file is imported into the current project, as an undoable step.
+  if (!importMeshPath(path, error)) return false;
+  rememberRecent(QFileInfo(path).absoluteFilePath());
+  return true;
+}
+
+bool MainWindow::importMeshPath(const QString& path, QString* error) {
+  try {
+    const QStringList notes = document_->importMesh(path);
+    QString msg = tr("Imported %1").arg(QFileInfo(path).fileName());
+    if (!notes.isEmpty()) msg += QStringLiteral(": ") + notes.join(QStringLiteral("; "));
+    statusBar()->showMessage(msg, 10000);
+    view_->resetCamera();
+    return true;
+  } catch (const core::InputError& e) {
+    if (error) *error = QString::fromUtf8(e.what());
+    return false;
+  }
+}
+
+bool MainWindow::savePath(const QString& path, QString* error) {
+  try {
+    document_->save(path);
+    autosave_->discard();  // the saved file now holds everything the recovery file did
+    rememberRecent(document_->filePath());
+    statusBar()->showMessage(tr("Saved %1").arg(document_->displayName()), 5000);
+    return true;
+  } catch (const core::InputError& e) {
+    if (error) *error = QString::fromUtf8(e.what());
+    return false;
+  }
+}
+
+bool MainWindow::saveScreenshot(const QString& path, QString* error) {
+  const QImage image = view_->grabView();
+  if (image.isNull() || !image.save(path, "PNG")) {
+    if (error) *error = tr("cannot write screenshot %1").arg(path);
+    return false;
+  }
+  statusBar()->showMessage(tr("Screenshot saved to %1").arg(path), 5000);
+  return true;
+}
+
+void MainWindow::offerRecovery() {
+  if (!autosave_->recoveryAvailable()) return;
+  const QString original = autosave_->recoveredOriginalPath();
+  const QString when = QFileInfo(autosave_->recoveryFile()).lastModified().toString(Qt::TextDate);
+  QMessageBox box(QMessageBox::Question, tr("Restore unsaved work?"),
+                  tr("Curvework did not close cleanly last time. Unsaved work of %1 was kept at %2.\n"
+                     "Restore it?")
+                      .arg(original.isEmpty() ? tr("an untitled project") : QFileInfo(original).fileName(), when),
+                  QMessageBox::NoButton, this);
+  box.setObjectName("recoveryQuestion");
+  QPushButton* restore = box.addButton(tr("Restore"), QMessageBox::AcceptRole);
+  box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+  box.setDefaultButton(restore);
+  box.exec();
+  if (box.clickedButton() == static_cast<QAbstractButton*>(restore)) {
+    try {
+      document_->restoreFromRecovery(autosave_->recoveryFile(), original);
+      statusBar()->showMessage(tr("Restored unsaved work"), 8000);
+      return;  // keep the recovery file until the user saves or exits cleanly
+    } catch (const core::InputError& e) {
+      showError(tr("Restore failed"), QString::fromUtf8(e.what()));
+    }
+  }
+  autosave_->discard();
+}
+
+bool MainWindow::maybeSave() {
+  if (!document_->isModified()) return true;
+  const auto answer = QMessageBox::warning(
+      this, tr("Unsaved changes"), tr("%1 has unsaved changes. Save them?").arg(document_->displayName()),
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Save) return onSave();
+  return true;
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!maybeSave()) {
+    event->ignore();
+    return;
+  }
+  autosave_->discard();  // a clean exit: nothing to recover next time
+  event->accept();
+}
+
+void MainWindow::onNew() {
+  if (!maybeSave()) return;
+  document_->newDocument();
+}
+
+void MainWindow::onOpen() {
+  if (!maybeSave()) return;
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open"), QString(),
+                                                    tr("Curvework projects (*.cwk);;") + meshFilter());
+  if (path.isEmpty()) return;
+  QString error;
+  if (!openPath(path, &error)) showError(tr("Open failed"), error);
+}
+
+bool MainWindow::onSave() {
+  if (document_->filePath().isEmpty()) return onSaveAs();
+  QString error;
+  if (savePath(document_->filePath(), &error)) return true;
+  showError(tr("Save failed"), error);
+  return false;
+}
+
+bool MainWindow::onSaveAs() {
+  QString path = QFileDialog::getSaveFileName(this, tr("Save Project"), document_->filePath(),
+                                              tr("Curvework projects (*.cwk)"));
+  if (path.isEmpty()) return false;
+  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".cwk");
+  QString error;
+  if (savePath(path, &error)) return true;
+  showError(tr("Save failed"), error);
+  return false;
+}
+
+void MainWindow::onImportMesh() {
+  const QString path = QFileDialog::getOpenFileName(this, tr("Import Mesh"), QString(), meshFilter());
+  if (path.isEmpty()) return;
+  QString error;
+  if (!importMeshPath(path, &error)) showError(tr("Import failed"), error);
+}
+
+void MainWindow::onScreenshot() {
+  QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), QStringLiteral("curvework.png"),
+                                              tr("PNG images (*.png)"));
+  if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".png");
+  QString error;
+  if (!saveScreenshot(path, &error)) showError(tr("Screenshot failed"), error);
+}
+
+void MainWindow::onPreferences() {
+  bool ok = false;
+  const int current = autosave_->interval() / 60000;
+  const int minutes = QInputDialog::getInt(this, tr("Preferences"), tr("Autosave every (minutes):"), current, 1,
+                                           120, 1, &ok);
+  if (!ok) return;
+  QSettings().setValue("autosave/intervalMinutes", minutes);
+  autosave_->setInterval(minutes * 60 * 1000);
+}
+
+void MainWindow::rememberRecent(const QString& path) {
+  QSettings settings;
+  QStringList recent = settings.value("recentFiles").toStringList();
+  recent.removeAll(path);
+  recent.prepend(path);
+  while (recent.size() > kMaxRecent) recent.removeLast();
+  settings.setValue("recentFiles", recent);
+  refreshRecentMenu();
+}
+
+void MainWindow::refreshRecentMenu() {
+  recentMenu_->clear();
+  const QStringList recent = QSettings().value("recentFiles").toStringList();
+  for (const QString& path : recent) {
+    recentMenu_->addAction(QFileInfo(path).fileName(), this, [this, path] {
+      if (!maybeSave()) return;
+      QString error;
+      if (!openPath(path, &error)) showError(tr("Open failed"), error);
+    })->setToolTip(path);
+  }
+  recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+}  // namespace cw::app

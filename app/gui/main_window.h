@@ -1,0 +1,80 @@
+#pragma once
+#include "plugins/mode_registry.h"
+
+#include <QMainWindow>
+#include <memory>
+
+class QAction;
+class QActionGroup;
+class QLabel;
+class QMenu;
+class QUndoView;
+
+namespace cw::commands { class Autosave; class Document; }
+namespace cw::views { class PropertiesPanel; class SurfaceView; }
+
+namespace cw::app {
+
+/** The workstation window: wiring only. Document signals go to views, view events go to the
+ *  active layout mode, menu actions go to the document (and so through the undo stack). */
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+public:
+  /** `recoveryFolder` empty: the default app-data location. */
+  explicit MainWindow(const QString& recoveryFolder = {}, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  commands::Document& document() { return *document_; }
+  views::SurfaceView& view() { return *view_; }
+  commands::Autosave& autosave() { return *autosave_; }
+  plugins::ModeRegistry& modes() { return modes_; }
+
+  /** Opens a project (.cwk) or imports a mesh file. Returns false and sets `error` (the
+   *  document unchanged) on failure; the interactive paths show the error in a dialog. */
+  bool openPath(const QString& path, QString* error);
+  bool importMeshPath(const QString& path, QString* error);
+  bool savePath(const QString& path, QString* error);
+  bool saveScreenshot(const QString& path, QString* error);
+
+  /** After a crash: asks whether to restore the recovery file, and does. */
+  void offerRecovery();
+  /** Asks to save unsaved changes; false when the user cancels. */
+  bool maybeSave();
+
+protected:
+  void closeEvent(QCloseEvent* event) override;
+
+private:
+  void buildActions();
+  void buildDocks();
+  void buildModeToolbar();
+  void wireDocument();
+  void refreshMesh();
+  void refreshTitle();
+  void refreshRecentMenu();
+  void rememberRecent(const QString& path);
+  void showError(const QString& title, const QString& message);
+
+  void onNew();
+  void onOpen();
+  bool onSave();
+  bool onSaveAs();
+  void onImportMesh();
+  void onScreenshot();
+  void onPreferences();
+
+  std::unique_ptr<commands::Document> document_;
+  commands::Autosave* autosave_ = nullptr;
+  views::SurfaceView* view_ = nullptr;
+  views::PropertiesPanel* properties_ = nullptr;
+  QUndoView* undoView_ = nullptr;
+  QLabel* meshStatus_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+  QMenu* viewMenu_ = nullptr;
+  QAction* showControlMesh_ = nullptr;
+  QActionGroup* modeActions_ = nullptr;
+  plugins::ModeRegistry modes_;
+  plugins::ModeContext modeContext_;
+};
+
+}  // namespace cw::app

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Curvework's one entry point: installs what is missing (Debian 12), builds (Release), then runs or tests.
+#   ./build.sh run    start the workstation with the bundled bunny
+#   ./build.sh test   build and run the whole suite (GUI tests under xvfb-run)
+#   ./build.sh build  only install and build
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  build-essential cmake ninja-build ccache pkg-config
+  qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev libgl-dev
+  libvtk9-dev libeigen3-dev libspectra-dev libosd-dev libopenmesh-dev libcgal-dev
+  nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  xvfb xauth libgl1-mesa-dri
+)
+BUILD_DIR=${CURVEWORK_BUILD_DIR:-build}
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@";
+  else echo "build.sh: need root or sudo to install: ${missing[*]}" >&2; exit 1; fi
+}
+
+install_missing() {
+  missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "build.sh: installing ${#missing[@]} missing packages: ${missing[*]}"
+  as_root apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  install_missing
+  local launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
+  cmake --build "$BUILD_DIR" -j "$(nproc)"
+}
+
+case "${1:-}" in
+  run)
+    build
+    if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ]; then
+      cat >&2 <<MSG
+build.sh: no display found (DISPLAY is not set), so the workstation window cannot open.
+  - on a headless machine:  xvfb-run -a $BUILD_DIR/app/curvework resources/samples/bunny.obj
+  - or use the batch CLI:   $BUILD_DIR/app/curvework-cli --help
+MSG
+      exit 2
+    fi
+    exec "$BUILD_DIR/app/curvework" resources/samples/bunny.obj
+    ;;
+  test)
+    build
+    # The whole suite runs inside one virtual X server: the GUI and render tests need GLX.
+    xvfb-run -a -s "-screen 0 1920x1200x24" \
+      ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)"
+    ;;
+  build) build ;;
+  *) echo "usage: ./build.sh run|test|build" >&2; exit 2 ;;
+esac

@@ -1,0 +1,27 @@
+# All third-party packages, found once. Every one comes from Debian 12 (see build.sh).
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(spectra REQUIRED CONFIG PATHS /usr/share/spectra/cmake)
+find_package(OpenMesh REQUIRED CONFIG)
+find_package(CGAL REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(GTest REQUIRED CONFIG)
+find_package(benchmark REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+# Debian's OpenSubdivConfig.cmake names static libraries it does not ship, so import the
+# shared CPU library by hand.
+find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+find_library(OPENSUBDIV_CPU_LIBRARY NAMES osdCPU REQUIRED)
+add_library(OpenSubdiv::osdCPU SHARED IMPORTED)
+set_target_properties(OpenSubdiv::osdCPU PROPERTIES
+  IMPORTED_LOCATION ${OPENSUBDIV_CPU_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${OPENSUBDIV_INCLUDE_DIR})
+
+# Qt6 only. Never Qt5: Debian's VTK Qt module is built against Qt5, so we do not use it.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Concurrent Test)
+
+# VTK without its Qt module. COMPONENTS are required: without them VTK looks for Qt5, MPI, HDF5.
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonTransforms FiltersCore FiltersSources FiltersGeneral
+  RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType
+  InteractionStyle IOImage)

@@ -1,0 +1,9 @@
+# curvework_commands: the Document and its undo commands. QtCore/QtGui only (QUndoStack is in
+# QtGui in Qt 6), no widgets.
+add_library(curvework_commands STATIC
+  document.cpp
+  mesh_commands.cpp
+  autosave.cpp
+)
+set_target_properties(curvework_commands PROPERTIES AUTOMOC ON)
+target_link_libraries(curvework_commands PUBLIC curvework_core Qt6::Core Qt6::Gui)

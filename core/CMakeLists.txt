@@ -1,0 +1,17 @@
+# curvework_core: geometry, solvers, analysis, file formats. No Qt, no VTK: it runs headless.
+add_library(curvework_core STATIC
+  mesh/mesh_validation.cpp
+  mesh/mesh_topology.cpp
+  mesh/mesh_import.cpp
+  mesh/mesh_export.cpp
+  mesh/loop_refine.cpp
+  mesh/sample_meshes.cpp
+  project/project.cpp
+  project/info_report.cpp
+  util/atomic_file.cpp
+)
+target_include_directories(curvework_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(curvework_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL OpenSubdiv::osdCPU Spectra::Spectra)
+target_compile_definitions(curvework_core PUBLIC _USE_MATH_DEFINES)

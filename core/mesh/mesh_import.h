@@ -1,0 +1,23 @@
+#pragma once
+#include "core/mesh/control_mesh.h"
+#include "core/mesh/mesh_validation.h"
+
+#include <string>
+
+namespace cw::core {
+
+struct MeshImportResult {
+  ControlMesh mesh;
+  MeshBuildNotes notes;
+  std::string format;  ///< "obj", "off", "ply" or "stl"
+};
+
+/** Reads OBJ, OFF, PLY or STL (ASCII and binary) through OpenMesh, welds STL triangle soups,
+ *  triangulates polygons and validates. Throws InputError with a one-line reason that names
+ *  the file and, where it can, the line, vertex or face. */
+MeshImportResult importMesh(const std::string& path);
+
+/** The mesh formats importMesh accepts, as lower-case extensions. */
+const std::vector<std::string>& supportedMeshFormats();
+
+}  // namespace cw::core

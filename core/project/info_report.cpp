@@ -1,0 +1,62 @@
+#include "core/project/info_report.h"
+
+#include "core/mesh/mesh_import.h"
+#include "core/mesh/mesh_topology.h"
+#include "core/project/project.h"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace cw::core {
+
+nlohmann::json meshInfoJson(const ControlMesh& mesh, const MeshBuildNotes& notes) {
+  const MeshTopology t = analyzeTopology(mesh);
+  nlohmann::json valence = nlohmann::json::object();
+  for (const auto& [k, n] : t.valenceHistogram) valence[std::to_string(k)] = n;
+  nlohmann::json findings = nlohmann::json::array();
+  for (const auto& m : notes.messages) findings.push_back(m);
+  if (!t.closed) findings.push_back(std::to_string(t.boundaryLoops) + " boundary loop(s): the surface is open");
+  if (t.components > 1) findings.push_back(std::to_string(t.components) + " separate components");
+  const Eigen::Vector3d diag = t.bboxMax - t.bboxMin;
+  return {
+      {"vertices", t.vertexCount},
+      {"faces", t.faceCount},
+      {"edges", t.edgeCount},
+      {"boundary_edges", t.boundaryEdgeCount},
+      {"boundary_loops", t.boundaryLoops},
+      {"components", t.components},
+      {"closed", t.closed},
+      {"euler_characteristic", t.eulerCharacteristic},
+      {"genus", t.genus ? nlohmann::json(*t.genus) : nlohmann::json(nullptr)},
+      {"valence_histogram", valence},
+      {"bounding_box",
+       {{"min", {t.bboxMin.x(), t.bboxMin.y(), t.bboxMin.z()}},
+        {"max", {t.bboxMax.x(), t.bboxMax.y(), t.bboxMax.z()}},
+        {"diagonal", diag.norm()}}},
+      {"valid", true},
+      {"findings", findings},
+  };
+}
+
+nlohmann::json fileInfoJson(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".cwk") {
+    const Project p = loadProject(path);
+    nlohmann::json j = meshInfoJson(p.mesh, {});
+    j["kind"] = "project";
+    j["file"] = std::filesystem::path(path).filename().string();
+    j["mesh_source"] = p.meshSource;
+    j["library_curves"] = 0;
+    j["network_curves"] = 0;
+    j["connections"] = 0;
+    return j;
+  }
+  const MeshImportResult r = importMesh(path);
+  nlohmann::json j = meshInfoJson(r.mesh, r.notes);
+  j["kind"] = "mesh";
+  j["file"] = std::filesystem::path(path).filename().string();
+  j["format"] = r.format;
+  return j;
+}
+
+}  // namespace cw::core

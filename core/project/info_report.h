@@ -1,0 +1,17 @@
+#pragma once
+#include "core/mesh/control_mesh.h"
+#include "core/mesh/mesh_validation.h"
+
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+namespace cw::core {
+
+/** The `curvework-cli info` report of a mesh: counts, boundary loops, components, Euler
+ *  characteristic, genus (closed only), valence histogram, bounding box, findings. */
+nlohmann::json meshInfoJson(const ControlMesh& mesh, const MeshBuildNotes& notes);
+
+/** Info of a mesh or project file, chosen by extension (.cwk is a project). Throws InputError. */
+nlohmann::json fileInfoJson(const std::string& path);
+
+}  // namespace cw::core

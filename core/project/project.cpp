@@ -1,0 +1,138 @@
+#include "core/project/project.h"
+
+#include "core/mesh/mesh_validation.h"
+#include "core/util/atomic_file.h"
+#include "core/util/input_error.h"
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace cw::core {
+namespace {
+
+using nlohmann::json;
+
+const json& field(const json& obj, const char* name, const char* where) {
+  auto it = obj.find(name);
+  if (it == obj.end()) throw InputError(std::string(where) + ": missing field '" + name + "'");
+  return *it;
+}
+
+double number(const json& obj, const char* name, const char* where) {
+  const json& v = field(obj, name, where);
+  if (!v.is_number()) throw InputError(std::string(where) + "." + name + " must be a number");
+  return v.get<double>();
+}
+
+ControlMesh meshFromJson(const json& j) {
+  if (!j.is_object()) throw InputError("mesh must be an object");
+  const json& vs = field(j, "vertices", "mesh");
+  const json& fs = field(j, "faces", "mesh");
+  if (!vs.is_array() || !fs.is_array()) throw InputError("mesh.vertices and mesh.faces must be arrays");
+  ControlMesh m;
+  m.vertices.resize(static_cast<Eigen::Index>(vs.size()), 3);
+  for (std::size_t i = 0; i < vs.size(); ++i) {
+    const json& v = vs[i];
+    if (!v.is_array() || v.size() != 3)
+      throw InputError("mesh.vertices[" + std::to_string(i) + "] must be [x, y, z]");
+    for (int c = 0; c < 3; ++c) {
+      // JSON has no NaN; nlohmann writes non-finite numbers as null.
+      if (!v[c].is_number())
+        throw InputError("mesh.vertices[" + std::to_string(i) + "] has a non-numeric or non-finite coordinate");
+      m.vertices(static_cast<Eigen::Index>(i), c) = v[c].get<double>();
+    }
+  }
+  m.faces.resize(static_cast<Eigen::Index>(fs.size()), 3);
+  for (std::size_t i = 0; i < fs.size(); ++i) {
+    const json& f = fs[i];
+    if (!f.is_array() || f.size() != 3 || !f[0].is_number_integer() || !f[1].is_number_integer() ||
+        !f[2].is_number_integer())
+      throw InputError("mesh.faces[" + std::to_string(i) + "] must be three integer vertex indices");
+    for (int c = 0; c < 3; ++c) m.faces(static_cast<Eigen::Index>(i), c) = f[c].get<int>();
+  }
+  try {
+    validateControlMesh(m);
+  } catch (const InputError& e) {
+    throw InputError(std::string("embedded mesh: ") + e.what());
+  }
+  return m;
+}
+
+}  // namespace
+
+void validateParameters(const ProjectParameters& p) {
+  if (!std::isfinite(p.rodRadius) || p.rodRadius <= 0)
+    throw InputError("rod radius must be a positive finite number (got " + std::to_string(p.rodRadius) + ")");
+  if (!std::isfinite(p.modelSizeMm) || p.modelSizeMm <= 0)
+    throw InputError("model size must be a positive finite number of millimetres");
+  if (p.displaySubdivisionLevel < 0 || p.displaySubdivisionLevel > 6)
+    throw InputError("display subdivision level must be between 0 and 6");
+}
+
+std::string projectToJson(const Project& project) {
+  json vs = json::array(), fs = json::array();
+  for (int i = 0; i < project.mesh.vertexCount(); ++i)
+    vs.push_back({project.mesh.vertices(i, 0), project.mesh.vertices(i, 1), project.mesh.vertices(i, 2)});
+  for (int i = 0; i < project.mesh.faceCount(); ++i)
+    fs.push_back({project.mesh.faces(i, 0), project.mesh.faces(i, 1), project.mesh.faces(i, 2)});
+  const ProjectParameters& p = project.parameters;
+  json j = {
+      {"format", kProjectFormatName},
+      {"version", kProjectFormatVersion},
+      {"mesh", {{"source", project.meshSource}, {"vertices", vs}, {"faces", fs}}},
+      {"parameters",
+       {{"rod_radius", p.rodRadius},
+        {"model_size_mm", p.modelSizeMm},
+        {"display_subdivision_level", p.displaySubdivisionLevel}}},
+  };
+  return j.dump(1) + "\n";
+}
+
+Project projectFromJson(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(std::string("malformed project JSON at byte ") + std::to_string(e.byte) + ": " +
+                     e.what());
+  }
+  if (!j.is_object()) throw InputError("a project file must hold a JSON object");
+  const json& fmt = field(j, "format", "project");
+  if (!fmt.is_string() || fmt.get<std::string>() != kProjectFormatName)
+    throw InputError("not a Curvework project (format is not '" + std::string(kProjectFormatName) + "')");
+  const json& ver = field(j, "version", "project");
+  if (!ver.is_number_integer() || ver.get<int>() < 1) throw InputError("project version must be a positive integer");
+  if (ver.get<int>() > kProjectFormatVersion)
+    throw InputError("project version " + std::to_string(ver.get<int>()) +
+                     " is newer than this Curvework reads (" + std::to_string(kProjectFormatVersion) +
+                     "); update Curvework to open it");
+
+  Project p;
+  const json& mesh = field(j, "mesh", "project");
+  p.mesh = meshFromJson(mesh);
+  if (mesh.contains("source") && mesh["source"].is_string()) p.meshSource = mesh["source"].get<std::string>();
+  const json& params = field(j, "parameters", "project");
+  if (!params.is_object()) throw InputError("project.parameters must be an object");
+  p.parameters.rodRadius = number(params, "rod_radius", "parameters");
+  p.parameters.modelSizeMm = number(params, "model_size_mm", "parameters");
+  p.parameters.displaySubdivisionLevel =
+      static_cast<int>(number(params, "display_subdivision_level", "parameters"));
+  validateParameters(p.parameters);
+  return p;
+}
+
+void saveProject(const Project& project, const std::string& path) {
+  writeFileAtomically(path, projectToJson(project));
+}
+
+Project loadProject(const std::string& path) {
+  const std::string text = readWholeFile(path);
+  try {
+    return projectFromJson(text);
+  } catch (const InputError& e) {
+    throw InputError(std::filesystem::path(path).filename().string() + ": " + e.what());
+  }
+}
+
+}  // namespace cw::core

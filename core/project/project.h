@@ -1,0 +1,41 @@
+#pragma once
+#include "core/mesh/control_mesh.h"
+
+#include <string>
+
+namespace cw::core {
+
+/** Physical and display parameters a project carries. Lengths in model units unless named. */
+struct ProjectParameters {
+  double rodRadius = 0.01;        ///< printed curve radius, model units
+  double modelSizeMm = 100.0;     ///< the surface's bounding-box diagonal in millimetres
+  int displaySubdivisionLevel = 3;
+  bool operator==(const ProjectParameters&) const = default;
+};
+
+/** Everything a `.cwk` file holds. Self-contained: the control mesh is embedded. */
+struct Project {
+  std::string meshSource;  ///< file name the mesh came from, for display only
+  ControlMesh mesh;
+  ProjectParameters parameters;
+  bool operator==(const Project&) const = default;
+};
+
+inline constexpr const char* kProjectFormatName = "curvework-project";
+inline constexpr int kProjectFormatVersion = 1;
+
+/** Serialises to the versioned JSON described in docs/file-format.md. */
+std::string projectToJson(const Project& project);
+
+/** Parses and validates; throws InputError naming the problem (malformed JSON with its
+ *  position, wrong format name, a newer version, missing or ill-typed fields, an invalid mesh). */
+Project projectFromJson(const std::string& text);
+
+/** Atomic save (temp file + rename) and load. */
+void saveProject(const Project& project, const std::string& path);
+Project loadProject(const std::string& path);
+
+/** Throws InputError when a parameter is non-finite or out of range. */
+void validateParameters(const ProjectParameters& p);
+
+}  // namespace cw::core

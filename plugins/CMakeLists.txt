@@ -1,0 +1,6 @@
+# curvework_plugins: layout modes behind one small interface and a registry.
+add_library(curvework_plugins STATIC
+  mode_registry.cpp
+  inspect/inspect_mode.cpp
+)
+target_link_libraries(curvework_plugins PUBLIC curvework_core curvework_commands Qt6::Core)

@@ -1,0 +1,54 @@
+#pragma once
+#include "core/surface/surface_point.h"
+
+#include <Eigen/Core>
+#include <QString>
+#include <Qt>
+#include <functional>
+#include <optional>
+
+class QWidget;
+
+namespace cw::commands { class Document; }
+
+namespace cw::plugins {
+
+/** What a mode hears about the pointer on the 3D view. Kept free of widget types so modes do
+ *  not depend on one view class. */
+struct ViewEvent {
+  bool hit = false;                        ///< the pointer is over the surface
+  Eigen::Vector3d position{0, 0, 0};       ///< picked world point when hit
+  std::optional<core::SurfacePoint> surfacePoint;  ///< filled once limit-surface picking exists
+  Qt::MouseButton button = Qt::NoButton;
+  Qt::MouseButtons buttons;
+  Qt::KeyboardModifiers modifiers;
+};
+
+/** Services a mode may use while active. */
+struct ModeContext {
+  commands::Document* document = nullptr;
+  std::function<void(const QString&)> showStatus;  ///< a line in the status bar
+  std::function<void()> requestRedraw;
+};
+
+/** An interactive layout mode (manual, packing, sketching, slicing, ...). Exclusive: one is
+ *  active at a time. Handlers return true when they consumed the event; unconsumed events go
+ *  to the camera. */
+class LayoutMode {
+public:
+  virtual ~LayoutMode() = default;
+  virtual QString id() const = 0;    ///< stable identifier, e.g. "inspect"
+  virtual QString name() const = 0;  ///< shown in the toolbar
+  virtual QString toolTip() const { return name(); }
+  virtual QString iconName() const { return {}; }  ///< a freedesktop icon theme name
+  virtual void activate(ModeContext& context) = 0;
+  virtual void deactivate() = 0;
+  virtual bool press(const ViewEvent&) { return false; }
+  virtual bool drag(const ViewEvent&) { return false; }
+  virtual bool release(const ViewEvent&) { return false; }
+  virtual bool key(int /*qtKey*/, Qt::KeyboardModifiers) { return false; }
+  /** Its properties panel, owned by the mode; may be null. */
+  virtual QWidget* panel() { return nullptr; }
+};
+
+}  // namespace cw::plugins

@@ -1,0 +1,22 @@
+# One test executable per area, each registered with a label per folder, so that
+# `ctest -L core` runs the headless part without a display.
+include(GoogleTest)
+
+set(CURVEWORK_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# curvework_test(NAME LABEL LIBS... SOURCES ...): a GoogleTest executable.
+function(curvework_test name label)
+  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}"
+    CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label})
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(commands)
+add_subdirectory(plugins)
+add_subdirectory(views)
+add_subdirectory(app)

@@ -1,0 +1,13 @@
+# curvework_views: VTK 3D views, docks, panels (QtWidgets + VTK). VTK is linked PRIVATE and
+# kept out of public headers, so app/ never sees it.
+add_library(curvework_views STATIC
+  surface_scene.cpp
+  surface_view.cpp
+  offscreen_render.cpp
+  properties_panel.cpp
+)
+set_target_properties(curvework_views PROPERTIES AUTOMOC ON)
+target_link_libraries(curvework_views
+  PUBLIC curvework_core Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets
+  PRIVATE ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS curvework_views MODULES ${VTK_LIBRARIES})

@@ -1,0 +1,35 @@
+#pragma once
+// Internal to views/: VTK types appear here, so app/ never includes this header.
+#include "core/mesh/control_mesh.h"
+
+#include <vtkActor.h>
+#include <vtkNew.h>
+#include <vtkRenderer.h>
+
+namespace cw::views {
+
+/** The actors that show a project's surface: the smooth refined surface and, optionally, the
+ *  control mesh as a wireframe. Shared by the interactive view and the offscreen renderer so
+ *  the CLI's render is exactly what the GUI shows. */
+class SurfaceScene {
+public:
+  SurfaceScene();
+  vtkRenderer* renderer() { return renderer_; }
+  vtkActor* surfaceActor() { return surface_; }
+
+  /** Replaces the shown mesh: `level` Loop refinements of `control` for the smooth surface. */
+  void setMesh(const core::ControlMesh& control, int level);
+  void setControlMeshVisible(bool visible);
+  bool controlMeshVisible() const;
+  bool hasSurface() const { return hasSurface_; }
+  /** Frames the surface from a fixed three-quarter direction. */
+  void resetCamera();
+
+private:
+  vtkNew<vtkRenderer> renderer_;
+  vtkNew<vtkActor> surface_;
+  vtkNew<vtkActor> wireframe_;
+  bool hasSurface_ = false;
+};
+
+}  // namespace cw::views

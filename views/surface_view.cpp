@@ -1,0 +1,269 @@
+#include "views/surface_view.h"
+
+#include "views/surface_scene.h"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QOpenGLContext>
+#include <QOpenGLExtraFunctions>
+#include <QWheelEvent>
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCellPicker.h>
+#include <vtkCommand.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkGenericRenderWindowInteractor.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkOpenGLFramebufferObject.h>
+#include <vtkOpenGLState.h>
+
+namespace cw::views {
+
+struct SurfaceView::Internals {
+  SurfaceScene scene;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkGenericRenderWindowInteractor> interactor;
+  vtkNew<vtkInteractorStyleTrackballCamera> style;
+  vtkNew<vtkCellPicker> picker;
+  PointerHandler handler;
+  bool pointerCaptured = false;  ///< a press went to the handler: its moves and release follow
+  bool glReady = false;
+};
+
+namespace {
+
+// VTK asks its host window to make the context current and whether it is; Qt owns the context.
+void onWindowEvent(vtkObject*, unsigned long eventId, void* clientData, void* callData) {
+  auto* self = static_cast<SurfaceView*>(clientData);
+  switch (eventId) {
+    case vtkCommand::WindowMakeCurrentEvent: self->makeCurrent(); break;
+    case vtkCommand::WindowIsCurrentEvent: {
+      auto* current = QOpenGLContext::currentContext();
+      *static_cast<bool*>(callData) = current != nullptr && current == self->context();
+      break;
+    }
+    case vtkCommand::WindowFrameEvent: break;  // we blit in paintGL ourselves
+    default: break;
+  }
+}
+
+void onInteractorRender(vtkObject*, unsigned long, void* clientData, void*) {
+  static_cast<SurfaceView*>(clientData)->update();
+}
+
+}  // namespace
+
+SurfaceView::SurfaceView(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_unique<Internals>()) {
+  setFocusPolicy(Qt::StrongFocus);
+  setMouseTracking(true);
+  setMinimumSize(200, 150);
+
+  d_->window->SetOwnContext(false);
+  d_->window->SetFrameBlitModeToNoBlit();
+  d_->window->SetMultiSamples(0);
+  d_->window->AddRenderer(d_->scene.renderer());
+  vtkNew<vtkCallbackCommand> windowCb;
+  windowCb->SetCallback(onWindowEvent);
+  windowCb->SetClientData(this);
+  d_->window->AddObserver(vtkCommand::WindowMakeCurrentEvent, windowCb);
+  d_->window->AddObserver(vtkCommand::WindowIsCurrentEvent, windowCb);
+  d_->window->AddObserver(vtkCommand::WindowFrameEvent, windowCb);
+
+  d_->interactor->SetRenderWindow(d_->window);
+  d_->interactor->SetInteractorStyle(d_->style);
+  // The interactor must not render on its own: it asks Qt for a paint instead.
+  d_->interactor->EnableRenderOff();
+  vtkNew<vtkCallbackCommand> renderCb;
+  renderCb->SetCallback(onInteractorRender);
+  renderCb->SetClientData(this);
+  d_->interactor->AddObserver(vtkCommand::RenderEvent, renderCb);
+  d_->interactor->Initialize();
+
+  d_->picker->SetTolerance(0.0005);
+  d_->picker->PickFromListOn();
+  d_->picker->AddPickList(d_->scene.surfaceActor());
+  d_->scene.resetCamera();
+}
+
+SurfaceView::~SurfaceView() {
+  makeCurrent();
+  d_->window->Finalize();
+  doneCurrent();
+}
+
+void SurfaceView::initializeGL() {
+  d_->window->SetReadyForRendering(true);
+  d_->window->SetMapped(1);
+  d_->window->SetIsCurrent(true);
+  d_->window->OpenGLInitContext();
+  d_->glReady = true;
+}
+
+void SurfaceView::resizeGL(int w, int h) {
+  const double dpr = devicePixelRatioF();
+  const int pw = static_cast<int>(w * dpr), ph = static_cast<int>(h * dpr);
+  d_->window->SetSize(pw, ph);
+  d_->interactor->UpdateSize(pw, ph);
+}
+
+void SurfaceView::paintGL() {
+  if (!d_->glReady) return;
+  vtkOpenGLState* state = d_->window->GetState();
+  state->Reset();  // Qt may have changed GL state behind VTK's cache
+  state->Push();
+  d_->window->Render();
+  state->Pop();
+
+  // Copy VTK's render framebuffer into the widget's framebuffer, then force alpha to 1 so the
+  // compositor does not blend the view with what lies behind (Mesa keeps VTK's alpha).
+  auto* f = context()->extraFunctions();
+  const QSize size = QSize(width(), height()) * devicePixelRatioF();
+  f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+  const GLenum drawBuffer = GL_COLOR_ATTACHMENT0;
+  f->glDrawBuffers(1, &drawBuffer);
+  f->glDisable(GL_SCISSOR_TEST);
+  int* last = d_->window->GetRenderFramebuffer()->GetLastSize();
+  d_->window->BlitDisplayFramebuffer(0, 0, 0, last[0], last[1], 0, 0, size.width(), size.height(),
+                                     GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  f->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
+  f->glClearColor(0, 0, 0, 1);
+  f->glClear(GL_COLOR_BUFFER_BIT);
+  f->glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  state->Reset();
+}
+
+void SurfaceView::setMesh(const core::ControlMesh& control, int subdivisionLevel) {
+  const bool first = !d_->scene.hasSurface();
+  d_->scene.setMesh(control, subdivisionLevel);
+  if (first) d_->scene.resetCamera();
+  update();
+}
+
+void SurfaceView::setControlMeshVisible(bool visible) {
+  d_->scene.setControlMeshVisible(visible);
+  update();
+}
+
+bool SurfaceView::controlMeshVisible() const { return d_->scene.controlMeshVisible(); }
+
+void SurfaceView::resetCamera() {
+  d_->scene.resetCamera();
+  update();
+  emit cameraChanged();
+}
+
+void SurfaceView::rotateCamera(double azimuthDegrees, double elevationDegrees) {
+  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
+  cam->Azimuth(azimuthDegrees);
+  cam->Elevation(elevationDegrees);
+  cam->OrthogonalizeViewUp();
+  d_->scene.renderer()->ResetCameraClippingRange();
+  update();
+  emit cameraChanged();
+}
+
+QImage SurfaceView::grabView() { return grabFramebuffer(); }
+
+void SurfaceView::setPointerHandler(PointerHandler handler) { d_->handler = std::move(handler); }
+
+bool SurfaceView::pickSurface(const QPoint& widgetPos, Eigen::Vector3d* position) const {
+  if (!d_->scene.hasSurface()) return false;
+  const double dpr = devicePixelRatioF();
+  const double x = widgetPos.x() * dpr;
+  const double y = (height() - widgetPos.y() - 1) * dpr;  // VTK's origin is bottom-left
+  if (!d_->picker->Pick(x, y, 0, d_->scene.renderer()) || d_->picker->GetCellId() < 0) return false;
+  if (position) {
+    double p[3];
+    d_->picker->GetPickPosition(p);
+    *position = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  return true;
+}
+
+bool SurfaceView::offerToHandler(PointerEvent::Kind kind, QMouseEvent* e) {
+  if (!d_->handler) return false;
+  PointerEvent ev;
+  ev.kind = kind;
+  ev.button = e->button();
+  ev.buttons = e->buttons();
+  ev.modifiers = e->modifiers();
+  ev.widgetPos = e->position().toPoint();
+  ev.hit = pickSurface(ev.widgetPos, &ev.position);
+  const bool consumed = d_->handler(ev);
+  if (kind == PointerEvent::Kind::Press) d_->pointerCaptured = consumed;
+  if (kind == PointerEvent::Kind::Release) {
+    const bool wasCaptured = d_->pointerCaptured;
+    d_->pointerCaptured = false;
+    return consumed || wasCaptured;
+  }
+  return consumed || d_->pointerCaptured;
+}
+
+namespace {
+void setEventInfo(vtkRenderWindowInteractor* iren, QWidget* w, const QPointF& pos, Qt::KeyboardModifiers mods,
+                  int repeat = 0) {
+  const double dpr = w->devicePixelRatioF();
+  iren->SetEventInformationFlipY(static_cast<int>(pos.x() * dpr), static_cast<int>(pos.y() * dpr),
+                                 (mods & Qt::ControlModifier) ? 1 : 0, (mods & Qt::ShiftModifier) ? 1 : 0, 0,
+                                 repeat);
+  iren->SetAltKey((mods & Qt::AltModifier) ? 1 : 0);
+}
+}  // namespace
+
+void SurfaceView::mousePressEvent(QMouseEvent* e) {
+  setFocus();
+  if (offerToHandler(PointerEvent::Kind::Press, e)) return;
+  setEventInfo(d_->interactor, this, e->position(), e->modifiers(), e->type() == QEvent::MouseButtonDblClick);
+  switch (e->button()) {
+    case Qt::LeftButton: d_->interactor->InvokeEvent(vtkCommand::LeftButtonPressEvent); break;
+    case Qt::MiddleButton: d_->interactor->InvokeEvent(vtkCommand::MiddleButtonPressEvent); break;
+    case Qt::RightButton: d_->interactor->InvokeEvent(vtkCommand::RightButtonPressEvent); break;
+    default: break;
+  }
+}
+
+void SurfaceView::mouseMoveEvent(QMouseEvent* e) {
+  if (offerToHandler(PointerEvent::Kind::Move, e)) return;
+  setEventInfo(d_->interactor, this, e->position(), e->modifiers());
+  d_->interactor->InvokeEvent(vtkCommand::MouseMoveEvent);
+  if (e->buttons() != Qt::NoButton) emit cameraChanged();
+}
+
+void SurfaceView::mouseReleaseEvent(QMouseEvent* e) {
+  if (offerToHandler(PointerEvent::Kind::Release, e)) return;
+  setEventInfo(d_->interactor, this, e->position(), e->modifiers());
+  switch (e->button()) {
+    case Qt::LeftButton: d_->interactor->InvokeEvent(vtkCommand::LeftButtonReleaseEvent); break;
+    case Qt::MiddleButton: d_->interactor->InvokeEvent(vtkCommand::MiddleButtonReleaseEvent); break;
+    case Qt::RightButton: d_->interactor->InvokeEvent(vtkCommand::RightButtonReleaseEvent); break;
+    default: break;
+  }
+}
+
+void SurfaceView::wheelEvent(QWheelEvent* e) {
+  setEventInfo(d_->interactor, this, e->position(), e->modifiers());
+  const int dy = e->angleDelta().y();
+  if (dy > 0) d_->interactor->InvokeEvent(vtkCommand::MouseWheelForwardEvent);
+  if (dy < 0) d_->interactor->InvokeEvent(vtkCommand::MouseWheelBackwardEvent);
+  emit cameraChanged();
+}
+
+void SurfaceView::keyPressEvent(QKeyEvent* e) {
+  const QByteArray text = e->text().toLatin1();
+  const char ascii = text.isEmpty() ? 0 : text[0];
+  d_->interactor->SetKeyEventInformation((e->modifiers() & Qt::ControlModifier) ? 1 : 0,
+                                         (e->modifiers() & Qt::ShiftModifier) ? 1 : 0, ascii,
+                                         e->isAutoRepeat() ? 1 : 0, text.constData());
+  d_->interactor->InvokeEvent(vtkCommand::KeyPressEvent);
+  // VTK's default char handling includes 'q'/'e' (exit) and 'w'/'s' (render style): keep only
+  // the camera keys a designer expects.
+  if (ascii == 'r' || ascii == 'f') d_->interactor->InvokeEvent(vtkCommand::CharEvent);
+  QOpenGLWidget::keyPressEvent(e);
+}
+
+void SurfaceView::keyReleaseEvent(QKeyEvent* e) {
+  d_->interactor->InvokeEvent(vtkCommand::KeyReleaseEvent);
+  QOpenGLWidget::keyReleaseEvent(e);
+}
+
+}  // namespace cw::views

@@ -1,0 +1,70 @@
+#pragma once
+#include "core/mesh/control_mesh.h"
+
+#include <Eigen/Core>
+#include <QOpenGLWidget>
+#include <functional>
+#include <memory>
+
+namespace cw::views {
+
+/** A pointer event on the 3D view, with what lies under the cursor. */
+struct PointerEvent {
+  enum class Kind { Press, Move, Release };
+  Kind kind = Kind::Press;
+  Qt::MouseButton button = Qt::NoButton;
+  Qt::MouseButtons buttons;
+  Qt::KeyboardModifiers modifiers;
+  QPoint widgetPos;
+  bool hit = false;             ///< the cursor is over the surface
+  Eigen::Vector3d position{0, 0, 0};  ///< picked world point when hit
+};
+
+/** The central 3D view. A QOpenGLWidget that drives a VTK render window in Qt 6's own GL
+ *  context (Debian's VTK Qt module is built against Qt 5 and cannot be used). Mouse and keys go
+ *  to a VTK interactor with a trackball camera, unless the pointer handler (the active layout
+ *  mode) takes the event first. VTK stays behind the pimpl. */
+class SurfaceView : public QOpenGLWidget {
+  Q_OBJECT
+public:
+  explicit SurfaceView(QWidget* parent = nullptr);
+  ~SurfaceView() override;
+
+  void setMesh(const core::ControlMesh& control, int subdivisionLevel);
+  void setControlMeshVisible(bool visible);
+  bool controlMeshVisible() const;
+  void resetCamera();
+  /** Turns the camera about the view-up axis; used by tests and the view menu. */
+  void rotateCamera(double azimuthDegrees, double elevationDegrees);
+
+  /** Renders now and returns the framebuffer as an image (what the user sees). */
+  QImage grabView();
+
+  /** Returns true when the handler consumed the event (the camera then ignores it). */
+  using PointerHandler = std::function<bool(const PointerEvent&)>;
+  void setPointerHandler(PointerHandler handler);
+
+  /** Picks the surface under a widget position. */
+  bool pickSurface(const QPoint& widgetPos, Eigen::Vector3d* position) const;
+
+signals:
+  void cameraChanged();
+
+protected:
+  void initializeGL() override;
+  void resizeGL(int w, int h) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+  void wheelEvent(QWheelEvent* e) override;
+  void keyPressEvent(QKeyEvent* e) override;
+  void keyReleaseEvent(QKeyEvent* e) override;
+
+private:
+  bool offerToHandler(PointerEvent::Kind kind, QMouseEvent* e);
+  struct Internals;
+  std::unique_ptr<Internals> d_;
+};
+
+}  // namespace cw::views
