@@ -1,0 +1,8 @@
+# Google Benchmark targets: built with the project, never run by ctest (speed is measured,
+# not asserted). Figures and commands are recorded in docs/benchmarks.md.
+function(curvework_benchmark name)
+  cmake_parse_arguments(B "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}")
+endfunction()
