@@ -16,7 +16,6 @@ PropertiesPanel::PropertiesPanel(QWidget* parent) : QWidget(parent) {
   summary_ = new QLabel(tr("No mesh loaded"), surfaceBox);
   summary_->setObjectName("meshSummary");
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  summary_->setWordWrap(true);
   surfaceLayout->addWidget(summary_);
   layout->addWidget(surfaceBox);
 

@@ -6,6 +6,7 @@
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLExtraFunctions>
+#include <vtkOpenGLFramebufferObject.h>
 #include <QWheelEvent>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
@@ -14,7 +15,6 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkInteractorStyleTrackballCamera.h>
-#include <vtkOpenGLFramebufferObject.h>
 #include <vtkOpenGLState.h>
 
 namespace cw::views {
@@ -36,13 +36,19 @@ namespace {
 void onWindowEvent(vtkObject*, unsigned long eventId, void* clientData, void* callData) {
   auto* self = static_cast<SurfaceView*>(clientData);
   switch (eventId) {
-    case vtkCommand::WindowMakeCurrentEvent: self->makeCurrent(); break;
+    case vtkCommand::WindowMakeCurrentEvent: {
+      // Not QOpenGLWidget::makeCurrent(): that also rebinds the widget's framebuffer behind
+      // VTK's cached GL state, and VTK's next framebuffer calls then land on Qt's.
+      QOpenGLContext* ctx = self->context();
+      if (ctx && QOpenGLContext::currentContext() != ctx) ctx->makeCurrent(ctx->surface());
+      break;
+    }
     case vtkCommand::WindowIsCurrentEvent: {
       auto* current = QOpenGLContext::currentContext();
       *static_cast<bool*>(callData) = current != nullptr && current == self->context();
       break;
     }
-    case vtkCommand::WindowFrameEvent: break;  // we blit in paintGL ourselves
+    case vtkCommand::WindowFrameEvent: break;  // NoBlit: paintGL copies the frame itself
     default: break;
   }
 }
@@ -108,28 +114,31 @@ void SurfaceView::resizeGL(int w, int h) {
 
 void SurfaceView::paintGL() {
   if (!d_->glReady) return;
-  vtkOpenGLState* state = d_->window->GetState();
-  state->Reset();  // Qt may have changed GL state behind VTK's cache
-  state->Push();
   d_->window->Render();
-  state->Pop();
-
-  // Copy VTK's render framebuffer into the widget's framebuffer, then force alpha to 1 so the
-  // compositor does not blend the view with what lies behind (Mesa keeps VTK's alpha).
+  // Copy VTK's display framebuffer into the widget's framebuffer, then force alpha to 1 so
+  // the compositor does not blend the view with what lies behind it (Mesa keeps VTK's alpha).
+  makeCurrent();
   auto* f = context()->extraFunctions();
   const QSize size = QSize(width(), height()) * devicePixelRatioF();
   f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
   const GLenum drawBuffer = GL_COLOR_ATTACHMENT0;
   f->glDrawBuffers(1, &drawBuffer);
-  f->glDisable(GL_SCISSOR_TEST);
-  int* last = d_->window->GetRenderFramebuffer()->GetLastSize();
+  const bool scissor = f->glIsEnabled(GL_SCISSOR_TEST);
+  if (scissor) {
+    d_->window->GetState()->vtkglDisable(GL_SCISSOR_TEST);
+    f->glDisable(GL_SCISSOR_TEST);
+  }
+  const int* last = d_->window->GetRenderFramebuffer()->GetLastSize();
   d_->window->BlitDisplayFramebuffer(0, 0, 0, last[0], last[1], 0, 0, size.width(), size.height(),
                                      GL_COLOR_BUFFER_BIT, GL_LINEAR);
   f->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
   f->glClearColor(0, 0, 0, 1);
   f->glClear(GL_COLOR_BUFFER_BIT);
   f->glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  state->Reset();
+  if (scissor) {
+    d_->window->GetState()->vtkglEnable(GL_SCISSOR_TEST);
+    f->glEnable(GL_SCISSOR_TEST);
+  }
 }
 
 void SurfaceView::setMesh(const core::ControlMesh& control, int subdivisionLevel) {

@@ -204,7 +204,7 @@ void MainWindow::refreshMesh() {
     return;
   }
   const core::MeshTopology t = core::analyzeTopology(mesh);
-  QString summary = tr("%1\n%2 vertices, %3 faces, %4 edges\n")
+  QString summary = tr("%1\n%2 vertices, %3 faces\n%4 edges, ")
                         .arg(QString::fromStdString(document_->project().meshSource))
                         .arg(t.vertexCount).arg(t.faceCount).arg(t.edgeCount);
   summary += t.closed ? tr("closed, genus %1").arg(t.genus.value_or(0))

@@ -1,1 +1,33 @@
+# GUI and end-to-end tests. They need an X display: `./build.sh test` runs ctest inside xvfb-run.
+set(CURVEWORK_SCREENSHOT_DIR ${CMAKE_BINARY_DIR}/test-screenshots)
 
+function(curvework_gui_test name)
+  add_executable(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE curvework_app_gui Qt6::Test)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}"
+    CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}"
+    CURVEWORK_SCREENSHOT_DIR="${CURVEWORK_SCREENSHOT_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT 300)
+endfunction()
+
+curvework_gui_test(test_app_main_window main_window_test.cpp)
+
+add_executable(test_app_cli cli_test.cpp)
+set_target_properties(test_app_cli PROPERTIES AUTOMOC ON)
+target_link_libraries(test_app_cli PRIVATE Qt6::Test Qt6::Gui curvework_core)
+target_compile_definitions(test_app_cli PRIVATE
+  CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}"
+  CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}"
+  CURVEWORK_CLI="$<TARGET_FILE:curvework-cli>"
+  CURVEWORK_GUI="$<TARGET_FILE:curvework>")
+add_dependencies(test_app_cli curvework-cli curvework)
+add_test(NAME test_app_cli COMMAND test_app_cli)
+set_tests_properties(test_app_cli PROPERTIES LABELS gui TIMEOUT 300)
+
+add_test(NAME no_qt5_linkage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_qt5.sh
+  $<TARGET_FILE:curvework> $<TARGET_FILE:curvework-cli> $<TARGET_FILE:test_app_main_window>)
+set_tests_properties(no_qt5_linkage PROPERTIES LABELS app)

@@ -1,0 +1,132 @@
+// curvework-cli is a public interface: scripts rely on its exit codes, JSON keys and files.
+#include <QImage>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QTest>
+
+namespace {
+
+struct Run {
+  int exitCode;
+  QByteArray out, err;
+};
+
+Run cli(const QStringList& args, const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
+  QProcess p;
+  p.setProcessEnvironment(env);
+  p.start(CURVEWORK_CLI, args);
+  p.waitForFinished(120000);
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
+          p.readAllStandardError()};
+}
+
+QString sample(const char* name) { return QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/") + name; }
+QString bad(const char* name) { return QStringLiteral(CURVEWORK_TEST_DATA_DIR "/bad_meshes/") + name; }
+
+}  // namespace
+
+class CliTest : public QObject {
+  Q_OBJECT
+private slots:
+  void infoReportsTheBunny() {
+    const Run r = cli({"info", sample("bunny.obj")});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject j = QJsonDocument::fromJson(r.out).object();
+    QCOMPARE(j["vertices"].toInt(), 1839);
+    QCOMPARE(j["faces"].toInt(), 3674);
+    QCOMPARE(j["edges"].toInt(), 5511);
+    QCOMPARE(j["euler_characteristic"].toInt(), 2);
+    QCOMPARE(j["genus"].toInt(), 0);
+    QCOMPARE(j["components"].toInt(), 1);
+    QCOMPARE(j["boundary_loops"].toInt(), 0);
+    QVERIFY(j["valence_histogram"].toObject().contains("10"));
+    QVERIFY(j["bounding_box"].toObject().contains("diagonal"));
+    QVERIFY(j["findings"].isArray());
+  }
+
+  void infoOfAnOpenMeshHasNoGenusAndSaysItIsOpen() {
+    const Run r = cli({"info", sample("disk.obj")});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject j = QJsonDocument::fromJson(r.out).object();
+    QCOMPARE(j["boundary_loops"].toInt(), 1);
+    QVERIFY(j["genus"].isNull());
+    QVERIFY(QJsonDocument(j["findings"].toArray()).toJson().contains("open"));
+  }
+
+  void invalidInputExitsOneWithOneLineReason_data() {
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<QString>("reason");
+    QTest::newRow("non-manifold") << bad("nonmanifold_edge.obj") << "non-manifold edge";
+    QTest::newRow("nan") << bad("nan_coordinate.obj") << "non-finite";
+    QTest::newRow("missing") << QString("/no/such/file.obj") << "no such file";
+    QTest::newRow("format") << bad("unknown_format.xyz") << "unknown mesh format";
+  }
+  void invalidInputExitsOneWithOneLineReason() {
+    QFETCH(QString, file);
+    QFETCH(QString, reason);
+    const Run r = cli({"info", file});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.out.isEmpty());
+    QCOMPARE(r.err.count('\n'), 1);
+    QVERIFY2(r.err.contains(reason.toUtf8()), r.err.constData());
+  }
+
+  void everySubcommandHasHelp() {
+    for (const char* sub : {"info", "render", "demo"}) {
+      const Run r = cli({sub, "--help"});
+      QCOMPARE(r.exitCode, 0);
+      QVERIFY2(r.out.contains(QByteArray("curvework-cli ") + sub), r.out.constData());
+    }
+    QCOMPARE(cli({"no-such-command"}).exitCode, 2);
+  }
+
+  void renderWritesAPngOfTheRequestedSize() {
+    QTemporaryDir dir;
+    const QString png = dir.filePath("view.png");
+    const Run r = cli({"render", sample("bunny.obj"), "--out", png, "--size", "320x240"});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    const QImage image(png);
+    QCOMPARE(image.size(), QSize(320, 240));
+    // The surface is drawn: the centre differs from the corner (background).
+    QVERIFY(image.pixel(160, 120) != image.pixel(2, 2));
+  }
+
+  void renderWithoutADisplaySaysHowToGetOne() {
+    QTemporaryDir dir;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.remove("DISPLAY");
+    const Run r = cli({"render", sample("bunny.obj"), "--out", dir.filePath("x.png")}, env);
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.err.contains("xvfb-run"));
+  }
+
+  void guiWithoutADisplayExplainsInsteadOfCrashing() {
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.remove("DISPLAY");
+    env.remove("WAYLAND_DISPLAY");
+    env.remove("QT_QPA_PLATFORM");
+    p.setProcessEnvironment(env);
+    p.start(CURVEWORK_GUI, {});
+    QVERIFY(p.waitForFinished(30000));
+    QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(p.exitCode(), 2);
+    QVERIFY(p.readAllStandardError().contains("xvfb-run"));
+  }
+
+  void demoWritesInfoAndRender() {
+    QTemporaryDir dir;
+    const Run r = cli({"demo", "--out", dir.filePath("out")});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QFile info(dir.filePath("out/info.json"));
+    QVERIFY(info.open(QIODevice::ReadOnly));
+    QCOMPARE(QJsonDocument::fromJson(info.readAll()).object()["vertices"].toInt(), 1839);
+    QVERIFY(!QImage(dir.filePath("out/render.png")).isNull());
+  }
+};
+
+QTEST_GUILESS_MAIN(CliTest)
+#include "cli_test.moc"

@@ -1,0 +1,232 @@
+// The workstation driven as a person would: real window under Xvfb, shortcuts, mouse events,
+// framebuffer grabs. Screenshots go to CURVEWORK_SCREENSHOT_DIR for a human to look at.
+#include "app/gui/main_window.h"
+#include "commands/autosave.h"
+#include "commands/document.h"
+#include "plugins/inspect/inspect_mode.h"
+#include "views/surface_view.h"
+
+#include <QAbstractButton>
+#include <QApplication>
+#include <QStandardPaths>
+#include <QDir>
+#include <QMessageBox>
+#include <QStatusBar>
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+
+namespace {
+
+QString sample(const char* name) { return QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/") + name; }
+
+void saveShot(const QImage& image, const QString& name) {
+  QDir().mkpath(CURVEWORK_SCREENSHOT_DIR);
+  image.save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/") + name);
+}
+
+/** Share of pixels whose colour differs noticeably between two same-sized images. */
+double differingShare(const QImage& a, const QImage& b) {
+  if (a.size() != b.size()) return 1.0;
+  const QImage x = a.convertToFormat(QImage::Format_RGB32), y = b.convertToFormat(QImage::Format_RGB32);
+  qint64 differ = 0;
+  for (int r = 0; r < x.height(); ++r) {
+    const auto* p = reinterpret_cast<const QRgb*>(x.constScanLine(r));
+    const auto* q = reinterpret_cast<const QRgb*>(y.constScanLine(r));
+    for (int c = 0; c < x.width(); ++c) {
+      const int d = std::abs(qRed(p[c]) - qRed(q[c])) + std::abs(qGreen(p[c]) - qGreen(q[c])) +
+                    std::abs(qBlue(p[c]) - qBlue(q[c]));
+      if (d > 24) ++differ;
+    }
+  }
+  return double(differ) / (double(x.width()) * x.height());
+}
+
+/** Clicks `buttonText` in the next modal message box that opens. */
+void answerNextMessageBox(const QString& buttonText) {
+  QTimer::singleShot(200, [buttonText] {
+    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+    if (!box) return answerNextMessageBox(buttonText);  // not open yet: try again shortly
+    for (QAbstractButton* b : box->buttons())
+      if (b->text().remove('&') == buttonText) return b->click();
+  });
+}
+
+}  // namespace
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+  QTemporaryDir recovery_;
+
+private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);  // settings and recent files go to a test location
+    QApplication::setOrganizationName("CurveworkTest");
+  }
+
+  void drawsTheBunnyAndTheImageFollowsTheCamera() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QTest::qWait(100);
+    const QImage background = w.view().grabView();
+    QVERIFY(!background.isNull());
+
+    QString error;
+    QVERIFY2(w.openPath(sample("bunny.obj"), &error), qPrintable(error));
+    QTest::qWait(100);
+    const QImage front = w.view().grabView();
+    saveShot(front, "bunny_view.png");
+    saveShot(w.grab().toImage(), "main_window_bunny.png");
+    const double covered = differingShare(background, front);
+    QVERIFY2(covered > 0.10, qPrintable(QString("only %1 of pixels show the surface").arg(covered)));
+    QVERIFY2(covered < 0.90, qPrintable(QString("%1 of pixels changed: the view is not framed").arg(covered)));
+
+    // A real drag with the left button orbits the camera.
+    QWidget* view = &w.view();
+    const QPoint c = view->rect().center();
+    QTest::mousePress(view, Qt::LeftButton, {}, c);
+    for (int i = 1; i <= 10; ++i) {
+      QMouseEvent move(QEvent::MouseMove, c + QPoint(12 * i, 3 * i), view->mapToGlobal(c + QPoint(12 * i, 3 * i)),
+                       Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+      QApplication::sendEvent(view, &move);
+    }
+    QTest::mouseRelease(view, Qt::LeftButton, {}, c + QPoint(120, 30));
+    QTest::qWait(50);
+    const QImage rotated = w.view().grabView();
+    saveShot(rotated, "bunny_rotated.png");
+    QVERIFY2(differingShare(front, rotated) > 0.02, "the image did not change after a camera drag");
+
+    // The control mesh toggle draws the wireframe on top.
+    w.view().resetCamera();
+    const QImage plain = w.view().grabView();
+    w.view().setControlMeshVisible(true);
+    const QImage wire = w.view().grabView();
+    saveShot(wire, "bunny_control_mesh.png");
+    QVERIFY(differingShare(plain, wire) > 0.01);
+
+    w.document().undoStack()->clear();  // nothing to ask about on close
+    w.document().newDocument();
+  }
+
+  void screenshotActionWritesAPng() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QString error;
+    QVERIFY(w.openPath(sample("torus.obj"), &error));
+    QTemporaryDir dir;
+    const QString png = dir.filePath("shot.png");
+    QVERIFY2(w.saveScreenshot(png, &error), qPrintable(error));
+    QImage back(png);
+    QVERIFY(!back.isNull());
+    QCOMPARE(back.size(), w.view().grabView().size());
+    w.document().newDocument();
+  }
+
+  void undoShortcutRevertsTheImportAndTitleShowsTheModifiedMark() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));  // shortcuts reach only the active window
+    QVERIFY(!w.isWindowModified());
+    QString error;
+    QVERIFY(w.openPath(sample("icosphere.obj"), &error));
+    QVERIFY(w.isWindowModified());
+    QVERIFY(w.windowTitle().startsWith("Untitled"));
+    QCOMPARE(w.document().mesh().vertexCount(), 162);
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(w.document().mesh().empty());
+    QVERIFY(!w.isWindowModified());
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QCOMPARE(w.document().mesh().vertexCount(), 162);
+
+    QTemporaryDir dir;
+    QVERIFY(w.savePath(dir.filePath("ico.cwk"), &error));
+    QVERIFY(!w.isWindowModified());
+    QVERIFY(w.windowTitle().startsWith("ico.cwk"));
+  }
+
+  void badFileShowsTheReasonAndKeepsTheDocument() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QString error;
+    QVERIFY(w.openPath(sample("bunny.obj"), &error));
+    QVERIFY(!w.openPath(QStringLiteral(CURVEWORK_TEST_DATA_DIR "/bad_meshes/nonmanifold_vertex.obj"), &error));
+    QVERIFY2(error.contains("non-manifold vertex"), qPrintable(error));
+    QCOMPARE(w.document().mesh().vertexCount(), 1839);
+    QCOMPARE(w.document().undoStack()->count(), 1);
+    w.document().newDocument();
+  }
+
+  void closingWithUnsavedChangesAsksFirst() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QString error;
+    QVERIFY(w.openPath(sample("disk.obj"), &error));
+    answerNextMessageBox("Cancel");
+    QVERIFY(!w.close());  // the user cancelled: the window stays
+    QVERIFY(w.isVisible());
+    answerNextMessageBox("Discard");
+    QVERIFY(w.close());
+  }
+
+  void inspectModeReportsAPickedPointOnCtrlClick() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QString error;
+    QVERIFY(w.openPath(sample("bunny.obj"), &error));
+    QTest::qWait(50);
+    auto* inspect = dynamic_cast<cw::plugins::InspectMode*>(w.modes().active());
+    QVERIFY(inspect);
+    QTest::mouseClick(&w.view(), Qt::LeftButton, Qt::ControlModifier, w.view().rect().center());
+    QVERIFY(inspect->lastPick().has_value());
+    QVERIFY(w.statusBar()->currentMessage().startsWith("Point ("));
+    // The picked point lies within the bunny's bounding box.
+    const auto& m = w.document().mesh().vertices;
+    for (int k = 0; k < 3; ++k) {
+      QVERIFY((*inspect->lastPick())[k] >= m.col(k).minCoeff() - 1e-6);
+      QVERIFY((*inspect->lastPick())[k] <= m.col(k).maxCoeff() + 1e-6);
+    }
+    w.document().newDocument();
+  }
+
+  void afterACrashTheNextStartOffersToRestore() {
+    QTemporaryDir folder;
+    {
+      cw::app::MainWindow w(folder.path());
+      QString error;
+      QVERIFY(w.openPath(sample("torus.obj"), &error));
+      QVERIFY(w.autosave().saveNow());
+      // Simulated crash: the window goes away without the clean-exit path.
+      w.document().newDocument();
+    }
+    cw::app::MainWindow next(folder.path());
+    next.show();
+    QVERIFY(next.autosave().recoveryAvailable());
+    answerNextMessageBox("Restore");
+    next.offerRecovery();
+    QCOMPARE(next.document().project().meshSource, std::string("torus.obj"));
+    QCOMPARE(next.document().mesh().vertexCount(), 24 * 12);
+    QVERIFY(next.isWindowModified());
+    saveShot(next.grab().toImage(), "restored_torus.png");
+    answerNextMessageBox("Discard");
+    QVERIFY(next.close());  // clean exit removes the recovery file
+    QVERIFY(!next.autosave().recoveryAvailable());
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat format;
+  format.setVersion(3, 2);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  QSurfaceFormat::setDefaultFormat(format);
+  QApplication app(argc, argv);
+  MainWindowTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "main_window_test.moc"

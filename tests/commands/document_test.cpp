@@ -1,0 +1,95 @@
+#include "commands/document.h"
+#include "core/util/input_error.h"
+#include "tests/test_paths.h"
+
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <gtest/gtest.h>
+
+using cw::commands::Document;
+
+TEST(Document, ImportUndoRedoRestoresExactly) {
+  Document doc;
+  const cw::core::Project initial = doc.project();
+  QSignalSpy meshSpy(&doc, &Document::meshChanged);
+  doc.importMesh(QString::fromStdString(cw::test::sampleFile("bunny.obj")));
+  const cw::core::Project imported = doc.project();
+  EXPECT_EQ(imported.mesh.vertexCount(), 1839);
+  EXPECT_EQ(imported.meshSource, "bunny.obj");
+  EXPECT_TRUE(doc.isModified());
+  EXPECT_EQ(doc.undoStack()->count(), 1);
+
+  doc.undoStack()->undo();
+  EXPECT_TRUE(doc.project() == initial);
+  EXPECT_FALSE(doc.isModified());
+  doc.undoStack()->redo();
+  EXPECT_TRUE(doc.project() == imported);
+  EXPECT_EQ(meshSpy.count(), 3);  // import, undo, redo: one narrow signal each
+}
+
+TEST(Document, SecondImportUndoesBackToTheFirstMesh) {
+  Document doc;
+  doc.importMesh(QString::fromStdString(cw::test::sampleFile("bunny.obj")));
+  const cw::core::Project bunny = doc.project();
+  doc.importMesh(QString::fromStdString(cw::test::sampleFile("torus.obj")));
+  EXPECT_EQ(doc.project().meshSource, "torus.obj");
+  doc.undoStack()->undo();
+  EXPECT_TRUE(doc.project() == bunny);
+}
+
+TEST(Document, FailedImportChangesNothing) {
+  Document doc;
+  doc.importMesh(QString::fromStdString(cw::test::sampleFile("bunny.obj")));
+  const cw::core::Project before = doc.project();
+  QSignalSpy meshSpy(&doc, &Document::meshChanged);
+  EXPECT_THROW(doc.importMesh(QString::fromStdString(cw::test::dataFile("bad_meshes/nonmanifold_edge.obj"))),
+               cw::core::InputError);
+  EXPECT_TRUE(doc.project() == before);
+  EXPECT_EQ(doc.undoStack()->count(), 1);
+  EXPECT_EQ(meshSpy.count(), 0);
+}
+
+TEST(Document, ParametersAreUndoableAndValidated) {
+  Document doc;
+  cw::core::ProjectParameters p = doc.project().parameters;
+  p.rodRadius = 0.02;
+  doc.setParameters(p);
+  EXPECT_EQ(doc.project().parameters.rodRadius, 0.02);
+  doc.undoStack()->undo();
+  EXPECT_EQ(doc.project().parameters.rodRadius, cw::core::ProjectParameters{}.rodRadius);
+  p.rodRadius = std::nan("");
+  EXPECT_THROW(doc.setParameters(p), cw::core::InputError);
+  EXPECT_EQ(doc.undoStack()->count(), 1);  // the rejected edit pushed nothing
+}
+
+TEST(Document, SaveMarksCleanAndOpenRestoresTheSameProject) {
+  QTemporaryDir dir;
+  Document doc;
+  doc.importMesh(QString::fromStdString(cw::test::sampleFile("bunny.obj")));
+  const QString path = dir.filePath("bunny.cwk");
+  doc.save(path);
+  EXPECT_FALSE(doc.isModified());
+  EXPECT_EQ(doc.displayName(), "bunny.cwk");
+
+  Document other;
+  QSignalSpy resetSpy(&other, &Document::documentReset);
+  other.open(path);
+  EXPECT_TRUE(other.project() == doc.project());
+  EXPECT_EQ(resetSpy.count(), 1);
+  EXPECT_FALSE(other.isModified());
+  EXPECT_EQ(other.undoStack()->count(), 0);
+}
+
+TEST(Document, FailedOpenKeepsTheCurrentProject) {
+  QTemporaryDir dir;
+  Document doc;
+  doc.importMesh(QString::fromStdString(cw::test::sampleFile("bunny.obj")));
+  const cw::core::Project before = doc.project();
+  QFile bad(dir.filePath("bad.cwk"));
+  ASSERT_TRUE(bad.open(QIODevice::WriteOnly));
+  bad.write("{ not json");
+  bad.close();
+  EXPECT_THROW(doc.open(bad.fileName()), cw::core::InputError);
+  EXPECT_TRUE(doc.project() == before);
+  EXPECT_EQ(doc.undoStack()->count(), 1);
+}
