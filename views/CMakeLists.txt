@@ -5,6 +5,7 @@ add_library(curvework_views STATIC
   surface_view.cpp
   offscreen_render.cpp
   properties_panel.cpp
+  plot_widget.cpp
 )
 set_target_properties(curvework_views PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_views

@@ -211,6 +211,7 @@ private slots:
     QCOMPARE(next.document().project().meshSource, std::string("torus.obj"));
     QCOMPARE(next.document().mesh().vertexCount(), 24 * 12);
     QVERIFY(next.isWindowModified());
+    QTest::qWait(50);  // let the docks lay out the new summary before the picture
     saveShot(next.grab().toImage(), "restored_torus.png");
     answerNextMessageBox("Discard");
     QVERIFY(next.close());  // clean exit removes the recovery file
