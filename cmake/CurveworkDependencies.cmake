@@ -7,6 +7,8 @@ find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(GTest REQUIRED CONFIG)
 find_package(benchmark REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+# SVG import reads XML with tinyxml2 (libtinyxml2-dev); the path data is parsed by our own code.
+find_package(tinyxml2 REQUIRED CONFIG)
 
 # Debian's OpenSubdivConfig.cmake names static libraries it does not ship, so import the
 # shared CPU library by hand.

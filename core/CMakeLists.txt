@@ -6,6 +6,12 @@ add_library(curvework_core STATIC
   mesh/mesh_export.cpp
   mesh/loop_refine.cpp
   mesh/sample_meshes.cpp
+  library/library_curve.cpp
+  library/curve_sampling.cpp
+  library/presets.cpp
+  library/curve_library.cpp
+  library/svg_path.cpp
+  library/svg_io.cpp
   project/project.cpp
   project/info_report.cpp
   util/atomic_file.cpp
@@ -13,5 +19,5 @@ add_library(curvework_core STATIC
 target_include_directories(curvework_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curvework_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL OpenSubdiv::osdCPU Spectra::Spectra)
+  PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL OpenSubdiv::osdCPU Spectra::Spectra tinyxml2::tinyxml2)
 target_compile_definitions(curvework_core PUBLIC _USE_MATH_DEFINES)

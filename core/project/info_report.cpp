@@ -46,7 +46,7 @@ nlohmann::json fileInfoJson(const std::string& path) {
     j["kind"] = "project";
     j["file"] = std::filesystem::path(path).filename().string();
     j["mesh_source"] = p.meshSource;
-    j["library_curves"] = 0;
+    j["library_curves"] = p.library.size();
     j["network_curves"] = 0;
     j["connections"] = 0;
     return j;

@@ -86,6 +86,7 @@ std::string projectToJson(const Project& project) {
         {"model_size_mm", p.modelSizeMm},
         {"display_subdivision_level", p.displaySubdivisionLevel}}},
   };
+  j["library"] = libraryToJson(project.library);
   return j.dump(1) + "\n";
 }
 
@@ -119,6 +120,8 @@ Project projectFromJson(const std::string& text) {
   p.parameters.displaySubdivisionLevel =
       static_cast<int>(number(params, "display_subdivision_level", "parameters"));
   validateParameters(p.parameters);
+  // Added within version 1: files written before the library existed simply have none.
+  if (auto lib = j.find("library"); lib != j.end()) p.library = libraryFromJson(*lib, "library");
   return p;
 }
 

@@ -1,4 +1,5 @@
 #pragma once
+#include "core/library/curve_library.h"
 #include "core/mesh/control_mesh.h"
 
 #include <string>
@@ -18,6 +19,7 @@ struct Project {
   std::string meshSource;  ///< file name the mesh came from, for display only
   ControlMesh mesh;
   ProjectParameters parameters;
+  CurveLibrary library;  ///< the planar example curves; a version 1 file without one has none
   bool operator==(const Project&) const = default;
 };
 

@@ -2,6 +2,10 @@ curvework_test(test_core_mesh core LIBS curvework_core GTest::gtest_main SOURCES
   mesh_import_test.cpp
   mesh_topology_test.cpp
   sample_meshes_test.cpp)
+curvework_test(test_core_library core LIBS curvework_core GTest::gtest_main SOURCES
+  library_sampling_test.cpp
+  library_svg_test.cpp
+  library_file_test.cpp)
 curvework_test(test_core_project core LIBS curvework_core GTest::gtest_main SOURCES
   project_test.cpp
   atomic_file_test.cpp)

@@ -1,0 +1,36 @@
+#pragma once
+#include "core/library/library_curve.h"
+
+#include <string>
+#include <vector>
+
+namespace cw::core {
+
+/** Reads the shapes of an SVG document as library curves, one per path (a path with several
+ *  subpaths gives one curve per subpath): <path>, and also <polygon>, <polyline>, <line>,
+ *  <rect>, <circle> and <ellipse>, as Inkscape and Illustrator write them. The transform
+ *  attributes of the shape and of every enclosing <g>, <a> or nested <svg> are applied;
+ *  definitions (<defs>, <clipPath>, <mask>, <symbol>, <marker>, <pattern>) and elements hidden
+ *  with display:none are skipped.
+ *
+ *  Each curve is a centripetal Catmull-Rom spline through points on the shape (see
+ *  parsePathData for which points), with y flipped so it looks the same in the editor (y up),
+ *  normalised to unit size and centred with its aspect kept (normalizeCurve). It is named after
+ *  the element's inkscape:label (or id), else "<sourceName> <k>". Corners become rounded:
+ *  library curves are smooth.
+ *
+ *  Throws InputError naming the element (tag, id, line) and, for path data and transforms, the
+ *  character position: malformed XML, a bad `d`, `points` or `transform`, or no shapes at all.
+ *  Nothing is returned on error, so a caller never half-imports a file. */
+std::vector<LibraryCurve> importSvgText(const std::string& text, const std::string& sourceName);
+/** importSvgText on a file; sourceName is the file's stem and errors start with its name. */
+std::vector<LibraryCurve> importSvg(const std::string& path);
+
+/** A standalone SVG document drawing the curve as one path of exact cubic Beziers (each spline
+ *  segment converted without approximation), y flipped back to SVG's y-down, 100 user units
+ *  per curve unit; the name goes into the path's inkscape:label so it comes back on import.
+ *  Throws InputError for an incomplete curve. */
+std::string curveToSvg(const LibraryCurve& curve);
+void exportCurveSvg(const LibraryCurve& curve, const std::string& path);
+
+}  // namespace cw::core
