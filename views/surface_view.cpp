@@ -6,7 +6,7 @@
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLExtraFunctions>
-#include <vtkOpenGLFramebufferObject.h>
+#include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
@@ -15,6 +15,7 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkOpenGLFramebufferObject.h>
 #include <vtkOpenGLState.h>
 
 namespace cw::views {
@@ -58,6 +59,17 @@ void onInteractorRender(vtkObject*, unsigned long, void* clientData, void*) {
 }
 
 }  // namespace
+
+void SurfaceView::useVtkSurfaceFormat() {
+  QSurfaceFormat format;
+  format.setRenderableType(QSurfaceFormat::OpenGL);
+  format.setVersion(3, 2);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  format.setStencilBufferSize(8);
+  format.setSamples(0);
+  QSurfaceFormat::setDefaultFormat(format);
+}
 
 SurfaceView::SurfaceView(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_unique<Internals>()) {
   setFocusPolicy(Qt::StrongFocus);

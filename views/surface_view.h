@@ -30,6 +30,10 @@ public:
   explicit SurfaceView(QWidget* parent = nullptr);
   ~SurfaceView() override;
 
+  /** Sets the application's default GL surface format to what VTK needs (desktop OpenGL 3.2+
+   *  core, depth buffer, no multisampling). Call before constructing the QApplication. */
+  static void useVtkSurfaceFormat();
+
   void setMesh(const core::ControlMesh& control, int subdivisionLevel);
   void setControlMeshVisible(bool visible);
   bool controlMeshVisible() const;

@@ -1,5 +1,6 @@
 // The Curvework workstation: a window around the document. Wiring only.
 #include "app/gui/main_window.h"
+#include "views/surface_view.h"
 
 #include <QApplication>
 #include <QSurfaceFormat>
@@ -18,15 +19,7 @@ int main(int argc, char** argv) {
                  "  or use the batch CLI:   curvework-cli --help\n");
     return 2;
   }
-  // VTK needs a desktop OpenGL 3.2+ core context with a depth buffer.
-  QSurfaceFormat format;
-  format.setRenderableType(QSurfaceFormat::OpenGL);
-  format.setVersion(3, 2);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  format.setStencilBufferSize(8);
-  format.setSamples(0);
-  QSurfaceFormat::setDefaultFormat(format);
+  cw::views::SurfaceView::useVtkSurfaceFormat();
 
   QApplication app(argc, argv);
   QApplication::setOrganizationName("Curvework");

@@ -1,16 +1,11 @@
 #include "core/mesh/loop_refine.h"
 
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include "core/mesh/openmesh_traits.h"
+
 #include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
 
 namespace cw::core {
-namespace {
-struct DoubleTraits : OpenMesh::DefaultTraits {
-  using Point = OpenMesh::Vec3d;
-  using Normal = OpenMesh::Vec3d;
-};
-using TriMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
-}  // namespace
+using openmesh::TriMesh;
 
 ControlMesh loopRefine(const ControlMesh& mesh, int levels) {
   if (levels <= 0) return mesh;

@@ -1,11 +1,11 @@
 #include "core/mesh/mesh_import.h"
 
+#include "core/mesh/openmesh_traits.h"
 #include "core/util/input_error.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/ImporterT.hh>
-#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
@@ -20,11 +20,7 @@
 namespace cw::core {
 namespace {
 
-struct DoubleTraits : OpenMesh::DefaultTraits {
-  using Point = OpenMesh::Vec3d;
-  using Normal = OpenMesh::Vec3d;
-};
-using ReaderMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
+using ReaderMesh = openmesh::PolyMesh;
 
 /** Records vertices and faces exactly as the OpenMesh reader delivers them, before OpenMesh's
  *  own topology checks drop or rewrite any, so that validation can name the offending element. */

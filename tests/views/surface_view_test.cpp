@@ -41,11 +41,7 @@ private slots:
 };
 
 int main(int argc, char** argv) {
-  QSurfaceFormat format;
-  format.setVersion(3, 2);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  QSurfaceFormat::setDefaultFormat(format);
+  cw::views::SurfaceView::useVtkSurfaceFormat();
   QApplication app(argc, argv);
   SurfaceViewTest t;
   return QTest::qExec(&t, argc, argv);
