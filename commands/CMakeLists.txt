@@ -3,6 +3,8 @@
 add_library(curvework_commands STATIC
   document.cpp
   mesh_commands.cpp
+  library_commands.cpp
+  document_library.cpp
   autosave.cpp
 )
 set_target_properties(curvework_commands PROPERTIES AUTOMOC ON)
