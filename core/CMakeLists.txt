@@ -6,6 +6,9 @@ add_library(curvework_core STATIC
   mesh/mesh_export.cpp
   mesh/loop_refine.cpp
   mesh/sample_meshes.cpp
+  surface/limit_surface.cpp
+  surface/gregory_triangle.cpp
+  surface/surface_tracing.cpp
   library/library_curve.cpp
   library/curve_sampling.cpp
   library/presets.cpp

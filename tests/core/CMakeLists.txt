@@ -9,3 +9,5 @@ curvework_test(test_core_library core LIBS curvework_core GTest::gtest_main SOUR
 curvework_test(test_core_project core LIBS curvework_core GTest::gtest_main SOURCES
   project_test.cpp
   atomic_file_test.cpp)
+curvework_test(test_core_surface core LIBS curvework_core GTest::gtest_main SOURCES
+  limit_surface_test.cpp)

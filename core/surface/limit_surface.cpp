@@ -1,0 +1,321 @@
+// LimitSurface: construction on OpenSubdiv Far and point evaluation.
+//
+// Why Far (adaptive PatchTable + PatchMap) and not Bfr. Both were measured on the bunny at
+// isolation / approximation level 6. Bfr::Surface is exact at the vertices and continuous
+// across edges, but around irregular vertices its derivatives are wrong: central differences
+// disagree with its first derivatives by 5e-2 (Gregory triangles, see below) and with its
+// second derivatives by more than 100% (the sign error in rotated sub-triangles, which Bfr
+// gives no way to repair because it does not say which sub-triangle a point falls in). Far
+// exposes the patch type and parameterisation of every sub-patch, so both can be repaired
+// here, and batched evaluation through PatchMap is also faster than Bfr's per-face Surface
+// objects (tests/benchmarks/limit_surface_bench.cpp keeps the speed comparison).
+//
+// End caps. Adaptive refinement isolates each irregular vertex down to `isolationLevel`; the
+// last sub-triangle at the vertex needs an end-cap patch. B-spline end caps have exact
+// derivatives but each face's cap is its own approximation: the caps of two faces differ along
+// their shared edge by up to 2e-7 of the mesh size, and even at the vertex itself. Gregory
+// triangle end caps interpolate shared boundary curves (continuous to rounding across edges,
+// exact Loop limit positions at vertices), but OpenSubdiv differentiates their rational
+// interior weights as constants, so their derivatives are wrong by up to 1e-2. We use Gregory
+// end caps with our own exact basis (gregory_triangle.cpp), which gives both.
+//
+// Other OpenSubdiv 3.5 defects repaired here: the PatchTable's ComputeLocalPointValues uses the
+// float stencils even at double precision (we build double stencils of every patch point over
+// the control vertices), end-cap stencils are renormalised to sum to 1 (the B-spline end-cap
+// conversion matrix is not affine; renormalising costs nothing and keeps any end-cap type
+// translation invariant), and the second-derivative weights of box-spline patches have the
+// wrong sign in rotated sub-triangles.
+#include "core/surface/limit_surface_impl.h"
+
+#include "core/mesh/mesh_validation.h"
+#include "core/surface/gregory_triangle.h"
+#include "core/util/input_error.h"
+
+#include <opensubdiv/far/patchTableFactory.h>
+#include <opensubdiv/far/stencilTableFactory.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace cw::core {
+namespace {
+
+namespace Far = OpenSubdiv::Far;
+namespace Sdc = OpenSubdiv::Sdc;
+
+// Rounding slack for barycentric coordinates computed by callers (e.g. 1 - u - v).
+constexpr double kBarycentricSlack = 1e-12;
+
+std::string describe(const SurfacePoint& p) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "(face " << p.face << ", u " << p.u << ", v " << p.v << ")";
+  return s.str();
+}
+
+std::unique_ptr<Far::TopologyRefiner> makeRefiner(const ControlMesh& mesh) {
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  const std::vector<int> vertsPerFace(mesh.faceCount(), 3);
+  Far::TopologyDescriptor desc;
+  desc.numVertices = mesh.vertexCount();
+  desc.numFaces = mesh.faceCount();
+  desc.numVertsPerFace = vertsPerFace.data();
+  desc.vertIndicesPerFace = mesh.faces.data();  // row-major: three indices per face
+  Sdc::Options sdc;
+  // Boundary edges are creases, boundary vertices smooth: the rule OpenMesh's LoopT uses too.
+  sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+  std::unique_ptr<Far::TopologyRefiner> refiner(
+      Factory::Create(desc, Factory::Options(Sdc::SCHEME_LOOP, sdc)));
+  if (!refiner) throw InputError("OpenSubdiv rejected the control mesh's topology");
+  return refiner;
+}
+
+}  // namespace
+
+LimitSurface::LimitSurface(const ControlMesh& mesh) : LimitSurface(mesh, Options{}) {}
+
+LimitSurface::LimitSurface(const ControlMesh& mesh, const Options& options)
+    : impl_(std::make_unique<Impl>()) {
+  validateControlMesh(mesh);
+  if (options.isolationLevel < 1 || options.isolationLevel > 10)
+    throw InputError("the isolation level must be between 1 and 10, not " +
+                     std::to_string(options.isolationLevel));
+  Impl& s = *impl_;
+  s.mesh = mesh;
+  s.adjacency = computeFaceAdjacency(mesh);
+  s.vertexFaces.assign(mesh.vertexCount(), {});
+  for (int f = 0; f < mesh.faceCount(); ++f)
+    for (int i = 0; i < 3; ++i) s.vertexFaces[mesh.faces(f, i)].push_back(f);
+  const Eigen::Vector3d lo = mesh.vertices.colwise().minCoeff(), hi = mesh.vertices.colwise().maxCoeff();
+  s.scale = (hi - lo).norm() > 0 ? (hi - lo).norm() : 1.0;
+  s.origin = 0.5 * (lo + hi);
+
+  std::unique_ptr<Far::TopologyRefiner> refiner = makeRefiner(mesh);
+  Far::PatchTableFactory::Options po(options.isolationLevel);
+  po.SetEndCapType(Far::PatchTableFactory::Options::ENDCAP_GREGORY_BASIS);  // see the top of the file
+  po.shareEndCapPatchPoints = true;  // shared edge points make neighbouring caps meet exactly
+  po.SetPatchPrecision<double>();
+  po.generateVaryingTables = false;
+  po.useInfSharpPatch = true;  // creases, when they come, stay exact patches
+  refiner->RefineAdaptive(po.GetRefineAdaptiveOptions());
+  s.patchTable.reset(Far::PatchTableFactory::Create(*refiner, po));
+  s.patchMap = std::make_unique<Far::PatchMap>(*s.patchTable);
+
+  // Stencils of every patch point over the control vertices, in double precision: the
+  // PatchTable's own ComputeLocalPointValues silently uses its float table.
+  Far::StencilTableFactoryReal<double>::Options so;
+  so.generateOffsets = true;
+  so.generateIntermediateLevels = true;
+  so.factorizeIntermediateLevels = true;
+  std::unique_ptr<const Far::StencilTableReal<double>> refined(
+      Far::StencilTableFactoryReal<double>::Create(*refiner, so));
+  std::unique_ptr<const Far::StencilTableReal<double>> combined;
+  const Far::StencilTableReal<double>* local = s.patchTable->GetLocalPointStencilTable<double>();
+  if (local && local->GetNumStencils() > 0)
+    combined.reset(Far::StencilTableFactoryReal<double>::AppendLocalPointStencilTable(
+        *refiner, refined.get(), local, true));
+  const Far::StencilTableReal<double>& table = combined ? *combined : *refined;
+
+  const int n = mesh.vertexCount();
+  const int rows = table.GetNumStencils();
+  if (n + rows != refiner->GetNumVerticesTotal() + s.patchTable->GetNumLocalPoints())
+    throw std::logic_error("OpenSubdiv stencil table does not cover every patch point");
+  s.stencilOffsets.resize(rows + 1);
+  s.stencilOffsets[0] = 0;
+  for (int r = 0; r < rows; ++r) s.stencilOffsets[r + 1] = s.stencilOffsets[r] + table.GetSizes()[r];
+  s.stencilIndices.assign(table.GetControlIndices().begin(),
+                          table.GetControlIndices().begin() + s.stencilOffsets[rows]);
+  s.stencilWeights.assign(table.GetWeights().begin(), table.GetWeights().begin() + s.stencilOffsets[rows]);
+  // Every row must be an affine combination, or the surface does not move rigidly with the
+  // mesh. Gregory end-cap rows sum to 1 to rounding; OpenSubdiv's B-spline end-cap rows are off
+  // by 2e-6, so renormalise whatever the end-cap type.
+  for (int r = 0; r < rows; ++r) {
+    double sum = 0;
+    for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k) sum += s.stencilWeights[k];
+    for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k) s.stencilWeights[k] /= sum;
+  }
+  s.points.resize(n + rows);
+  for (int i = 0; i < n; ++i) s.points[i] = mesh.vertices.row(i).transpose() - s.origin;
+  for (int r = 0; r < rows; ++r) {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k)
+      p += s.stencilWeights[k] * s.points[s.stencilIndices[k]];
+    s.points[n + r] = p;
+  }
+}
+
+LimitSurface::~LimitSurface() = default;
+LimitSurface::LimitSurface(LimitSurface&&) noexcept = default;
+LimitSurface& LimitSurface::operator=(LimitSurface&&) noexcept = default;
+
+const ControlMesh& LimitSurface::controlMesh() const { return impl_->mesh; }
+const FaceAdjacency& LimitSurface::adjacency() const { return impl_->adjacency; }
+int LimitSurface::faceCount() const { return impl_->mesh.faceCount(); }
+double LimitSurface::scale() const { return impl_->scale; }
+
+SurfacePoint LimitSurface::checkedPoint(const SurfacePoint& p) const {
+  if (p.face < 0 || p.face >= faceCount())
+    throw InputError("surface point " + describe(p) + ": face index out of range (the mesh has " +
+                     std::to_string(faceCount()) + " faces)");
+  if (!std::isfinite(p.u) || !std::isfinite(p.v))
+    throw InputError("surface point " + describe(p) + " has a non-finite coordinate");
+  if (p.u < -kBarycentricSlack || p.v < -kBarycentricSlack || p.u + p.v > 1 + kBarycentricSlack)
+    throw InputError("surface point " + describe(p) +
+                     " lies outside its triangle (u >= 0, v >= 0 and u + v <= 1 are required)");
+  SurfacePoint q = p;
+  q.u = std::clamp(q.u, 0.0, 1.0);
+  q.v = std::clamp(q.v, 0.0, 1.0 - q.u);
+  return q;
+}
+
+void LimitSurface::Impl::patchWeights(const SurfacePoint& p, PatchWeights& out) const {
+  const Far::PatchTable::PatchHandle* h = patchMap->FindPatch(p.face, p.u, p.v);
+  if (!h) throw std::logic_error("no limit patch for surface point " + describe(p));
+  out.points = patchTable->GetPatchVertices(*h);
+  if (out.points.size() > kMaxPatchPoints) throw std::logic_error("limit patch has too many points");
+  const Far::PatchParam param = patchTable->GetPatchParam(*h);
+  if (patchTable->GetPatchDescriptor(*h).GetType() == Far::PatchDescriptor::GREGORY_TRIANGLE) {
+    double s = p.u, t = p.v;
+    param.NormalizeTriangle(s, t);
+    detail::gregoryTriangleBasis(s, t, out.w.data(), out.wu.data(), out.wv.data(), out.wuu.data(),
+                                 out.wuv.data(), out.wvv.data());
+    // Chain rule for the sub-triangle's scale 2^-depth (and its flip when rotated).
+    const double d1 = (param.IsTriangleRotated() ? -1.0 : 1.0) * static_cast<double>(1 << param.GetDepth());
+    const double d2 = d1 * d1;
+    for (int i = 0; i < out.points.size(); ++i) {
+      out.wu[i] *= d1, out.wv[i] *= d1;
+      out.wuu[i] *= d2, out.wuv[i] *= d2, out.wvv[i] *= d2;
+    }
+    return;
+  }
+  patchTable->EvaluateBasis(*h, p.u, p.v, out.w.data(), out.wu.data(), out.wv.data(), out.wuu.data(),
+                            out.wuv.data(), out.wvv.data());
+  // OpenSubdiv 3.5 scales second-derivative weights by -4^depth in rotated (middle)
+  // sub-triangles instead of (-2^depth)^2; first derivatives are right.
+  if (param.IsTriangleRotated())
+    for (int i = 0; i < out.points.size(); ++i) {
+      out.wuu[i] = -out.wuu[i];
+      out.wuv[i] = -out.wuv[i];
+      out.wvv[i] = -out.wvv[i];
+    }
+}
+
+void LimitSurface::Impl::evaluateChecked(const SurfacePoint& p, SurfaceEval& e) const {
+  PatchWeights pw;
+  patchWeights(p, pw);
+  e.x = origin;
+  e.xu.setZero();
+  e.xv.setZero();
+  e.xuu.setZero();
+  e.xuv.setZero();
+  e.xvv.setZero();
+  for (int i = 0; i < pw.points.size(); ++i) {
+    const Eigen::Vector3d& c = points[pw.points[i]];
+    e.x += pw.w[i] * c;
+    e.xu += pw.wu[i] * c;
+    e.xv += pw.wv[i] * c;
+    e.xuu += pw.wuu[i] * c;
+    e.xuv += pw.wuv[i] * c;
+    e.xvv += pw.wvv[i] * c;
+  }
+  const Eigen::Vector3d n = e.xu.cross(e.xv);
+  const double len = n.norm();
+  if (len > 0 && std::isfinite(len)) {
+    e.normal = n / len;
+  } else {
+    // Degenerate parameterisation (not seen on valid meshes): the control triangle's normal.
+    const auto f = mesh.faces.row(p.face);
+    const Eigen::Vector3d a = mesh.vertices.row(f[0]), b = mesh.vertices.row(f[1]), c = mesh.vertices.row(f[2]);
+    e.normal = (b - a).cross(c - a).normalized();
+  }
+}
+
+SurfaceEval LimitSurface::evaluate(const SurfacePoint& p) const {
+  SurfaceEval e;
+  impl_->evaluateChecked(checkedPoint(p), e);
+  return e;
+}
+
+void LimitSurface::evaluate(std::span<const SurfacePoint> points, std::span<SurfaceEval> out) const {
+  if (points.size() != out.size())
+    throw InputError("batched evaluation: " + std::to_string(points.size()) + " points but room for " +
+                     std::to_string(out.size()) + " results");
+  for (std::size_t i = 0; i < points.size(); ++i) impl_->evaluateChecked(checkedPoint(points[i]), out[i]);
+}
+
+Eigen::Vector3d LimitSurface::position(const SurfacePoint& p) const {
+  const Impl& s = *impl_;
+  PatchWeights pw;
+  s.patchWeights(checkedPoint(p), pw);
+  Eigen::Vector3d x = s.origin;
+  for (int i = 0; i < pw.points.size(); ++i) x += pw.w[i] * s.points[pw.points[i]];
+  return x;
+}
+
+BasisWeights LimitSurface::basisWeights(const SurfacePoint& p) const {
+  const Impl& s = *impl_;
+  PatchWeights pw;
+  s.patchWeights(checkedPoint(p), pw);
+  // Expand each patch point into control vertices, then merge repeats.
+  std::vector<std::pair<int, std::array<double, 6>>> terms;
+  const int n = s.mesh.vertexCount();
+  for (int i = 0; i < pw.points.size(); ++i) {
+    const std::array<double, 6> wi{pw.w[i], pw.wu[i], pw.wv[i], pw.wuu[i], pw.wuv[i], pw.wvv[i]};
+    const int point = pw.points[i];
+    if (point < n) {
+      terms.push_back({point, wi});
+      continue;
+    }
+    const int r = point - n;
+    for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k) {
+      std::array<double, 6> t = wi;
+      for (double& x : t) x *= s.stencilWeights[k];
+      terms.push_back({s.stencilIndices[k], t});
+    }
+  }
+  std::sort(terms.begin(), terms.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  BasisWeights out;
+  for (const auto& [v, t] : terms) {
+    if (out.vertices.empty() || out.vertices.back() != v) {
+      out.vertices.push_back(v);
+      out.w.push_back(0), out.wu.push_back(0), out.wv.push_back(0);
+      out.wuu.push_back(0), out.wuv.push_back(0), out.wvv.push_back(0);
+    }
+    out.w.back() += t[0], out.wu.back() += t[1], out.wv.back() += t[2];
+    out.wuu.back() += t[3], out.wuv.back() += t[4], out.wvv.back() += t[5];
+  }
+  return out;
+}
+
+FieldEval LimitSurface::evaluateField(std::span<const double> perVertex, const SurfacePoint& p) const {
+  if (static_cast<int>(perVertex.size()) != impl_->mesh.vertexCount())
+    throw InputError("a per-vertex field needs " + std::to_string(impl_->mesh.vertexCount()) +
+                     " values, not " + std::to_string(perVertex.size()));
+  const BasisWeights b = basisWeights(p);
+  FieldEval f;
+  for (std::size_t i = 0; i < b.vertices.size(); ++i) {
+    const double value = perVertex[b.vertices[i]];
+    if (!std::isfinite(value))
+      throw InputError("per-vertex field value at vertex " + std::to_string(b.vertices[i]) + " is not finite");
+    f.value += b.w[i] * value;
+    f.du += b.wu[i] * value;
+    f.dv += b.wv[i] * value;
+  }
+  return f;
+}
+
+PatchInfo LimitSurface::patchInfo(const SurfacePoint& p) const {
+  const SurfacePoint q = checkedPoint(p);
+  const Far::PatchTable::PatchHandle* h = impl_->patchMap->FindPatch(q.face, q.u, q.v);
+  if (!h) throw std::logic_error("no limit patch for surface point " + describe(q));
+  const Far::PatchParam param = impl_->patchTable->GetPatchParam(*h);
+  return {param.GetDepth(), param.IsTriangleRotated(),
+          impl_->patchTable->GetPatchDescriptor(*h).GetType() == Far::PatchDescriptor::GREGORY_TRIANGLE};
+}
+
+}  // namespace cw::core
