@@ -5,6 +5,8 @@ add_library(curvework_views STATIC
   surface_view.cpp
   offscreen_render.cpp
   properties_panel.cpp
+  curve_canvas.cpp
+  curve_library_dock.cpp
   plot_widget.cpp
 )
 set_target_properties(curvework_views PROPERTIES AUTOMOC ON)

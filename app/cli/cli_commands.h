@@ -8,5 +8,6 @@ namespace cw::app::cli {
 int runInfo(const QStringList& args);
 int runRender(const QStringList& args);
 int runDemo(const QStringList& args);
+int runLibrary(const QStringList& args);
 
 }  // namespace cw::app::cli

@@ -1,10 +1,13 @@
 #include "app/gui/main_window.h"
 
+#include "app/gui/library_wiring.h"
+
 #include "commands/autosave.h"
 #include "commands/document.h"
 #include "core/mesh/mesh_import.h"
 #include "core/mesh/mesh_topology.h"
 #include "core/util/input_error.h"
+#include "views/curve_library_dock.h"
 #include "views/properties_panel.h"
 #include "views/surface_view.h"
 
@@ -131,9 +134,11 @@ void MainWindow::buildDocks() {
   });
   undoView_ = new QUndoView(document_->undoStack(), this);
   undoView_->setEmptyLabel(tr("<opened>"));
-  QDockWidget* library = makeDock(this, tr("Curve Library"), "curveLibraryDock",
-                                  placeholder(tr("The curve library and 2D spline editor live here.")),
-                                  Qt::LeftDockWidgetArea);
+  auto* libraryDock = new views::CurveLibraryDock(this);
+  connectLibraryDock(
+      libraryDock, document_.get(), [this](const QString& title, const QString& message) { showError(title, message); },
+      [this](const QString& message) { statusBar()->showMessage(message, 8000); });
+  QDockWidget* library = makeDock(this, tr("Curve Library"), "curveLibraryDock", libraryDock, Qt::LeftDockWidgetArea);
   QDockWidget* props = makeDock(this, tr("Properties"), "propertiesDock", properties_, Qt::RightDockWidgetArea);
   QDockWidget* analysis = makeDock(this, tr("Analysis"), "analysisDock",
                                    placeholder(tr("Structural analysis results appear here.")),

@@ -2,8 +2,11 @@
 
 #include "core/util/input_error.h"
 
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 namespace cw::core {
@@ -62,6 +65,71 @@ double parameterAtLength(const Table& tab, const std::vector<double>& cumulative
   const double span = cumulative[j] - cumulative[j - 1];
   const double w = span > 0 ? (target - cumulative[j - 1]) / span : 0.0;
   return tab.t[j - 1] + w * (tab.t[j] - tab.t[j - 1]);
+}
+
+/** Least squares on the equal-edge equations |f(t[i+1]) - f(t[i])| - h = 0 with Marquardt's
+ *  damping: slower than the plain Newton step but it cannot be stopped by a singular step.
+ *  t[0] and t.back() stay fixed. Returns true when every edge is h to 1e-14 relative; stops
+ *  earlier when no step improves any more (rounding), leaving the best point found. */
+bool levenbergMarquardt(const std::function<Vector2d(double)>& f, const std::function<Vector2d(double)>& df,
+                        std::vector<double>& t, double& h) {
+  const int E = static_cast<int>(t.size()) - 1;  // edges; unknowns t[1..E-1] and h
+  auto residuals = [&](const std::vector<double>& tt, double hh, Eigen::VectorXd& r, std::vector<Vector2d>& p) {
+    p.resize(tt.size());
+    for (std::size_t i = 0; i < tt.size(); ++i) p[i] = f(tt[i]);
+    r.resize(E);
+    for (int i = 0; i < E; ++i) r(i) = (p[static_cast<std::size_t>(i + 1)] - p[static_cast<std::size_t>(i)]).norm() - hh;
+  };
+  Eigen::VectorXd r, rTrial;
+  std::vector<Vector2d> p, pTrial;
+  residuals(t, h, r, p);
+  double lambda = 1e-3;
+  for (int it = 0; it < 500; ++it) {
+    if (r.cwiseAbs().maxCoeff() <= 1e-14 * h) return true;
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int i = 0; i < E; ++i) {
+      const Vector2d e = p[static_cast<std::size_t>(i + 1)] - p[static_cast<std::size_t>(i)];
+      const Vector2d u = e / std::max(e.norm(), 1e-300);
+      if (i >= 1) entries.emplace_back(i, i - 1, -u.dot(df(t[static_cast<std::size_t>(i)])));
+      if (i + 1 <= E - 1) entries.emplace_back(i, i, u.dot(df(t[static_cast<std::size_t>(i + 1)])));
+      entries.emplace_back(i, E - 1, -1.0);
+    }
+    Eigen::SparseMatrix<double> J(E, E);
+    J.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::SparseMatrix<double> JtJ = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 30 && !improved; ++tries) {
+      Eigen::SparseMatrix<double> A = JtJ;
+      for (int k = 0; k < E; ++k) A.coeffRef(k, k) += lambda * (JtJ.coeff(k, k) + 1e-12);
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+      if (solver.info() != Eigen::Success) {
+        lambda *= 10;
+        continue;
+      }
+      const Eigen::VectorXd step = solver.solve(-g);
+      std::vector<double> trial = t;
+      for (int k = 1; k < E; ++k) trial[static_cast<std::size_t>(k)] += step(k - 1);
+      bool ordered = step.allFinite();
+      for (int k = 0; k < E && ordered; ++k) ordered = trial[static_cast<std::size_t>(k + 1)] > trial[static_cast<std::size_t>(k)];
+      const double hTrial = h + step(E - 1);
+      if (ordered && hTrial > 0) {
+        residuals(trial, hTrial, rTrial, pTrial);
+        if (rTrial.squaredNorm() < r.squaredNorm()) {
+          t = std::move(trial);
+          h = hTrial;
+          r = rTrial;
+          p = pTrial;
+          lambda = std::max(lambda / 3, 1e-12);
+          improved = true;
+          break;
+        }
+      }
+      lambda *= 4;
+    }
+    if (!improved) return false;
+  }
+  return r.cwiseAbs().maxCoeff() <= 1e-14 * h;
 }
 
 }  // namespace
@@ -170,7 +238,19 @@ RestState sampleEqualEdges(const std::function<Vector2d(double)>& f, const std::
     }
     if (!accepted) break;
   }
-  if (!converged && worst(h) > 1e-9 * h) throw InputError("cannot sample the curve into equal edges");
+  // Newton stalls where a chord's length barely depends on its end (sharp tips); then
+  // Levenberg-Marquardt on the same equations takes over from where Newton got.
+  if (!converged && worst(h) > 1e-12 * h) levenbergMarquardt(f, df, t, h);
+  evaluate(t);
+  if (worst(h) > 1e-12 * h) {
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < E; ++i)
+      if (std::abs(d[i] - h) > std::abs(d[bad] - h)) bad = i;
+    char where[64];
+    std::snprintf(where, sizeof where, "%.2f", t[bad]);
+    throw InputError("no polyline of " + std::to_string(count) + " equal edges follows the curve near spline parameter " +
+                     where + " (a cusp, or a loop smaller than an edge): smooth the curve there or change the sample count");
+  }
   std::vector<Vector2d> bestP(p.begin(), p.end());
   std::vector<double> bestT(t.begin(), t.end());
   if (closed) {

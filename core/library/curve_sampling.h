@@ -31,7 +31,7 @@ struct RestState {
 /** Samples a parametric curve f(t), t in [0, tEnd], with derivative df, into `count` vertices
  *  with equal edge lengths (the first at t = 0; for an open curve the last at t = tEnd; a
  *  closed curve's last edge returns to the first vertex). Starts from equal arc length and
- *  solves for equal chords (to 1e-14 relative). `pieces` is the number of natural pieces of f
+ *  solves for equal chords (to 1e-12 relative). `pieces` is the number of natural pieces of f
  *  (spline segments), used to resolve it finely enough. Throws InputError for a degenerate
  *  curve or one that cannot be split into equal edges. */
 RestState sampleEqualEdges(const std::function<Eigen::Vector2d(double)>& f,

@@ -15,8 +15,8 @@ using Curve2 = std::function<Vector2d(double)>;
 /** Control points along a parametric shape for a Catmull-Rom curve through them: a new point
  *  whenever the shape has turned by `maxTurn` or run `maxStep` (relative to its size) since the
  *  last one, so tight loops get more points than gentle arcs. */
-std::vector<Vector2d> pointsAlong(const Curve2& f, double t0, double t1, bool closed, double maxTurn = 0.45,
-                                  double maxStep = 0.14) {
+std::vector<Vector2d> pointsAlong(const Curve2& f, double t0, double t1, bool closed, double maxTurn = 0.6,
+                                  double maxStep = 0.2) {
   constexpr int kDense = 4000;
   std::vector<Vector2d> dense;
   for (int i = 0; i <= kDense; ++i) dense.push_back(f(t0 + (t1 - t0) * i / kDense));
@@ -33,7 +33,8 @@ std::vector<Vector2d> pointsAlong(const Curve2& f, double t0, double t1, bool cl
     const Vector2d next = dense[static_cast<std::size_t>(i + 1)] - dense[static_cast<std::size_t>(i)];
     turned += std::abs(std::atan2(in.x() * next.y() - in.y() * next.x(), in.dot(next)));
     run += in.norm();
-    if (turned >= maxTurn || run >= maxStep * size) {
+    // A tight tip turns a lot in no distance: a minimum run keeps points there apart.
+    if ((turned >= maxTurn && run >= 0.2 * maxStep * size) || run >= maxStep * size) {
       out.push_back(dense[static_cast<std::size_t>(i)]);
       turned = run = 0;
     }
@@ -142,8 +143,8 @@ LibraryCurve makePreset(const std::string& name) {
   if (name == "Circle") return ring(name, 12, 1.0, 1.0);
   if (name == "Ellipse") return ring(name, 12, 1.0, 0.6);
   const SplineType bs = SplineType::BSpline;
-  if (name == "Euler spiral") return finish(name, false, bs, clothoid(0.0, 2.4, 33));
-  if (name == "S-scroll") return finish(name, false, bs, clothoid(-2.2, 2.2, 45));
+  if (name == "Euler spiral") return finish(name, false, bs, clothoid(0.0, 2.4, 25));
+  if (name == "S-scroll") return finish(name, false, bs, clothoid(-2.2, 2.2, 37));
   if (name == "Teardrop")
     return finish(name, true, cr, pointsAlong([](double t) {
       return Vector2d(std::sin(t) * std::sin(t / 2), std::cos(t));

@@ -219,6 +219,21 @@ TEST(Sampling, IncompleteOrDegenerateCurvesAreRefusedWithTheirName) {
   EXPECT_THROW(sampleRestState(c, 1), InputError);
 }
 
+TEST(Sampling, ALoopShorterThanAnEdgeIsRefusedSayingWhere) {
+  // A small loop in the middle segment: 15 samples resolve it, 4 cannot follow it.
+  LibraryCurve c = curve({{0, 0}, {1, 0}, {1.2, 0.2}, {1, 0.4}, {0.8, 0.2}, {1, 0}, {2, 0}}, false,
+                         SplineType::CatmullRom);
+  c.name = "looped";
+  const RestState fine = sampleRestState(c, 15);
+  EXPECT_LT(maxDeviation(fine.edgeLengths), 1e-6 * mean(fine.edgeLengths));
+  try {
+    sampleRestState(c, 4);
+    FAIL() << "4 equal edges cannot follow the loop";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("curve 'looped': no polyline of 4 equal edges follows the curve near spline parameter 1.9"));
+  }
+}
+
 TEST(Presets, AllPresetsAreNormalisedAndSampleable) {
   ASSERT_EQ(presetNames().size(), 10u);
   for (const auto& c : allPresets()) {
