@@ -1,0 +1,282 @@
+#include "core/analysis/rod_energy.h"
+
+#include "core/analysis/rod_kernels.h"
+#include "core/util/input_error.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCore>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+
+namespace cw::core {
+namespace {
+
+using rodkernel::FrameSlot;
+using rodkernel::LocalDofs;
+using rodkernel::NodeSlot;
+
+Eigen::Vector3d toEigen(const ad::Vec3<double>& v) { return {v.x, v.y, v.z}; }
+
+Eigen::Matrix3d cayley(const Eigen::Vector3d& w) {
+  Eigen::Matrix3d r;
+  const ad::Vec3<double> wv = ad::vec(w);
+  for (int c = 0; c < 3; ++c) r.col(c) = toEigen(rodkernel::cayleyRotate(wv, ad::vec(Eigen::Vector3d::Unit(c))));
+  return r;
+}
+
+NodeSlot nodeSlot(const RodModel& m, const RodState& s, int node, LocalDofs& local) {
+  const RodNode& n = m.nodes()[node];
+  NodeSlot slot;
+  if (n.body < 0) {
+    slot.pos = local.add(n.dof, 3);
+    slot.base = s.positions[node];
+  } else {
+    const int at = local.add(m.bodies()[n.body].dof, 6);
+    slot.pos = at;
+    slot.rot = at + 3;
+    slot.base = s.centers[n.body];
+    slot.arm = s.rotations[n.body] * n.offset;
+  }
+  return slot;
+}
+
+FrameSlot frameSlot(const RodModel& m, const RodState& s, const FrameSide& side, LocalDofs& local) {
+  FrameSlot f;
+  const RodEdge& e = m.edges()[side.edge];
+  if (side.body >= 0) {
+    f.body = true;
+    f.var = local.add(m.bodies()[side.body].dof, 6) + 3;
+    f.tangent = s.rotations[side.body] * e.restTangent;
+    f.director = s.rotations[side.body] * e.restFrame;
+  } else {
+    f.a = nodeSlot(m, s, e.a, local);
+    f.b = nodeSlot(m, s, e.b, local);
+    f.var = local.add(e.dof, 1);
+    f.tangent = s.tangents[side.edge];
+    f.director = s.directors[side.edge];
+  }
+  return f;
+}
+
+struct Accumulator {
+  double energy = 0.0;
+  Eigen::VectorXd* gradient = nullptr;
+  std::vector<Eigen::Triplet<double>>* triplets = nullptr;
+};
+
+double localValue(const Eigen::VectorXd& delta, const LocalDofs& l, int i) {
+  return delta.size() == 0 || i >= l.count ? 0.0 : delta[l.global[i]];
+}
+
+template <class D, int N, class Kernel>
+void evalDual(const Kernel& kernel, const LocalDofs& l, const Eigen::VectorXd& delta, Accumulator& acc) {
+  std::array<D, N> q;
+  for (int i = 0; i < N; ++i) q[i] = D::variable(localValue(delta, l, i), i);
+  const D e = kernel(q.data());
+  acc.energy += e.v;
+  for (int i = 0; i < l.count; ++i) (*acc.gradient)[l.global[i]] += e.g[i];
+  if constexpr (std::is_same_v<D, ad::Dual2<N>>)
+    for (int j = 0; j < l.count; ++j)
+      for (int i = 0; i < l.count; ++i)
+        if (e.h(i, j) != 0.0) acc.triplets->emplace_back(l.global[i], l.global[j], e.h(i, j));
+}
+
+/** Runs an element kernel at the order requested: value only, with gradient, or with Hessian.
+ *  Local variable counts are padded to a few sizes to bound the number of instantiations. */
+template <class Kernel>
+void evaluate(const Kernel& kernel, const LocalDofs& l, const Eigen::VectorXd& delta, Accumulator& acc) {
+  if (!acc.gradient) {
+    std::array<double, LocalDofs::kMax> q{};
+    for (int i = 0; i < l.count; ++i) q[i] = localValue(delta, l, i);
+    acc.energy += kernel(q.data());
+    return;
+  }
+  const bool second = acc.triplets != nullptr;
+#define CW_ROD_EVAL(N)                                                   \
+  if (l.count <= N) {                                                    \
+    if (second) evalDual<ad::Dual2<N>, N>(kernel, l, delta, acc);        \
+    else evalDual<ad::Dual1<N>, N>(kernel, l, delta, acc);               \
+    return;                                                              \
+  }
+  CW_ROD_EVAL(8)
+  CW_ROD_EVAL(12)
+  CW_ROD_EVAL(16)
+  CW_ROD_EVAL(20)
+#undef CW_ROD_EVAL
+  throw std::logic_error("rod element with more than 20 local variables");
+}
+
+void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::VectorXd& delta, Accumulator& acc) {
+  const double ea = m.stretchStiffness(), ei = m.bendingStiffness(), gj = m.twistStiffness();
+  for (const RodEdge& e : m.edges()) {
+    LocalDofs l;
+    const NodeSlot a = nodeSlot(m, s, e.a, l), b = nodeSlot(m, s, e.b, l);
+    const double rest = e.restLength;
+    evaluate([&](const auto* q) { return rodkernel::stretchEnergy(a, b, rest, ea, q); }, l, delta, acc);
+  }
+  for (const BendTwistElement& el : m.bendTwistElements()) {
+    LocalDofs l;
+    const FrameSlot a = frameSlot(m, s, el.a, l), b = frameSlot(m, s, el.b, l);
+    evaluate([&](const auto* q) {
+      return rodkernel::bendTwistEnergy(a, b, el.length, el.restCurvature, el.restTwist, ei, gj, q);
+    }, l, delta, acc);
+  }
+}
+
+void accumulateLoads(const RodModel& m, const RodState& s, const Eigen::VectorXd& delta,
+                     std::span<const NodalLoad> loads, Accumulator& acc) {
+  for (const NodalLoad& load : loads) {
+    if (load.node < 0 || load.node >= static_cast<int>(m.nodes().size())) {
+      std::ostringstream msg;
+      msg << "load at node " << load.node << ", but the model has " << m.nodes().size() << " nodes";
+      throw InputError(msg.str());
+    }
+    const RodNode& n = m.nodes()[load.node];
+    if (!load.force.allFinite() || !load.moment.allFinite()) throw InputError("a load is not finite");
+    if (n.body < 0) {
+      if (load.moment.squaredNorm() > 0) {
+        std::ostringstream msg;
+        msg << "a moment needs a node attached to a junction; node " << load.node << " is free";
+        throw InputError(msg.str());
+      }
+      // Linear: -f . dx.
+      const Eigen::Vector3d d = delta.size() ? Eigen::Vector3d(delta.segment<3>(n.dof)) : Eigen::Vector3d::Zero();
+      acc.energy -= load.force.dot(d);
+      if (acc.gradient) acc.gradient->segment<3>(n.dof) -= load.force;
+      continue;
+    }
+    LocalDofs l;
+    const NodeSlot slot = nodeSlot(m, s, load.node, l);
+    const Eigen::Vector3d f = load.force, moment = load.moment;
+    const Eigen::Vector3d x0 = s.positions[load.node];
+    evaluate([&](const auto* q) {
+      const auto x = rodkernel::nodePosition(slot, q) - ad::vec(x0);
+      return -(ad::dot(ad::vec(f), x) + (q[slot.rot] * moment.x() + q[slot.rot + 1] * moment.y() +
+                                         q[slot.rot + 2] * moment.z()));
+    }, l, delta, acc);
+  }
+}
+
+double run(const RodModel& m, const RodState& s, const Eigen::VectorXd& delta, std::span<const NodalLoad> loads,
+           Eigen::VectorXd* gradient, Eigen::SparseMatrix<double>* hessian) {
+  if (delta.size() != 0 && delta.size() != m.dofCount()) {
+    std::ostringstream msg;
+    msg << "increment has " << delta.size() << " entries, the model " << m.dofCount() << " DOFs";
+    throw InputError(msg.str());
+  }
+  Eigen::VectorXd localGradient;
+  if (hessian && !gradient) gradient = &localGradient;
+  std::vector<Eigen::Triplet<double>> triplets;
+  Accumulator acc;
+  if (gradient) {
+    gradient->setZero(m.dofCount());
+    acc.gradient = gradient;
+  }
+  if (hessian) {
+    triplets.reserve(150 * (m.edges().size() + m.bendTwistElements().size()));
+    acc.triplets = &triplets;
+  }
+  accumulateElastic(m, s, delta, acc);
+  accumulateLoads(m, s, delta, loads, acc);
+  if (hessian) {
+    hessian->resize(m.dofCount(), m.dofCount());
+    hessian->setFromTriplets(triplets.begin(), triplets.end());
+  }
+  return acc.energy;
+}
+
+}  // namespace
+
+RodState restState(const RodModel& model) {
+  RodState s;
+  for (const RodNode& n : model.nodes()) s.positions.push_back(n.rest);
+  for (const RodEdge& e : model.edges()) {
+    s.tangents.push_back(e.restTangent);
+    s.directors.push_back(e.restFrame);
+  }
+  for (const RodBody& b : model.bodies()) {
+    s.centers.push_back(b.restCenter);
+    s.rotations.push_back(Eigen::Matrix3d::Identity());
+  }
+  return s;
+}
+
+RodState applyIncrement(const RodModel& model, const RodState& state, const Eigen::VectorXd& delta) {
+  if (delta.size() != model.dofCount()) throw InputError("increment does not match the model's DOF count");
+  RodState s = state;
+  for (std::size_t b = 0; b < model.bodies().size(); ++b) {
+    const int dof = model.bodies()[b].dof;
+    s.centers[b] += delta.segment<3>(dof);
+    // Cayley rotations are exact; renormalising keeps products of many of them orthogonal.
+    const Eigen::Quaterniond q(cayley(delta.segment<3>(dof + 3)) * state.rotations[b]);
+    s.rotations[b] = q.normalized().toRotationMatrix();
+  }
+  for (std::size_t i = 0; i < model.nodes().size(); ++i) {
+    const RodNode& n = model.nodes()[i];
+    if (n.body < 0) s.positions[i] += delta.segment<3>(n.dof);
+    else s.positions[i] = s.centers[n.body] + s.rotations[n.body] * n.offset;
+  }
+  for (std::size_t i = 0; i < model.edges().size(); ++i) {
+    const RodEdge& e = model.edges()[i];
+    const Eigen::Vector3d t = (s.positions[e.b] - s.positions[e.a]).normalized();
+    const Eigen::Vector3d a1 =
+        toEigen(rodkernel::transport(ad::vec(state.tangents[i]), ad::vec(t), ad::vec(state.directors[i])));
+    const double theta = delta[e.dof];
+    Eigen::Vector3d d = std::cos(theta) * a1 + std::sin(theta) * t.cross(a1);
+    d = (d - d.dot(t) * t).normalized();  // keep the director exactly perpendicular
+    s.tangents[i] = t;
+    s.directors[i] = d;
+  }
+  return s;
+}
+
+double rodEnergy(const RodModel& model, const RodState& state, const Eigen::VectorXd& delta,
+                 Eigen::VectorXd* gradient, Eigen::SparseMatrix<double>* hessian) {
+  return run(model, state, delta, {}, gradient, hessian);
+}
+
+double rodPotential(const RodModel& model, const RodState& state, const Eigen::VectorXd& delta,
+                    std::span<const NodalLoad> loads, Eigen::VectorXd* gradient,
+                    Eigen::SparseMatrix<double>* hessian) {
+  return run(model, state, delta, loads, gradient, hessian);
+}
+
+std::vector<Eigen::Vector3d> nodeDisplacements(const RodModel& model, const Eigen::VectorXd& dofs) {
+  std::vector<Eigen::Vector3d> u(model.nodes().size());
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const RodNode& n = model.nodes()[i];
+    if (n.body < 0) {
+      u[i] = dofs.segment<3>(n.dof);
+    } else {
+      const int dof = model.bodies()[n.body].dof;
+      u[i] = dofs.segment<3>(dof) + Eigen::Vector3d(dofs.segment<3>(dof + 3)).cross(n.offset);
+    }
+  }
+  return u;
+}
+
+Eigen::MatrixXd rigidMotions(const RodModel& model) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const RodNode& n : model.nodes()) c += n.rest;
+  c /= static_cast<double>(model.nodes().size());
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(model.dofCount(), 6);
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k);
+    for (const RodNode& n : model.nodes())
+      if (n.body < 0) {
+        q.block<3, 1>(n.dof, k) = axis;
+        q.block<3, 1>(n.dof, 3 + k) = axis.cross(n.rest - c);
+      }
+    for (const RodBody& b : model.bodies()) {
+      q.block<3, 1>(b.dof, k) = axis;
+      q.block<3, 1>(b.dof, 3 + k) = axis.cross(b.restCenter - c);
+      q.block<3, 1>(b.dof + 3, 3 + k) = axis;
+    }
+    // A rigid rotation turns each material frame about its tangent by axis . t.
+    for (const RodEdge& e : model.edges()) q(e.dof, 3 + k) = axis.dot(e.restTangent);
+  }
+  return q;
+}
+
+}  // namespace cw::core
