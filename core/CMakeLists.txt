@@ -8,6 +8,7 @@ add_library(curvework_core STATIC
   mesh/sample_meshes.cpp
   surface/limit_surface.cpp
   surface/gregory_triangle.cpp
+  surface/bezier_triangle.cpp
   surface/surface_tracing.cpp
   library/library_curve.cpp
   library/curve_sampling.cpp

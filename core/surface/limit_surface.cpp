@@ -28,6 +28,7 @@
 #include "core/surface/limit_surface_impl.h"
 
 #include "core/mesh/mesh_validation.h"
+#include "core/surface/bezier_triangle.h"
 #include "core/surface/gregory_triangle.h"
 #include "core/util/input_error.h"
 
@@ -39,6 +40,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -119,18 +121,18 @@ LimitSurface::LimitSurface(const ControlMesh& mesh, const Options& options)
   if (local && local->GetNumStencils() > 0)
     combined.reset(Far::StencilTableFactoryReal<double>::AppendLocalPointStencilTable(
         *refiner, refined.get(), local, true));
-  const Far::StencilTableReal<double>& table = combined ? *combined : *refined;
+  const Far::StencilTableReal<double>& stencils = combined ? *combined : *refined;
 
   const int n = mesh.vertexCount();
-  const int rows = table.GetNumStencils();
+  const int rows = stencils.GetNumStencils();
   if (n + rows != refiner->GetNumVerticesTotal() + s.patchTable->GetNumLocalPoints())
     throw std::logic_error("OpenSubdiv stencil table does not cover every patch point");
   s.stencilOffsets.resize(rows + 1);
   s.stencilOffsets[0] = 0;
-  for (int r = 0; r < rows; ++r) s.stencilOffsets[r + 1] = s.stencilOffsets[r] + table.GetSizes()[r];
-  s.stencilIndices.assign(table.GetControlIndices().begin(),
-                          table.GetControlIndices().begin() + s.stencilOffsets[rows]);
-  s.stencilWeights.assign(table.GetWeights().begin(), table.GetWeights().begin() + s.stencilOffsets[rows]);
+  for (int r = 0; r < rows; ++r) s.stencilOffsets[r + 1] = s.stencilOffsets[r] + stencils.GetSizes()[r];
+  s.stencilIndices.assign(stencils.GetControlIndices().begin(),
+                          stencils.GetControlIndices().begin() + s.stencilOffsets[rows]);
+  s.stencilWeights.assign(stencils.GetWeights().begin(), stencils.GetWeights().begin() + s.stencilOffsets[rows]);
   // Every row must be an affine combination, or the surface does not move rigidly with the
   // mesh. Gregory end-cap rows sum to 1 to rounding; OpenSubdiv's B-spline end-cap rows are off
   // by 2e-6, so renormalise whatever the end-cap type.
@@ -139,14 +141,65 @@ LimitSurface::LimitSurface(const ControlMesh& mesh, const Options& options)
     for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k) sum += s.stencilWeights[k];
     for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k) s.stencilWeights[k] /= sum;
   }
-  s.points.resize(n + rows);
-  for (int i = 0; i < n; ++i) s.points[i] = mesh.vertices.row(i).transpose() - s.origin;
+  std::vector<Eigen::Vector3d> points(n + rows);
+  for (int i = 0; i < n; ++i) points[i] = mesh.vertices.row(i).transpose() - s.origin;
   for (int r = 0; r < rows; ++r) {
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k)
-      p += s.stencilWeights[k] * s.points[s.stencilIndices[k]];
-    s.points[n + r] = p;
+      p += s.stencilWeights[k] * points[s.stencilIndices[k]];
+    points[n + r] = p;
   }
+
+  const Far::PatchTable& table = *s.patchTable;
+  s.patches.reserve(table.GetNumPatchesTotal());
+  s.patchData.reserve(static_cast<std::size_t>(table.GetNumPatchesTotal()) * kPatchStride);
+  // Box-spline points to Bezier points, one matrix per boundary mask (the normalised basis
+  // depends on nothing else), found by sampling OpenSubdiv's basis on the Bezier lattice.
+  std::array<std::optional<Eigen::Matrix<double, detail::kBezierPoints, 12>>, 32> toBezier;
+  for (int a = 0; a < table.GetNumPatchArrays(); ++a) {
+    const Far::PatchDescriptor::Type type = table.GetPatchArrayDescriptor(a).GetType();
+    if (type != Far::PatchDescriptor::LOOP && type != Far::PatchDescriptor::GREGORY_TRIANGLE)
+      throw std::logic_error("unexpected OpenSubdiv patch type for a Loop mesh");
+    const bool gregory = type == Far::PatchDescriptor::GREGORY_TRIANGLE;
+    for (int i = 0; i < table.GetNumPatches(a); ++i) {
+      const Far::ConstIndexArray cv = table.GetPatchVertices(a, i);
+      if (cv.size() > kMaxPatchPoints || (!gregory && cv.size() != 12))
+        throw std::logic_error("limit patch has an unexpected number of points");
+      const Far::PatchTable::PatchHandle handle{a, static_cast<int>(s.patches.size()), i * cv.size()};
+      const Far::PatchParam param = table.GetPatchParam(a, i);
+      s.patches.push_back({param, static_cast<int>(s.patchPointIndex.size()), static_cast<std::uint8_t>(cv.size()),
+                           gregory});
+      s.handles.push_back(handle);
+      for (int k = 0; k < cv.size(); ++k) s.patchPointIndex.push_back(cv[k]);
+      s.patchData.resize(s.patches.size() * kPatchStride, Eigen::Vector3d::Zero());
+      Eigen::Vector3d* data = &s.patchData[(s.patches.size() - 1) * kPatchStride];
+      if (gregory) {
+        for (int k = 0; k < cv.size(); ++k) data[k] = points[cv[k]];
+        continue;
+      }
+      auto& m = toBezier[param.GetBoundary()];  // 5 bits: edge or vertex boundaries
+      if (!m) {
+        Eigen::Matrix<double, detail::kBezierPoints, 12> values;
+        const auto lattice = detail::bezierLattice();
+        for (int q = 0; q < detail::kBezierPoints; ++q) {
+          double u = lattice[q].x(), v = lattice[q].y();
+          param.UnnormalizeTriangle(u, v);
+          std::array<double, kMaxPatchPoints> w;
+          table.EvaluateBasis(handle, u, v, w.data());
+          for (int k = 0; k < 12; ++k) values(q, k) = w[k];
+        }
+        m = detail::bernsteinLatticeInverse() * values;
+      }
+      for (int q = 0; q < detail::kBezierPoints; ++q) {
+        data[q].setZero();
+        for (int k = 0; k < 12; ++k) data[q] += (*m)(q, k) * points[cv[k]];
+      }
+    }
+  }
+  // Faces with a single (depth 0) patch skip the PatchMap quadtree.
+  s.facePatch.assign(mesh.faceCount(), -1);
+  for (std::size_t i = 0; i < s.patches.size(); ++i)
+    if (s.patches[i].param.GetDepth() == 0) s.facePatch[s.patches[i].param.GetFaceId()] = static_cast<int>(i);
 }
 
 LimitSurface::~LimitSurface() = default;
@@ -173,55 +226,79 @@ SurfacePoint LimitSurface::checkedPoint(const SurfacePoint& p) const {
   return q;
 }
 
-void LimitSurface::Impl::patchWeights(const SurfacePoint& p, PatchWeights& out) const {
+int LimitSurface::Impl::findPatch(const SurfacePoint& p) const {
+  if (const int only = facePatch[p.face]; only >= 0) return only;
   const Far::PatchTable::PatchHandle* h = patchMap->FindPatch(p.face, p.u, p.v);
   if (!h) throw std::logic_error("no limit patch for surface point " + describe(p));
-  out.points = patchTable->GetPatchVertices(*h);
-  if (out.points.size() > kMaxPatchPoints) throw std::logic_error("limit patch has too many points");
-  const Far::PatchParam param = patchTable->GetPatchParam(*h);
-  if (patchTable->GetPatchDescriptor(*h).GetType() == Far::PatchDescriptor::GREGORY_TRIANGLE) {
+  return h->patchIndex;
+}
+
+void LimitSurface::Impl::patchWeights(const SurfacePoint& p, PatchWeights& out, int patchIndex) const {
+  if (patchIndex < 0) patchIndex = findPatch(p);
+  const PatchRecord& patch = patches[patchIndex];
+  out.patch = patchIndex;
+  out.count = patch.count;
+  if (patch.gregory) {
     double s = p.u, t = p.v;
-    param.NormalizeTriangle(s, t);
+    patch.param.NormalizeTriangle(s, t);
     detail::gregoryTriangleBasis(s, t, out.w.data(), out.wu.data(), out.wv.data(), out.wuu.data(),
                                  out.wuv.data(), out.wvv.data());
     // Chain rule for the sub-triangle's scale 2^-depth (and its flip when rotated).
-    const double d1 = (param.IsTriangleRotated() ? -1.0 : 1.0) * static_cast<double>(1 << param.GetDepth());
+    const double d1 =
+        (patch.param.IsTriangleRotated() ? -1.0 : 1.0) * static_cast<double>(1 << patch.param.GetDepth());
     const double d2 = d1 * d1;
-    for (int i = 0; i < out.points.size(); ++i) {
+    for (int i = 0; i < patch.count; ++i) {
       out.wu[i] *= d1, out.wv[i] *= d1;
       out.wuu[i] *= d2, out.wuv[i] *= d2, out.wvv[i] *= d2;
     }
     return;
   }
-  patchTable->EvaluateBasis(*h, p.u, p.v, out.w.data(), out.wu.data(), out.wv.data(), out.wuu.data(),
+  patchTable->EvaluateBasis(handles[patchIndex], p.u, p.v, out.w.data(), out.wu.data(), out.wv.data(), out.wuu.data(),
                             out.wuv.data(), out.wvv.data());
   // OpenSubdiv 3.5 scales second-derivative weights by -4^depth in rotated (middle)
   // sub-triangles instead of (-2^depth)^2; first derivatives are right.
-  if (param.IsTriangleRotated())
-    for (int i = 0; i < out.points.size(); ++i) {
+  if (patch.param.IsTriangleRotated())
+    for (int i = 0; i < patch.count; ++i) {
       out.wuu[i] = -out.wuu[i];
       out.wuv[i] = -out.wuv[i];
       out.wvv[i] = -out.wvv[i];
     }
 }
 
-void LimitSurface::Impl::evaluateChecked(const SurfacePoint& p, SurfaceEval& e) const {
-  PatchWeights pw;
-  patchWeights(p, pw);
-  e.x = origin;
-  e.xu.setZero();
-  e.xv.setZero();
-  e.xuu.setZero();
-  e.xuv.setZero();
-  e.xvv.setZero();
-  for (int i = 0; i < pw.points.size(); ++i) {
-    const Eigen::Vector3d& c = points[pw.points[i]];
-    e.x += pw.w[i] * c;
-    e.xu += pw.wu[i] * c;
-    e.xv += pw.wv[i] * c;
-    e.xuu += pw.wuu[i] * c;
-    e.xuv += pw.wuv[i] * c;
-    e.xvv += pw.wvv[i] * c;
+void LimitSurface::Impl::evaluateChecked(const SurfacePoint& p, SurfaceEval& e, int patchIndex) const {
+  if (patchIndex < 0) patchIndex = findPatch(p);
+  const PatchRecord& patch = patches[patchIndex];
+  if (!patch.gregory) {
+    double s = p.u, t = p.v;
+    patch.param.NormalizeTriangle(s, t);
+    detail::BezierDerivatives b;
+    detail::evaluateQuarticBezier(data(patchIndex), s, t, b);
+    // Chain rule for the sub-triangle's scale 2^-depth (and its flip when rotated).
+    const double d1 =
+        (patch.param.IsTriangleRotated() ? -1.0 : 1.0) * static_cast<double>(1 << patch.param.GetDepth());
+    const double d2 = d1 * d1;
+    e.x = origin + b.x;
+    e.xu = d1 * b.xs, e.xv = d1 * b.xt;
+    e.xuu = d2 * b.xss, e.xuv = d2 * b.xst, e.xvv = d2 * b.xtt;
+  } else {
+    PatchWeights pw;
+    patchWeights(p, pw, patchIndex);
+    e.x = origin;
+    e.xu.setZero();
+    e.xv.setZero();
+    e.xuu.setZero();
+    e.xuv.setZero();
+    e.xvv.setZero();
+    const Eigen::Vector3d* points = data(patchIndex);
+    for (int i = 0; i < pw.count; ++i) {
+      const Eigen::Vector3d& c = points[i];
+      e.x += pw.w[i] * c;
+      e.xu += pw.wu[i] * c;
+      e.xv += pw.wv[i] * c;
+      e.xuu += pw.wuu[i] * c;
+      e.xuv += pw.wuv[i] * c;
+      e.xvv += pw.wvv[i] * c;
+    }
   }
   const Eigen::Vector3d n = e.xu.cross(e.xv);
   const double len = n.norm();
@@ -245,15 +322,39 @@ void LimitSurface::evaluate(std::span<const SurfacePoint> points, std::span<Surf
   if (points.size() != out.size())
     throw InputError("batched evaluation: " + std::to_string(points.size()) + " points but room for " +
                      std::to_string(out.size()) + " results");
-  for (std::size_t i = 0; i < points.size(); ++i) impl_->evaluateChecked(checkedPoint(points[i]), out[i]);
+  // In blocks: find every block point's patch and prefetch its points first, so that the
+  // cache misses of a block (random points touch random patches) overlap.
+  constexpr std::size_t kBlock = 16;
+  const Impl& s = *impl_;
+  std::array<SurfacePoint, kBlock> checked;
+  std::array<int, kBlock> patch;
+  for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
+    const std::size_t n = std::min(kBlock, points.size() - begin);
+    for (std::size_t i = 0; i < n; ++i) {
+      checked[i] = checkedPoint(points[begin + i]);
+      patch[i] = s.findPatch(checked[i]);
+      __builtin_prefetch(&s.patches[patch[i]]);
+      const char* block = reinterpret_cast<const char*>(s.data(patch[i]));
+      for (std::size_t b = 0; b < kPatchStride * sizeof(Eigen::Vector3d); b += 64) __builtin_prefetch(block + b);
+    }
+    for (std::size_t i = 0; i < n; ++i) s.evaluateChecked(checked[i], out[begin + i], patch[i]);
+  }
 }
 
 Eigen::Vector3d LimitSurface::position(const SurfacePoint& p) const {
   const Impl& s = *impl_;
+  const SurfacePoint q = checkedPoint(p);
+  const int index = s.findPatch(q);
+  const PatchRecord& patch = s.patches[index];
+  if (!patch.gregory) {
+    double u = q.u, v = q.v;
+    patch.param.NormalizeTriangle(u, v);
+    return s.origin + detail::quarticBezierPosition(s.data(index), u, v);
+  }
   PatchWeights pw;
-  s.patchWeights(checkedPoint(p), pw);
+  s.patchWeights(q, pw, index);
   Eigen::Vector3d x = s.origin;
-  for (int i = 0; i < pw.points.size(); ++i) x += pw.w[i] * s.points[pw.points[i]];
+  for (int i = 0; i < pw.count; ++i) x += pw.w[i] * s.data(index)[i];
   return x;
 }
 
@@ -264,9 +365,10 @@ BasisWeights LimitSurface::basisWeights(const SurfacePoint& p) const {
   // Expand each patch point into control vertices, then merge repeats.
   std::vector<std::pair<int, std::array<double, 6>>> terms;
   const int n = s.mesh.vertexCount();
-  for (int i = 0; i < pw.points.size(); ++i) {
+  const int* pointIndex = &s.patchPointIndex[s.patches[pw.patch].firstPoint];
+  for (int i = 0; i < pw.count; ++i) {
     const std::array<double, 6> wi{pw.w[i], pw.wu[i], pw.wv[i], pw.wuu[i], pw.wuv[i], pw.wvv[i]};
-    const int point = pw.points[i];
+    const int point = pointIndex[i];
     if (point < n) {
       terms.push_back({point, wi});
       continue;
@@ -311,11 +413,8 @@ FieldEval LimitSurface::evaluateField(std::span<const double> perVertex, const S
 
 PatchInfo LimitSurface::patchInfo(const SurfacePoint& p) const {
   const SurfacePoint q = checkedPoint(p);
-  const Far::PatchTable::PatchHandle* h = impl_->patchMap->FindPatch(q.face, q.u, q.v);
-  if (!h) throw std::logic_error("no limit patch for surface point " + describe(q));
-  const Far::PatchParam param = impl_->patchTable->GetPatchParam(*h);
-  return {param.GetDepth(), param.IsTriangleRotated(),
-          impl_->patchTable->GetPatchDescriptor(*h).GetType() == Far::PatchDescriptor::GREGORY_TRIANGLE};
+  const PatchRecord& patch = impl_->patches[impl_->findPatch(q)];
+  return {patch.param.GetDepth(), patch.param.IsTriangleRotated(), patch.gregory};
 }
 
 }  // namespace cw::core

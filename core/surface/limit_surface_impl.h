@@ -7,6 +7,7 @@
 #include <opensubdiv/far/patchTable.h>
 
 #include <array>
+#include <cstdint>
 #include <mutex>
 
 namespace cw::core {
@@ -16,8 +17,21 @@ struct SurfaceLocator;  // CGAL AABB tree over a tessellation, closest_point.cpp
 /** Weights of the (at most kMaxPatchPoints) points of one patch at one parameter value. */
 constexpr int kMaxPatchPoints = 20;
 struct PatchWeights {
-  OpenSubdiv::Far::ConstIndexArray points;  // indices into LimitSurface::Impl::points
+  int patch = -1;  // index into LimitSurface::Impl::patches
+  int count = 0;
   std::array<double, kMaxPatchPoints> w, wu, wv, wuu, wuv, wvv;
+};
+
+/** One patch. Its geometry is stored contiguously at patchData[index * kPatchStride], so that
+ *  an evaluation reads one block of memory (which batched evaluation prefetches) instead of
+ *  gathering points from all over the mesh: 15 quartic Bezier points for a box-spline patch,
+ *  the positions of its 18 points for a Gregory triangle. */
+constexpr int kPatchStride = 18;
+struct PatchRecord {
+  OpenSubdiv::Far::PatchParam param;
+  int firstPoint = 0;  // into patchPointIndex
+  std::uint8_t count = 0;  // patch points
+  bool gregory = false;
 };
 
 struct LimitSurface::Impl {
@@ -28,23 +42,31 @@ struct LimitSurface::Impl {
 
   std::unique_ptr<const OpenSubdiv::Far::PatchTable> patchTable;
   std::unique_ptr<const OpenSubdiv::Far::PatchMap> patchMap;
-  // Patch points: the control vertices, then refined vertices and end-cap points, whose
+  // Patch points are the control vertices, then refined vertices and end-cap points, whose
   // positions come from stencils over the control vertices (CSR rows, one per point beyond
   // the control vertices, each renormalised to sum to 1). Positions are stored relative to
   // `origin` (the bounding-box centre) so that a mesh far from the world origin loses no
   // precision in the derivatives, whose weights are large and of both signs.
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> points;
-  std::vector<int> stencilOffsets;  // size rows + 1
+  std::vector<PatchRecord> patches;        // by OpenSubdiv's absolute patch index
+  std::vector<OpenSubdiv::Far::PatchTable::PatchHandle> handles;  // the same
+  std::vector<int> facePatch;              // a face's only patch, or -1 if it has several
+  std::vector<Eigen::Vector3d> patchData;  // per patch, relative to origin (see PatchRecord)
+  std::vector<int> patchPointIndex;        // each patch's points as patch point indices
+
+  const Eigen::Vector3d* data(int patch) const { return &patchData[static_cast<std::size_t>(patch) * kPatchStride]; }
+  std::vector<int> stencilOffsets;              // size rows + 1
   std::vector<int> stencilIndices;
   std::vector<double> stencilWeights;
 
   mutable std::once_flag locatorOnce;
   mutable std::shared_ptr<const SurfaceLocator> locator;
 
-  /** Basis weights of the patch holding an already checked point. */
-  void patchWeights(const SurfacePoint& p, PatchWeights& out) const;
-  void evaluateChecked(const SurfacePoint& p, SurfaceEval& out) const;
+  /** Index of the patch holding an already checked point. */
+  int findPatch(const SurfacePoint& p) const;
+  /** Basis weights at an already checked point of patch `patch` (default: find it). */
+  void patchWeights(const SurfacePoint& p, PatchWeights& out, int patch = -1) const;
+  void evaluateChecked(const SurfacePoint& p, SurfaceEval& out, int patch = -1) const;
   const SurfaceLocator& surfaceLocator(const LimitSurface& owner) const;
 };
 
