@@ -79,7 +79,7 @@ void evalDual(const Kernel& kernel, const LocalDofs& l, const Eigen::VectorXd& d
   if constexpr (std::is_same_v<D, ad::Dual2<N>>)
     for (int j = 0; j < l.count; ++j)
       for (int i = 0; i < l.count; ++i)
-        if (e.h(i, j) != 0.0) acc.triplets->emplace_back(l.global[i], l.global[j], e.h(i, j));
+        acc.triplets->emplace_back(l.global[i], l.global[j], e.h(i, j));  // structural zeros too
 }
 
 /** Runs an element kernel at the order requested: value only, with gradient, or with Hessian.

@@ -1,0 +1,230 @@
+#include "core/analysis/rod_statics.h"
+
+#include "core/util/input_error.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace cw::core {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+using Ldlt = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
+
+struct StaticSolver::Factor {
+  SparseMatrix select;  // reduced x full
+  Ldlt ldlt;
+};
+
+namespace {
+
+bool positiveDefinite(const Ldlt& f) {
+  if (f.info() != Eigen::Success) return false;
+  const Eigen::VectorXd d = f.vectorD();
+  return d.size() == 0 || d.minCoeff() > 1e-13 * d.cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+std::vector<int> defaultSupports(const RodModel& model, const Eigen::Vector3d& up, double fraction) {
+  if (!up.allFinite() || up.norm() == 0.0) throw InputError("the up direction must be a non-zero vector");
+  if (!(fraction > 0.0 && fraction <= 1.0)) throw InputError("the support fraction must lie in (0, 1]");
+  const Eigen::Vector3d u = up.normalized();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const RodNode& n : model.nodes()) {
+    lo = std::min(lo, u.dot(n.rest));
+    hi = std::max(hi, u.dot(n.rest));
+  }
+  std::vector<int> out;
+  for (int i = 0; i < static_cast<int>(model.nodes().size()); ++i)
+    if (u.dot(model.nodes()[i].rest) <= lo + fraction * (hi - lo)) out.push_back(i);
+  return out;
+}
+
+StaticSolver::StaticSolver(const RodModel& model, std::vector<int> supports)
+    : model_(model), supports_(std::move(supports)), rest_(std::make_unique<Factor>()) {
+  const int n = model.dofCount();
+  std::vector<bool> fixed(n, false);
+  for (int s : supports_) {
+    if (s < 0 || s >= static_cast<int>(model.nodes().size())) {
+      std::ostringstream msg;
+      msg << "support at node " << s << ", but the model has " << model.nodes().size() << " nodes";
+      throw InputError(msg.str());
+    }
+    const RodNode& node = model.nodes()[s];
+    const int first = node.body < 0 ? node.dof : model.bodies()[node.body].dof;
+    for (int k = 0; k < (node.body < 0 ? 3 : 6); ++k) fixed[first + k] = true;
+  }
+  // The supports must stop all six rigid motions: their restriction to the held DOFs has rank 6.
+  Eigen::MatrixXd q = rigidMotions(model);
+  for (int k = 0; k < 6; ++k) q.col(k).normalize();
+  Eigen::MatrixXd held = Eigen::MatrixXd::Zero(6, 6);
+  for (int i = 0; i < n; ++i)
+    if (fixed[i]) held += q.row(i).transpose() * q.row(i);
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(held).eigenvalues();
+  if (ev.maxCoeff() <= 0.0 || ev.minCoeff() < 1e-10 * ev.maxCoeff())
+    throw InputError("the supports do not hold the network: it can still move as a rigid body");
+
+  reducedIndex_.assign(n, -1);
+  for (int i = 0; i < n; ++i)
+    if (!fixed[i]) {
+      reducedIndex_[i] = static_cast<int>(freeDofs_.size());
+      freeDofs_.push_back(i);
+    }
+  isAngle_.assign(n, false);
+  for (const RodEdge& e : model.edges()) isAngle_[e.dof] = true;
+  for (const RodBody& b : model.bodies())
+    for (int k = 3; k < 6; ++k) isAngle_[b.dof + k] = true;
+  double extent = 0.0;
+  for (const RodNode& node : model.nodes()) extent = std::max(extent, node.rest.lpNorm<Eigen::Infinity>());
+  precision_ = 1e-12 * std::max(extent, model.segmentLength());
+
+  std::vector<Eigen::Triplet<double>> sel;
+  for (int r = 0; r < static_cast<int>(freeDofs_.size()); ++r) sel.emplace_back(r, freeDofs_[r], 1.0);
+  rest_->select.resize(static_cast<int>(freeDofs_.size()), n);
+  rest_->select.setFromTriplets(sel.begin(), sel.end());
+
+  SparseMatrix k;
+  rodEnergy(model, restState(model), {}, nullptr, &k);
+  const SparseMatrix kr = rest_->select * k * rest_->select.transpose();
+  rest_->ldlt.compute(kr);
+  if (!positiveDefinite(rest_->ldlt))
+    throw InputError("the supported network is a mechanism: its stiffness is singular");
+}
+
+StaticSolver::~StaticSolver() = default;
+
+Eigen::VectorXd StaticSolver::reduce(const Eigen::VectorXd& full) const { return rest_->select * full; }
+Eigen::VectorXd StaticSolver::expand(const Eigen::VectorXd& reduced) const { return rest_->select.transpose() * reduced; }
+
+Eigen::VectorXd StaticSolver::linearResponse(std::span<const NodalLoad> loads) const {
+  Eigen::VectorXd g;
+  rodPotential(model_, restState(model_), {}, loads, &g);
+  return expand(rest_->ldlt.solve(-reduce(g)));
+}
+
+std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loads, const StaticOptions& options,
+                                                  const AnalysisProgress& progress) const {
+  if (options.maxIterations < 1 || !(options.tolerance > 0)) throw InputError("invalid static solver options");
+  for (const NodalLoad& l : loads) {
+    if (l.node < 0 || l.node >= static_cast<int>(model_.nodes().size())) continue;  // rodPotential names it
+    const RodNode& node = model_.nodes()[l.node];
+    if (isFixed(node.body < 0 ? node.dof : model_.bodies()[node.body].dof)) {
+      std::ostringstream msg;
+      msg << "load at node " << l.node << ", which is held by a support";
+      throw InputError(msg.str());
+    }
+  }
+  StaticSolution out;
+  out.state = restState(model_);
+  Eigen::VectorXd g;
+  double pi = rodPotential(model_, out.state, {}, loads, &g);
+  Eigen::VectorXd gr = reduce(g);
+  const double scale = gr.lpNorm<Eigen::Infinity>();  // the applied generalised forces
+  if (scale == 0.0) {
+    out.converged = true;
+    out.potential = pi;
+    return out;
+  }
+
+  // rodPotential measures the load work from the state it is given; the total potential
+  // measures it from rest.
+  double momentWork = 0.0;
+  const auto totalPotential = [&](double elastic) {
+    double work = momentWork;
+    for (const NodalLoad& l : loads) work += l.force.dot(out.state.positions[l.node] - model_.nodes()[l.node].rest);
+    return elastic - work;
+  };
+  out.potential = totalPotential(pi);
+  Ldlt tangent;
+  bool patternReady = false, useRest = true;
+  for (int it = 0;; ++it) {
+    out.residual = gr.lpNorm<Eigen::Infinity>() / scale;
+    out.iterations = it;
+    if (out.residual <= options.tolerance) {
+      out.converged = true;
+      return out;
+    }
+    if (it >= options.maxIterations) return out;
+    if (progress && !progress(static_cast<double>(it) / options.maxIterations)) return std::nullopt;
+
+    Eigen::VectorXd step;
+    if (useRest) {
+      step = rest_->ldlt.solve(-gr);
+    } else {
+      SparseMatrix h;
+      rodPotential(model_, out.state, {}, loads, nullptr, &h);
+      SparseMatrix hr = rest_->select * h * rest_->select.transpose();
+      if (!patternReady) {
+        tangent.analyzePattern(hr);
+        patternReady = true;
+      }
+      tangent.factorize(hr);
+      // Past a limit point the tangent is indefinite: shift it until it is a descent metric.
+      double shift = 1e-8 * hr.diagonal().cwiseAbs().maxCoeff();
+      for (int tries = 0; !positiveDefinite(tangent) && tries < 8; ++tries, shift *= 100.0) {
+        SparseMatrix id(hr.rows(), hr.cols());
+        id.setIdentity();
+        tangent.factorize(hr + shift * id);
+      }
+      step = positiveDefinite(tangent) ? Eigen::VectorXd(tangent.solve(-gr)) : Eigen::VectorXd(rest_->ldlt.solve(-gr));
+    }
+    // A step below the precision of the positions means converged. Steps are capped so that no
+    // edge, twist or body turns by more than half a radian: a far-off predictor then cannot
+    // throw the rods into a tangle, while large overall motions still go in few steps.
+    double maxMove = 0.0, maxTurn = 0.0;
+    for (int r = 0; r < step.size(); ++r) {
+      double& worst = isAngle_[freeDofs_[r]] ? maxTurn : maxMove;
+      worst = std::max(worst, std::abs(step[r]));
+    }
+    if (!useRest && maxMove <= precision_ && maxTurn <= 1e-12) {
+      out.converged = true;
+      return out;
+    }
+    {
+      const std::vector<Eigen::Vector3d> u = nodeDisplacements(model_, expand(step));
+      for (const RodEdge& e : model_.edges()) maxTurn = std::max(maxTurn, (u[e.b] - u[e.a]).norm() / e.restLength);
+      if (maxTurn > 0.5) step *= 0.5 / maxTurn;
+    }
+    const double slope = gr.dot(step);
+    if (!(slope < 0.0)) {
+      if (useRest) {
+        useRest = false;
+        continue;
+      }
+      return out;
+    }
+
+    // Backtracking (Armijo) on the potential; the slack absorbs rounding once converged.
+    const Eigen::VectorXd full = expand(step);
+    const double slack = 1e-13 * (std::abs(pi) + scale * full.lpNorm<Eigen::Infinity>());
+    double alpha = 1.0, trial = rodPotential(model_, out.state, full, loads);
+    while (trial > pi + 1e-4 * alpha * slope + slack && alpha > 1e-10) {
+      alpha *= 0.5;
+      trial = rodPotential(model_, out.state, alpha * full, loads);
+    }
+    if (alpha <= 1e-10) {
+      if (useRest) {  // try the exact tangent before giving up
+        useRest = false;
+        continue;
+      }
+      return out;
+    }
+    out.state = applyIncrement(model_, out.state, alpha * full);
+    for (const NodalLoad& l : loads) {
+      const RodNode& node = model_.nodes()[l.node];
+      if (node.body >= 0) momentWork += l.moment.dot(alpha * full.segment<3>(model_.bodies()[node.body].dof + 3));
+    }
+    const double before = gr.lpNorm<Eigen::Infinity>();
+    pi = rodPotential(model_, out.state, {}, loads, &g);
+    gr = reduce(g);
+    out.potential = totalPotential(pi);
+    // Modified Newton converges linearly; once it slows down, switch to the exact tangent.
+    if (useRest && gr.lpNorm<Eigen::Infinity>() > 0.25 * before) useRest = false;
+  }
+}
+
+}  // namespace cw::core

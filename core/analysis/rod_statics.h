@@ -1,0 +1,81 @@
+#pragma once
+#include "core/analysis/rod_energy.h"
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace cw::core {
+
+/** The nodes within the lowest `fraction` of the model's extent along `up`, as if it stood on a
+ *  table: the default supports for static probing. Throws InputError for a zero `up` or a
+ *  fraction outside (0, 1]. */
+std::vector<int> defaultSupports(const RodModel& model, const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ(),
+                                 double fraction = 0.05);
+
+struct StaticOptions {
+  int maxIterations = 50;
+  /** Converged when the largest residual force (or moment) is below tolerance times the
+   *  largest applied one. */
+  double tolerance = 1e-9;
+};
+
+struct StaticSolution {
+  RodState state;
+  bool converged = false;
+  int iterations = 0;        ///< nonlinear iterations after the linear predictor
+  /** Relative, as in StaticOptions::tolerance. A solve also counts as converged when a Newton
+   *  step falls below the precision of the positions (1e-12 of the model's extent): for tiny
+   *  loads that floor can lie above the tolerance. */
+  double residual = 0.0;
+  double potential = 0.0;    ///< elastic energy minus load work, N mm
+};
+
+/** Nonlinear static equilibrium of a supported rod model under dead loads. A supported node is
+ *  held in place; when it is attached to a junction body, the body is clamped (position and
+ *  rotation). The rest stiffness is factorised once, so many load cases (probing) share it: each
+ *  solve starts from the linear response and continues with Newton steps on the exact Hessian
+ *  (modified Newton on the rest stiffness while that converges fast) with a backtracking line
+ *  search on the total potential.
+ *
+ *  Keeps a reference to `model`, which must outlive it. solve() is const and may run from several
+ *  threads at once. */
+class StaticSolver {
+public:
+  /** Throws InputError for an unknown node, or supports that let the model move rigidly or leave
+   *  a mechanism (the supported rest stiffness is not positive definite). */
+  StaticSolver(const RodModel& model, std::vector<int> supports);
+  ~StaticSolver();
+  StaticSolver(const StaticSolver&) = delete;
+  StaticSolver& operator=(const StaticSolver&) = delete;
+
+  const std::vector<int>& supports() const { return supports_; }
+  /** Whether DOF i is held by a support. */
+  bool isFixed(int dof) const { return reducedIndex_[dof] < 0; }
+
+  /** Solves for equilibrium. std::nullopt when `progress` asks to stop. Throws InputError for
+   *  an invalid load (see rodPotential) or a load on a supported node. */
+  std::optional<StaticSolution> solve(std::span<const NodalLoad> loads, const StaticOptions& options = {},
+                                      const AnalysisProgress& progress = {}) const;
+
+  /** Linear response at rest, K u = f, as a full DOF vector (zero at supports). */
+  Eigen::VectorXd linearResponse(std::span<const NodalLoad> loads) const;
+
+  struct Factor;
+
+private:
+  Eigen::VectorXd reduce(const Eigen::VectorXd& full) const;
+  Eigen::VectorXd expand(const Eigen::VectorXd& reduced) const;
+
+  const RodModel& model_;
+  std::vector<int> supports_;
+  std::vector<int> reducedIndex_;
+  std::vector<int> freeDofs_;
+  std::vector<bool> isAngle_;
+  double precision_ = 0.0;  ///< position change below which a Newton step is rounding
+  std::unique_ptr<Factor> rest_;
+};
+
+}  // namespace cw::core
