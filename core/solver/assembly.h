@@ -1,0 +1,73 @@
+#pragma once
+#include "core/solver/embedding_surface.h"
+#include "core/solver/energies/energies.h"
+
+#include <Eigen/SparseCore>
+#include <cstdint>
+#include <vector>
+
+namespace cw::core {
+
+/** What a local energy variable refers to: a vertex's 3D position, its surface normal, or a
+ *  scalar (a curve scale s or a curve parameter t). */
+enum class SlotKind : std::uint8_t { Position, Normal, Scalar };
+struct Slot {
+  SlotKind kind;
+  int id;  ///< global vertex index, or scalar index
+};
+
+/** The degrees of freedom: two parametric ones (u, v) per free vertex, one per free scalar. */
+struct DofLayout {
+  std::vector<int> vertexDof;  ///< first of the vertex's two DOFs, or -1 when it is fixed
+  std::vector<int> scalarDof;  ///< the scalar's DOF, or -1
+  int dofCount = 0;
+  bool isFree(const Slot& s) const {
+    return s.kind == SlotKind::Scalar ? scalarDof[s.id] >= 0 : vertexDof[s.id] >= 0;
+  }
+};
+
+/** Gathers gradient and Hessian of a sum of local energies in the parametric DOFs, applying the
+ *  chain rule of section 3.5 once for every energy:
+ *    dE/dp = J^T dE/dx + N^T dE/dn,
+ *    d2E/dp2 = [J N]^T H [J N] + sum_c (dE/dx_c) d2x_c/dp2.
+ *  The one term left out is sum_c (dE/dn_c) d2n_c/dp2 of the bending energy: it needs third
+ *  derivatives of the surface, which the limit surface evaluator does not provide. It is
+ *  proportional to the bending residual (kappa . n - restKappa) and vanishes at rest.
+ *
+ *  The Hessian is kept as the lower triangle of a compressed sparse matrix whose pattern is
+ *  reused between assemblies; entries outside it are collected and merged in finish(), which
+ *  then reports that the pattern changed (so the caller re-analyses its factorisation). */
+class HessianAssembler {
+public:
+  /** Starts an assembly: zero gradient and values. */
+  void begin(const DofLayout& layout, const std::vector<VertexFrame>& frames);
+
+  /** Adds a local energy with `slotCount` slots whose variables (3 per Position or Normal slot,
+   *  1 per Scalar) are in slot order; g has n entries and H is n x n, column-major. */
+  void addLocal(const Slot* slots, int slotCount, const double* g, const double* H, int n);
+  template <int N>
+  void add(const Slot* slots, int slotCount, const energy::Derivatives<N>& d) {
+    addLocal(slots, slotCount, d.gradient.data(), d.hessian.data(), N);
+  }
+  /** Adds v to the lower-triangle entry (row, col), row >= col. */
+  void addEntry(int row, int col, double v);
+  /** Merges entries that fell outside the pattern; shrinks a pattern that has become mostly
+   *  unused. Returns true when the pattern changed. */
+  bool finish();
+
+  const Eigen::VectorXd& gradient() const { return gradient_; }
+  /** The assembled Hessian, lower triangle. */
+  const Eigen::SparseMatrix<double>& lower() const { return matrix_; }
+  /** Index of entry (row, col) in lower().valuePtr(), or -1. */
+  int find(int row, int col) const;
+
+private:
+  const DofLayout* layout_ = nullptr;
+  const std::vector<VertexFrame>* frames_ = nullptr;
+  Eigen::VectorXd gradient_;
+  Eigen::SparseMatrix<double> matrix_;
+  std::vector<Eigen::Triplet<double>> pending_;
+  std::vector<char> touched_;
+};
+
+}  // namespace cw::core

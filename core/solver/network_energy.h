@@ -1,0 +1,76 @@
+#pragma once
+#include "core/solver/assembly.h"
+#include "core/solver/collision.h"
+#include "core/solver/network.h"
+
+#include <limits>
+#include <vector>
+
+namespace cw::core {
+
+/** A configuration of a network: every curve vertex's surface point (curves one after the
+ *  other), each curve's scale, and two curve parameters per connection (tA, tB). */
+struct NetworkState {
+  std::vector<SurfacePoint> points;
+  std::vector<double> scales;
+  std::vector<double> t;
+  /** Per connection side, the edge whose direction is the tangent of eq. 7, or -1 for the
+   *  edge holding t. The solver fixes it at the start of a step: with a sliding parameter the
+   *  containing edge, and with it the tangent, jumps where t crosses a vertex, and a line
+   *  search needs an energy without jumps. */
+  std::vector<int> tangentEdge;
+};
+
+/** The energy of a state, term by term, and the smallest distance between edges of different
+ *  curves among the pairs closer than d_max (+inf when there is none). */
+struct EnergyBreakdown {
+  double bending = 0, stretching = 0, barrier = 0, contact = 0, tangent = 0, pull = 0, scale = 0;
+  double minDistance = std::numeric_limits<double>::infinity();
+  double total() const { return bending + stretching + barrier + contact + tangent + pull + scale; }
+};
+
+/** The total energy of section 3 over a network, its degrees of freedom and the topology the
+ *  collision code needs. Curves outside the active set (and locked curves) are fixed obstacles
+ *  and anchors: they carry no DOFs, and terms that involve no DOF at all are left out (they are
+ *  constant). Scalar indices: curve c's scale is c, connection k's tA and tB are
+ *  curveCount + 2k and curveCount + 2k + 1. */
+class NetworkEnergy {
+public:
+  /** activeCurves: the curves that may move (locked ones are dropped). Throws InputError for
+   *  an index that is not a curve. */
+  NetworkEnergy(const Network& network, const std::vector<int>& activeCurves);
+
+  const DofLayout& layout() const { return layout_; }
+  const EdgeSet& edges() const { return edges_; }
+  int vertexCount() const { return vertexBase_.back(); }
+  int vertexBase(int curve) const { return vertexBase_[curve]; }
+  int edgeBase(int curve) const { return edgeBase_[curve]; }
+  bool curveActive(int curve) const { return edges_.moving[curve] != 0; }
+  int scaleScalar(int curve) const { return curve; }
+  int tScalar(int connection, int side) const { return curveCount_ + 2 * connection + side; }
+
+  /** The state stored in the network (connection parameters from the connections). */
+  NetworkState stateOf(const Network& network) const;
+  /** Writes a state back (curve points, scales, sliding connection parameters). */
+  void storeState(const NetworkState& state, Network& network) const;
+
+  /** Edge pairs exempt from the barrier near each connection (see NetworkParameters), plus
+   *  those of `previous` still closer than d_max: a pair leaves the exempt set only where its
+   *  barrier is zero, so sliding connections and changing scales never make the energy jump. */
+  PairExemptions exemptions(const Network& network, const NetworkState& state,
+                            const std::vector<Eigen::Vector3d>& positions, const PairExemptions& previous) const;
+
+  /** The energy at `state` with vertex frames `frames` (one per vertex, from the surface) and
+   *  the candidate barrier pairs `pairs` (pairs beyond d_max contribute nothing). With an
+   *  assembler, also its gradient and Hessian in the DOFs (the assembler must have begun). */
+  EnergyBreakdown evaluate(const Network& network, const NetworkState& state, const std::vector<VertexFrame>& frames,
+                           const std::vector<EdgePair>& pairs, HessianAssembler* assembler) const;
+
+private:
+  int curveCount_ = 0;
+  std::vector<int> vertexBase_, edgeBase_;
+  EdgeSet edges_;
+  DofLayout layout_;
+};
+
+}  // namespace cw::core
