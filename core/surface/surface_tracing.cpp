@@ -23,10 +23,14 @@ Bary barycentric(const SurfacePoint& p) { return {1.0 - p.u - p.v, p.u, p.v}; }
 /** Rates of change of the three barycentric coordinates for a parametric velocity d. */
 Bary rates(const Eigen::Vector2d& d) { return {-(d.x() + d.y()), d.x(), d.y()}; }
 
+/** The point with barycentric coordinates b (clamped to >= 0 and normalised). A coordinate
+ *  that is zero stays exactly zero in 1 - u - v, u or v, so points on edges are on them. */
 SurfacePoint fromBary(int face, Bary b) {
   for (double& c : b) c = std::max(c, 0.0);
   const double sum = b[0] + b[1] + b[2];
-  return {face, b[1] / sum, b[2] / sum};
+  SurfacePoint p{face, b[1] / sum, b[2] / sum};
+  if (b[0] == 0.0) p.v = 1.0 - p.u;
+  return p;
 }
 
 SurfacePoint cornerPoint(int face, int corner) { return {face, corner == 1 ? 1.0 : 0.0, corner == 2 ? 1.0 : 0.0}; }
@@ -108,7 +112,9 @@ TraceResult LimitSurface::trace(const SurfacePoint& start, const Eigen::Vector2d
         hit = c;
       }
     if (hit < 0) {  // the rest of the step stays in this triangle
-      p = fromBary(p.face, {b[0] + rate[0], b[1] + rate[1], b[2] + rate[2]});
+      const Eigen::Vector2d step = remaining * d;
+      p.u = std::clamp(p.u + step.x(), 0.0, 1.0);
+      p.v = std::clamp(p.v + step.y(), 0.0, 1.0 - p.u);
       remaining = 0.0;
       r.status = TraceStatus::Completed;
       break;

@@ -10,4 +10,5 @@ curvework_test(test_core_project core LIBS curvework_core GTest::gtest_main SOUR
   project_test.cpp
   atomic_file_test.cpp)
 curvework_test(test_core_surface core LIBS curvework_core GTest::gtest_main SOURCES
-  limit_surface_test.cpp)
+  limit_surface_test.cpp
+  surface_tracing_test.cpp)
