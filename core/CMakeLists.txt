@@ -16,6 +16,22 @@ add_library(curvework_core STATIC
   library/curve_library.cpp
   library/svg_path.cpp
   library/svg_io.cpp
+  solver/curve_model.cpp
+  solver/network.cpp
+  solver/energies/bending.cpp
+  solver/energies/stretching.cpp
+  solver/energies/barrier.cpp
+  solver/energies/segment_distance.cpp
+  solver/energies/contact.cpp
+  solver/energies/targets.cpp
+  solver/embedding_surface.cpp
+  solver/limit_surface_embedding.cpp
+  solver/analytic_surfaces.cpp
+  solver/curve_placement.cpp
+  solver/assembly.cpp
+  solver/collision.cpp
+  solver/network_energy.cpp
+  solver/newton_solver.cpp
   project/project.cpp
   project/info_report.cpp
   util/atomic_file.cpp

@@ -1,21 +1,32 @@
 // The surface chain rule (section 3.5, eq. 10): gradient and Hessian of every energy in the
 // parametric DOFs (u, v per vertex, scales, sliding curve parameters) against finite
 // differences through a curved surface, one energy at a time so no term hides another.
+#include "core/mesh/mesh_import.h"
 #include "core/mesh/sample_meshes.h"
 #include "core/solver/analytic_surfaces.h"
 #include "core/solver/curve_placement.h"
+#include "core/solver/energies/segment_distance.h"
 #include "core/solver/network_energy.h"
 #include "tests/core/solver_test_support.h"
+#include "tests/test_paths.h"
 
 #include <gtest/gtest.h>
 #include <random>
+#include <sstream>
 
 using namespace cw::core;
 using Eigen::Vector3d;
 
 namespace {
 
+std::string sci(double v) {
+  std::ostringstream s;
+  s << std::scientific << v;
+  return s.str();
+}
+
 struct Fixture {
+  std::shared_ptr<const LimitSurface> limit;  // kept alive for a LimitSurfaceEmbedding
   std::unique_ptr<EmbeddingSurface> surface;
   Network network{1};
 };
@@ -31,37 +42,47 @@ SurfacePoint inside(SurfacePoint p, double margin = 1e-3) {
 
 // Two curves close together (the barrier sees them), one open and one closed, connected with
 // sliding parameters and a target angle, with a pull and scale targets, jiggled off their rest
-// state so every gradient is non-zero.
-Fixture sphereFixture() {
-  Fixture f;
-  const ControlMesh mesh = makeIcosphere(1);
-  f.surface = std::make_unique<ProjectedSphereSurface>(mesh, 1.0);
-  f.network = Network(mesh.faceCount());
-  NetworkParameters p;
-  p.rodRadius = 0.02;
-  p.dMax = 0.25;
-  p.connectionClearance = 0.0;
-  f.network.setParameters(p);
+// state so every gradient is non-zero. `unit` is the length scale of the layout.
+Fixture makeFixture(Fixture f, const SurfacePoint& ca, const Vector3d& dirA, const SurfacePoint& cb,
+                    const Vector3d& dirB, double unit) {
+  f.network = Network(f.surface->faceCount());
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> jig(-0.02, 0.02);
   std::vector<Eigen::Vector2d> closed = regularPolygon(7), open;
   for (auto& q : closed) q *= 1.0 + jig(rng);
   for (int i = 0; i < 6; ++i) open.emplace_back(i * 0.5, 0.3 * std::sin(i));
-  const SurfacePoint ca = cw::test::sphereChartPoint(mesh, Vector3d(0.3, 0.2, 1.0));
-  const SurfacePoint cb = cw::test::sphereChartPoint(mesh, Vector3d(0.3, -0.2, 1.0));
-  EmbeddedCurve a = makeEmbeddedCurve(*f.surface, ca, Vector3d(1, 0, 0), closed, true, 0.15);
-  EmbeddedCurve b = makeEmbeddedCurve(*f.surface, cb, Vector3d(-1, 0.3, 0), open, false, 0.12);
+  EmbeddedCurve a = makeEmbeddedCurve(*f.surface, ca, dirA, closed, true, 0.15 * unit);
+  EmbeddedCurve b = makeEmbeddedCurve(*f.surface, cb, dirB, open, false, 0.12 * unit);
   for (auto* c : {&a, &b})
     for (auto& q : c->points) {
       const Eigen::Vector2d step(jig(rng), jig(rng));
       q = inside(f.surface->trace(q, step).point);
     }
-  a.scale = 0.14;
-  a.targetScale = 0.17;
-  b.scale = 0.13;
-  b.targetScale = 0.11;
+  a.scale = 0.14 * unit;
+  a.targetScale = 0.17 * unit;
+  b.scale = 0.13 * unit;
+  b.targetScale = 0.11 * unit;
   f.network.addCurve(a);
   f.network.addCurve(b);
+  // The barrier's range from the closest approach: d_min half of it, d_max three times it.
+  auto positions = [&](const EmbeddedCurve& c) {
+    std::vector<SurfaceEval> e(c.points.size());
+    f.surface->evaluate(c.points, e);
+    std::vector<Vector3d> x;
+    for (const auto& q : e) x.push_back(q.x);
+    return x;
+  };
+  const auto xa = positions(a), xb = positions(b);
+  double closest = INFINITY;
+  for (std::size_t i = 0; i < xa.size(); ++i)
+    for (std::size_t j = 0; j + 1 < xb.size(); ++j)
+      closest = std::min(closest, energy::segmentDistanceSquared(xa[i], xa[(i + 1) % xa.size()], xb[j], xb[j + 1], nullptr));
+  closest = std::sqrt(closest);
+  NetworkParameters p;
+  p.rodRadius = closest;
+  p.dMax = 3 * closest;
+  p.connectionClearance = 0.0;
+  f.network.setParameters(p);
   Connection c;
   c.curveA = 0;
   c.tA = 0.5 * (a.rest.arcLength[2] + a.rest.arcLength[3]);
@@ -70,8 +91,44 @@ Fixture sphereFixture() {
   c.angle = 1.0;
   c.slideA = c.slideB = true;
   f.network.addConnection(c);
-  f.network.setPulls({{0, 0.3 * a.rest.arcLength[1] + 0.7 * a.rest.arcLength[2], Vector3d(0.4, 0.3, 0.9)}});
+  SurfaceEval e;
+  f.surface->evaluate({&ca, 1}, {&e, 1});
+  f.network.setPulls({{0, 0.3 * a.rest.arcLength[1] + 0.7 * a.rest.arcLength[2], e.x + 0.1 * unit * e.normal}});
   return f;
+}
+
+Fixture sphereFixture() {
+  const ControlMesh mesh = makeIcosphere(1);
+  Fixture f;
+  f.surface = std::make_unique<ProjectedSphereSurface>(mesh, 1.0);
+  return makeFixture(std::move(f), cw::test::sphereChartPoint(mesh, Vector3d(0.3, 0.2, 1.0)), Vector3d(1, 0, 0),
+                     cw::test::sphereChartPoint(mesh, Vector3d(0.3, -0.2, 1.0)), Vector3d(-1, 0.3, 0), 1.0);
+}
+
+// The Loop limit surface of a coarse icosphere: curved, with valence-5 vertices.
+Fixture loopSphereFixture() {
+  const ControlMesh mesh = makeIcosphere(1);
+  Fixture f;
+  f.limit = std::make_shared<LimitSurface>(mesh);
+  f.surface = std::make_unique<LimitSurfaceEmbedding>(*f.limit);
+  return makeFixture(std::move(f), cw::test::sphereChartPoint(mesh, Vector3d(0.3, 0.2, 1.0)), Vector3d(1, 0, 0),
+                     cw::test::sphereChartPoint(mesh, Vector3d(0.3, -0.2, 1.0)), Vector3d(-1, 0.3, 0), 0.8);
+}
+
+// The bunny's limit surface (valences 3 to 10).
+Fixture bunnyFixture() {
+  Fixture f;
+  f.limit = std::make_shared<LimitSurface>(importMesh(cw::test::sampleFile("bunny.obj")).mesh);
+  f.surface = std::make_unique<LimitSurfaceEmbedding>(*f.limit);
+  const double unit = f.limit->scale() / 8;
+  const SurfacePoint ca{1200, 0.3, 0.3};
+  SurfaceEval e;
+  f.surface->evaluate({&ca, 1}, {&e, 1});
+  // The second curve starts a quarter unit away along x_u.
+  const Eigen::Matrix<double, 3, 2> J = (Eigen::Matrix<double, 3, 2>() << e.xu, e.xv).finished();
+  const Eigen::Vector2d dp = (J.transpose() * J).ldlt().solve(J.transpose() * (0.25 * unit * e.xu.normalized()));
+  const SurfacePoint cb = f.surface->trace(ca, dp).point;
+  return makeFixture(std::move(f), ca, e.xv, cb, -e.xv + 0.3 * e.xu, unit);
 }
 
 struct Evaluation {
@@ -187,14 +244,16 @@ Stiffness only(double Stiffness::*term, double value) {
 
 }  // namespace
 
-TEST(SolverChainRule, FixtureExercisesEveryEnergy) {
-  const Fixture f = sphereFixture();
+TEST(SolverChainRule, FixturesExerciseEveryEnergy) {
+  for (auto make : {&sphereFixture, &loopSphereFixture, &bunnyFixture}) {
+    const Fixture f = make();
   const ChainRule c(f, Stiffness{});
   EXPECT_EQ(c.dofs(), 2 * 13 + 2 + 2);  // (u, v) per vertex, two scales, two sliding parameters
   const EnergyBreakdown e = NetworkEnergy(f.network, {0, 1}).evaluate(f.network, c.base(), c.frames(c.base()), c.pairs(), nullptr);
   for (double term : {e.bending, e.stretching, e.barrier, e.contact, e.tangent, e.pull, e.scale}) EXPECT_GT(term, 0);
   EXPECT_GT(e.minDistance, f.network.parameters().dMin());
   EXPECT_LT(e.minDistance, f.network.parameters().dMax);
+  }
 }
 
 struct TermCase {
@@ -203,32 +262,47 @@ struct TermCase {
   double mu;
 };
 
-class SolverChainRuleTerm : public ::testing::TestWithParam<TermCase> {};
+struct SurfaceCase {
+  const char* name;
+  Fixture (*make)();
+};
 
-TEST_P(SolverChainRuleTerm, GradientAndHessianMatchFiniteDifferencesThroughTheSphere) {
-  const Errors e = chainRuleErrors(sphereFixture(), only(GetParam().term, GetParam().mu));
+class SolverChainRuleTerm : public ::testing::TestWithParam<std::tuple<SurfaceCase, TermCase>> {};
+
+TEST_P(SolverChainRuleTerm, GradientAndHessianMatchFiniteDifferences) {
+  const auto& [surface, term] = GetParam();
+  const Fixture f = surface.make();
+  const Errors e = chainRuleErrors(f, only(term.term, term.mu));
   EXPECT_GT(e.gradientNorm, 0);
   EXPECT_LT(e.gradient, 1e-6);
   EXPECT_LT(e.hessian, 1e-6);
-  if (std::string(GetParam().name) != "bending") EXPECT_LT(e.hessianWithRealNormal, 1e-6);
-  RecordProperty("hessian_error_with_true_normal", std::to_string(e.hessianWithRealNormal));
+  if (std::string(term.name) != "bending") EXPECT_LT(e.hessianWithRealNormal, 1e-6);
+  RecordProperty("gradient_error", sci(e.gradient));
+  RecordProperty("hessian_error", sci(e.hessian));
+  RecordProperty("hessian_error_with_true_normal", sci(e.hessianWithRealNormal));
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryEnergy, SolverChainRuleTerm,
-                         ::testing::Values(TermCase{"bending", &Stiffness::bending, 5.0},
-                                           TermCase{"stretching", &Stiffness::stretching, 1e3},
-                                           TermCase{"barrier", &Stiffness::intersection, 1.0},
-                                           TermCase{"contact", &Stiffness::contact, 1e7},
-                                           TermCase{"tangent", &Stiffness::tangent, 100.0},
-                                           TermCase{"pull", &Stiffness::pull, 1e3},
-                                           TermCase{"scale", &Stiffness::scale, 100.0}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    EveryEnergyAndSurface, SolverChainRuleTerm,
+    ::testing::Combine(::testing::Values(SurfaceCase{"ExactSphere", &sphereFixture},
+                                         SurfaceCase{"LoopIcosphere", &loopSphereFixture},
+                                         SurfaceCase{"LoopBunny", &bunnyFixture}),
+                       ::testing::Values(TermCase{"bending", &Stiffness::bending, 5.0},
+                                         TermCase{"stretching", &Stiffness::stretching, 1e3},
+                                         TermCase{"barrier", &Stiffness::intersection, 1.0},
+                                         TermCase{"contact", &Stiffness::contact, 1e7},
+                                         TermCase{"tangent", &Stiffness::tangent, 100.0},
+                                         TermCase{"pull", &Stiffness::pull, 1e3},
+                                         TermCase{"scale", &Stiffness::scale, 100.0})),
+    [](const auto& info) {
+      return std::string(std::get<0>(info.param).name) + "_" + std::get<1>(info.param).name;
+    });
 
 TEST(SolverChainRule, DroppedNormalCurvatureTermIsSmallAgainstTheBendingHessian) {
   // What leaving out dE/dn . d2n/dp2 costs, measured: the assembled bending Hessian against
   // finite differences of the exact gradient with the true normal.
-  const Errors e = chainRuleErrors(sphereFixture(), only(&Stiffness::bending, 5.0));
-  RecordProperty("relative_hessian_difference", std::to_string(e.hessianWithRealNormal));
+  const Errors e = chainRuleErrors(loopSphereFixture(), only(&Stiffness::bending, 5.0));
+  RecordProperty("relative_hessian_difference", sci(e.hessianWithRealNormal));
   EXPECT_GT(e.hessianWithRealNormal, 1e-9);  // the term is really there on a curved surface...
   EXPECT_LT(e.hessianWithRealNormal, 0.05);  // ...and small next to the rest of the Hessian
 }
