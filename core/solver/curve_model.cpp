@@ -58,6 +58,29 @@ RestShape makeRestShape(const std::vector<Eigen::Vector2d>& polyline, bool close
   return r;
 }
 
+RestShape makeRestShape(const std::vector<double>& edgeLengths, const std::vector<double>& curvatures, bool closed) {
+  const int n = static_cast<int>(curvatures.size());
+  if (n < 3) throw InputError("a curve needs at least 3 vertices (got " + std::to_string(n) + ")");
+  if (static_cast<int>(edgeLengths.size()) != (closed ? n : n - 1))
+    throw InputError("a " + std::string(closed ? "closed" : "open") + " curve with " + std::to_string(n) +
+                     " vertices has " + std::to_string(closed ? n : n - 1) + " edges, not " +
+                     std::to_string(edgeLengths.size()));
+  for (std::size_t e = 0; e < edgeLengths.size(); ++e)
+    if (!std::isfinite(edgeLengths[e]) || edgeLengths[e] <= 0)
+      throw InputError("curve edge " + std::to_string(e) + " has zero or invalid rest length");
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(curvatures[i])) throw InputError("curve vertex " + std::to_string(i) + " has a non-finite rest curvature");
+  RestShape r;
+  r.closed = closed;
+  r.edgeLengths = edgeLengths;
+  r.curvatures = curvatures;
+  if (!closed) r.curvatures.front() = r.curvatures.back() = 0.0;
+  r.arcLength.assign(n, 0.0);
+  for (int i = 1; i < n; ++i) r.arcLength[i] = r.arcLength[i - 1] + r.edgeLengths[i - 1];
+  r.length = r.arcLength[n - 1] + (closed ? r.edgeLengths[n - 1] : 0.0);
+  return r;
+}
+
 CurveLocation locateOnCurve(const RestShape& rest, double t) {
   const int edges = rest.edgeCount();
   if (rest.closed) {

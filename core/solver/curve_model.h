@@ -36,6 +36,11 @@ struct RestShape {
  *  (two consecutive edges pointing in opposite directions, infinite curvature). */
 RestShape makeRestShape(const std::vector<Eigen::Vector2d>& polyline, bool closed);
 
+/** The rest state from its edge lengths and vertex curvatures (as stored in project files).
+ *  Throws InputError for fewer than 3 vertices, mismatched sizes, or a non-finite or
+ *  non-positive length or non-finite curvature. */
+RestShape makeRestShape(const std::vector<double>& edgeLengths, const std::vector<double>& curvatures, bool closed);
+
 /** A position along a curve in rest arc length, t in [0, length]: the edge holding it and the
  *  weight of the edge's end vertex, c(t) = (1 - w) c_a + w c_b. Arc length is measured on the
  *  rest state (material coordinate), so a point keeps its place on the curve while the curve

@@ -42,7 +42,7 @@ void validateNetworkParameters(const NetworkParameters& p) {
 }
 
 Network::Network(int faceCount) : faceCount_(faceCount) {
-  if (faceCount <= 0) throw InputError("a network needs a surface with at least one face");
+  if (faceCount < 0) throw InputError("a network's surface cannot have a negative number of faces");
 }
 
 void Network::setParameters(const NetworkParameters& p) {

@@ -69,6 +69,8 @@ struct Pull {
  *  leaving the network unchanged. */
 class Network {
 public:
+  /** A network on a surface with `faceCount` faces (0: not on a surface yet; it then holds no
+   *  curves, as no surface point is valid). */
   explicit Network(int faceCount);
 
   int faceCount() const { return faceCount_; }

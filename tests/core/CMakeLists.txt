@@ -15,6 +15,7 @@ curvework_test(test_core_surface core LIBS curvework_core GTest::gtest_main SOUR
 curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   solver_energies_test.cpp
   solver_network_test.cpp
+  solver_network_json_test.cpp
   solver_chain_rule_test.cpp
   solver_mechanics_test.cpp
   solver_contact_test.cpp)
