@@ -44,10 +44,10 @@ public:
 
   /** Adds a local energy with `slotCount` slots whose variables (3 per Position or Normal slot,
    *  1 per Scalar) are in slot order; g has n entries and H is n x n, column-major. */
-  void addLocal(const Slot* slots, int slotCount, const double* g, const double* H, int n);
+  void addLocal(const Slot* slotList, int slotCount, const double* g, const double* H, int n);
   template <int N>
-  void add(const Slot* slots, int slotCount, const energy::Derivatives<N>& d) {
-    addLocal(slots, slotCount, d.gradient.data(), d.hessian.data(), N);
+  void add(const Slot* slotList, int slotCount, const energy::Derivatives<N>& d) {
+    addLocal(slotList, slotCount, d.gradient.data(), d.hessian.data(), N);
   }
   /** Adds v to the lower-triangle entry (row, col), row >= col. */
   void addEntry(int row, int col, double v);

@@ -1,0 +1,153 @@
+#include "commands/live_solver.h"
+
+#include "core/solver/embedding_surface.h"
+#include "core/surface/limit_surface.h"
+#include "core/util/input_error.h"
+
+#include <QMetaObject>
+#include <chrono>
+
+namespace cw::commands {
+
+LiveSolver::LiveSolver(QObject* parent) : QObject(parent) {}
+
+LiveSolver::~LiveSolver() { stop(); }
+
+void LiveSolver::start(std::shared_ptr<const core::LimitSurface> surface, const core::Network& network,
+                       const std::vector<int>& activeCurves, const core::SolverSettings& settings) {
+  stop();
+  {
+    // Validate on the caller's thread so a bad start state is an exception here, not a silent
+    // worker that never runs.
+    core::LimitSurfaceEmbedding embedding(*surface);
+    core::NetworkSolver probe(embedding, network, activeCurves, settings);
+  }
+  {
+    std::lock_guard lock(mutex_);
+    pendingPulls_.reset();
+    pendingEdits_.clear();
+    SolverSnapshot s;
+    s.network = network;
+    latest_ = std::move(s);
+    notificationPending_ = false;
+  }
+  stopRequested_ = false;
+  running_ = true;
+  worker_ = std::thread(&LiveSolver::run, this, std::move(surface), network, activeCurves, settings);
+}
+
+void LiveSolver::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopRequested_ = true;
+  }
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
+  running_ = false;
+}
+
+void LiveSolver::setPulls(std::vector<core::Pull> pulls) {
+  {
+    std::lock_guard lock(mutex_);
+    pendingPulls_ = std::move(pulls);
+  }
+  wake_.notify_all();
+}
+
+void LiveSolver::postEdit(std::function<void(core::Network&)> edit) {
+  {
+    std::lock_guard lock(mutex_);
+    pendingEdits_.push_back(std::move(edit));
+  }
+  wake_.notify_all();
+}
+
+std::optional<SolverSnapshot> LiveSolver::latestSnapshot() const {
+  std::lock_guard lock(mutex_);
+  return latest_;
+}
+
+void LiveSolver::publish(SolverSnapshot snapshot) {
+  bool notify = false;
+  {
+    std::lock_guard lock(mutex_);
+    latest_ = std::move(snapshot);
+    notify = !notificationPending_;
+    notificationPending_ = true;
+  }
+  if (notify)
+    QMetaObject::invokeMethod(this, [this] {
+      {
+        std::lock_guard lock(mutex_);
+        notificationPending_ = false;
+      }
+      emit stepped();
+    }, Qt::QueuedConnection);
+}
+
+void LiveSolver::run(std::shared_ptr<const core::LimitSurface> surface, core::Network network, std::vector<int> active,
+                     core::SolverSettings settings) {
+  using Clock = std::chrono::steady_clock;
+  core::LimitSurfaceEmbedding embedding(*surface);
+  auto solver = std::make_unique<core::NetworkSolver>(embedding, network, active, settings);
+  int iteration = 0;
+  std::deque<Clock::time_point> recent;  // end times of the last steps, for a live rate
+  bool converged = false;
+  for (;;) {
+    std::optional<std::vector<core::Pull>> pulls;
+    std::deque<std::function<void(core::Network&)>> edits;
+    {
+      std::unique_lock lock(mutex_);
+      // Converged and nothing new to do: sleep until an edit or stop arrives.
+      wake_.wait(lock, [&] { return stopRequested_ || !converged || pendingPulls_ || !pendingEdits_.empty(); });
+      if (stopRequested_) break;
+      pulls.swap(pendingPulls_);
+      edits.swap(pendingEdits_);
+    }
+    if (!edits.empty()) {
+      core::Network edited = solver->network();
+      try {
+        for (auto& e : edits) e(edited);
+        solver = std::make_unique<core::NetworkSolver>(embedding, edited, active, settings);
+      } catch (const core::InputError& e) {
+        const QString why = QString::fromUtf8(e.what());
+        QMetaObject::invokeMethod(this, [this, why] { emit editFailed(why); }, Qt::QueuedConnection);
+      }
+    }
+    if (pulls) {
+      try {
+        solver->setPulls(*pulls);
+      } catch (const core::InputError& e) {
+        const QString why = QString::fromUtf8(e.what());
+        QMetaObject::invokeMethod(this, [this, why] { emit editFailed(why); }, Qt::QueuedConnection);
+      }
+    }
+    core::StepReport report = solver->step();
+    converged = report.status == core::StepReport::Status::Converged;
+    if (report.status == core::StepReport::Status::Rejected) {
+      // A rejected step leaves the state unchanged; with no edit pending it would repeat
+      // forever, so wait for one as when converged.
+      converged = true;
+      const QString why = QString::fromStdString(report.reason);
+      QMetaObject::invokeMethod(this, [this, why] { emit stalled(why); }, Qt::QueuedConnection);
+    } else {
+      ++iteration;
+      recent.push_back(Clock::now());
+      if (recent.size() > 20) recent.pop_front();
+    }
+    SolverSnapshot s;
+    s.network = solver->network();
+    s.iteration = iteration;
+    s.energy = solver->energy().total();
+    s.last = report;
+    s.converged = converged;
+    if (recent.size() > 1) {
+      const double span = std::chrono::duration<double>(recent.back() - recent.front()).count();
+      s.iterationsPerSecond = span > 0 ? (recent.size() - 1) / span : 0.0;
+    }
+    publish(std::move(s));
+  }
+  running_ = false;
+}
+
+}  // namespace cw::commands

@@ -1,0 +1,88 @@
+#pragma once
+#include "core/solver/network.h"
+#include "core/solver/newton_solver.h"
+#include "core/util/input_error.h"
+
+#include <QObject>
+#include <QString>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+namespace cw::core { class LimitSurface; }
+
+namespace cw::commands {
+
+/** One look at a running solve: the latest network and how the solve is going. */
+struct SolverSnapshot {
+  core::Network network{0};
+  int iteration = 0;             ///< steps taken since start()
+  double energy = 0.0;
+  double iterationsPerSecond = 0.0;
+  core::StepReport last;
+  bool converged = false;
+};
+
+/** Runs the network solver in a worker thread, step by step, while the GUI stays responsive.
+ *  The worker owns a copy of the network; the GUI reads snapshots (latestSnapshot(), signalled
+ *  by `stepped`, at most one pending notification so a slow GUI is never flooded) and hands
+ *  edits over through a small thread-safe queue: pulls while dragging, or any change to the
+ *  network, applied between two steps. When converged the worker sleeps until an edit arrives.
+ *  stop() returns only after the worker has finished its current step, so the network it last
+ *  published is consistent. */
+class LiveSolver : public QObject {
+  Q_OBJECT
+public:
+  explicit LiveSolver(QObject* parent = nullptr);
+  ~LiveSolver() override;
+
+  /** Stops any running solve and starts a new one on `network` (the active curves move). The
+   *  surface must be the one the network lives on; the worker keeps it alive. Throws
+   *  core::InputError (from the solver) when the start state is invalid; nothing then runs. */
+  void start(std::shared_ptr<const core::LimitSurface> surface, const core::Network& network,
+             const std::vector<int>& activeCurves, const core::SolverSettings& settings = {});
+  /** Waits for the current step, then ends the worker. Safe to call when idle. */
+  void stop();
+  bool isRunning() const { return running_.load(); }
+
+  /** Replaces the pulls (dragging). Thread-safe; taken up before the next step. */
+  void setPulls(std::vector<core::Pull> pulls);
+  /** Queues a change of the network (new target scale, connection, ...) for the worker; the
+   *  solver restarts from the edited network between two steps. A failing edit is reported
+   *  through `editFailed` and leaves the worker's network as it was. */
+  void postEdit(std::function<void(core::Network&)> edit);
+
+  /** The newest published state, if any step or the start has published one. */
+  std::optional<SolverSnapshot> latestSnapshot() const;
+
+signals:
+  /** A newer snapshot is available (queued to the receiver's thread). */
+  void stepped();
+  void editFailed(const QString& reason);
+  /** The worker stopped by itself (a rejected step it cannot get past). */
+  void stalled(const QString& reason);
+
+private:
+  void run(std::shared_ptr<const core::LimitSurface> surface, core::Network network, std::vector<int> active,
+           core::SolverSettings settings);
+  void publish(SolverSnapshot snapshot);
+
+  std::thread worker_;
+  std::atomic<bool> running_{false};
+  std::atomic<bool> stopRequested_{false};
+
+  mutable std::mutex mutex_;  // guards everything below
+  std::condition_variable wake_;
+  std::optional<std::vector<core::Pull>> pendingPulls_;
+  std::deque<std::function<void(core::Network&)>> pendingEdits_;
+  std::optional<SolverSnapshot> latest_;
+  bool notificationPending_ = false;
+};
+
+}  // namespace cw::commands

@@ -1,0 +1,141 @@
+#include "commands/live_solver.h"
+#include "core/mesh/sample_meshes.h"
+#include "core/solver/curve_placement.h"
+#include "core/solver/embedding_surface.h"
+#include "core/surface/limit_surface.h"
+
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QSignalSpy>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace cw;
+
+namespace {
+
+/** Distance between segments pq and rs, by a dense independent search (not the solver's). */
+double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r,
+                       const Eigen::Vector3d& s) {
+  double best = std::numeric_limits<double>::infinity();
+  constexpr int n = 24;
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector3d a = p + (q - p) * (double(i) / n);
+    // Closest point of rs to a, exactly.
+    const Eigen::Vector3d d = s - r;
+    const double t = std::clamp((a - r).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (a - (r + t * d)).norm());
+  }
+  return best;
+}
+
+struct Scene {
+  std::shared_ptr<core::LimitSurface> surface =
+      std::make_shared<core::LimitSurface>(core::makeIcosphere(2));
+  core::Network network{surface->faceCount()};
+
+  Scene() {
+    core::LimitSurfaceEmbedding embedding(*surface);
+    const auto circle = core::regularPolygon(39);
+    const core::SurfacePoint centres[] = {{0, 0.3, 0.3}, {40, 0.3, 0.3}, {90, 0.3, 0.3}};
+    for (const auto& c : centres) {
+      core::EmbeddedCurve curve = core::makeEmbeddedCurve(embedding, c, Eigen::Vector3d(1, 0.3, 0.2), circle, true, 0.05);
+      curve.targetScale = 0.12;  // grow, so the solver has work for many steps
+      network.addCurve(std::move(curve));
+    }
+  }
+  std::vector<int> all() const { return {0, 1, 2}; }
+
+  /** Every point valid and finite, scales finite, and no two curves closer than d_min. */
+  ::testing::AssertionResult consistent(const core::Network& n) const {
+    std::vector<std::vector<Eigen::Vector3d>> pos(n.curveCount());
+    for (int c = 0; c < n.curveCount(); ++c) {
+      const auto& curve = n.curve(c);
+      if (!std::isfinite(curve.scale)) return ::testing::AssertionFailure() << "curve " << c << " scale not finite";
+      for (const auto& p : curve.points) {
+        if (!std::isfinite(p.u) || !std::isfinite(p.v) || p.face < 0 || p.face >= surface->faceCount())
+          return ::testing::AssertionFailure() << "curve " << c << " has an invalid point";
+        pos[c].push_back(surface->position(p));
+      }
+    }
+    const double dMin = n.parameters().dMin();
+    for (int a = 0; a < n.curveCount(); ++a)
+      for (int b = a + 1; b < n.curveCount(); ++b)
+        for (std::size_t i = 0; i < pos[a].size(); ++i)
+          for (std::size_t j = 0; j < pos[b].size(); ++j) {
+            const double d = segmentDistance(pos[a][i], pos[a][(i + 1) % pos[a].size()], pos[b][j],
+                                             pos[b][(j + 1) % pos[b].size()]);
+            if (d < dMin) return ::testing::AssertionFailure() << "curves " << a << ", " << b << " at " << d;
+          }
+    return ::testing::AssertionSuccess();
+  }
+};
+
+}  // namespace
+
+TEST(LiveSolver, PublishesStepsAndStopsMidRunWithAConsistentNetwork) {
+  Scene scene;
+  commands::LiveSolver solver;
+  QSignalSpy stepped(&solver, &commands::LiveSolver::stepped);
+  solver.start(scene.surface, scene.network, scene.all());
+  ASSERT_TRUE(solver.isRunning());
+  ASSERT_TRUE(stepped.wait(10000));
+  QElapsedTimer t;
+  t.start();
+  while (solver.latestSnapshot()->iteration < 3 && t.elapsed() < 20000) QCoreApplication::processEvents();
+  solver.stop();
+  EXPECT_FALSE(solver.isRunning());
+  const auto snap = solver.latestSnapshot();
+  ASSERT_TRUE(snap.has_value());
+  EXPECT_GE(snap->iteration, 3);
+  EXPECT_TRUE(std::isfinite(snap->energy));
+  EXPECT_TRUE(scene.consistent(snap->network));
+  // The curves grew toward their target: the solve really ran in the worker.
+  EXPECT_GT(snap->network.curve(0).scale, scene.network.curve(0).scale);
+  // After stop nothing more arrives.
+  const int before = snap->iteration;
+  QCoreApplication::processEvents();
+  EXPECT_EQ(solver.latestSnapshot()->iteration, before);
+}
+
+TEST(LiveSolver, TwoHundredRapidEditsWhileSolvingKeepTheNetworkConsistent) {
+  Scene scene;
+  commands::LiveSolver solver;
+  solver.start(scene.surface, scene.network, scene.all());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> scale(0.06, 0.14), wiggle(-0.05, 0.05);
+  QSignalSpy failures(&solver, &commands::LiveSolver::editFailed);
+  for (int i = 0; i < 200; ++i) {
+    if (i % 2 == 0) {
+      const double s = scale(rng);
+      const int c = i % 3;
+      solver.postEdit([c, s](core::Network& n) { n.setTargetScale(c, s); });
+    } else {
+      // A drag: pull curve 0's first point toward a point near where it is.
+      const auto snap = solver.latestSnapshot();
+      const Eigen::Vector3d at = scene.surface->position(snap->network.curve(0).points[0]);
+      solver.setPulls({core::Pull{0, 0.0, at + Eigen::Vector3d(wiggle(rng), wiggle(rng), wiggle(rng))}});
+    }
+    if (i % 10 == 0) QCoreApplication::processEvents();
+  }
+  // An edit that must fail is reported and changes nothing.
+  solver.postEdit([](core::Network& n) { n.setTargetScale(7, 1.0); });
+  QElapsedTimer t;
+  t.start();
+  while (failures.isEmpty() && t.elapsed() < 20000) QCoreApplication::processEvents();
+  solver.stop();
+  EXPECT_EQ(failures.size(), 1);
+  const auto snap = solver.latestSnapshot();
+  ASSERT_TRUE(snap.has_value());
+  EXPECT_TRUE(scene.consistent(snap->network));
+  EXPECT_EQ(snap->network.curveCount(), 3);
+}
+
+TEST(LiveSolver, ABadStartThrowsAndRunsNothing) {
+  Scene scene;
+  commands::LiveSolver solver;
+  EXPECT_THROW(solver.start(scene.surface, scene.network, {5}), core::InputError);
+  EXPECT_FALSE(solver.isRunning());
+  solver.stop();  // harmless when idle
+}
