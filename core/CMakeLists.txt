@@ -10,6 +10,8 @@ add_library(curvework_core STATIC
   surface/gregory_triangle.cpp
   surface/bezier_triangle.cpp
   surface/surface_tracing.cpp
+  surface/limit_tessellation.cpp
+  surface/closest_point.cpp
   library/library_curve.cpp
   library/curve_sampling.cpp
   library/presets.cpp

@@ -11,7 +11,8 @@ curvework_test(test_core_project core LIBS curvework_core GTest::gtest_main SOUR
   atomic_file_test.cpp)
 curvework_test(test_core_surface core LIBS curvework_core GTest::gtest_main SOURCES
   limit_surface_test.cpp
-  surface_tracing_test.cpp)
+  surface_tracing_test.cpp
+  closest_point_test.cpp)
 curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   solver_energies_test.cpp
   solver_network_test.cpp
