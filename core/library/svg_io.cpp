@@ -4,6 +4,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>

@@ -14,10 +14,14 @@
 #include <QDockWidget>
 #include <QListWidget>
 #include <QMenu>
+#include <QMessageBox>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 #include <QToolButton>
+#include <QWheelEvent>
+#include <cmath>
 
 using cw::core::CurveLibrary;
 using cw::views::CurveCanvas;
@@ -49,6 +53,16 @@ void drag(QWidget* w, QPoint from, QPoint to, int steps) {
     QApplication::sendEvent(w, &move);
   }
   QTest::mouseRelease(w, Qt::LeftButton, {}, to);
+}
+
+/** Closes the next modal message box that opens (a refused edit reports itself in one). */
+void dismissNextMessageBox(QString* text) {
+  QTimer::singleShot(100, [text] {
+    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+    if (!box) return dismissNextMessageBox(text);
+    *text = box->text();
+    box->accept();
+  });
 }
 
 bool near(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return (a - b).norm() < 1e-9; }
@@ -154,6 +168,100 @@ private slots:
     }
     stack->clear();
     doc.newDocument();
+  }
+
+  void listButtonsDuplicateRenameReorderDelete() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    auto* dock = w.findChild<CurveLibraryDock*>();
+    cw::commands::Document& doc = w.document();
+    addFromMenu(dock, "Wave");
+    addFromMenu(dock, "Teardrop");
+    auto click = [dock](const char* name) { QTest::mouseClick(dock->findChild<QToolButton*>(name), Qt::LeftButton); };
+    auto names = [&doc] {
+      QStringList n;
+      for (const auto& c : doc.library().curves) n << QString::fromStdString(c.name);
+      return n;
+    };
+    dock->setCurrentCurve(0);
+    click("curveDuplicate");
+    QCOMPARE(names(), (QStringList{"Wave", "Wave copy", "Teardrop"}));
+    QCOMPARE(dock->currentCurve(), 1);
+    QCOMPARE(doc.library().curves[1].controlPoints, doc.library().curves[0].controlPoints);
+    // Rename by editing the list item, as a double-click and typing would.
+    dock->curveList()->item(1)->setText("Ripple");
+    QCOMPARE(names(), (QStringList{"Wave", "Ripple", "Teardrop"}));
+    QString refusal;
+    dismissNextMessageBox(&refusal);
+    dock->curveList()->item(1)->setText("Teardrop");  // taken: refused, the list shows the old name
+    QCOMPARE(refusal, QString("there is already a curve named 'Teardrop'"));
+    QCOMPARE(names(), (QStringList{"Wave", "Ripple", "Teardrop"}));
+    QCOMPARE(dock->curveList()->item(1)->text(), QString("Ripple"));
+    click("curveDown");
+    QCOMPARE(names(), (QStringList{"Wave", "Teardrop", "Ripple"}));
+    QCOMPARE(dock->currentCurve(), 2);
+    click("curveUp");
+    click("curveUp");
+    QCOMPARE(names(), (QStringList{"Ripple", "Wave", "Teardrop"}));
+    click("curveDelete");
+    QCOMPARE(names(), (QStringList{"Wave", "Teardrop"}));
+    w.document().undoStack()->undo();
+    QCOMPARE(names(), (QStringList{"Ripple", "Wave", "Teardrop"}));
+    QCOMPARE(dock->curveList()->count(), 3);
+    QVERIFY(!dock->curveList()->item(0)->icon().isNull());  // thumbnails
+    w.document().undoStack()->clear();
+    w.document().newDocument();
+  }
+
+  void canvasZoomPanAndSnap() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    auto* dock = w.findChild<CurveLibraryDock*>();
+    addFromMenu(dock, "New Empty Curve");
+    CurveCanvas* canvas = dock->canvas();
+    const QPoint c = canvas->rect().center();
+
+    // Wheel: zoom in about the cursor, which keeps the point under it in place.
+    const QPoint at = c + QPoint(60, -30);
+    const Eigen::Vector2d under = canvas->toCurve(at);
+    const double zoom = canvas->zoom();
+    QWheelEvent wheel(QPointF(at), canvas->mapToGlobal(QPointF(at)), QPoint(), QPoint(0, 240), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(canvas, &wheel);
+    QVERIFY(std::abs(canvas->zoom() / zoom - 1.44) < 1e-9);
+    QVERIFY(near(canvas->toCurve(at), under));
+
+    // Middle drag pans: the curve point under the cursor follows it.
+    const Eigen::Vector2d before = canvas->toCurve(c);
+    QTest::mousePress(canvas, Qt::MiddleButton, {}, c);
+    QMouseEvent move(QEvent::MouseMove, c + QPoint(40, 25), canvas->mapToGlobal(c + QPoint(40, 25)), Qt::NoButton,
+                     Qt::MiddleButton, Qt::NoModifier);
+    QApplication::sendEvent(canvas, &move);
+    QTest::mouseRelease(canvas, Qt::MiddleButton, {}, c + QPoint(40, 25));
+    QVERIFY(near(canvas->toCurve(c + QPoint(40, 25)), before));
+    QCOMPARE(int(w.document().library().curves[0].controlPoints.size()), 0);  // panning adds nothing
+
+    // Snap: a click lands on the nearest grid crossing.
+    QTest::mouseClick(dock->findChild<QCheckBox*>("canvasSnap"), Qt::LeftButton);
+    QVERIFY(canvas->snapToGrid());
+    const QPoint off = c + QPoint(13, 7);
+    QTest::mouseClick(canvas, Qt::LeftButton, {}, off);
+    const Eigen::Vector2d p = w.document().library().curves[0].controlPoints.at(0);
+    const double g = canvas->gridSpacing();
+    const Eigen::Vector2d raw = canvas->toCurve(off);
+    QVERIFY(near(p, Eigen::Vector2d(std::round(raw.x() / g) * g, std::round(raw.y() / g) * g)));
+    QVERIFY(!near(p, raw));
+
+    // Fit brings the curve's points into view.
+    QTest::mouseClick(canvas, Qt::LeftButton, {}, off + QPoint(30, 30));
+    QTest::mouseClick(canvas, Qt::LeftButton, {}, off + QPoint(-50, 40));
+    QTest::mouseClick(dock->findChild<QToolButton*>("canvasFit"), Qt::LeftButton);
+    for (const auto& q : w.document().library().curves[0].controlPoints)
+      QVERIFY(canvas->rect().contains(canvas->toWidget(q).toPoint()));
+    w.document().undoStack()->clear();
+    w.document().newDocument();
   }
 
   void screenshotOfTheDockWithPresets() {
