@@ -6,6 +6,7 @@
 #include "core/solver/curve_placement.h"
 #include "core/solver/energies/energies.h"
 #include "core/solver/newton_solver.h"
+#include "core/surface/limit_surface.h"
 #include "tests/core/solver_test_support.h"
 
 #include <gtest/gtest.h>
@@ -92,6 +93,10 @@ TEST(SolverFlatPatch, ADisturbedCurveReturnsToItsRestShape) {
     const auto poly = closed ? regularPolygon(30) : spiral(25, 2.0);
     EmbeddedCurve c = makeEmbeddedCurve(plane, cw::test::planarPoint(plane.mesh(), closed ? 0.0 : -0.3, -0.2), Vector3d(1, 0.2, 0), poly, closed, 0.3);
     jiggle(c, plane, 0.01, 3);
+    // The elastic energy is homogeneous in (positions, s): without a target a strained curve
+    // could also lower it by shrinking towards a point. The target makes the rest shape the
+    // unique minimum (up to rigid motion).
+    c.targetScale = c.scale;
     c.scale *= 1.1;
     net.addCurve(c);
     NetworkSolver solver(plane, net, {0});
@@ -181,4 +186,108 @@ TEST(SolverSphere, AClosedCircleBecomesASmallCircleOfConstantGeodesicCurvature) 
   EXPECT_LT(spread, 1e-8);
   RecordProperty("geodesic_curvature_mean", sci(mean));
   RecordProperty("geodesic_curvature_relative_spread", sci(spread));
+}
+
+// The same mechanics through the Loop limit surface itself.
+
+TEST(SolverLoopSurface, ACurveOnAFlatPatchKeepsItsRestShape) {
+  const ControlMesh mesh = makeDiskPatch(8, 0.0);
+  const LimitSurface limit(mesh);
+  const LimitSurfaceEmbedding surface(limit);
+  for (bool closed : {false, true}) {
+    Network net(surface.faceCount());
+    const auto poly = closed ? regularPolygon(30) : spiral(25, 2.0);
+    EmbeddedCurve c = makeEmbeddedCurve(surface, cw::test::planarPoint(mesh, closed ? 0.0 : -0.3, -0.2), Vector3d(1, 0.2, 0),
+                                        poly, closed, 0.3);
+    net.addCurve(c);
+    NetworkSolver atRest(surface, net, {0});
+    EXPECT_LT(atRest.energy().total(), 1e-20);
+    const auto start = atRest.curvePositions(0);
+    for (int i = 0; i < 10; ++i) EXPECT_NE(atRest.step().status, StepReport::Status::Rejected);
+    EXPECT_LT(atRest.energy().total(), 1e-20);
+    EXPECT_LT(cw::test::rigidShapeError(atRest.curvePositions(0), start), 1e-8);
+
+    jiggle(c, surface, 0.01, 11);
+    c.targetScale = c.scale;  // see ADisturbedCurveReturnsToItsRestShape
+    c.scale *= 0.9;
+    net = Network(surface.faceCount());
+    net.addCurve(c);
+    NetworkSolver solver(surface, net, {0});
+    EXPECT_GT(solver.energy().total(), 1e-3);
+    solveToConvergence(solver);
+    EXPECT_LT(solver.energy().total(), 1e-16);
+    const double err =
+        cw::test::rigidShapeError(solver.curvePositions(0), restPositions(poly, solver.network().curve(0).scale));
+    EXPECT_LT(err, 1e-8);
+    RecordProperty(closed ? "closed_shape_error" : "open_shape_error", sci(err));
+  }
+}
+
+TEST(SolverLoopSurface, APinnedStraightCurveOnTheLoopSphereBecomesAGeodesic) {
+  const ControlMesh mesh = makeIcosphere(2);
+  const LimitSurface limit(mesh);
+  const LimitSurfaceEmbedding surface(limit);
+  Network net(surface.faceCount());
+  const int n = 21;
+  std::vector<Eigen::Vector2d> straight, bowed;
+  for (int i = 0; i < n; ++i) {
+    const double x = -1.0 + 2.0 * i / (n - 1);
+    straight.emplace_back(x, 0.0);
+    bowed.emplace_back(x, 0.25 * (1 - x * x));
+  }
+  EmbeddedCurve c;
+  c.rest = makeRestShape(straight, false);
+  c.points = placePolyline(surface, cw::test::sphereChartPoint(mesh, Vector3d(0.2, 0.1, 1)), Vector3d(1, 0, 0), bowed, 0.5);
+  c.scale = 0.5;
+  net.addCurve(c);
+  net.addPin({0, 0, c.points.front()});
+  net.addPin({0, n - 1, c.points.back()});
+  NetworkSolver solver(surface, net, {0});
+  double kg0 = 0;
+  for (double k : geodesicCurvatures(solver.curvePositions(0), surface, c.points, false)) kg0 = std::max(kg0, std::abs(k));
+  EXPECT_GT(kg0, 0.02);
+  solveToConvergence(solver);
+  const auto x = solver.curvePositions(0);
+  double kg = 0;
+  for (double k : geodesicCurvatures(x, surface, solver.network().curve(0).points, false)) kg = std::max(kg, std::abs(k));
+  EXPECT_LT(kg, 1e-8);
+  // The Loop limit of an icosphere is close to, but not, a round sphere: report how far the
+  // geodesic is from the plane through the centre and its ends.
+  const Vector3d axis = x.front().cross(x.back()).normalized();
+  double offPlane = 0;
+  for (const auto& p : x) offPlane = std::max(offPlane, std::abs(p.dot(axis)));
+  RecordProperty("max_geodesic_curvature", sci(kg));
+  RecordProperty("distance_from_great_circle_plane", sci(offPlane));
+}
+
+TEST(SolverLoopSurface, AClosedCircleOnTheLoopSphereSettlesToNearlyConstantGeodesicCurvature) {
+  const ControlMesh mesh = makeIcosphere(2);
+  const LimitSurface limit(mesh);
+  const LimitSurfaceEmbedding surface(limit);
+  Network net(surface.faceCount());
+  const auto circle = regularPolygon(39);
+  std::vector<Eigen::Vector2d> ellipse;
+  for (const auto& q : circle) ellipse.emplace_back(1.15 * q.x(), 0.87 * q.y());
+  EmbeddedCurve c;
+  c.rest = makeRestShape(circle, true);
+  c.points = placePolyline(surface, cw::test::sphereChartPoint(mesh, Vector3d(-0.3, 0.5, 0.8)), Vector3d(0, 1, 0), ellipse, 0.3);
+  c.scale = 0.3;
+  c.targetScale = 0.3;
+  net.addCurve(c);
+  NetworkSolver solver(surface, net, {0});
+  const auto k0 = geodesicCurvatures(solver.curvePositions(0), surface, c.points, true);
+  const auto [lo0, hi0] = std::minmax_element(k0.begin(), k0.end());
+  // The shape settles within a few steps; the Loop sphere's Gaussian curvature is not quite
+  // constant, so the circle then keeps drifting slowly (section 3.2) and a full convergence
+  // takes far longer. 300 steps, none rejected.
+  for (int i = 0; i < 300; ++i) ASSERT_NE(solver.step().status, StepReport::Status::Rejected);
+  const auto k = geodesicCurvatures(solver.curvePositions(0), surface, solver.network().curve(0).points, true);
+  const auto [lo, hi] = std::minmax_element(k.begin(), k.end());
+  const double mean = std::accumulate(k.begin(), k.end(), 0.0) / double(k.size());
+  const double spread = (*hi - *lo) / mean, spread0 = (*hi0 - *lo0) / mean;
+  RecordProperty("geodesic_curvature_mean", sci(mean));
+  RecordProperty("geodesic_curvature_relative_spread", sci(spread));
+  RecordProperty("initial_relative_spread", sci(spread0));
+  EXPECT_GT(mean, 0);
+  EXPECT_LT(spread, 0.01 * spread0);  // the ellipse's spread is gone to within 1%
 }
