@@ -3,6 +3,7 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(spectra REQUIRED CONFIG PATHS /usr/share/spectra/cmake)
 find_package(OpenMesh REQUIRED CONFIG)
 find_package(CGAL REQUIRED CONFIG)
+include(CGAL_Eigen3_support)  # CGAL::Eigen3_support, needed by the heat method
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(GTest REQUIRED CONFIG)
 find_package(benchmark REQUIRED CONFIG)

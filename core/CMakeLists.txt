@@ -12,6 +12,7 @@ add_library(curvework_core STATIC
   surface/surface_tracing.cpp
   surface/limit_tessellation.cpp
   surface/closest_point.cpp
+  surface/geodesic_distance.cpp
   library/library_curve.cpp
   library/curve_sampling.cpp
   library/presets.cpp
@@ -42,5 +43,5 @@ add_library(curvework_core STATIC
 target_include_directories(curvework_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curvework_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL OpenSubdiv::osdCPU Spectra::Spectra tinyxml2::tinyxml2)
+  PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL CGAL::Eigen3_support OpenSubdiv::osdCPU Spectra::Spectra tinyxml2::tinyxml2)
 target_compile_definitions(curvework_core PUBLIC _USE_MATH_DEFINES)

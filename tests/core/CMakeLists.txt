@@ -20,3 +20,6 @@ curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest
   solver_chain_rule_test.cpp
   solver_mechanics_test.cpp
   solver_contact_test.cpp)
+# Separate: CGAL's shortest-path reference compiles slowly.
+curvework_test(test_core_geodesic core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
+  geodesic_test.cpp)
