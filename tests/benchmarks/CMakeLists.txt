@@ -6,3 +6,5 @@ function(curvework_benchmark name)
   target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(${name} PRIVATE CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}")
 endfunction()
+
+curvework_benchmark(bench_limit_surface LIBS curvework_core OpenSubdiv::osdCPU SOURCES limit_surface_bench.cpp)
