@@ -7,6 +7,7 @@ namespace cw::app::cli {
  *  status: 0 success, 1 bad input or failure (one line on stderr), 2 wrong usage. */
 int runInfo(const QStringList& args);
 int runRender(const QStringList& args);
+int runLimit(const QStringList& args);
 int runDemo(const QStringList& args);
 int runLibrary(const QStringList& args);
 

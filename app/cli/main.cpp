@@ -18,6 +18,7 @@ const std::map<std::string, Subcommand>& subcommands() {
   static const std::map<std::string, Subcommand> table{
       {"info", {cw::app::cli::runInfo, "JSON facts about a mesh or project"}},
       {"render", {cw::app::cli::runRender, "offscreen render of a mesh or project to PNG"}},
+      {"limit", {cw::app::cli::runLimit, "the limit surface at surface points, as JSON"}},
       {"library", {cw::app::cli::runLibrary, "curve libraries: import-svg, list, presets"}},
       {"demo", {cw::app::cli::runDemo, "the headless main job on the bundled sample"}},
   };

@@ -55,7 +55,7 @@ constexpr double kBarycentricSlack = 1e-12;
 
 std::string describe(const SurfacePoint& p) {
   std::ostringstream s;
-  s.precision(17);
+  s.precision(12);
   s << "(face " << p.face << ", u " << p.u << ", v " << p.v << ")";
   return s.str();
 }
