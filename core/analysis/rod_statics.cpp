@@ -108,7 +108,8 @@ Eigen::VectorXd StaticSolver::linearResponse(std::span<const NodalLoad> loads) c
 
 std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loads, const StaticOptions& options,
                                                   const AnalysisProgress& progress) const {
-  if (options.maxIterations < 1 || !(options.tolerance > 0)) throw InputError("invalid static solver options");
+  if (options.maxIterations < 1 || !(options.tolerance > 0) || options.maxLoadSteps < 1)
+    throw InputError("invalid static solver options");
   for (const NodalLoad& l : loads) {
     if (l.node < 0 || l.node >= static_cast<int>(model_.nodes().size())) continue;  // rodPotential names it
     const RodNode& node = model_.nodes()[l.node];
@@ -118,42 +119,76 @@ std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loa
       throw InputError(msg.str());
     }
   }
+  // Load steps: as many as keep the linear response of each below a quarter radian of edge
+  // turn, so that large deflections are followed rather than jumped at.
+  const std::vector<Eigen::Vector3d> u = nodeDisplacements(model_, linearResponse(loads));
+  double turn = 0.0;
+  for (const RodEdge& e : model_.edges()) turn = std::max(turn, (u[e.b] - u[e.a]).norm() / e.restLength);
+  const int steps = std::clamp(static_cast<int>(std::ceil(turn / 0.25)), 1, options.maxLoadSteps);
+
   StaticSolution out;
   out.state = restState(model_);
+  double momentWork = 0.0;
+  std::vector<NodalLoad> scaled(loads.begin(), loads.end());
+  for (int k = 1; k <= steps; ++k) {
+    const double f = static_cast<double>(k) / steps;
+    for (std::size_t i = 0; i < scaled.size(); ++i) {
+      scaled[i].force = f * loads[i].force;
+      scaled[i].moment = f * loads[i].moment;
+    }
+    const AnalysisProgress inner = progress ? AnalysisProgress([&](double x) { return progress((k - 1 + x) / steps); })
+                                            : AnalysisProgress();
+    // Intermediate steps only need to be close; the last one is solved to the tolerance.
+    const double tol = k == steps ? options.tolerance : std::max(options.tolerance, 1e-4);
+    int iterations = 0;
+    if (!equilibrate(scaled, tol, options.maxIterations, inner, out, momentWork, iterations)) return std::nullopt;
+    out.iterations += iterations;
+    if (!out.converged && k < steps) break;
+  }
+  double work = momentWork;
+  for (const NodalLoad& l : loads) work += l.force.dot(out.state.positions[l.node] - model_.nodes()[l.node].rest);
+  out.potential = rodEnergy(model_, out.state, {}) - work;
+  out.loadSteps = steps;
+  return out;
+}
+
+bool StaticSolver::equilibrate(std::span<const NodalLoad> loads, double tolerance, int maxIterations,
+                               const AnalysisProgress& progress, StaticSolution& out, double& momentWork,
+                               int& iterations) const {
   Eigen::VectorXd g;
   double pi = rodPotential(model_, out.state, {}, loads, &g);
   Eigen::VectorXd gr = reduce(g);
-  const double scale = gr.lpNorm<Eigen::Infinity>();  // the applied generalised forces
+  Eigen::VectorXd applied;
+  rodPotential(model_, restState(model_), {}, loads, &applied);
+  const double scale = reduce(applied).lpNorm<Eigen::Infinity>();  // the applied generalised forces
+  out.converged = false;
   if (scale == 0.0) {
-    out.converged = true;
-    out.potential = pi;
-    return out;
+    out.converged = gr.lpNorm<Eigen::Infinity>() == 0.0;
+    out.residual = 0.0;
+    if (out.converged) return true;
   }
+  const double forceScale = scale > 0 ? scale : 1.0;
 
-  // rodPotential measures the load work from the state it is given; the total potential
-  // measures it from rest.
-  double momentWork = 0.0;
-  const auto totalPotential = [&](double elastic) {
-    double work = momentWork;
-    for (const NodalLoad& l : loads) work += l.force.dot(out.state.positions[l.node] - model_.nodes()[l.node].rest);
-    return elastic - work;
-  };
-  out.potential = totalPotential(pi);
   Ldlt tangent;
-  bool patternReady = false, useRest = true;
+  bool patternReady = false, useRest = true, haveTangent = false;
   for (int it = 0;; ++it) {
-    out.residual = gr.lpNorm<Eigen::Infinity>() / scale;
-    out.iterations = it;
-    if (out.residual <= options.tolerance) {
+    out.residual = gr.lpNorm<Eigen::Infinity>() / forceScale;
+    iterations = it;
+    if (out.residual <= tolerance) {
       out.converged = true;
-      return out;
+      return true;
     }
-    if (it >= options.maxIterations) return out;
-    if (progress && !progress(static_cast<double>(it) / options.maxIterations)) return std::nullopt;
+    if (it >= maxIterations) return true;
+    if (progress && !progress(static_cast<double>(it) / maxIterations)) return false;
 
     Eigen::VectorXd step;
+    const bool chord = !useRest && haveTangent;
     if (useRest) {
       step = rest_->ldlt.solve(-gr);
+    } else if (chord) {
+      // A chord step on the last tangent: it removes most of the stretch that a straight-line
+      // step of turning edges leaves behind, at the price of one back-substitution.
+      step = tangent.solve(-gr);
     } else {
       SparseMatrix h;
       rodPotential(model_, out.state, {}, loads, nullptr, &h);
@@ -170,7 +205,8 @@ std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loa
         id.setIdentity();
         tangent.factorize(hr + shift * id);
       }
-      step = positiveDefinite(tangent) ? Eigen::VectorXd(tangent.solve(-gr)) : Eigen::VectorXd(rest_->ldlt.solve(-gr));
+      haveTangent = positiveDefinite(tangent);
+      step = haveTangent ? Eigen::VectorXd(tangent.solve(-gr)) : Eigen::VectorXd(rest_->ldlt.solve(-gr));
     }
     // A step below the precision of the positions means converged. Steps are capped so that no
     // edge, twist or body turns by more than half a radian: a far-off predictor then cannot
@@ -182,7 +218,7 @@ std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loa
     }
     if (!useRest && maxMove <= precision_ && maxTurn <= 1e-12) {
       out.converged = true;
-      return out;
+      return true;
     }
     {
       const std::vector<Eigen::Vector3d> u = nodeDisplacements(model_, expand(step));
@@ -191,39 +227,53 @@ std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loa
     }
     const double slope = gr.dot(step);
     if (!(slope < 0.0)) {
-      if (useRest) {
-        useRest = false;
+      if (useRest || chord) {
+        useRest = haveTangent = false;
         continue;
       }
-      return out;
+      return true;
     }
 
-    // Backtracking (Armijo) on the potential; the slack absorbs rounding once converged.
+    // Second-order correction: a straight-line step lengthens the edges it turns, by a term
+    // quadratic in the step. One back-substitution at the trial point, c = -H^-1 g(x + d), and
+    // the curved search path a d + a^2 c cancel that term (geodesic acceleration).
     const Eigen::VectorXd full = expand(step);
-    const double slack = 1e-13 * (std::abs(pi) + scale * full.lpNorm<Eigen::Infinity>());
-    double alpha = 1.0, trial = rodPotential(model_, out.state, full, loads);
+    Eigen::VectorXd correction = Eigen::VectorXd::Zero(full.size());
+    if (!useRest) {
+      Eigen::VectorXd gt;
+      rodPotential(model_, out.state, full, loads, &gt);
+      const Eigen::VectorXd c = tangent.solve(-reduce(gt));
+      if (c.allFinite() && c.norm() < step.norm()) correction = expand(c);
+    }
+    const auto path = [&](double a) { return Eigen::VectorXd(a * full + a * a * correction); };
+    // Backtracking (Armijo) on the potential; the slack absorbs rounding once converged.
+    const double slack = 1e-13 * (std::abs(pi) + forceScale * full.lpNorm<Eigen::Infinity>());
+    double alpha = 1.0, trial = rodPotential(model_, out.state, path(1.0), loads);
     while (trial > pi + 1e-4 * alpha * slope + slack && alpha > 1e-10) {
       alpha *= 0.5;
-      trial = rodPotential(model_, out.state, alpha * full, loads);
+      trial = rodPotential(model_, out.state, path(alpha), loads);
     }
     if (alpha <= 1e-10) {
-      if (useRest) {  // try the exact tangent before giving up
-        useRest = false;
+      if (useRest || chord) {  // try a fresh exact tangent before giving up
+        useRest = haveTangent = false;
         continue;
       }
-      return out;
+      return true;
     }
-    out.state = applyIncrement(model_, out.state, alpha * full);
+    const Eigen::VectorXd taken = path(alpha);
+
+    out.state = applyIncrement(model_, out.state, taken);
     for (const NodalLoad& l : loads) {
       const RodNode& node = model_.nodes()[l.node];
-      if (node.body >= 0) momentWork += l.moment.dot(alpha * full.segment<3>(model_.bodies()[node.body].dof + 3));
+      if (node.body >= 0) momentWork += l.moment.dot(taken.segment<3>(model_.bodies()[node.body].dof + 3));
     }
     const double before = gr.lpNorm<Eigen::Infinity>();
     pi = rodPotential(model_, out.state, {}, loads, &g);
     gr = reduce(g);
-    out.potential = totalPotential(pi);
-    // Modified Newton converges linearly; once it slows down, switch to the exact tangent.
-    if (useRest && gr.lpNorm<Eigen::Infinity>() > 0.25 * before) useRest = false;
+    // Modified Newton and chord steps converge linearly; once they slow down, refactorise.
+    const bool fast = gr.lpNorm<Eigen::Infinity>() <= 0.25 * before;
+    if (useRest && !fast) useRest = false;
+    else if (chord && !fast) haveTangent = false;
   }
 }
 

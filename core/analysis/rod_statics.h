@@ -16,7 +16,10 @@ std::vector<int> defaultSupports(const RodModel& model, const Eigen::Vector3d& u
                                  double fraction = 0.05);
 
 struct StaticOptions {
-  int maxIterations = 50;
+  int maxIterations = 50;  ///< per load step
+  /** The load is applied in steps, as many as keep each step's linear response below a quarter
+   *  radian of rotation of any edge, at most this many. */
+  int maxLoadSteps = 32;
   /** Converged when the largest residual force (or moment) is below tolerance times the
    *  largest applied one. */
   double tolerance = 1e-9;
@@ -25,7 +28,8 @@ struct StaticOptions {
 struct StaticSolution {
   RodState state;
   bool converged = false;
-  int iterations = 0;        ///< nonlinear iterations after the linear predictor
+  int iterations = 0;        ///< nonlinear iterations, all load steps together
+  int loadSteps = 1;
   /** Relative, as in StaticOptions::tolerance. A solve also counts as converged when a Newton
    *  step falls below the precision of the positions (1e-12 of the model's extent): for tiny
    *  loads that floor can lie above the tolerance. */
@@ -66,6 +70,10 @@ public:
   struct Factor;
 
 private:
+  /** Newton iterations on `out.state` under `loads` until converged or maxIterations; false
+   *  when cancelled. Moment work done is added to momentWork. */
+  bool equilibrate(std::span<const NodalLoad> loads, double tolerance, int maxIterations,
+                   const AnalysisProgress& progress, StaticSolution& out, double& momentWork, int& iterations) const;
   Eigen::VectorXd reduce(const Eigen::VectorXd& full) const;
   Eigen::VectorXd expand(const Eigen::VectorXd& reduced) const;
 
