@@ -39,10 +39,12 @@ struct StaticSolution {
 
 /** Nonlinear static equilibrium of a supported rod model under dead loads. A supported node is
  *  held in place; when it is attached to a junction body, the body is clamped (position and
- *  rotation). The rest stiffness is factorised once, so many load cases (probing) share it: each
- *  solve starts from the linear response and continues with Newton steps on the exact Hessian
- *  (modified Newton on the rest stiffness while that converges fast) with a backtracking line
- *  search on the total potential.
+ *  rotation). The rest stiffness is factorised once, so many load cases (probing) share it. The
+ *  load goes on in steps sized from the linear response; each step starts with modified Newton
+ *  on the rest stiffness and continues with Newton on the exact Hessian (reused for chord steps
+ *  while they converge fast), with a second-order correction against the stretch that
+ *  straight-line steps of turning edges cause, and a backtracking line search on the total
+ *  potential. Large deflections of slender rods still take tens of iterations per load step.
  *
  *  Keeps a reference to `model`, which must outlive it. solve() is const and may run from several
  *  threads at once. */
