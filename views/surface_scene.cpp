@@ -1,13 +1,14 @@
 #include "views/surface_scene.h"
 
-#include "core/mesh/loop_refine.h"
+#include "core/surface/limit_surface.h"
 
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
-#include <vtkPolyDataNormals.h>
 #include <vtkProperty.h>
 
 namespace cw::views {
@@ -56,13 +57,16 @@ void SurfaceScene::setMesh(const core::ControlMesh& control, int level) {
     wireframe_->VisibilityOff();
     return;
   }
-  vtkNew<vtkPolyDataNormals> normals;
-  normals->SetInputData(toPolyData(core::loopRefine(control, level)));
-  normals->SplittingOff();  // smooth shading across the whole limit surface
-  normals->ConsistencyOff();
-  normals->Update();
+  // The limit surface itself, with its exact normals (no normals filter needed).
+  const core::LimitTessellation t = core::LimitSurface(control).tessellate(level);
+  vtkSmartPointer<vtkPolyData> limit = toPolyData(core::ControlMesh{t.positions, t.triangles});
+  vtkNew<vtkDoubleArray> normals;
+  normals->SetNumberOfComponents(3);
+  normals->SetNumberOfTuples(t.normals.rows());
+  for (Eigen::Index v = 0; v < t.normals.rows(); ++v) normals->SetTuple3(v, t.normals(v, 0), t.normals(v, 1), t.normals(v, 2));
+  limit->GetPointData()->SetNormals(normals);
   vtkNew<vtkPolyDataMapper> surfaceMapper;
-  surfaceMapper->SetInputData(normals->GetOutput());
+  surfaceMapper->SetInputData(limit);
   surface_->SetMapper(surfaceMapper);
 
   vtkNew<vtkPolyDataMapper> wireMapper;
