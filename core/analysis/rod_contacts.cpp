@@ -187,13 +187,25 @@ std::vector<RodContact> findContacts(const RodNetworkInput& input, const Contact
   std::vector<RodContact> contacts;
   for (auto& [root, run] : groups) {
     if (options.skipJoined && joined(run)) continue;
-    std::sort(run.begin(), run.end(), [&](int x, int y) { return pairs[x].ta < pairs[y].ta; });
+    // Arc length along the run on the first curve, unwrapped when the run crosses the seam of a
+    // closed curve (otherwise the windows below would split it there).
+    const int ca = segs[pairs[run.front()].si].curve;
+    const double len = lengths[ca];
+    std::vector<double> along(pairs.size());
+    double lo = len, hi = 0.0;
+    for (int p : run) {
+      lo = std::min(lo, pairs[p].ta);
+      hi = std::max(hi, pairs[p].ta);
+    }
+    const bool wraps = input.curves[ca].closed && hi - lo > 0.5 * len;
+    for (int p : run) along[p] = wraps && pairs[p].ta < 0.5 * len ? pairs[p].ta + len : pairs[p].ta;
+    std::sort(run.begin(), run.end(), [&](int x, int y) { return along[x] < along[y]; });
     std::size_t i = 0;
     while (i < run.size()) {
-      const double start = pairs[run[i]].ta;
+      const double start = along[run[i]];
       int best = run[i];
       std::size_t j = i;
-      for (; j < run.size() && pairs[run[j]].ta < start + spacing; ++j)
+      for (; j < run.size() && along[run[j]] < start + spacing; ++j)
         if (pairs[run[j]].distance < pairs[best].distance) best = run[j];
       const Pair& p = pairs[best];
       contacts.push_back({{segs[p.si].curve, p.ta}, {segs[p.sj].curve, p.tb}, p.distance, 0.5 * (p.pa + p.pb)});

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <vector>
 
 namespace cw::test {
 
@@ -77,6 +78,52 @@ inline Polyline3 parallel(double radius, double latDeg, int points) {
 inline double parallelArc(const RodNetworkInput& in, int curve, double lonDeg) {
   return in.curveLength(curve) * lonDeg / 360.0;
 }
+
+/** The inset example of section 5.2: two hemispherical grids (parallels at +-12, 40, 65 and 80
+ *  degrees, eight meridians from the rim ring to the top ring, rigid junctions at every crossing)
+ *  on a sphere of radius 40 mm, joined only by one short meridian at longitude 0 that crosses
+ *  the 24-degree gap between the rims. */
+struct Hemispheres {
+  RodNetworkInput input;
+  double radius = 40.0;
+  int joining = -1;           ///< index of the joining curve
+  std::vector<int> upper, lower;  ///< curve indices of each half
+};
+
+inline Hemispheres twoHemispheres() {
+  Hemispheres h;
+  RodNetworkInput& in = h.input;
+  in.rodRadius = 0.5;
+  const double lats[] = {12.0, 40.0, 65.0, 80.0};
+  for (const double sign : {1.0, -1.0}) {
+    std::vector<int>& half = sign > 0 ? h.upper : h.lower;
+    const int first = static_cast<int>(in.curves.size());
+    for (double lat : lats) {
+      half.push_back(static_cast<int>(in.curves.size()));
+      in.curves.push_back(parallel(h.radius, sign * lat, 480));
+    }
+    for (int m = 0; m < 8; ++m) {
+      half.push_back(static_cast<int>(in.curves.size()));
+      in.curves.push_back(meridian(h.radius, 45.0 * m, sign * lats[0], sign * lats[3], 137));
+    }
+    for (int m = 0; m < 8; ++m)
+      for (int p = 0; p < 4; ++p) {
+        const int mc = first + 4 + m, pc = first + p;
+        const double tm = in.curveLength(mc) * (lats[p] - lats[0]) / (lats[3] - lats[0]);
+        in.junctions.push_back({{{mc, tm}, {pc, parallelArc(in, pc, 45.0 * m)}}});
+      }
+  }
+  h.joining = static_cast<int>(in.curves.size());
+  in.curves.push_back(meridian(h.radius, 0.0, -lats[0], lats[0], 49));
+  // The joining curve ends in the lon-0 rim junctions of both halves (meridian 0 of each half
+  // and its rim ring): upper rim junction is junction 0, lower rim junction is junction 32.
+  in.junctions[0].members.push_back({h.joining, in.curveLength(h.joining)});
+  in.junctions[32].members.push_back({h.joining, 0.0});
+  return h;
+}
+
+/** Longitude in degrees, in (-180, 180], of a point on the sphere about the origin. */
+inline double longitudeOf(const Eigen::Vector3d& x) { return std::atan2(x.y(), x.x()) * 180.0 / M_PI; }
 
 /** A mixed network for derivative checks: a helix, a tilted circle and a straight rod, joined by
  *  junctions with offsets (the sites are not at one point), a three-member junction and a
