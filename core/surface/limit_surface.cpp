@@ -7,8 +7,9 @@
 // second derivatives by more than 100% (the sign error in rotated sub-triangles, which Bfr
 // gives no way to repair because it does not say which sub-triangle a point falls in). Far
 // exposes the patch type and parameterisation of every sub-patch, so both can be repaired
-// here, and batched evaluation through PatchMap is also faster than Bfr's per-face Surface
-// objects (tests/benchmarks/limit_surface_bench.cpp keeps the speed comparison).
+// here. It is also faster: PatchMap lookup plus box-spline patches kept in Bezier form
+// (bezier_triangle.h) evaluate random points of the bunny about three times as fast as Bfr's
+// per-face Surface objects (tests/benchmarks/limit_surface_bench.cpp keeps the comparison).
 //
 // End caps. Adaptive refinement isolates each irregular vertex down to `isolationLevel`; the
 // last sub-triangle at the vertex needs an end-cap patch. B-spline end caps have exact
@@ -24,7 +25,8 @@
 // the control vertices), end-cap stencils are renormalised to sum to 1 (the B-spline end-cap
 // conversion matrix is not affine; renormalising costs nothing and keeps any end-cap type
 // translation invariant), and the second-derivative weights of box-spline patches have the
-// wrong sign in rotated sub-triangles.
+// wrong sign in rotated sub-triangles (repaired in patchWeights; evaluation in Bezier form
+// applies its own chain rule).
 #include "core/surface/limit_surface_impl.h"
 
 #include "core/mesh/mesh_validation.h"

@@ -99,7 +99,8 @@ struct LimitTessellation {
 };
 
 /** The Loop subdivision limit surface of a triangle control mesh (seed paper, sections 3.2 and
- *  3.5), evaluated exactly with OpenSubdiv in double precision. Points are SurfacePoints:
+ *  3.5), evaluated with OpenSubdiv in double precision: exactly, except within
+ *  2^-isolationLevel of irregular vertices (see Options). Points are SurfacePoints:
  *  a base triangle and barycentric (u, v). Boundaries follow OpenSubdiv's Loop boundary rule
  *  (boundary edges are creases; the boundary is the cubic B-spline of the boundary vertices).
  *
