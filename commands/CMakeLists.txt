@@ -7,6 +7,8 @@ add_library(curvework_commands STATIC
   document_library.cpp
   autosave.cpp
   live_solver.cpp
+  network_commands.cpp
+  document_network.cpp
 )
 set_target_properties(curvework_commands PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_commands PUBLIC curvework_core Qt6::Core Qt6::Gui)

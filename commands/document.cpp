@@ -2,9 +2,11 @@
 
 #include "commands/mesh_commands.h"
 #include "core/mesh/mesh_import.h"
+#include "core/surface/limit_surface.h"
 #include "core/util/atomic_file.h"
 
 #include <QFileInfo>
+#include <cmath>
 
 namespace cw::commands {
 
@@ -18,8 +20,14 @@ QString Document::displayName() const {
 
 QStringList Document::importMesh(const QString& path) {
   core::MeshImportResult r = core::importMesh(path.toStdString());  // throws: nothing changed
-  const std::string source = QFileInfo(path).fileName().toStdString();
-  undo_.push(new ImportMeshCommand(*this, project_.mesh, project_.meshSource, std::move(r.mesh), source));
+  SurfaceState before{project_.mesh, project_.meshSource, project_.network, project_.parameters};
+  SurfaceState after{std::move(r.mesh), QFileInfo(path).fileName().toStdString(), core::Network(0), project_.parameters};
+  // A new surface gets a rod radius in proportion to its size (a designer adjusts it later).
+  const double diagonal = (after.mesh.vertices.colwise().maxCoeff() - after.mesh.vertices.colwise().minCoeff()).norm();
+  after.parameters.rodRadius = defaultRodRadius(diagonal);
+  after.network = core::Network(after.mesh.faceCount());
+  after.network.setParameters(networkParametersFor(after.parameters.rodRadius, project_.network.parameters()));
+  undo_.push(new ImportMeshCommand(*this, std::move(before), std::move(after)));
   QStringList notes;
   for (const auto& m : r.notes.messages) notes << QString::fromStdString(m);
   return notes;
@@ -51,14 +59,43 @@ void Document::restoreFromRecovery(const QString& recoveryPath, const QString& o
   resetTo(std::move(p), originalPath, true);
 }
 
-void Document::replaceMesh(const core::ControlMesh& mesh, const std::string& source) {
-  project_.mesh = mesh;
-  project_.meshSource = source;
+void Document::replaceSurface(const SurfaceState& state) {
+  project_.mesh = state.mesh;
+  project_.meshSource = state.source;
+  project_.network = state.network;
+  project_.parameters = state.parameters;
+  surface_.reset();
   emit meshChanged();
+  emit parametersChanged();
+  emit networkChanged();
+}
+
+double Document::defaultRodRadius(double diagonal) {
+  if (!(diagonal > 0)) return core::ProjectParameters{}.rodRadius;
+  // 0.25% of the size, rounded to two significant digits so the field reads well.
+  const double r = 0.0025 * diagonal;
+  const double mag = std::pow(10.0, std::floor(std::log10(r)) - 1);
+  return std::round(r / mag) * mag;
+}
+
+std::shared_ptr<const core::LimitSurface> Document::surface() const {
+  if (!surface_ && !project_.mesh.empty()) surface_ = std::make_shared<const core::LimitSurface>(project_.mesh);
+  return surface_;
+}
+
+core::NetworkParameters Document::networkParametersFor(double rodRadius, core::NetworkParameters p) {
+  // The barrier's reach and the clearance at connections are multiples of the rod radius.
+  const double k = rodRadius / p.rodRadius;
+  p.rodRadius = rodRadius;
+  p.dMax *= k;
+  p.connectionClearance *= k;
+  return p;
 }
 
 void Document::replaceParameters(const core::ProjectParameters& parameters) {
   project_.parameters = parameters;
+  if (project_.network.parameters().rodRadius != parameters.rodRadius)
+    project_.network.setParameters(networkParametersFor(parameters.rodRadius, project_.network.parameters()));
   emit parametersChanged();
 }
 
@@ -71,6 +108,7 @@ void Document::setFilePath(const QString& path) {
 void Document::resetTo(core::Project project, const QString& path, bool dirty) {
   undo_.clear();
   project_ = std::move(project);
+  surface_.reset();
   dirtyWithoutUndo_ = dirty;
   setFilePath(path);
   emit documentReset();

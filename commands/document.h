@@ -4,8 +4,13 @@
 #include <QObject>
 #include <QString>
 #include <QUndoStack>
+#include <memory>
+
+namespace cw::core { class LimitSurface; }
 
 namespace cw::commands {
+
+struct SurfaceState;
 
 /** Owns everything a project holds and the undo stack that changes it. Views read it through
  *  const accessors and narrow signals; every change a user makes goes through a command.
@@ -18,6 +23,10 @@ public:
   const core::Project& project() const { return project_; }
   const core::ControlMesh& mesh() const { return project_.mesh; }
   const core::CurveLibrary& library() const { return project_.library; }
+  const core::Network& network() const { return project_.network; }
+  /** The Loop limit surface of the current mesh, built on first use; null without a mesh.
+   *  Shared, so a worker keeps using it safely after the mesh is replaced. */
+  std::shared_ptr<const core::LimitSurface> surface() const;
   QUndoStack* undoStack() { return &undo_; }
   QString filePath() const { return filePath_; }
   /** File name for the title bar: the file's name, or "Untitled". */
@@ -63,6 +72,19 @@ public:
   /** Writes one curve as SVG; not an edit. */
   void exportCurveSvg(int curve, const QString& path) const;
 
+  // Network edits (document_network.cpp). An action on the network (place, drag, connect, ...)
+  // changes it live (the solver runs) and then becomes one undo step holding the network
+  // before and after.
+  /** Live, not undoable: a solver snapshot or a change inside a running action. Validated
+   *  (face count must match the surface); emits networkChanged. */
+  void setNetworkLive(const core::Network& network);
+  /** Ends an action: pushes one undo step from `before` to the current network. No step is
+   *  pushed when nothing changed. */
+  void commitNetworkEdit(const core::Network& before, const QString& text);
+  /** The solver went on relaxing after the last committed action: make that action's "after"
+   *  the current network, if it is still the newest step (not undone). Returns whether it did. */
+  bool amendLastNetworkEdit();
+
   // File operations: not undoable; they reset or mark the undo stack's clean state.
   void newDocument();
   void open(const QString& path);
@@ -71,15 +93,24 @@ public:
   void restoreFromRecovery(const QString& recoveryPath, const QString& originalPath);
 
   // Mutators for commands only (called from redo()/undo()); each emits its narrow signal.
-  void replaceMesh(const core::ControlMesh& mesh, const std::string& source);
+  void replaceSurface(const SurfaceState& state);
+  void replaceNetwork(const core::Network& network);
   void replaceParameters(const core::ProjectParameters& parameters);
   void replaceLibraryCurve(int index, const core::LibraryCurve& curve);
   void insertLibraryCurves(int index, const std::vector<core::LibraryCurve>& curves);
   void removeLibraryCurves(int index, int count);
   void moveLibraryCurveTo(int from, int to);
 
+  /** The network parameters for a rod radius: the barrier reach and connection clearance keep
+   *  their ratio to the radius. */
+  static core::NetworkParameters networkParametersFor(double rodRadius, core::NetworkParameters current);
+  /** The rod radius a newly imported surface of this bounding-box diagonal starts with. */
+  static double defaultRodRadius(double diagonal);
+
 signals:
   void meshChanged();
+  /** The network changed (an edit, undo/redo, or a live solver step). */
+  void networkChanged();
   void parametersChanged();
   /** One library curve's content changed (points, flags, name); the list is the same. */
   void libraryChanged(int curveIndex);
@@ -96,6 +127,7 @@ private:
   void resetTo(core::Project project, const QString& path, bool dirty);
 
   core::Project project_;
+  mutable std::shared_ptr<const core::LimitSurface> surface_;  ///< cache; reset with the mesh
   QUndoStack undo_;
   QString filePath_;
   bool dirtyWithoutUndo_ = false;  ///< set by restore-from-recovery: changes that are not on the stack

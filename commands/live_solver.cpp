@@ -8,6 +8,10 @@
 #include <chrono>
 
 namespace cw::commands {
+namespace {
+constexpr std::size_t kSettleWindow = 30;
+constexpr double kSettleTolerance = 1e-9;
+}  // namespace
 
 LiveSolver::LiveSolver(QObject* parent) : QObject(parent) {}
 
@@ -92,6 +96,7 @@ void LiveSolver::run(std::shared_ptr<const core::LimitSurface> surface, core::Ne
   auto solver = std::make_unique<core::NetworkSolver>(embedding, network, active, settings);
   int iteration = 0;
   std::deque<Clock::time_point> recent;  // end times of the last steps, for a live rate
+  std::deque<double> energies;           // energies of the last steps, to see it has settled
   bool converged = false;
   for (;;) {
     std::optional<std::vector<core::Pull>> pulls;
@@ -122,8 +127,17 @@ void LiveSolver::run(std::shared_ptr<const core::LimitSurface> surface, core::Ne
         QMetaObject::invokeMethod(this, [this, why] { emit editFailed(why); }, Qt::QueuedConnection);
       }
     }
+    if (pulls || !edits.empty()) energies.clear();  // a changed problem: watch it anew
     core::StepReport report = solver->step();
     converged = report.status == core::StepReport::Status::Converged;
+    // The gradient test alone may never pass in floating point (barrier and surface noise
+    // near 1e-5): treat a solve whose energy has stopped falling as settled too, so an idle
+    // design costs no CPU.
+    energies.push_back(report.energy);
+    if (energies.size() > kSettleWindow) energies.pop_front();
+    if (!converged && energies.size() == kSettleWindow &&
+        energies.front() - energies.back() <= kSettleTolerance * (1.0 + std::abs(energies.back())))
+      converged = true;
     if (report.status == core::StepReport::Status::Rejected) {
       // A rejected step leaves the state unchanged; with no edit pending it would repeat
       // forever, so wait for one as when converged.

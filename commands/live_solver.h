@@ -33,7 +33,8 @@ struct SolverSnapshot {
  *  The worker owns a copy of the network; the GUI reads snapshots (latestSnapshot(), signalled
  *  by `stepped`, at most one pending notification so a slow GUI is never flooded) and hands
  *  edits over through a small thread-safe queue: pulls while dragging, or any change to the
- *  network, applied between two steps. When converged the worker sleeps until an edit arrives.
+ *  network, applied between two steps. When converged (gradient below tolerance, or the energy
+ *  no longer falling over the last steps) the worker sleeps until an edit arrives.
  *  stop() returns only after the worker has finished its current step, so the network it last
  *  published is consistent. */
 class LiveSolver : public QObject {

@@ -4,14 +4,12 @@
 
 namespace cw::commands {
 
-ImportMeshCommand::ImportMeshCommand(Document& doc, core::ControlMesh before, std::string beforeSource,
-                                     core::ControlMesh after, std::string afterSource)
-    : QUndoCommand(QObject::tr("Import Mesh %1").arg(QString::fromStdString(afterSource))),
-      doc_(doc), before_(std::move(before)), after_(std::move(after)),
-      beforeSource_(std::move(beforeSource)), afterSource_(std::move(afterSource)) {}
+ImportMeshCommand::ImportMeshCommand(Document& doc, SurfaceState before, SurfaceState after)
+    : QUndoCommand(QObject::tr("Import Mesh %1").arg(QString::fromStdString(after.source))),
+      doc_(doc), before_(std::move(before)), after_(std::move(after)) {}
 
-void ImportMeshCommand::redo() { doc_.replaceMesh(after_, afterSource_); }
-void ImportMeshCommand::undo() { doc_.replaceMesh(before_, beforeSource_); }
+void ImportMeshCommand::redo() { doc_.replaceSurface(after_); }
+void ImportMeshCommand::undo() { doc_.replaceSurface(before_); }
 
 SetParametersCommand::SetParametersCommand(Document& doc, core::ProjectParameters before,
                                            core::ProjectParameters after)

@@ -9,18 +9,25 @@ namespace cw::commands {
 
 class Document;
 
-/** Replaces the control mesh; keeps both meshes so undo never re-reads a file. */
+/** What replacing the surface replaces: the mesh, where it came from, and the network on it
+ *  (curves live in the old mesh's triangles, so a new mesh starts with an empty network). */
+struct SurfaceState {
+  core::ControlMesh mesh;
+  std::string source;
+  core::Network network{0};
+  core::ProjectParameters parameters;  ///< the rod radius follows the surface's size
+};
+
+/** Replaces the control mesh; keeps both states so undo never re-reads a file. */
 class ImportMeshCommand : public QUndoCommand {
 public:
-  ImportMeshCommand(Document& doc, core::ControlMesh before, std::string beforeSource,
-                    core::ControlMesh after, std::string afterSource);
+  ImportMeshCommand(Document& doc, SurfaceState before, SurfaceState after);
   void redo() override;
   void undo() override;
 
 private:
   Document& doc_;
-  core::ControlMesh before_, after_;
-  std::string beforeSource_, afterSource_;
+  SurfaceState before_, after_;
 };
 
 /** Changes project parameters (rod radius, model size, display level). */

@@ -35,6 +35,7 @@ add_library(curvework_core STATIC
   solver/collision.cpp
   solver/network_energy.cpp
   solver/newton_solver.cpp
+  solver/network_queries.cpp
   solver/network_json.cpp
   project/project.cpp
   project/info_report.cpp

@@ -2,5 +2,8 @@
 add_library(curvework_plugins STATIC
   mode_registry.cpp
   inspect/inspect_mode.cpp
+  manual/manual_mode.cpp
+  manual/manual_panel.cpp
 )
-target_link_libraries(curvework_plugins PUBLIC curvework_core curvework_commands Qt6::Core)
+set_target_properties(curvework_plugins PROPERTIES AUTOMOC ON)
+target_link_libraries(curvework_plugins PUBLIC curvework_core curvework_commands Qt6::Widgets)

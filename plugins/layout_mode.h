@@ -2,14 +2,16 @@
 #include "core/surface/surface_point.h"
 
 #include <Eigen/Core>
+#include <QPoint>
 #include <QString>
 #include <Qt>
 #include <functional>
 #include <optional>
+#include <vector>
 
 class QWidget;
 
-namespace cw::commands { class Document; }
+namespace cw::commands { class Document; class LiveSolver; }
 
 namespace cw::plugins {
 
@@ -18,17 +20,30 @@ namespace cw::plugins {
 struct ViewEvent {
   bool hit = false;                        ///< the pointer is over the surface
   Eigen::Vector3d position{0, 0, 0};       ///< picked world point when hit
-  std::optional<core::SurfacePoint> surfacePoint;  ///< filled once limit-surface picking exists
+  std::optional<core::SurfacePoint> surfacePoint;  ///< the limit-surface point under the pointer
+  int curve = -1;                          ///< the network curve under the pointer, or -1
+  Eigen::Vector3d curvePosition{0, 0, 0};  ///< picked point on that curve
+  Eigen::Vector3d viewDirection{0, 0, -1}; ///< from the eye into the scene, for orienting on screen
+  QPoint screenPos;                        ///< pointer position in the view, pixels
   Qt::MouseButton button = Qt::NoButton;
   Qt::MouseButtons buttons;
   Qt::KeyboardModifiers modifiers;
 };
 
+/** What a mode wants the 3D view to emphasise on the network. */
+struct NetworkHighlight {
+  std::optional<int> selected;
+  std::vector<int> active;                 ///< curves the solver moves
+  std::optional<Eigen::Vector3d> marker;   ///< a pending pick
+};
+
 /** Services a mode may use while active. */
 struct ModeContext {
   commands::Document* document = nullptr;
+  commands::LiveSolver* solver = nullptr;          ///< the worker that relaxes the network
   std::function<void(const QString&)> showStatus;  ///< a line in the status bar
   std::function<void()> requestRedraw;
+  std::function<void(const NetworkHighlight&)> setHighlight;
 };
 
 /** An interactive layout mode (manual, packing, sketching, slicing, ...). Exclusive: one is
@@ -49,6 +64,9 @@ public:
   virtual bool key(int /*qtKey*/, Qt::KeyboardModifiers) { return false; }
   /** Its properties panel, owned by the mode; may be null. */
   virtual QWidget* panel() { return nullptr; }
+  /** Finish whatever runs in the background (the solver) and fold its result into the last
+   *  undo step; called before undo, redo, save and mode changes. */
+  virtual void settle() {}
 };
 
 }  // namespace cw::plugins

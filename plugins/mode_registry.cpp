@@ -1,12 +1,14 @@
 #include "plugins/mode_registry.h"
 
 #include "plugins/inspect/inspect_mode.h"
+#include "plugins/manual/manual_mode.h"
 
 namespace cw::plugins {
 
 std::vector<ModeRegistry::Factory> ModeRegistry::builtInFactories() {
   return {
       [] { return std::make_unique<InspectMode>(); },
+      [] { return std::make_unique<ManualMode>(); },
   };
 }
 

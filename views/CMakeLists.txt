@@ -2,6 +2,7 @@
 # kept out of public headers, so app/ never sees it.
 add_library(curvework_views STATIC
   surface_scene.cpp
+  network_display.cpp
   surface_view.cpp
   offscreen_render.cpp
   properties_panel.cpp

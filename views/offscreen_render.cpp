@@ -16,7 +16,8 @@ bool displayAvailable() {
   return display != nullptr && *display != '\0';
 }
 
-void renderToPng(const core::ControlMesh& mesh, const RenderOptions& options, const std::string& path) {
+void renderToPng(const core::ControlMesh& mesh, const RenderOptions& options, const std::string& path,
+                 const NetworkDisplay& network) {
   if (!displayAvailable())
     throw core::InputError("rendering needs an X display (VTK renders through GLX); run under "
                            "'xvfb-run -a curvework-cli render ...'");
@@ -29,6 +30,7 @@ void renderToPng(const core::ControlMesh& mesh, const RenderOptions& options, co
   SurfaceScene scene;
   scene.setMesh(mesh, options.subdivisionLevel);
   scene.setControlMeshVisible(options.showControlMesh);
+  scene.setNetwork(network);
   scene.resetCamera();
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);

@@ -1,5 +1,6 @@
 #pragma once
 #include "core/mesh/control_mesh.h"
+#include "views/network_display.h"
 
 #include <string>
 
@@ -17,6 +18,7 @@ bool displayAvailable();
 
 /** Renders the surface as the 3D view shows it into a PNG, without opening a window.
  *  Throws core::InputError when there is no display or the file cannot be written. */
-void renderToPng(const core::ControlMesh& mesh, const RenderOptions& options, const std::string& path);
+void renderToPng(const core::ControlMesh& mesh, const RenderOptions& options, const std::string& path,
+                 const NetworkDisplay& network = {});
 
 }  // namespace cw::views

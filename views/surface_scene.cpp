@@ -2,7 +2,13 @@
 
 #include "core/surface/limit_surface.h"
 
+#include <vtkAppendPolyData.h>
 #include <vtkCamera.h>
+#include <vtkCubeSource.h>
+#include <vtkGlyph3D.h>
+#include <vtkPolyLine.h>
+#include <vtkSphereSource.h>
+#include <vtkTubeFilter.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkPointData.h>
@@ -48,6 +54,104 @@ SurfaceScene::SurfaceScene() {
   wireframe_->PickableOff();
   renderer_->AddActor(surface_);
   renderer_->AddActor(wireframe_);
+  connections_->GetProperty()->SetColor(0.95, 0.85, 0.20);
+  pins_->GetProperty()->SetColor(0.85, 0.20, 0.85);
+  marker_->GetProperty()->SetColor(0.20, 0.90, 0.40);
+  for (vtkActor* a : {connections_.Get(), pins_.Get(), marker_.Get()}) {
+    a->PickableOff();
+    a->VisibilityOff();
+    renderer_->AddActor(a);
+  }
+}
+
+namespace {
+
+const double* stateColour(CurveState s) {
+  static const double idle[3] = {0.55, 0.16, 0.12}, active[3] = {0.15, 0.45, 0.85},
+                      selected[3] = {1.00, 0.55, 0.10}, locked[3] = {0.45, 0.45, 0.48};
+  switch (s) {
+    case CurveState::Active: return active;
+    case CurveState::Selected: return selected;
+    case CurveState::Locked: return locked;
+    default: return idle;
+  }
+}
+
+vtkSmartPointer<vtkPolyData> glyphs(const std::vector<Eigen::Vector3d>& at, vtkPolyDataAlgorithm* shape) {
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  for (const auto& p : at) pts->InsertNextPoint(p.x(), p.y(), p.z());
+  auto centres = vtkSmartPointer<vtkPolyData>::New();
+  centres->SetPoints(pts);
+  vtkNew<vtkGlyph3D> g;
+  g->SetInputData(centres);
+  g->SetSourceConnection(shape->GetOutputPort());
+  g->ScalingOff();
+  g->Update();
+  return g->GetOutput();
+}
+
+void showGlyphs(vtkActor* actor, const std::vector<Eigen::Vector3d>& at, vtkPolyDataAlgorithm* shape) {
+  actor->SetVisibility(!at.empty());
+  if (at.empty()) return;
+  vtkNew<vtkPolyDataMapper> m;
+  m->SetInputData(glyphs(at, shape));
+  actor->SetMapper(m);
+}
+
+}  // namespace
+
+void SurfaceScene::setNetwork(const NetworkDisplay& network) {
+  for (auto& a : curveActors_) renderer_->RemoveActor(a);
+  curveActors_.clear();
+  for (const auto& curve : network.curves) {
+    const auto n = static_cast<vtkIdType>(curve.points.size());
+    auto pts = vtkSmartPointer<vtkPoints>::New();
+    pts->SetDataTypeToDouble();
+    for (const auto& p : curve.points) pts->InsertNextPoint(p.x(), p.y(), p.z());
+    vtkNew<vtkPolyLine> line;
+    line->GetPointIds()->SetNumberOfIds(curve.closed ? n + 1 : n);
+    for (vtkIdType i = 0; i < n; ++i) line->GetPointIds()->SetId(i, i);
+    if (curve.closed) line->GetPointIds()->SetId(n, 0);
+    vtkNew<vtkCellArray> cells;
+    cells->InsertNextCell(line);
+    vtkNew<vtkPolyData> poly;
+    poly->SetPoints(pts);
+    poly->SetLines(cells);
+    vtkNew<vtkTubeFilter> tube;
+    tube->SetInputData(poly);
+    tube->SetRadius(network.radius);
+    tube->SetNumberOfSides(10);
+    tube->CappingOn();
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputConnection(tube->GetOutputPort());
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    const double* rgb = stateColour(curve.state);
+    actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+    actor->GetProperty()->SetSpecular(0.4);
+    renderer_->AddActor(actor);
+    curveActors_.push_back(actor);
+  }
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetRadius(network.radius * 2.2);
+  sphere->SetThetaResolution(12);
+  sphere->SetPhiResolution(8);
+  showGlyphs(connections_, network.connections, sphere);
+  vtkNew<vtkCubeSource> cube;
+  cube->SetXLength(network.radius * 3.5);
+  cube->SetYLength(network.radius * 3.5);
+  cube->SetZLength(network.radius * 3.5);
+  showGlyphs(pins_, network.pins, cube);
+  vtkNew<vtkSphereSource> big;
+  big->SetRadius(network.radius * 3.0);
+  showGlyphs(marker_, network.marker ? std::vector<Eigen::Vector3d>{*network.marker} : std::vector<Eigen::Vector3d>{},
+             big);
+}
+
+int SurfaceScene::curveOfActor(vtkProp* actor) const {
+  for (std::size_t i = 0; i < curveActors_.size(); ++i)
+    if (curveActors_[i].Get() == actor) return static_cast<int>(i);
+  return -1;
 }
 
 void SurfaceScene::setMesh(const core::ControlMesh& control, int level) {

@@ -1,10 +1,13 @@
 #pragma once
 // Internal to views/: VTK types appear here, so app/ never includes this header.
 #include "core/mesh/control_mesh.h"
+#include "views/network_display.h"
 
 #include <vtkActor.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vector>
 
 namespace cw::views {
 
@@ -25,11 +28,22 @@ public:
   /** Frames the surface from a fixed three-quarter direction. */
   void resetCamera();
 
+  /** Replaces the drawn curve network: one tube actor per curve (so a pick names the curve),
+   *  spheres at connections, cubes at pins. */
+  void setNetwork(const NetworkDisplay& network);
+  /** The curve whose actor this is, or -1. */
+  int curveOfActor(vtkProp* actor) const;
+  const std::vector<vtkSmartPointer<vtkActor>>& curveActors() const { return curveActors_; }
+
 private:
   vtkNew<vtkRenderer> renderer_;
   vtkNew<vtkActor> surface_;
   vtkNew<vtkActor> wireframe_;
   bool hasSurface_ = false;
+  std::vector<vtkSmartPointer<vtkActor>> curveActors_;
+  vtkNew<vtkActor> connections_;
+  vtkNew<vtkActor> pins_;
+  vtkNew<vtkActor> marker_;
 };
 
 }  // namespace cw::views

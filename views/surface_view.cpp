@@ -8,6 +8,7 @@
 #include <QOpenGLExtraFunctions>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
+#include <cmath>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellPicker.h>
@@ -26,7 +27,9 @@ struct SurfaceView::Internals {
   vtkNew<vtkGenericRenderWindowInteractor> interactor;
   vtkNew<vtkInteractorStyleTrackballCamera> style;
   vtkNew<vtkCellPicker> picker;
+  vtkNew<vtkCellPicker> curvePicker;
   PointerHandler handler;
+  KeyHandler keyHandler;
   bool pointerCaptured = false;  ///< a press went to the handler: its moves and release follow
   bool glReady = false;
 };
@@ -98,6 +101,8 @@ SurfaceView::SurfaceView(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_
   d_->interactor->Initialize();
 
   d_->picker->SetTolerance(0.0005);
+  d_->curvePicker->SetTolerance(0.004);  // tubes are thin: a few pixels of slack
+  d_->curvePicker->PickFromListOn();
   d_->picker->PickFromListOn();
   d_->picker->AddPickList(d_->scene.surfaceActor());
   d_->scene.resetCamera();
@@ -160,6 +165,36 @@ void SurfaceView::setMesh(const core::ControlMesh& control, int subdivisionLevel
   update();
 }
 
+void SurfaceView::setNetwork(const NetworkDisplay& network) {
+  d_->scene.setNetwork(network);
+  d_->curvePicker->InitializePickList();
+  for (const auto& a : d_->scene.curveActors()) d_->curvePicker->AddPickList(a);
+  update();
+}
+
+int SurfaceView::pickCurve(const QPoint& widgetPos, Eigen::Vector3d* position) const {
+  if (d_->scene.curveActors().empty()) return -1;
+  const double dpr = devicePixelRatioF();
+  if (!d_->curvePicker->Pick(widgetPos.x() * dpr, (height() - widgetPos.y() - 1) * dpr, 0, d_->scene.renderer()))
+    return -1;
+  const int curve = d_->scene.curveOfActor(d_->curvePicker->GetActor());
+  if (curve >= 0 && position) {
+    double p[3];
+    d_->curvePicker->GetPickPosition(p);
+    *position = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  return curve;
+}
+
+QPoint SurfaceView::project(const Eigen::Vector3d& world) const {
+  vtkRenderer* r = d_->scene.renderer();
+  r->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
+  r->WorldToDisplay();
+  double* dp = r->GetDisplayPoint();
+  const double dpr = devicePixelRatioF();
+  return QPoint(static_cast<int>(std::lround(dp[0] / dpr)), static_cast<int>(std::lround(height() - 1 - dp[1] / dpr)));
+}
+
 void SurfaceView::setControlMeshVisible(bool visible) {
   d_->scene.setControlMeshVisible(visible);
   update();
@@ -187,6 +222,8 @@ QImage SurfaceView::grabView() { return grabFramebuffer(); }
 
 void SurfaceView::setPointerHandler(PointerHandler handler) { d_->handler = std::move(handler); }
 
+void SurfaceView::setKeyHandler(KeyHandler handler) { d_->keyHandler = std::move(handler); }
+
 bool SurfaceView::pickSurface(const QPoint& widgetPos, Eigen::Vector3d* position) const {
   if (!d_->scene.hasSurface()) return false;
   const double dpr = devicePixelRatioF();
@@ -210,6 +247,12 @@ bool SurfaceView::offerToHandler(PointerEvent::Kind kind, QMouseEvent* e) {
   ev.modifiers = e->modifiers();
   ev.widgetPos = e->position().toPoint();
   ev.hit = pickSurface(ev.widgetPos, &ev.position);
+  ev.curve = pickCurve(ev.widgetPos, &ev.curvePosition);
+  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
+  double fp[3], pos[3];
+  cam->GetFocalPoint(fp);
+  cam->GetPosition(pos);
+  ev.viewDirection = (Eigen::Vector3d(fp[0], fp[1], fp[2]) - Eigen::Vector3d(pos[0], pos[1], pos[2])).normalized();
   const bool consumed = d_->handler(ev);
   if (kind == PointerEvent::Kind::Press) d_->pointerCaptured = consumed;
   if (kind == PointerEvent::Kind::Release) {
@@ -270,6 +313,7 @@ void SurfaceView::wheelEvent(QWheelEvent* e) {
 }
 
 void SurfaceView::keyPressEvent(QKeyEvent* e) {
+  if (d_->keyHandler && d_->keyHandler(e->key(), e->modifiers())) return;
   const QByteArray text = e->text().toLatin1();
   const char ascii = text.isEmpty() ? 0 : text[0];
   d_->interactor->SetKeyEventInformation((e->modifiers() & Qt::ControlModifier) ? 1 : 0,

@@ -1,5 +1,6 @@
 #pragma once
 #include "core/mesh/control_mesh.h"
+#include "views/network_display.h"
 
 #include <Eigen/Core>
 #include <QOpenGLWidget>
@@ -18,6 +19,9 @@ struct PointerEvent {
   QPoint widgetPos;
   bool hit = false;             ///< the cursor is over the surface
   Eigen::Vector3d position{0, 0, 0};  ///< picked world point when hit
+  Eigen::Vector3d viewDirection{0, 0, -1};  ///< from the eye into the scene
+  int curve = -1;               ///< the network curve under the cursor, if any
+  Eigen::Vector3d curvePosition{0, 0, 0};  ///< picked point on that curve's tube
 };
 
 /** The central 3D view. A QOpenGLWidget that drives a VTK render window in Qt 6's own GL
@@ -35,6 +39,8 @@ public:
   static void useVtkSurfaceFormat();
 
   void setMesh(const core::ControlMesh& control, int subdivisionLevel);
+  /** Draws the curve network on the surface (replaces the previous one). */
+  void setNetwork(const NetworkDisplay& network);
   void setControlMeshVisible(bool visible);
   bool controlMeshVisible() const;
   void resetCamera();
@@ -47,9 +53,16 @@ public:
   /** Returns true when the handler consumed the event (the camera then ignores it). */
   using PointerHandler = std::function<bool(const PointerEvent&)>;
   void setPointerHandler(PointerHandler handler);
+  /** Keys go to this handler first (the active mode); true means consumed. */
+  using KeyHandler = std::function<bool(int key, Qt::KeyboardModifiers modifiers)>;
+  void setKeyHandler(KeyHandler handler);
 
   /** Picks the surface under a widget position. */
   bool pickSurface(const QPoint& widgetPos, Eigen::Vector3d* position) const;
+  /** Picks a network curve's tube under a widget position: its index, or -1. */
+  int pickCurve(const QPoint& widgetPos, Eigen::Vector3d* position) const;
+  /** Where a world point appears in the widget (for tests that click on things). */
+  QPoint project(const Eigen::Vector3d& world) const;
 
 signals:
   void cameraChanged();

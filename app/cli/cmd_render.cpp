@@ -1,6 +1,7 @@
 #include "app/cli/cli_commands.h"
 #include "app/cli/cli_support.h"
 #include "app/cli/load_surface.h"
+#include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
 #include "views/offscreen_render.h"
 
@@ -28,7 +29,12 @@ int runRender(const QStringList& args) {
     o.height = m.captured(2).toInt();
     o.subdivisionLevel = s.parameters.displaySubdivisionLevel;
     o.showControlMesh = parser.isSet(control);
-    views::renderToPng(s.mesh, o, parser.value(out).toStdString());
+    views::NetworkDisplay network;
+    if (s.network.curveCount() > 0) {
+      const core::LimitSurface surface(s.mesh);
+      network = views::makeNetworkDisplay(s.network, surface, {}, s.network.parameters().rodRadius);
+    }
+    views::renderToPng(s.mesh, o, parser.value(out).toStdString(), network);
     return 0;
   } catch (const core::InputError& e) {
     return fail("render", e.what());

@@ -10,14 +10,17 @@ namespace cw::app::cli {
 struct LoadedSurface {
   core::ControlMesh mesh;
   core::ProjectParameters parameters;
+  core::Network network{0};  ///< empty for a mesh file
 };
 
 inline LoadedSurface loadSurface(const std::string& path) {
   if (std::filesystem::path(path).extension() == ".cwk") {
     core::Project p = core::loadProject(path);
-    return {std::move(p.mesh), p.parameters};
+    return {std::move(p.mesh), p.parameters, std::move(p.network)};
   }
-  return {core::importMesh(path).mesh, {}};
+  core::ControlMesh mesh = core::importMesh(path).mesh;
+  const int faces = mesh.faceCount();
+  return {std::move(mesh), {}, core::Network(faces)};
 }
 
 }  // namespace cw::app::cli

@@ -2,12 +2,16 @@
 
 #include "app/gui/library_wiring.h"
 
+#include "app/gui/network_wiring.h"
 #include "commands/autosave.h"
+#include "commands/live_solver.h"
 #include "commands/document.h"
 #include "core/mesh/mesh_import.h"
 #include "core/mesh/mesh_topology.h"
+#include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
 #include "views/curve_library_dock.h"
+#include "views/plot_widget.h"
 #include "views/properties_panel.h"
 #include "views/surface_view.h"
 
@@ -73,11 +77,16 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
   connect(autosave_, &commands::Autosave::autosaveFailed, this,
           [this](const QString& why) { statusBar()->showMessage(tr("Autosave failed: %1").arg(why), 8000); });
 
+  solver_ = new commands::LiveSolver(this);
+  solverStatus_ = new QLabel(this);
+  solverStatus_->setObjectName("solverStatus");
+  meshStatus_ = new QLabel(this);
   buildActions();
   buildDocks();
+  networkWiring_ = new NetworkWiring(*document_, *solver_, *view_, *energyPlot_, *solverStatus_, this);
   buildModeToolbar();
   wireDocument();
-  meshStatus_ = new QLabel(this);
+  statusBar()->addPermanentWidget(solverStatus_);
   statusBar()->addPermanentWidget(meshStatus_);
   refreshMesh();
   refreshTitle();
@@ -87,6 +96,25 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
 
 MainWindow::~MainWindow() {
   if (modes_.active()) modes_.active()->deactivate();
+  solver_->stop();
+}
+
+void MainWindow::settleMode() {
+  if (modes_.active()) modes_.active()->settle();
+}
+
+bool MainWindow::activateMode(const QString& id) {
+  settleMode();
+  if (!modes_.activate(id, modeContext_)) return false;
+  for (QAction* a : modeActions_->actions())
+    if (a->data().toString() == id) a->setChecked(true);
+  QWidget* panel = modes_.active()->panel();
+  if (modeDock_->widget() != panel) {
+    if (QWidget* old = modeDock_->widget()) old->setParent(nullptr);  // the mode owns its panel
+    modeDock_->setWidget(panel ? panel : new QLabel(tr("This mode has no settings.")));
+  }
+  modeDock_->setWindowTitle(modes_.active()->name());
+  return true;
 }
 
 void MainWindow::buildActions() {
@@ -104,13 +132,7 @@ void MainWindow::buildActions() {
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
   refreshRecentMenu();
 
-  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-  QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
-  undo->setShortcut(QKeySequence::Undo);
-  QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
-  redo->setShortcuts({QKeySequence::Redo, QKeySequence(tr("Ctrl+Y"))});
-  edit->addAction(undo);
-  edit->addAction(redo);
+  buildEditActions(menuBar()->addMenu(tr("&Edit")));
 
   viewMenu_ = menuBar()->addMenu(tr("&View"));
   showControlMesh_ = viewMenu_->addAction(tr("Show &Control Mesh"));
@@ -120,6 +142,27 @@ void MainWindow::buildActions() {
   viewMenu_->addAction(tr("&Reset Camera"), QKeySequence(tr("Ctrl+R")), view_, &views::SurfaceView::resetCamera);
   viewMenu_->addAction(tr("Save &Screenshot..."), QKeySequence(tr("Ctrl+Shift+P")), this, &MainWindow::onScreenshot);
   viewMenu_->addSeparator();
+}
+
+void MainWindow::buildEditActions(QMenu* edit) {
+  // Our own actions rather than QUndoStack's: the running solver must settle into the last
+  // step before that step is undone.
+  QUndoStack* stack = document_->undoStack();
+  QAction* undo = edit->addAction(tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = edit->addAction(tr("&Redo"));
+  redo->setShortcuts({QKeySequence::Redo, QKeySequence(tr("Ctrl+Y"))});
+  connect(undo, &QAction::triggered, this, [this, stack] { settleMode(); stack->undo(); });
+  connect(redo, &QAction::triggered, this, [this, stack] { settleMode(); stack->redo(); });
+  auto refresh = [this, undo, redo, stack] {
+    undo->setEnabled(stack->canUndo());
+    redo->setEnabled(stack->canRedo());
+    undo->setText(stack->canUndo() ? tr("&Undo %1").arg(stack->undoText()) : tr("&Undo"));
+    redo->setText(stack->canRedo() ? tr("&Redo %1").arg(stack->redoText()) : tr("&Redo"));
+  };
+  connect(stack, &QUndoStack::indexChanged, this, refresh);
+  connect(stack, &QUndoStack::cleanChanged, this, refresh);
+  refresh();
 }
 
 void MainWindow::buildDocks() {
@@ -144,7 +187,12 @@ void MainWindow::buildDocks() {
                                    placeholder(tr("Structural analysis results appear here.")),
                                    Qt::RightDockWidgetArea);
   QDockWidget* history = makeDock(this, tr("Undo History"), "undoHistoryDock", undoView_, Qt::LeftDockWidgetArea);
-  for (QDockWidget* d : {library, history, props, analysis}) viewMenu_->addAction(d->toggleViewAction());
+  energyPlot_ = new views::PlotWidget(this);
+  energyPlot_->setObjectName("energyPlot");
+  QDockWidget* energy = makeDock(this, tr("Solver Energy"), "energyDock", energyPlot_, Qt::RightDockWidgetArea);
+  modeDock_ = makeDock(this, tr("Mode"), "modeDock", new QLabel(tr("This mode has no settings.")), Qt::RightDockWidgetArea);
+  tabifyDockWidget(props, modeDock_);
+  for (QDockWidget* d : {library, history, props, modeDock_, energy, analysis}) viewMenu_->addAction(d->toggleViewAction());
 }
 
 void MainWindow::buildModeToolbar() {
@@ -155,27 +203,35 @@ void MainWindow::buildModeToolbar() {
   modeContext_.document = document_.get();
   modeContext_.showStatus = [this](const QString& s) { statusBar()->showMessage(s, 10000); };
   modeContext_.requestRedraw = [this] { view_->update(); };
+  modeContext_.solver = solver_;
+  modeContext_.setHighlight = [this](const plugins::NetworkHighlight& h) { networkWiring_->setHighlight(h); };
   for (const auto& mode : modes_.modes()) {
     QAction* a = bar->addAction(QIcon::fromTheme(mode->iconName()), mode->name());
     a->setToolTip(mode->toolTip());
     a->setCheckable(true);
     a->setData(mode->id());
     modeActions_->addAction(a);
-    connect(a, &QAction::triggered, this, [this, id = mode->id()] { modes_.activate(id, modeContext_); });
+    connect(a, &QAction::triggered, this, [this, id = mode->id()] { activateMode(id); });
   }
-  if (!modes_.modes().empty()) {
-    modeActions_->actions().first()->setChecked(true);
-    modes_.activate(modes_.modes().front()->id(), modeContext_);
-  }
+  if (!modes_.modes().empty()) activateMode(modes_.modes().front()->id());
+  view_->setKeyHandler([this](int key, Qt::KeyboardModifiers mods) {
+    return modes_.active() && modes_.active()->key(key, mods);
+  });
   view_->setPointerHandler([this](const views::PointerEvent& e) {
     plugins::LayoutMode* mode = modes_.active();
     if (!mode) return false;
     plugins::ViewEvent ev;
     ev.hit = e.hit;
+    if (e.hit && e.kind != views::PointerEvent::Kind::Move)
+      if (auto surface = document_->surface()) ev.surfacePoint = surface->closestPoint(e.position).point;
     ev.position = e.position;
     ev.button = e.button;
     ev.buttons = e.buttons;
     ev.modifiers = e.modifiers;
+    ev.screenPos = e.widgetPos;
+    ev.viewDirection = e.viewDirection;
+    ev.curve = e.curve;
+    ev.curvePosition = e.curvePosition;
     switch (e.kind) {
       case views::PointerEvent::Kind::Press: return mode->press(ev);
       case views::PointerEvent::Kind::Move: return e.buttons != Qt::NoButton && mode->drag(ev);
@@ -262,6 +318,7 @@ bool MainWindow::importMeshPath(const QString& path, QString* error) {
 }
 
 bool MainWindow::savePath(const QString& path, QString* error) {
+  settleMode();  // save the settled network, not a snapshot of a running solve
   try {
     document_->save(path);
     autosave_->discard();  // the saved file now holds everything the recovery file did
@@ -321,6 +378,7 @@ bool MainWindow::maybeSave() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  settleMode();
   if (!maybeSave()) {
     event->ignore();
     return;

@@ -5,15 +5,18 @@
 #include <memory>
 
 class QAction;
+class QDockWidget;
 class QActionGroup;
 class QLabel;
 class QMenu;
 class QUndoView;
 
-namespace cw::commands { class Autosave; class Document; }
-namespace cw::views { class PropertiesPanel; class SurfaceView; }
+namespace cw::commands { class Autosave; class Document; class LiveSolver; }
+namespace cw::views { class PlotWidget; class PropertiesPanel; class SurfaceView; }
 
 namespace cw::app {
+
+class NetworkWiring;
 
 /** The workstation window: wiring only. Document signals go to views, view events go to the
  *  active layout mode, menu actions go to the document (and so through the undo stack). */
@@ -28,6 +31,11 @@ public:
   views::SurfaceView& view() { return *view_; }
   commands::Autosave& autosave() { return *autosave_; }
   plugins::ModeRegistry& modes() { return modes_; }
+  commands::LiveSolver& solver() { return *solver_; }
+  /** Activates a layout mode by id, as its toolbar button does. */
+  bool activateMode(const QString& id);
+  /** Lets the active mode finish background work before the document is undone or saved. */
+  void settleMode();
 
   /** Opens a project (.cwk) or imports a mesh file. Returns false and sets `error` (the
    *  document unchanged) on failure; the interactive paths show the error in a dialog. */
@@ -48,6 +56,7 @@ private:
   void buildActions();
   void buildDocks();
   void buildModeToolbar();
+  void buildEditActions(QMenu* edit);
   void wireDocument();
   void refreshMesh();
   void refreshTitle();
@@ -73,6 +82,11 @@ private:
   QMenu* viewMenu_ = nullptr;
   QAction* showControlMesh_ = nullptr;
   QActionGroup* modeActions_ = nullptr;
+  commands::LiveSolver* solver_ = nullptr;
+  NetworkWiring* networkWiring_ = nullptr;
+  QDockWidget* modeDock_ = nullptr;
+  views::PlotWidget* energyPlot_ = nullptr;
+  QLabel* solverStatus_ = nullptr;
   plugins::ModeRegistry modes_;
   plugins::ModeContext modeContext_;
 };

@@ -1,6 +1,7 @@
 #include "core/project/project.h"
 
 #include "core/mesh/mesh_validation.h"
+#include "core/solver/network_json.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
 
@@ -51,6 +52,7 @@ ControlMesh meshFromJson(const json& j) {
       throw InputError("mesh.faces[" + std::to_string(i) + "] must be three integer vertex indices");
     for (int c = 0; c < 3; ++c) m.faces(static_cast<Eigen::Index>(i), c) = f[c].get<int>();
   }
+  if (m.vertices.rows() == 0 && m.faces.rows() == 0) return m;  // a project with no mesh yet
   try {
     validateControlMesh(m);
   } catch (const InputError& e) {
@@ -87,6 +89,7 @@ std::string projectToJson(const Project& project) {
         {"display_subdivision_level", p.displaySubdivisionLevel}}},
   };
   j["library"] = libraryToJson(project.library);
+  j["network"] = networkToJson(project.network);
   return j.dump(1) + "\n";
 }
 
@@ -122,6 +125,10 @@ Project projectFromJson(const std::string& text) {
   validateParameters(p.parameters);
   // Added within version 1: files written before the library existed simply have none.
   if (auto lib = j.find("library"); lib != j.end()) p.library = libraryFromJson(*lib, "library");
+  if (auto net = j.find("network"); net != j.end())
+    p.network = networkFromJson(*net, p.mesh.faceCount());
+  else
+    p.network = Network(p.mesh.faceCount());
   return p;
 }
 

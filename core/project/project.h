@@ -1,6 +1,7 @@
 #pragma once
 #include "core/library/curve_library.h"
 #include "core/mesh/control_mesh.h"
+#include "core/solver/network.h"
 
 #include <string>
 
@@ -20,6 +21,9 @@ struct Project {
   ControlMesh mesh;
   ProjectParameters parameters;
   CurveLibrary library;  ///< the planar example curves; a version 1 file without one has none
+  /** The curves laid out on the surface. Its face count is the mesh's; a version 1 file
+   *  without one has an empty network. */
+  Network network{0};
   bool operator==(const Project&) const = default;
 };
 

@@ -7,6 +7,7 @@
 #include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QSignalSpy>
+#include <QThread>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <random>
@@ -138,4 +139,24 @@ TEST(LiveSolver, ABadStartThrowsAndRunsNothing) {
   EXPECT_THROW(solver.start(scene.surface, scene.network, {5}), core::InputError);
   EXPECT_FALSE(solver.isRunning());
   solver.stop();  // harmless when idle
+}
+
+TEST(LiveSolver, ASettledSolveSleepsUntilTheNextEdit) {
+  Scene scene;
+  for (int c = 0; c < 3; ++c) scene.network.setTargetScale(c, std::nullopt);  // nothing to grow
+  commands::LiveSolver solver;
+  solver.start(scene.surface, scene.network, scene.all());
+  QElapsedTimer t;
+  t.start();
+  while (!(solver.latestSnapshot()->converged) && t.elapsed() < 20000) QCoreApplication::processEvents();
+  ASSERT_TRUE(solver.latestSnapshot()->converged);
+  const int settledAt = solver.latestSnapshot()->iteration;
+  QThread::msleep(200);
+  QCoreApplication::processEvents();
+  EXPECT_EQ(solver.latestSnapshot()->iteration, settledAt);  // asleep: no steps without an edit
+  solver.postEdit([](core::Network& n) { n.setTargetScale(0, 0.08); });
+  t.restart();
+  while (solver.latestSnapshot()->iteration == settledAt && t.elapsed() < 20000) QCoreApplication::processEvents();
+  EXPECT_GT(solver.latestSnapshot()->iteration, settledAt);  // woken by the edit
+  solver.stop();
 }

@@ -18,6 +18,7 @@ Project bunnyProject() {
   Project p;
   p.mesh = importMesh(cw::test::sampleFile("bunny.obj")).mesh;
   p.meshSource = "bunny.obj";
+  p.network = Network(p.mesh.faceCount());  // the network lives on this mesh
   p.parameters.rodRadius = 0.0375;
   p.parameters.modelSizeMm = 80.0;
   p.parameters.displaySubdivisionLevel = 2;

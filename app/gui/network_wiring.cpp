@@ -1,0 +1,58 @@
+#include "app/gui/network_wiring.h"
+
+#include "commands/document.h"
+#include "commands/live_solver.h"
+#include "core/surface/limit_surface.h"
+#include "views/network_display.h"
+#include "views/plot_widget.h"
+#include "views/surface_view.h"
+
+#include <QLabel>
+
+namespace cw::app {
+
+NetworkWiring::NetworkWiring(commands::Document& doc, commands::LiveSolver& solver, views::SurfaceView& view,
+                             views::PlotWidget& energyPlot, QLabel& solverStatus, QObject* parent)
+    : QObject(parent), doc_(doc), solver_(solver), view_(view), plot_(energyPlot), status_(solverStatus) {
+  plot_.setTitle(tr("Network energy per iteration"));
+  plot_.setAxisLabels(tr("iteration"), tr("energy"));
+  plot_.setLogY(true);
+  plot_.setSeries({{tr("energy"), QColor(200, 60, 40), views::PlotWidget::Style::Line, {}, {}}});
+  connect(&doc_, &commands::Document::networkChanged, this, &NetworkWiring::refresh);
+  connect(&doc_, &commands::Document::documentReset, this, &NetworkWiring::refresh);
+  connect(&doc_, &commands::Document::parametersChanged, this, &NetworkWiring::refresh);
+  connect(&solver_, &commands::LiveSolver::stepped, this, &NetworkWiring::onStepped);
+}
+
+void NetworkWiring::setHighlight(const plugins::NetworkHighlight& highlight) {
+  highlight_ = highlight;
+  refresh();
+}
+
+void NetworkWiring::refresh() {
+  auto surface = doc_.surface();
+  if (!surface || doc_.network().curveCount() == 0 || doc_.network().faceCount() != surface->faceCount()) {
+    views::NetworkDisplay none;
+    none.marker = highlight_.marker;
+    view_.setNetwork(none);
+    return;
+  }
+  views::NetworkHighlight h;
+  h.selected = highlight_.selected;
+  h.active.insert(highlight_.active.begin(), highlight_.active.end());
+  h.marker = highlight_.marker;
+  view_.setNetwork(views::makeNetworkDisplay(doc_.network(), *surface, h, doc_.network().parameters().rodRadius));
+}
+
+void NetworkWiring::onStepped() {
+  const auto snap = solver_.latestSnapshot();
+  if (!snap) return;
+  // A new solve starts its own curve.
+  if (snap->iteration < lastIteration_ || lastIteration_ < 0) plot_.clear();
+  if (snap->iteration != lastIteration_) plot_.appendPoint(0, snap->iteration, snap->energy);
+  lastIteration_ = snap->iteration;
+  status_.setText(snap->converged ? tr("solver settled, E = %1").arg(snap->energy, 0, 'g', 4)
+                                  : tr("%1 it/s  E = %2").arg(snap->iterationsPerSecond, 0, 'f', 1).arg(snap->energy, 0, 'g', 4));
+}
+
+}  // namespace cw::app

@@ -1,0 +1,30 @@
+#pragma once
+#include "core/solver/embedding_surface.h"
+#include "core/solver/network.h"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace cw::core {
+
+/** 3D positions of a curve's vertices on the surface. */
+std::vector<Eigen::Vector3d> curvePositions(const EmbeddingSurface& surface, const EmbeddedCurve& curve);
+
+/** The rest arc-length parameter t of the point of the curve's polyline nearest to q (the
+ *  polyline through `positions`, the curve's vertices in 3D). */
+double nearestCurveParameter(const EmbeddedCurve& curve, const std::vector<Eigen::Vector3d>& positions,
+                             const Eigen::Vector3d& q);
+
+/** The vertex of the curve nearest to q. */
+int nearestCurveVertex(const std::vector<Eigen::Vector3d>& positions, const Eigen::Vector3d& q);
+
+/** The 3D point at rest parameter t, interpolated between its edge's vertices. */
+Eigen::Vector3d pointAtParameter(const EmbeddedCurve& curve, const std::vector<Eigen::Vector3d>& positions, double t);
+
+/** The neighbourhood that moves when `curve` is edited (seed paper, section 4.2): the curve,
+ *  the curves connected to it, and the curves with a vertex within `distance` of one of its
+ *  vertices; user-locked curves are left out. Sorted. */
+std::vector<int> editNeighbourhood(const Network& network, const std::vector<std::vector<Eigen::Vector3d>>& positions,
+                                   int curve, double distance);
+
+}  // namespace cw::core

@@ -1,0 +1,590 @@
+#include "plugins/manual/manual_mode.h"
+
+#include "commands/document.h"
+#include "commands/live_solver.h"
+#include "core/library/curve_sampling.h"
+#include "core/solver/curve_placement.h"
+#include "core/solver/embedding_surface.h"
+#include "core/solver/network_queries.h"
+#include "core/surface/limit_surface.h"
+#include "core/util/input_error.h"
+#include "plugins/manual/manual_panel.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace cw::plugins {
+
+/** The state of one press-drag-release on the view. */
+struct ManualMode::Gesture {
+  Tool tool = Tool::Select;
+  int curve = -1;                 ///< the curve pressed on
+  double t = 0.0;                 ///< where on it
+  Eigen::Vector3d pressPoint{0, 0, 0};
+  QPoint pressScreen;
+  Eigen::Vector3d dragPoint{0, 0, 0};
+  Eigen::Vector3d viewDirection{0, 0, -1};
+  // Rotate: the curve's vertices and frame at the press.
+  std::vector<Eigen::Vector3d> startPositions;
+  Eigen::Vector3d centre{0, 0, 0}, normal{0, 0, 1};
+  double startScale = 1.0;
+};
+
+namespace {
+
+/** The library curve's rest polyline, centred on its bounding box and of unit size, so a
+ *  curve's scale is its size in model units. */
+std::vector<Eigen::Vector2d> unitPolyline(const core::LibraryCurve& curve) {
+  std::vector<Eigen::Vector2d> pts = core::sampleRestState(curve).points;
+  Eigen::Vector2d lo = pts.front(), hi = pts.front();
+  for (const auto& p : pts) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+  const double size = std::max((hi - lo).maxCoeff(), 1e-12);
+  const Eigen::Vector2d mid = 0.5 * (lo + hi);
+  for (auto& p : pts) p = (p - mid) / size;
+  return pts;
+}
+
+/** The polyline moved so vertex 0 is at the origin and turned so the curve extends along +x
+ *  (its chord for an open curve, its centroid for a closed one): an extruded curve grows away
+ *  from the curve it starts on. */
+std::vector<Eigen::Vector2d> startingAtFirstVertex(std::vector<Eigen::Vector2d> pts, bool closed) {
+  const Eigen::Vector2d first = pts.front();
+  for (auto& p : pts) p -= first;
+  Eigen::Vector2d axis = pts.back();
+  if (closed) {
+    axis.setZero();
+    for (const auto& p : pts) axis += p;
+  }
+  if (axis.norm() < 1e-12) return pts;
+  const double a = -std::atan2(axis.y(), axis.x());
+  const Eigen::Rotation2Dd r(a);
+  for (auto& p : pts) p = r * p;
+  return pts;
+}
+
+Eigen::Vector3d tangentAt(const core::EmbeddedCurve& curve, const std::vector<Eigen::Vector3d>& pos, double t) {
+  const core::CurveLocation loc = core::locateOnCurve(curve.rest, t);
+  return (pos[curve.rest.edgeEnd(loc.edge)] - pos[curve.rest.edgeStart(loc.edge)]).normalized();
+}
+
+}  // namespace
+
+ManualMode::ManualMode() = default;
+ManualMode::~ManualMode() = default;
+
+const core::Network& ManualMode::network() const { return context_->document->network(); }
+
+double ManualMode::surfaceScale() const {
+  auto s = context_ && context_->document ? context_->document->surface() : nullptr;
+  return s ? s->scale() : 1.0;
+}
+
+void ManualMode::activate(ModeContext& context) {
+  context_ = &context;
+  if (context.solver)
+    connections_.push_back(connect(context.solver, &commands::LiveSolver::stepped, this, &ManualMode::onSolverStepped));
+  connections_.push_back(connect(context.document->undoStack(), &QUndoStack::indexChanged, this,
+                                 &ManualMode::onUndoIndexChanged));
+  connections_.push_back(connect(context.document, &commands::Document::documentReset, this, [this] {
+    stopSolver(false);
+    select(std::nullopt);
+    emit networkEdited();
+  }));
+  connections_.push_back(connect(context.document, &commands::Document::meshChanged, this, [this] {
+    stopSolver(false);
+    select(std::nullopt);
+  }));
+  if (panel_) panel_->refresh();
+  updateHighlight();
+}
+
+void ManualMode::deactivate() {
+  settle();
+  for (auto& c : connections_) disconnect(c);
+  connections_.clear();
+  gesture_.reset();
+  pendingConnect_.reset();
+  if (context_ && context_->setHighlight) context_->setHighlight({});
+  context_ = nullptr;
+}
+
+QWidget* ManualMode::panel() {
+  if (!panel_) panel_ = new ManualPanel(*this);
+  return panel_;
+}
+
+void ManualMode::status(const QString& text) const {
+  if (context_ && context_->showStatus) context_->showStatus(text);
+}
+
+std::vector<std::vector<Eigen::Vector3d>> ManualMode::positions() const {
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  auto surface = context_->document->surface();
+  if (!surface) return out;
+  core::LimitSurfaceEmbedding emb(*surface);
+  for (const auto& c : network().curves()) out.push_back(core::curvePositions(emb, c));
+  return out;
+}
+
+std::vector<int> ManualMode::activeSetAround(const std::vector<int>& curves) const {
+  const auto pos = positions();
+  const double d = neighbourhood_ > 0 ? neighbourhood_ : 0.1 * surfaceScale();
+  std::vector<int> out;
+  for (int c : curves) {
+    const auto n = core::editNeighbourhood(network(), pos, c, d);
+    out.insert(out.end(), n.begin(), n.end());
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+void ManualMode::setTool(Tool tool) {
+  tool_ = tool;
+  pendingConnect_.reset();
+  updateHighlight();
+}
+
+void ManualMode::setLibraryCurve(int index) { libraryCurve_ = index; }
+
+void ManualMode::setNeighbourhoodDistance(double distance) { neighbourhood_ = distance; }
+
+void ManualMode::select(std::optional<int> curve) {
+  if (curve && (*curve < 0 || *curve >= network().curveCount())) curve.reset();
+  if (curve == selected_) return;
+  selected_ = curve;
+  updateHighlight();
+  emit selectionChanged();
+}
+
+bool ManualMode::solving() const {
+  if (!context_ || !context_->solver || !context_->solver->isRunning() || !solverOurs_) return false;
+  const auto s = context_->solver->latestSnapshot();
+  return !s || !s->converged;
+}
+
+// --- actions and the solver -------------------------------------------------------------
+
+void ManualMode::beginAction(const QString& text) {
+  settle();
+  before_ = network();
+  actionText_ = text;
+}
+
+void ManualMode::applyLive(const core::Network& n) {
+  context_->document->setNetworkLive(n);
+  emit networkEdited();
+}
+
+void ManualMode::commitAction() {
+  if (!before_) return;
+  // Pulls belong to the gesture, not to the design.
+  if (!network().pulls().empty()) {
+    core::Network n = network();
+    n.setPulls({});
+    context_->document->setNetworkLive(n);
+  }
+  context_->document->commitNetworkEdit(*before_, actionText_);
+  before_.reset();
+  emit networkEdited();
+}
+
+void ManualMode::restartSolver(const std::vector<int>& around) {
+  if (!context_->solver) return;
+  stopSolver(true);
+  active_ = activeSetAround(around);
+  updateHighlight();
+  if (active_.empty() || network().curveCount() == 0) return;
+  try {
+    context_->solver->start(context_->document->surface(), network(), active_);
+    solverOurs_ = true;
+  } catch (const core::InputError& e) {
+    status(tr("Solver: %1").arg(QString::fromUtf8(e.what())));
+  }
+}
+
+void ManualMode::stopSolver(bool keepResult) {
+  if (!context_ || !context_->solver) return;
+  const bool wasOurs = solverOurs_ && context_->solver->isRunning();
+  context_->solver->stop();
+  solverOurs_ = false;
+  if (!keepResult || !wasOurs) return;
+  if (auto snap = context_->solver->latestSnapshot()) {
+    core::Network n = snap->network;
+    if (!before_) n.setPulls({});
+    if (!(n == network())) context_->document->setNetworkLive(n);
+    if (!before_) context_->document->amendLastNetworkEdit();
+  }
+}
+
+void ManualMode::settle() { stopSolver(true); }
+
+void ManualMode::onSolverStepped() {
+  if (!context_ || !solverOurs_ || !context_->solver->isRunning()) return;  // a stale notification
+  const auto snap = context_->solver->latestSnapshot();
+  if (!snap) return;
+  context_->document->setNetworkLive(snap->network);
+  // Relaxation after an action belongs to that action.
+  if (!before_) context_->document->amendLastNetworkEdit();
+  emit solverProgress(snap->iteration, snap->energy, snap->iterationsPerSecond, snap->converged);
+}
+
+void ManualMode::onUndoIndexChanged() {
+  // Undo, redo or a click in the history: whatever the solver computes now is about a network
+  // that no longer is the document's.
+  if (before_) return;  // our own commit
+  if (context_->solver && solverOurs_) {
+    context_->solver->stop();
+    solverOurs_ = false;
+  }
+  if (selected_ && *selected_ >= network().curveCount()) select(std::nullopt);
+  active_.clear();
+  updateHighlight();
+  emit networkEdited();
+}
+
+void ManualMode::updateHighlight() {
+  if (!context_ || !context_->setHighlight) return;
+  NetworkHighlight h;
+  h.selected = selected_;
+  h.active = active_;
+  if (pendingConnect_) {
+    const auto pos = positions();
+    const int c = pendingConnect_->first;
+    if (c < static_cast<int>(pos.size()))
+      h.marker = core::pointAtParameter(network().curve(c), pos[c], pendingConnect_->second);
+  }
+  context_->setHighlight(h);
+}
+
+// --- pointer events ---------------------------------------------------------------------
+
+bool ManualMode::press(const ViewEvent& e) {
+  if (e.button != Qt::LeftButton || !context_ || e.modifiers & (Qt::AltModifier | Qt::ControlModifier)) return false;
+  auto surface = context_->document->surface();
+  if (!surface) return false;
+  const bool onCurve = e.curve >= 0 && e.curve < network().curveCount();
+  if (!onCurve && !e.hit) return false;  // the background: the camera orbits
+
+  gesture_ = std::make_unique<Gesture>();
+  Gesture& g = *gesture_;
+  g.tool = tool_;
+  g.pressPoint = onCurve ? e.curvePosition : e.position;
+  g.dragPoint = g.pressPoint;
+  g.pressScreen = e.screenPos;
+  g.viewDirection = e.viewDirection;
+  if (onCurve) {
+    g.curve = e.curve;
+    const auto pos = positions();
+    g.t = core::nearestCurveParameter(network().curve(e.curve), pos[e.curve], e.curvePosition);
+  }
+
+  switch (tool_) {
+    case Tool::Place:
+      return true;  // placed on release, sized by the drag
+    case Tool::Extrude:
+      if (!onCurve) { gesture_.reset(); status(tr("Extrude: press on a curve")); return true; }
+      return true;
+    case Tool::Select:
+      select(onCurve ? std::optional<int>(e.curve) : std::nullopt);
+      if (!onCurve) { gesture_.reset(); return true; }
+      beginAction(tr("Move Curve"));
+      restartSolver({g.curve});
+      return true;
+    case Tool::Rotate:
+    case Tool::Scale: {
+      const int c = onCurve ? e.curve : selected_.value_or(-1);
+      if (c < 0) { gesture_.reset(); status(tr("Press on a curve")); return true; }
+      g.curve = c;
+      select(c);
+      beginAction(tool_ == Tool::Rotate ? tr("Rotate Curve") : tr("Scale Curve"));
+      g.startPositions = positions()[c];
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& p : g.startPositions) mean += p;
+      mean /= static_cast<double>(g.startPositions.size());
+      const core::ClosestPoint cp = surface->closestPoint(mean);
+      g.centre = cp.position;
+      g.normal = surface->evaluate(cp.point).normal;
+      g.startScale = network().curve(c).targetScale.value_or(network().curve(c).scale);
+      restartSolver({c});
+      return true;
+    }
+    case Tool::Connect: {
+      if (!onCurve) { status(tr("Connect: click a point on a curve")); gesture_.reset(); return true; }
+      if (!pendingConnect_ || pendingConnect_->first == e.curve) {
+        pendingConnect_ = std::make_pair(e.curve, g.t);
+        updateHighlight();
+        status(tr("Connect: now click a point on another curve"));
+        gesture_.reset();
+        return true;
+      }
+      const auto [a, ta] = *pendingConnect_;
+      pendingConnect_.reset();
+      beginAction(tr("Connect Curves"));
+      core::Network n = network();
+      try {
+        core::Connection k;
+        k.curveA = a;
+        k.tA = ta;
+        k.curveB = e.curve;
+        k.tB = g.t;
+        n.addConnection(k);
+        applyLive(n);
+        commitAction();
+        restartSolver({a, e.curve});
+      } catch (const core::InputError& err) {
+        before_.reset();
+        status(QString::fromUtf8(err.what()));
+      }
+      gesture_.reset();
+      return true;
+    }
+    case Tool::Pin: {
+      if (!onCurve) { status(tr("Pin: click a point on a curve")); gesture_.reset(); return true; }
+      const auto pos = positions();
+      const int v = core::nearestCurveVertex(pos[e.curve], e.curvePosition);
+      beginAction(tr("Pin Curve Point"));
+      core::Network n = network();
+      try {
+        n.addPin({e.curve, v, n.curve(e.curve).points[v]});
+        applyLive(n);
+        commitAction();
+      } catch (const core::InputError& err) {
+        before_.reset();
+        status(QString::fromUtf8(err.what()));
+      }
+      gesture_.reset();
+      return true;
+    }
+  }
+  return false;
+}
+
+bool ManualMode::drag(const ViewEvent& e) {
+  if (!gesture_ || !context_) return false;
+  Gesture& g = *gesture_;
+  if (e.hit) g.dragPoint = e.position;
+  auto* solver = context_->solver;
+  switch (g.tool) {
+    case Tool::Select:
+      if (e.hit && solver) solver->setPulls({core::Pull{g.curve, g.t, e.position}});
+      break;
+    case Tool::Rotate: {
+      if (!e.hit || !solver) break;
+      // The angle swept around the curve's centre, in its tangent plane.
+      auto planar = [&](const Eigen::Vector3d& p) {
+        Eigen::Vector3d d = p - g.centre;
+        return (d - d.dot(g.normal) * g.normal).eval();
+      };
+      const Eigen::Vector3d a = planar(g.pressPoint), b = planar(e.position);
+      if (a.norm() < 1e-12 || b.norm() < 1e-12) break;
+      const double angle = std::atan2(a.cross(b).dot(g.normal), a.dot(b));
+      const Eigen::AngleAxisd r(angle, g.normal);
+      std::vector<core::Pull> pulls;
+      const core::EmbeddedCurve& c = network().curve(g.curve);
+      for (int i = 0; i < c.rest.vertexCount(); ++i)
+        pulls.push_back({g.curve, c.rest.arcLength[i], g.centre + r * (g.startPositions[i] - g.centre)});
+      solver->setPulls(std::move(pulls));
+      break;
+    }
+    case Tool::Scale: {
+      if (!solver) break;
+      const double factor = std::exp((g.pressScreen.y() - e.screenPos.y()) / 150.0);
+      const double target = g.startScale * factor;
+      const int c = g.curve;
+      solver->postEdit([c, target](core::Network& n) { n.setTargetScale(c, target); });
+      break;
+    }
+    default:
+      break;
+  }
+  return true;
+}
+
+bool ManualMode::release(const ViewEvent& e) {
+  if (!gesture_ || !context_) return false;
+  if (e.hit) gesture_->dragPoint = e.position;
+  const Tool t = gesture_->tool;
+  switch (t) {
+    case Tool::Place:
+    case Tool::Extrude:
+      placeCurve(e, t == Tool::Extrude);
+      break;
+    case Tool::Select:
+    case Tool::Rotate:
+    case Tool::Scale:
+      if (context_->solver) context_->solver->setPulls({});
+      stopSolver(true);  // the gesture's state, without its pulls, is the action's result
+      commitAction();
+      restartSolver({gesture_->curve});  // relax without the pulls; folded into the same step
+      break;
+    default:
+      break;
+  }
+  gesture_.reset();
+  return true;
+}
+
+bool ManualMode::placeCurve(const ViewEvent&, bool extrude) {
+  Gesture& g = *gesture_;
+  const auto& library = context_->document->library();
+  if (library.empty()) {
+    status(tr("The curve library is empty: add a curve in the Curve Library first"));
+    return false;
+  }
+  const int li = std::clamp(libraryCurve_, 0, library.size() - 1);
+  const core::LibraryCurve& lc = library.curves[li];
+  auto surface = context_->document->surface();
+  core::LimitSurfaceEmbedding emb(*surface);
+  try {
+    std::vector<Eigen::Vector2d> poly = unitPolyline(lc);
+    if (extrude) poly = startingAtFirstVertex(std::move(poly), lc.closed);
+    Eigen::Vector3d dir = g.dragPoint - g.pressPoint;
+    const double size = std::max(dir.norm(), 0.04 * surface->scale());
+    if (dir.norm() < 1e-9 * surface->scale()) dir = g.viewDirection.unitOrthogonal();
+    const core::ClosestPoint origin = surface->closestPoint(g.pressPoint);
+    // Placed small and grown by the scale energy (section 4.1), so it starts clear of others.
+    const double start = extrude ? 0.5 * size : 0.3 * size;
+    core::EmbeddedCurve curve = core::makeEmbeddedCurve(emb, origin.point, dir, poly, lc.closed, start);
+    curve.targetScale = size;
+    beginAction(extrude ? tr("Extrude %1").arg(QString::fromStdString(lc.name))
+                        : tr("Place %1").arg(QString::fromStdString(lc.name)));
+    core::Network n = network();
+    const int idx = n.addCurve(std::move(curve));
+    if (extrude) {
+      const auto pos = core::curvePositions(emb, n.curve(g.curve));
+      const auto newPos = core::curvePositions(emb, n.curve(idx));
+      core::Connection k;
+      k.curveA = idx;
+      k.tA = 0.0;
+      k.curveB = g.curve;
+      k.tB = g.t;
+      const double c = std::clamp(tangentAt(n.curve(idx), newPos, 0.0).dot(tangentAt(n.curve(g.curve), pos, g.t)), -1.0, 1.0);
+      k.angle = std::acos(c);  // keep the angle it was drawn at
+      n.addConnection(k);
+    }
+    // The solver refuses a start that crosses another curve: no room here.
+    core::NetworkSolver probe(emb, n, {idx});
+    applyLive(n);
+    commitAction();
+    select(idx);
+    restartSolver({idx});
+    return true;
+  } catch (const core::InputError& err) {
+    before_.reset();
+    status(tr("Cannot place %1 here: %2").arg(QString::fromStdString(lc.name), QString::fromUtf8(err.what())));
+    return false;
+  }
+}
+
+bool ManualMode::key(int qtKey, Qt::KeyboardModifiers) {
+  if (!context_) return false;
+  switch (qtKey) {
+    case Qt::Key_Delete:
+    case Qt::Key_Backspace:
+      if (!selected_) return false;
+      deleteSelected();
+      return true;
+    case Qt::Key_Escape:
+      pendingConnect_.reset();
+      select(std::nullopt);
+      return true;
+    case Qt::Key_L:
+      if (!selected_) return false;
+      setSelectedLocked(!network().isLocked(*selected_));
+      return true;
+    default:
+      return false;
+  }
+}
+
+// --- panel operations -------------------------------------------------------------------
+
+namespace {
+/** Runs one discrete edit as its own undo step. */
+template <typename F>
+void edit(commands::Document& doc, const QString& text, F&& change, const std::function<void(const QString&)>& report) {
+  core::Network before = doc.network();
+  core::Network n = before;
+  try {
+    change(n);
+    doc.setNetworkLive(n);
+    doc.commitNetworkEdit(before, text);
+  } catch (const core::InputError& e) {
+    if (report) report(QString::fromUtf8(e.what()));
+  }
+}
+}  // namespace
+
+void ManualMode::deleteSelected() {
+  if (!selected_ || !context_) return;
+  settle();
+  const int c = *selected_;
+  select(std::nullopt);
+  edit(*context_->document, tr("Delete Curve"), [c](core::Network& n) { n.removeCurve(c); }, context_->showStatus);
+  active_.clear();
+  emit networkEdited();
+  updateHighlight();
+}
+
+void ManualMode::setSelectedLocked(bool locked) {
+  if (!selected_ || !context_) return;
+  settle();
+  const int c = *selected_;
+  edit(*context_->document, locked ? tr("Lock Curve") : tr("Unlock Curve"),
+       [c, locked](core::Network& n) { n.setLocked(c, locked); }, context_->showStatus);
+  emit networkEdited();
+  updateHighlight();
+}
+
+void ManualMode::setSelectedTargetScale(double scale) {
+  if (!selected_ || !context_) return;
+  settle();
+  const int c = *selected_;
+  edit(*context_->document, tr("Scale Curve"), [c, scale](core::Network& n) { n.setTargetScale(c, scale); },
+       context_->showStatus);
+  restartSolver({c});
+}
+
+void ManualMode::removeConnection(int index) {
+  if (!context_) return;
+  settle();
+  edit(*context_->document, tr("Remove Connection"), [index](core::Network& n) { n.removeConnection(index); },
+       context_->showStatus);
+  emit networkEdited();
+}
+
+void ManualMode::setConnectionAngle(int index, std::optional<double> radians) {
+  if (!context_ || index < 0 || index >= static_cast<int>(network().connections().size())) return;
+  settle();
+  core::Connection k = network().connections()[index];
+  k.angle = radians;
+  edit(*context_->document, tr("Set Contact Angle"), [index, k](core::Network& n) { n.setConnection(index, k); },
+       context_->showStatus);
+  restartSolver({k.curveA, k.curveB});
+}
+
+void ManualMode::setConnectionSliding(int index, bool slideA, bool slideB) {
+  if (!context_ || index < 0 || index >= static_cast<int>(network().connections().size())) return;
+  settle();
+  core::Connection k = network().connections()[index];
+  k.slideA = slideA;
+  k.slideB = slideB;
+  edit(*context_->document, tr("Slide Contact"), [index, k](core::Network& n) { n.setConnection(index, k); },
+       context_->showStatus);
+  restartSolver({k.curveA, k.curveB});
+}
+
+void ManualMode::removePinsOfSelected() {
+  if (!selected_ || !context_) return;
+  settle();
+  const int c = *selected_;
+  edit(*context_->document, tr("Remove Pins"), [c](core::Network& n) {
+    for (int i = static_cast<int>(n.pins().size()) - 1; i >= 0; --i)
+      if (n.pins()[i].curve == c) n.removePin(i);
+  }, context_->showStatus);
+  emit networkEdited();
+}
+
+}  // namespace cw::plugins

@@ -1,0 +1,170 @@
+// The manual layout scenario as a designer does it, with real mouse events on the 3D view:
+// place three circles on the sphere, connect two, drag the third; undo back to the start and
+// redo to the end; save, reload, compare.
+#include "app/gui/main_window.h"
+#include "commands/document.h"
+#include "commands/live_solver.h"
+#include "core/solver/network_queries.h"
+#include "core/surface/limit_surface.h"
+#include "plugins/manual/manual_mode.h"
+#include "views/surface_view.h"
+
+#include <QApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QMouseEvent>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+using cw::plugins::ManualMode;
+
+namespace {
+
+void saveShot(cw::app::MainWindow& w, const QString& name) {
+  QDir().mkpath(CURVEWORK_SCREENSHOT_DIR);
+  QTest::qWait(30);
+  w.grab().toImage().save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/") + name);
+}
+
+void moveTo(QWidget* view, const QPoint& p, Qt::MouseButtons buttons) {
+  QMouseEvent move(QEvent::MouseMove, p, view->mapToGlobal(p), Qt::NoButton, buttons, Qt::NoModifier);
+  QApplication::sendEvent(view, &move);
+}
+
+/** A press-drag-release with intermediate moves, as a hand makes it. */
+void dragOnView(QWidget* view, const QPoint& from, const QPoint& to, int steps = 8) {
+  QTest::mousePress(view, Qt::LeftButton, {}, from);
+  for (int i = 1; i <= steps; ++i) {
+    moveTo(view, from + (to - from) * i / steps, Qt::LeftButton);
+    QTest::qWait(15);
+  }
+  QTest::mouseRelease(view, Qt::LeftButton, {}, to);
+}
+
+/** Lets the solver relax (up to a bound), then folds the result into the last step. */
+void settle(cw::app::MainWindow& w, ManualMode& mode, int ms = 15000) {
+  QElapsedTimer t;
+  t.start();
+  while (mode.solving() && t.elapsed() < ms) QTest::qWait(20);
+  w.settleMode();
+}
+
+/** A screen point on a curve's tube: its vertex `v`, lifted as drawn. */
+QPoint onCurve(cw::app::MainWindow& w, int curve, int v) {
+  const auto& doc = w.document();
+  auto surface = doc.surface();
+  const auto e = surface->evaluate(doc.network().curve(curve).points[v]);
+  return w.view().project(e.x + 0.5 * doc.network().parameters().rodRadius * e.normal);
+}
+
+}  // namespace
+
+class ManualModeTest : public QObject {
+  Q_OBJECT
+  QTemporaryDir recovery_;
+
+private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QApplication::setOrganizationName("CurveworkTest");
+  }
+
+  void placeConnectDragUndoRedoSaveReload() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QString error;
+    QVERIFY2(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/icosphere.obj"), &error), qPrintable(error));
+    w.document().addPresetCurve("Circle");
+    QVERIFY(w.activateMode("manual"));
+    auto* mode = dynamic_cast<ManualMode*>(w.modes().active());
+    QVERIFY(mode);
+    QWidget* view = &w.view();
+    QTest::qWait(50);
+
+    std::vector<cw::core::Network> states{w.document().network()};
+    const int stepsBefore = w.document().undoStack()->index();
+
+    // Three circles, each: press where it goes, drag to size it.
+    mode->setTool(ManualMode::Tool::Place);
+    const QPoint c = view->rect().center();
+    const QPoint spots[] = {c + QPoint(-130, -60), c + QPoint(130, -60), c + QPoint(0, 120)};
+    for (int i = 0; i < 3; ++i) {
+      dragOnView(view, spots[i], spots[i] + QPoint(45, 0));
+      settle(w, *mode);
+      QCOMPARE(w.document().network().curveCount(), i + 1);
+      states.push_back(w.document().network());
+      saveShot(w, QStringLiteral("manual_%1_placed.png").arg(i + 1));
+    }
+    // Each grew from its small start toward the size dragged out.
+    for (int i = 0; i < 3; ++i) {
+      const auto& curve = w.document().network().curve(i);
+      QVERIFY(curve.targetScale.has_value());
+      QVERIFY2(curve.scale > 0.6 * *curve.targetScale, qPrintable(QString::number(curve.scale / *curve.targetScale)));
+    }
+
+    // Connect circle 0 and circle 1: a point on each.
+    mode->setTool(ManualMode::Tool::Connect);
+    QTest::mouseClick(view, Qt::LeftButton, {}, onCurve(w, 0, 0));
+    QTest::mouseClick(view, Qt::LeftButton, {}, onCurve(w, 1, 19));
+    QCOMPARE(int(w.document().network().connections().size()), 1);
+    settle(w, *mode, 30000);
+    states.push_back(w.document().network());
+    saveShot(w, "manual_4_connected.png");
+    {
+      // The contact spring brought the two points together.
+      const auto& net = w.document().network();
+      auto surface = w.document().surface();
+      cw::core::LimitSurfaceEmbedding emb(*surface);
+      const auto& k = net.connections()[0];
+      const auto a = cw::core::pointAtParameter(net.curve(k.curveA), cw::core::curvePositions(emb, net.curve(k.curveA)), k.tA);
+      const auto b = cw::core::pointAtParameter(net.curve(k.curveB), cw::core::curvePositions(emb, net.curve(k.curveB)), k.tB);
+      QVERIFY2((a - b).norm() < 1e-2 * surface->scale(), qPrintable(QString::number((a - b).norm())));
+    }
+
+    // Drag circle 2 with the Select tool: its point follows the pointer.
+    mode->setTool(ManualMode::Tool::Select);
+    const QPoint grab = onCurve(w, 2, 10);
+    const auto before = w.document().network().curve(2).points;
+    dragOnView(view, grab, grab + QPoint(0, 70), 12);
+    QCOMPARE(mode->selected().value_or(-1), 2);
+    settle(w, *mode);
+    QVERIFY(w.document().network().curve(2).points != before);
+    QVERIFY(w.document().network().pulls().empty());  // the drag's pull ended with it
+    states.push_back(w.document().network());
+    saveShot(w, "manual_5_dragged.png");
+
+    const int actions = w.document().undoStack()->index() - stepsBefore;
+    QCOMPARE(actions, 5);
+    // Undo with the shortcut, one action at a time, back to the start.
+    for (int i = static_cast<int>(states.size()) - 2; i >= 0; --i) {
+      QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+      QVERIFY2(w.document().network() == states[i], qPrintable(QString("after undo to state %1").arg(i)));
+    }
+    saveShot(w, "manual_6_undone.png");
+    for (std::size_t i = 1; i < states.size(); ++i) {
+      QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+      QVERIFY2(w.document().network() == states[i], qPrintable(QString("after redo to state %1").arg(i)));
+    }
+    QVERIFY(w.document().network() == states.back());
+
+    QTemporaryDir dir;
+    QVERIFY2(w.savePath(dir.filePath("manual.cwk"), &error), qPrintable(error));
+    cw::commands::Document reloaded;
+    reloaded.open(dir.filePath("manual.cwk"));
+    QVERIFY(reloaded.project() == w.document().project());
+    QVERIFY(!w.isWindowModified());
+    w.document().newDocument();
+  }
+};
+
+int main(int argc, char** argv) {
+  cw::views::SurfaceView::useVtkSurfaceFormat();
+  QApplication app(argc, argv);
+  ManualModeTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "manual_mode_test.moc"

@@ -1,0 +1,40 @@
+#include "views/network_display.h"
+
+#include "core/surface/limit_surface.h"
+
+namespace cw::views {
+
+NetworkDisplay makeNetworkDisplay(const core::Network& network, const core::LimitSurface& surface,
+                                  const NetworkHighlight& highlight, double radius) {
+  NetworkDisplay d;
+  d.radius = radius;
+  d.marker = highlight.marker;
+  std::vector<std::vector<Eigen::Vector3d>> raw(network.curveCount());
+  for (int c = 0; c < network.curveCount(); ++c) {
+    const core::EmbeddedCurve& curve = network.curve(c);
+    NetworkDisplay::Curve out;
+    out.closed = curve.rest.closed;
+    out.state = highlight.selected == c        ? CurveState::Selected
+                : network.isLocked(c)          ? CurveState::Locked
+                : highlight.active.count(c) != 0 ? CurveState::Active
+                                                 : CurveState::Idle;
+    out.points.reserve(curve.points.size());
+    for (const auto& p : curve.points) {
+      const core::SurfaceEval e = surface.evaluate(p);
+      raw[c].push_back(e.x);
+      out.points.push_back(e.x + 0.5 * radius * e.normal);
+    }
+    d.curves.push_back(std::move(out));
+  }
+  auto at = [&](int c, double t) {
+    const core::CurveLocation loc = core::locateOnCurve(network.curve(c).rest, t);
+    const auto& rest = network.curve(c).rest;
+    return ((1 - loc.weight) * d.curves[c].points[rest.edgeStart(loc.edge)] +
+            loc.weight * d.curves[c].points[rest.edgeEnd(loc.edge)]).eval();
+  };
+  for (const auto& k : network.connections()) d.connections.push_back(at(k.curveA, k.tA));
+  for (const auto& p : network.pins()) d.pins.push_back(d.curves[p.curve].points[p.vertex]);
+  return d;
+}
+
+}  // namespace cw::views

@@ -1,0 +1,44 @@
+#pragma once
+#include "core/solver/network.h"
+
+#include <Eigen/Core>
+#include <optional>
+#include <set>
+#include <vector>
+
+namespace cw::core { class LimitSurface; }
+
+namespace cw::views {
+
+/** How a curve is drawn: the designer reads selection, solver activity and locks from colour. */
+enum class CurveState { Idle, Active, Selected, Locked };
+
+/** A network as the 3D view draws it: plain 3D data, no solver types. */
+struct NetworkDisplay {
+  struct Curve {
+    std::vector<Eigen::Vector3d> points;
+    bool closed = false;
+    CurveState state = CurveState::Idle;
+  };
+  std::vector<Curve> curves;
+  std::vector<Eigen::Vector3d> connections;  ///< contact points
+  std::vector<Eigen::Vector3d> pins;
+  std::optional<Eigen::Vector3d> marker;     ///< a pending pick (first point of a connection)
+  double radius = 0.01;                      ///< tube radius, model units
+
+  bool empty() const { return curves.empty(); }
+};
+
+/** What the editor wants highlighted. */
+struct NetworkHighlight {
+  std::optional<int> selected;
+  std::set<int> active;  ///< curves the solver moves
+  std::optional<Eigen::Vector3d> marker;
+};
+
+/** Evaluates a network's curves on the limit surface (lifted by half the radius along the
+ *  normal, so tubes sit on the surface instead of inside it) with connection and pin markers. */
+NetworkDisplay makeNetworkDisplay(const core::Network& network, const core::LimitSurface& surface,
+                                  const NetworkHighlight& highlight, double radius);
+
+}  // namespace cw::views
