@@ -37,6 +37,7 @@ add_library(curvework_core STATIC
   solver/newton_solver.cpp
   solver/network_queries.cpp
   solver/network_json.cpp
+  solver/pack_sphere.cpp
   project/project.cpp
   project/info_report.cpp
   util/atomic_file.cpp

@@ -51,6 +51,14 @@ public:
   }
   /** Adds v to the lower-triangle entry (row, col), row >= col. */
   void addEntry(int row, int col, double v);
+  /** Adds the 2 x 2 block R at rows (r, r + 1), columns (c, c + 1), r > c + 1 or r == c (then
+   *  only its lower triangle). A vertex's two DOFs are adjacent rows of a column. */
+  void addBlock(int r, int c, const Eigen::Matrix2d& R);
+  /** Brackets terms that come in the same order at every assembly (each curve's own energies):
+   *  their scatter positions are recorded once per pattern and then replayed instead of
+   *  searched. */
+  void beginFixedBlock();
+  void endFixedBlock();
   /** Merges entries that fell outside the pattern; shrinks a pattern that has become mostly
    *  unused. Returns true when the pattern changed. */
   bool finish();
@@ -62,12 +70,17 @@ public:
   int find(int row, int col) const;
 
 private:
+  int position(int row, int col);  // value index via the replay cache or a search; -1 if absent
   const DofLayout* layout_ = nullptr;
   const std::vector<VertexFrame>* frames_ = nullptr;
   Eigen::VectorXd gradient_;
   Eigen::SparseMatrix<double> matrix_;
   std::vector<Eigen::Triplet<double>> pending_;
   std::vector<char> touched_;
+  enum class Mode { Search, Record, Replay } mode_ = Mode::Search;
+  std::vector<int> cache_;
+  std::size_t cursor_ = 0;
+  bool cacheValid_ = false, recordFailed_ = false;
 };
 
 }  // namespace cw::core

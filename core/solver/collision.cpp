@@ -2,25 +2,12 @@
 
 #include "core/solver/energies/segment_distance.h"
 
-#include <CGAL/box_intersection_d.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
 
 namespace cw::core {
 namespace {
-
-// The box type CGAL's box_intersection_d reads: coordinates and an id (the edge index).
-struct EdgeBox {
-  using NT = double;
-  using ID = std::size_t;
-  double lo[3], hi[3];
-  int edge;
-  static int dimension() { return 3; }
-  double min_coord(int d) const { return lo[d]; }
-  double max_coord(int d) const { return hi[d]; }
-  std::size_t id() const { return static_cast<std::size_t>(edge); }
-};
 
 std::uint64_t key(int a, int b) {
   if (a > b) std::swap(a, b);
@@ -50,28 +37,85 @@ std::vector<EdgePair> findEdgePairs(const EdgeSet& edges, std::span<const Eigen:
                                     std::span<const Eigen::Vector3d> x1, double margin,
                                     std::span<const double> edgeMargin, const PairExemptions& exempt) {
   const int n = static_cast<int>(edges.vertices.size());
-  std::vector<EdgeBox> boxes;
-  boxes.reserve(n);
+  std::vector<EdgePair> pairs;
+  if (n == 0) return pairs;
+  std::vector<Eigen::Vector3d> lo(n), hi(n);
+  std::vector<double> extent(n);
+  Eigen::Vector3d all0 = Eigen::Vector3d::Constant(1e300), all1 = Eigen::Vector3d::Constant(-1e300);
   for (int e = 0; e < n; ++e) {
     const auto [i, j] = edges.vertices[e];
-    EdgeBox b;
     const double m = margin + (edgeMargin.empty() ? 0.0 : edgeMargin[e]);
-    for (int d = 0; d < 3; ++d) {
-      const double c[4] = {x0[i](d), x0[j](d), x1[i](d), x1[j](d)};
-      b.lo[d] = std::min({c[0], c[1], c[2], c[3]}) - m;
-      b.hi[d] = std::max({c[0], c[1], c[2], c[3]}) + m;
-    }
-    b.edge = e;
-    boxes.push_back(b);
+    lo[e] = x0[i].cwiseMin(x0[j]).cwiseMin(x1[i]).cwiseMin(x1[j]).array() - m;
+    hi[e] = x0[i].cwiseMax(x0[j]).cwiseMax(x1[i]).cwiseMax(x1[j]).array() + m;
+    extent[e] = (hi[e] - lo[e]).maxCoeff();
+    all0 = all0.cwiseMin(lo[e]);
+    all1 = all1.cwiseMax(hi[e]);
   }
-  std::vector<EdgePair> pairs;
-  auto report = [&](const EdgeBox& a, const EdgeBox& b) {
-    const int ca = edges.curve[a.edge], cb = edges.curve[b.edge];
+  auto report = [&](int a, int b) {
+    const int ca = edges.curve[a], cb = edges.curve[b];
     if (ca == cb || (!edges.moving[ca] && !edges.moving[cb])) return;
-    if (exempt.contains(a.edge, b.edge)) return;
-    pairs.push_back({std::min(a.edge, b.edge), std::max(a.edge, b.edge)});
+    if ((lo[a].array() > hi[b].array()).any() || (lo[b].array() > hi[a].array()).any()) return;
+    if (exempt.contains(a, b)) return;
+    pairs.push_back({std::min(a, b), std::max(a, b)});
   };
-  CGAL::box_self_intersection_d<CGAL::Sequential_tag>(boxes.begin(), boxes.end(), report);
+
+  // Uniform grid with cells the size of a typical box; boxes spanning more than 4 cells in some
+  // direction (rare: big moves) are tested against every box instead.
+  std::vector<double> sorted = extent;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  double h = std::max(sorted[n / 2], 1e-12 * (all1 - all0).norm());
+  Eigen::Array3i dims;
+  for (;;) {
+    dims = ((all1 - all0).array() / h).floor().cast<int>() + 1;
+    if (double(dims.x()) * dims.y() * dims.z() <= 8.0 * n + 64) break;
+    h *= 1.5;
+  }
+  auto cellOf = [&](const Eigen::Vector3d& p) {
+    return ((p - all0).array() / h).floor().cast<int>().min(dims - 1).max(0).eval();
+  };
+  std::vector<int> big, small;
+  for (int e = 0; e < n; ++e) ((cellOf(hi[e]) - cellOf(lo[e])).maxCoeff() >= 4 ? big : small).push_back(e);
+  const long cells = long(dims.x()) * dims.y() * dims.z();
+  auto index = [&](int x, int y, int z) { return (long(z) * dims.y() + y) * dims.x() + x; };
+  std::vector<int> start(cells + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    static thread_local std::vector<int> fill;
+    if (pass == 1) {
+      for (long c = 0; c < cells; ++c) start[c + 1] += start[c];
+      fill.assign(start.begin(), start.end() - 1);
+    }
+    std::vector<int>& slots = fill;
+    static thread_local std::vector<int> entries;
+    if (pass == 1) entries.resize(start[cells]);
+    for (int e : small) {
+      const Eigen::Array3i c0 = cellOf(lo[e]), c1 = cellOf(hi[e]);
+      for (int z = c0.z(); z <= c1.z(); ++z)
+        for (int y = c0.y(); y <= c1.y(); ++y)
+          for (int x = c0.x(); x <= c1.x(); ++x) {
+            if (pass == 0)
+              ++start[index(x, y, z) + 1];
+            else
+              entries[slots[index(x, y, z)]++] = e;
+          }
+    }
+    if (pass == 1) {
+      for (long c = 0; c < cells; ++c)
+        for (int i = start[c]; i < start[c + 1]; ++i)
+          for (int j = i + 1; j < start[c + 1]; ++j) {
+            const int a = entries[i], b = entries[j];
+            if (edges.curve[a] == edges.curve[b]) continue;
+            if ((lo[a].array() > hi[b].array()).any() || (lo[b].array() > hi[a].array()).any()) continue;
+            // Report each pair once: in the cell holding the low corner of the boxes' overlap.
+            const Eigen::Array3i owner = cellOf(lo[a].cwiseMax(lo[b]));
+            if (index(owner.x(), owner.y(), owner.z()) != c) continue;
+            report(a, b);
+          }
+    }
+  }
+  for (std::size_t i = 0; i < big.size(); ++i) {
+    for (int e : small) report(big[i], e);
+    for (std::size_t j = i + 1; j < big.size(); ++j) report(big[i], big[j]);
+  }
   std::sort(pairs.begin(), pairs.end(), [](const EdgePair& l, const EdgePair& r) {
     return l.a != r.a ? l.a < r.a : l.b < r.b;
   });

@@ -36,7 +36,7 @@ private:
   std::vector<std::uint64_t> pairs_;
 };
 
-/** Broad phase (CGAL box_intersection_d): pairs of edges of different curves, at least one of
+/** Broad phase (a uniform grid over the boxes, counting-sorted): pairs of edges of different curves, at least one of
  *  them moving, whose bounding boxes over both configurations x0 and x1 (x1 may equal x0),
  *  each grown by `margin` plus the edge's own `edgeMargin` (optional), overlap. Exempt pairs
  *  are left out. The boxes of two segments at distance d overlap whenever the two margins sum

@@ -7,6 +7,27 @@
 
 namespace cw::core {
 
+SurfacePoint walkToNearest(const EmbeddingSurface& surface, const SurfacePoint& start, const Eigen::Vector3d& target,
+                           bool* onBoundary) {
+  SurfacePoint p = start;
+  bool boundary = false;
+  for (int it = 0; it < 100; ++it) {
+    SurfaceEval e;
+    surface.evaluate({&p, 1}, {&e, 1});
+    const VertexFrame f = makeVertexFrame(e);
+    const Eigen::Vector3d r = target - f.x;
+    const Eigen::Vector2d dp = (f.J.transpose() * f.J).ldlt().solve(f.J.transpose() * r);
+    const double move = (f.J * dp).norm();
+    if (!(move > 1e-14 * surface.scale())) break;
+    const TraceResult t = surface.trace(p, dp);
+    p = t.point;
+    boundary = t.status == TraceStatus::Boundary;
+    if (boundary) break;
+  }
+  if (onBoundary) *onBoundary = boundary;
+  return p;
+}
+
 std::vector<SurfacePoint> placePolyline(const EmbeddingSurface& surface, const SurfacePoint& center,
                                         const Eigen::Vector3d& direction, const std::vector<Eigen::Vector2d>& polyline,
                                         double scale) {
@@ -18,15 +39,15 @@ std::vector<SurfacePoint> placePolyline(const EmbeddingSurface& surface, const S
     throw InputError("curve placement: the direction is parallel to the surface normal");
   t1.normalize();
   const Eigen::Vector3d t2 = f.n.cross(t1);
-  const Eigen::Matrix2d JtJ = f.J.transpose() * f.J;
   std::vector<SurfacePoint> points;
-  for (const Eigen::Vector2d& q : polyline) {
-    const Eigen::Vector3d offset = scale * (q.x() * t1 + q.y() * t2);
-    const Eigen::Vector2d dp = JtJ.ldlt().solve(f.J.transpose() * offset);
-    const TraceResult r = surface.trace(center, dp);
-    if (r.status != TraceStatus::Completed)
-      throw InputError("curve placement: the curve runs off the surface");
-    points.push_back(r.point);
+  SurfacePoint from = center;
+  for (std::size_t i = 0; i < polyline.size(); ++i) {
+    const Eigen::Vector2d& q = polyline[i];
+    const Eigen::Vector3d target = f.x + scale * (q.x() * t1 + q.y() * t2);
+    bool boundary = false;
+    from = walkToNearest(surface, from, target, &boundary);
+    if (boundary) throw InputError("curve placement: vertex " + std::to_string(i) + " falls beyond the surface boundary");
+    points.push_back(from);
   }
   return points;
 }

@@ -142,6 +142,7 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
   };
   const auto S = SlotKind::Scalar, X = SlotKind::Position, Nrm = SlotKind::Normal;
 
+  if (assembler) assembler->beginFixedBlock();
   for (int c = 0; c < curveCount_; ++c) {
     const EmbeddedCurve& curve = network.curves()[c];
     const RestShape& rest = curve.rest;
@@ -175,6 +176,7 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
       }
     }
   }
+  if (assembler) assembler->endFixedBlock();
 
   if (mu.pull > 0)
     for (const Pull& p : network.pulls()) {

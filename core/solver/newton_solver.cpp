@@ -30,6 +30,8 @@ struct NetworkSolver::Internals {
   Ldlt ldlt;
   bool analyzed = false;
   std::optional<int> lastRegularization;
+  int holdRegularization = 0;   // steps to wait before trying a weaker regulariser again
+  std::vector<EdgePair> pairs;  // candidate barrier pairs: all pairs closer than d_max are among them
 
   Internals(const Network& n, const std::vector<int>& active) : energy(n, active), state(energy.stateOf(n)) {}
 
@@ -60,8 +62,8 @@ NetworkSolver::NetworkSolver(const EmbeddingSurface& surface, const Network& net
     throw InputError("the surface is degenerate at a curve vertex");
   const double dMax = network_.parameters().dMax;
   exempt_ = in_->energy.exemptions(network_, in_->state, in_->positions, {});
-  const auto pairs = findEdgePairs(in_->energy.edges(), in_->positions, in_->positions, 0.5 * dMax, {}, exempt_);
-  energy_ = in_->energy.evaluate(network_, in_->state, in_->frames, pairs, nullptr);
+  in_->pairs = findEdgePairs(in_->energy.edges(), in_->positions, in_->positions, 0.5 * dMax, {}, exempt_);
+  energy_ = in_->energy.evaluate(network_, in_->state, in_->frames, in_->pairs, nullptr);
   if (!std::isfinite(energy_.total()))
     throw InputError(std::isfinite(energy_.barrier)
                          ? "the starting configuration has degenerate curves (zero-length or doubled-back edges)"
@@ -75,9 +77,7 @@ int NetworkSolver::dofCount() const { return in_->energy.layout().dofCount; }
 
 void NetworkSolver::setPulls(const std::vector<Pull>& pulls) {
   network_.setPulls(pulls);
-  const auto pairs = findEdgePairs(in_->energy.edges(), in_->positions, in_->positions,
-                                   0.5 * network_.parameters().dMax, {}, exempt_);
-  energy_ = in_->energy.evaluate(network_, in_->state, in_->frames, pairs, nullptr);
+  energy_ = in_->energy.evaluate(network_, in_->state, in_->frames, in_->pairs, nullptr);
 }
 
 std::vector<Eigen::Vector3d> NetworkSolver::curvePositions(int curve) const {
@@ -107,7 +107,11 @@ StepReport NetworkSolver::step() {
     I.state.tangentEdge[2 * k] = locateOnCurve(network_.curves()[cn.curveA].rest, I.state.t[2 * k]).edge;
     I.state.tangentEdge[2 * k + 1] = locateOnCurve(network_.curves()[cn.curveB].rest, I.state.t[2 * k + 1]).edge;
   }
-  const auto pairs = findEdgePairs(E.edges(), I.positions, I.positions, 0.5 * P.dMax, {}, exempt);
+  // The candidates of the last step's swept check cover every pair within d_max now (the state
+  // lies on the checked path); new exemptions only remove pairs.
+  std::vector<EdgePair> pairs;
+  for (const EdgePair& p : I.pairs)
+    if (!exempt.contains(p.a, p.b)) pairs.push_back(p);
   I.assembler.begin(layout, I.frames);
   const EnergyBreakdown e0 = E.evaluate(network_, I.state, I.frames, pairs, &I.assembler);
   const double energy0 = e0.total();
@@ -189,9 +193,13 @@ StepReport NetworkSolver::step() {
   // Newton direction: regularise while the factorisation shows an indefinite matrix.
   std::vector<int> regIndex(reg.size());
   for (std::size_t i = 0; i < reg.size(); ++i) regIndex[i] = I.assembler.find(reg[i].row, reg[i].col);
-  std::optional<int> n;
-  if (I.lastRegularization && *I.lastRegularization - 1 >= settings_.minRegularizationExponent)
-    n = *I.lastRegularization - 1;
+  // Try one decade less than last time, unless that failed recently (each failure costs a
+  // factorisation).
+  std::optional<int> n = I.lastRegularization;
+  const bool tryWeaker = I.holdRegularization == 0;
+  if (I.holdRegularization > 0) --I.holdRegularization;
+  if (n && tryWeaker) n = *n - 1 >= settings_.minRegularizationExponent ? std::optional<int>(*n - 1) : std::nullopt;
+  const std::optional<int> firstTry = n;
   Eigen::VectorXd dir;
   for (;;) {
     std::copy(H.valuePtr(), H.valuePtr() + H.nonZeros(), I.regularized.valuePtr());
@@ -228,6 +236,7 @@ StepReport NetworkSolver::step() {
       return r;
     }
   }
+  if (tryWeaker && firstTry != n) I.holdRegularization = 4;  // the weaker one failed
   I.lastRegularization = n;
   r.regularization = n;
   const double slope = g.dot(dir);
@@ -295,7 +304,7 @@ StepReport NetworkSolver::step() {
       I.lastRegularization = (I.lastRegularization ? *I.lastRegularization : 0) + 3;
       return r;
     }
-    std::vector<double> dev(E.vertexCount(), 0.0), edgeDev(E.edges().vertices.size(), 0.0);
+      std::vector<double> dev(E.vertexCount(), 0.0), edgeDev(E.edges().vertices.size(), 0.0);
     for (int v = 0; v < E.vertexCount(); ++v) {
       const int d = layout.vertexDof[v];
       if (d < 0) continue;
@@ -305,8 +314,9 @@ StepReport NetworkSolver::step() {
     }
     for (std::size_t e = 0; e < edgeDev.size(); ++e)
       edgeDev[e] = std::max(dev[E.edges().vertices[e][0]], dev[E.edges().vertices[e][1]]);
-    const auto swept = findEdgePairs(E.edges(), I.positions, trialX, 0.5 * P.dMax, edgeDev, exempt);
-    double toi = 1.0;
+    I.pairs = findEdgePairs(E.edges(), I.positions, trialX, 0.5 * P.dMax, edgeDev, exempt);
+    const std::vector<EdgePair>& swept = I.pairs;
+      double toi = 1.0;
     for (const EdgePair& pr : swept) {
       const auto [p0, p1] = E.edges().vertices[pr.a];
       const auto [q0, q1] = E.edges().vertices[pr.b];
@@ -331,12 +341,12 @@ StepReport NetworkSolver::step() {
   // Backtracking (Armijo) on the energy along the traced path. Shorter steps stay on the
   // checked part of the path, so the crossing check holds for them too.
   for (int b = 0;; ++b) {
-    const auto trialPairs = findEdgePairs(E.edges(), trialX, trialX, 0.5 * P.dMax, {}, exempt);
-    const EnergyBreakdown et = E.evaluate(network_, trial, trialFrames, trialPairs, nullptr);
+    // The swept candidates hold every pair within d_max anywhere along the checked path.
+    const EnergyBreakdown et = E.evaluate(network_, trial, trialFrames, I.pairs, nullptr);
     const double value = et.total();
     // Equal energies up to rounding count as no increase, so converged states are not rejected.
     if (std::isfinite(value) && value <= energy0 + settings_.armijo * alpha * slope + 1e-14 * std::abs(energy0)) {
-      I.state = std::move(trial);
+          I.state = std::move(trial);
       I.frames = std::move(trialFrames);
       I.positions = std::move(trialX);
       energy_ = et;

@@ -306,3 +306,26 @@ TEST(SolverChainRule, DroppedNormalCurvatureTermIsSmallAgainstTheBendingHessian)
   EXPECT_GT(e.hessianWithRealNormal, 1e-9);  // the term is really there on a curved surface...
   EXPECT_LT(e.hessianWithRealNormal, 0.05);  // ...and small next to the rest of the Hessian
 }
+
+TEST(SolverChainRule, ReassemblingOnTheSamePatternGivesTheSameMatrix) {
+  // The solver reuses the pattern (scatter positions replayed, 2 x 2 blocks written in place);
+  // a fresh assembler searches everything. Both must agree, entry for entry.
+  const Fixture f = loopSphereFixture();
+  const ChainRule c(f, Stiffness{});
+  NetworkEnergy E(f.network, {0, 1});
+  const NetworkState s = c.base();
+  const auto frames = c.frames(s);
+  HessianAssembler reused;
+  for (int pass = 0; pass < 3; ++pass) {
+    reused.begin(E.layout(), frames);
+    E.evaluate(f.network, s, frames, c.pairs(), &reused);
+    EXPECT_EQ(reused.finish(), pass == 0);  // the pattern is built once
+  }
+  HessianAssembler fresh;
+  fresh.begin(E.layout(), frames);
+  E.evaluate(f.network, s, frames, c.pairs(), &fresh);
+  fresh.finish();
+  const Eigen::MatrixXd a = Eigen::MatrixXd(reused.lower()), b = Eigen::MatrixXd(fresh.lower());
+  EXPECT_LT((a - b).norm(), 1e-12 * b.norm());
+  EXPECT_LT((reused.gradient() - fresh.gradient()).norm(), 1e-12 * fresh.gradient().norm());
+}

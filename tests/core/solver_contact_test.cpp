@@ -185,6 +185,51 @@ TEST(SolverIntersections, AStepThatWouldJumpAcrossACurveIsCutShort) {
   EXPECT_LT(solver.minCurveDistance(), 2 * net.parameters().dMin());  // pressed against the wall
 }
 
+TEST(SolverIntersections, BroadPhaseFindsExactlyTheOverlappingBoxesOfDifferentCurves) {
+  // Random edges of varied size (a few huge, as after a long step) against brute force.
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> u(-1, 1), len(0.001, 0.08);
+  EdgeSet edges;
+  std::vector<Vector3d> x0, x1;
+  const int curves = 12;
+  edges.moving.assign(curves, 1);
+  edges.moving[3] = edges.moving[7] = 0;
+  for (int e = 0; e < 600; ++e) {
+    const Vector3d a(u(rng), u(rng), u(rng));
+    const double l = e % 97 == 0 ? 1.0 : len(rng);
+    const Vector3d b = a + l * Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const Vector3d shift = 0.02 * Vector3d(u(rng), u(rng), u(rng));
+    x0.push_back(a), x0.push_back(b), x1.push_back(a + shift), x1.push_back(b + shift);
+    edges.vertices.push_back({2 * e, 2 * e + 1});
+    edges.curve.push_back(e % curves);
+  }
+  std::vector<double> extra(600);
+  for (auto& m : extra) m = 0.01 * (u(rng) + 1);
+  PairExemptions ex;
+  ex.add(0, 1);
+  ex.add(5, 17);
+  ex.finish();
+  const double margin = 0.03;
+  const auto found = findEdgePairs(edges, x0, x1, margin, extra, ex);
+  std::vector<EdgePair> expected;
+  for (int a = 0; a < 600; ++a)
+    for (int b = a + 1; b < 600; ++b) {
+      if (edges.curve[a] == edges.curve[b] || ex.contains(a, b)) continue;
+      if (!edges.moving[edges.curve[a]] && !edges.moving[edges.curve[b]]) continue;
+      auto box = [&](int e, Vector3d& lo, Vector3d& hi) {
+        const double m = margin + extra[e];
+        lo = x0[2 * e].cwiseMin(x0[2 * e + 1]).cwiseMin(x1[2 * e]).cwiseMin(x1[2 * e + 1]).array() - m;
+        hi = x0[2 * e].cwiseMax(x0[2 * e + 1]).cwiseMax(x1[2 * e]).cwiseMax(x1[2 * e + 1]).array() + m;
+      };
+      Vector3d la, ha, lb, hb;
+      box(a, la, ha);
+      box(b, lb, hb);
+      if ((la.array() <= hb.array()).all() && (lb.array() <= ha.array()).all()) expected.push_back({a, b});
+    }
+  EXPECT_GT(expected.size(), 100u);
+  EXPECT_EQ(found, expected);
+}
+
 TEST(SolverIntersections, TimeOfImpactStopsShortOfTheThreshold) {
   // Two crossing segments approaching head-on: they reach distance 0.1 at exactly tau = 0.45.
   const Vector3d p0(-1, 0, 0), p1(1, 0, 0), q0(0, -1, 1), q1(0, 1, 1);

@@ -1,4 +1,4 @@
-#include "core/solver/energies/energies.h"
+#include "core/solver/energies/block_map.h"
 
 #include <cmath>
 #include <limits>
@@ -60,21 +60,20 @@ double bending(const Vector3d& x0, const Vector3d& x1, const Vector3d& x2, const
   HD.block<3, 3>(0, 3) = u0 * u1.transpose() + I;
   HD.block<3, 3>(3, 0) = HD.block<3, 3>(0, 3).transpose();
   const Vec9 gk = gN / D - (N / (D * D)) * gD;
-  const Mat9 Hk = HN / D - (gN * gD.transpose() + gD * gN.transpose()) / (D * D) +
-                  (2.0 * N / (D * D * D)) * gD * gD.transpose() - (N / (D * D)) * HD;
+  // Hy = c (gk gk^T + r Hk) with Hk = HN / D - (gN gD^T + gD gN^T) / D^2 + 2 N gD gD^T / D^3
+  // - N HD / D^2, in one pass (Eigen would make a temporary of every outer product).
   const double c = 2.0 * mu / restLength;
+  const double iD = 1.0 / D, iD2 = iD * iD, k2 = 2.0 * N * iD2 * iD, kD = N * iD2;
   const Vec9 gy = c * r * gk;
-  const Mat9 Hy = c * (gk * gk.transpose() + r * Hk);
+  Mat9 Hy;
+  for (int j = 0; j < 9; ++j)
+    for (int i = 0; i < 9; ++i)
+      Hy(i, j) = c * (gk(i) * gk(j) + r * (HN(i, j) * iD - (gN(i) * gD(j) + gD(i) * gN(j)) * iD2 +
+                                           k2 * gD(i) * gD(j) - kD * HD(i, j)));
 
-  // e0 = x1 - x0, e1 = x2 - x1: map to (x0, x1, x2, n).
-  Eigen::Matrix<double, 9, 12> T = Eigen::Matrix<double, 9, 12>::Zero();
-  T.block<3, 3>(0, 0) = -I;
-  T.block<3, 3>(0, 3) = I;
-  T.block<3, 3>(3, 3) = -I;
-  T.block<3, 3>(3, 6) = I;
-  T.block<3, 3>(6, 9) = I;
-  d->gradient = T.transpose() * gy;
-  d->hessian = T.transpose() * Hy * T;
+  // e0 = x1 - x0, e1 = x2 - x1, n: map to (x0, x1, x2, n).
+  static constexpr double C[3][4] = {{-1, 1, 0, 0}, {0, -1, 1, 0}, {0, 0, 0, 1}};
+  pullBack<3, 4>(gy, Hy, C, d);
   return value;
 }
 

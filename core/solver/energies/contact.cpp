@@ -1,4 +1,4 @@
-#include "core/solver/energies/energies.h"
+#include "core/solver/energies/block_map.h"
 
 #include <algorithm>
 #include <cmath>
@@ -73,13 +73,8 @@ double tangentAngle(const Vector3d& a0, const Vector3d& a1, const Vector3d& b0, 
   const Eigen::Matrix<double, 6, 1> g = 2.0 * mu * r * gt;
   const Eigen::Matrix<double, 6, 6> H = 2.0 * mu * (gt * gt.transpose() + r * Ht);
   // a = a1 - a0, b = b1 - b0.
-  Eigen::Matrix<double, 6, 12> T = Eigen::Matrix<double, 6, 12>::Zero();
-  T.block<3, 3>(0, 0) = -I;
-  T.block<3, 3>(0, 3) = I;
-  T.block<3, 3>(3, 6) = -I;
-  T.block<3, 3>(3, 9) = I;
-  d->gradient = T.transpose() * g;
-  d->hessian = T.transpose() * H * T;
+  static constexpr double map[2][4] = {{-1, 1, 0, 0}, {0, 0, -1, 1}};
+  pullBack<2, 4>(g, H, map, d);
   return value;
 }
 

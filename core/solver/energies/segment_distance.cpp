@@ -1,5 +1,7 @@
 #include "core/solver/energies/segment_distance.h"
 
+#include "core/solver/energies/block_map.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -70,20 +72,13 @@ double lineLine(const Vector3d& p0, const Vector3d& p1, const Vector3d& q0, cons
   K.block<3, 3>(3, 6) = skew(u);
   Eigen::Matrix<double, 9, 1> gy;
   gy << gw, v.cross(lambda), lambda.cross(u);
-  Eigen::Matrix<double, 9, 9> Hy = K.transpose() * Hwc * K;
+  Eigen::Matrix<double, 9, 9> Hy = K.transpose().lazyProduct(Hwc).lazyProduct(K);
   // lambda . (u x v) is bilinear in (u, v) with matrix -[lambda]x.
   Hy.block<3, 3>(3, 6) += -skew(lambda);
   Hy.block<3, 3>(6, 3) += skew(lambda);
   // y from (p0, p1, q0, q1): w = q0 - p0, u = p1 - p0, v = q1 - q0.
-  Eigen::Matrix<double, 9, 12> S = Eigen::Matrix<double, 9, 12>::Zero();
-  S.block<3, 3>(0, 0) = -I3;
-  S.block<3, 3>(0, 6) = I3;
-  S.block<3, 3>(3, 0) = -I3;
-  S.block<3, 3>(3, 3) = I3;
-  S.block<3, 3>(6, 6) = -I3;
-  S.block<3, 3>(6, 9) = I3;
-  d->gradient = S.transpose() * gy;
-  d->hessian = S.transpose() * Hy * S;
+  static constexpr double C[3][4] = {{-1, 0, 1, 0}, {-1, 1, 0, 0}, {0, 0, -1, 1}};
+  pullBack<3, 4>(gy, Hy, C, d);
   return value;
 }
 

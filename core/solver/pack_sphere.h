@@ -1,0 +1,53 @@
+#pragma once
+#include "core/mesh/control_mesh.h"
+#include "core/solver/network.h"
+#include "core/solver/newton_solver.h"
+
+#include <functional>
+#include <vector>
+
+namespace cw::core {
+
+/** The circle-packing experiment of section 6.1 (Table 1). */
+struct PackSphereOptions {
+  int curves = 13;
+  int iterations = 500;
+  double coverage = 1.5;    ///< the circles' flat areas sum to this times the surface's area
+  int vertices = 39;        ///< per circle (2 DOFs each, plus the scale)
+  int meshLevel = 3;        ///< icosphere subdivision of the control mesh
+  double rodRadius = 0.01;  ///< d_min = rodRadius / 2
+  double dMax = 0.02;
+  /** Start radius as a fraction of half the smallest distance between two circle centres. */
+  double startFraction = 0.5;
+};
+
+struct PackSphereResult {
+  ControlMesh mesh;
+  Network network{0};     ///< the final state
+  int dofs = 0;
+  double targetScale = 0;
+  double surfaceArea = 0;
+  std::vector<double> energy;              ///< after each iteration
+  std::vector<double> secondsPerIteration; ///< wall time of each solver step
+  double totalSeconds = 0;                 ///< set-up and all steps
+  double minCurveDistance = 0;             ///< over the whole run
+  double dMin = 0;
+  int intersectionCuts = 0;
+  int rejectedSteps = 0;
+};
+
+/** Area of a surface by quadrature: every triangle split into 8 x 8 parametric sub-triangles,
+ *  |x_u x x_v| at their centroids (error O(h^2)). */
+double surfaceArea(const EmbeddingSurface& surface);
+
+/** N points spread evenly (Fibonacci lattice) over the sphere of directions. */
+std::vector<Eigen::Vector3d> fibonacciDirections(int n);
+
+/** Circles of `vertices` vertices at N evenly spread points of the Loop limit of an icosphere,
+ *  started small and grown by the scale energy toward the target scale (all circles' flat
+ *  areas = coverage x surface area), for `iterations` Newton steps. `progress` is called after
+ *  each step and may return false to stop. Throws InputError for bad options. */
+PackSphereResult packSphere(const PackSphereOptions& options,
+                            const std::function<bool(int, const StepReport&)>& progress = {});
+
+}  // namespace cw::core
