@@ -10,5 +10,6 @@ int runRender(const QStringList& args);
 int runLimit(const QStringList& args);
 int runDemo(const QStringList& args);
 int runLibrary(const QStringList& args);
+int runPackSphere(const QStringList& args);
 
 }  // namespace cw::app::cli

@@ -21,13 +21,14 @@ const std::map<std::string, Subcommand>& subcommands() {
       {"limit", {cw::app::cli::runLimit, "the limit surface at surface points, as JSON"}},
       {"library", {cw::app::cli::runLibrary, "curve libraries: import-svg, list, presets"}},
       {"demo", {cw::app::cli::runDemo, "the headless main job on the bundled sample"}},
+      {"pack-sphere", {cw::app::cli::runPackSphere, "the circle-packing experiment of Table 1, with statistics"}},
   };
   return table;
 }
 
 void printUsage(std::FILE* to) {
   std::fprintf(to, "usage: curvework-cli <command> [options]\n\ncommands:\n");
-  for (const auto& [name, sub] : subcommands()) std::fprintf(to, "  %-8s %s\n", name.c_str(), sub.summary);
+  for (const auto& [name, sub] : subcommands()) std::fprintf(to, "  %-12s %s\n", name.c_str(), sub.summary);
   std::fprintf(to, "\n'curvework-cli <command> --help' describes each one.\n");
 }
 
