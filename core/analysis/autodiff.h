@@ -47,7 +47,8 @@ struct Dual2 {
   Dual2 chain(double f, double df, double ddf) const {
     Dual2 r(f);
     r.g = df * g;
-    r.h = df * h + ddf * g * g.transpose();
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < N; ++i) r.h(i, j) = df * h(i, j) + ddf * g[i] * g[j];
     return r;
   }
 };
@@ -58,11 +59,6 @@ template <int N> struct IsDual<Dual1<N>> : std::true_type {};
 template <int N> struct IsDual<Dual2<N>> : std::true_type {};
 template <class D> using EnableDual = std::enable_if_t<IsDual<D>::value, int>;
 
-template <int N> inline void addProduct(Dual1<N>&, const Dual1<N>&, const Dual1<N>&) {}
-template <int N> inline void addProduct(Dual2<N>& r, const Dual2<N>& a, const Dual2<N>& b) {
-  r.h.noalias() += a.g * b.g.transpose();
-  r.h.noalias() += b.g * a.g.transpose();
-}
 template <int N> inline void addHessian(Dual1<N>&, const Dual1<N>&, double) {}
 template <int N> inline void addHessian(Dual2<N>& r, const Dual2<N>& a, double s) { r.h += s * a.h; }
 
@@ -80,27 +76,29 @@ template <class D, EnableDual<D> = 0> D operator-(const D& a, const D& b) {
   addHessian(r, b, -1.0);
   return r;
 }
-template <class D, EnableDual<D> = 0> D operator-(const D& a) {
-  D r;
-  r.v = -a.v;
-  r.g = -a.g;
-  addHessian(r, a, -1.0);
-  return r;
-}
-template <class D, EnableDual<D> = 0> D operator*(const D& a, const D& b) {
-  D r;
-  r.v = a.v * b.v;
+template <class D, EnableDual<D> = 0> D operator-(const D& a) { return a * -1.0; }
+template <int N> Dual1<N> operator*(const Dual1<N>& a, const Dual1<N>& b) {
+  Dual1<N> r(a.v * b.v);
   r.g = a.v * b.g + b.v * a.g;
-  addHessian(r, b, a.v);
-  addHessian(r, a, b.v);
-  addProduct(r, a, b);
   return r;
 }
-template <class D, EnableDual<D> = 0> D operator*(const D& a, double s) {
-  D r;
-  r.v = a.v * s;
+/** One pass over the Hessian: this product is most of the cost of an element. */
+template <int N> Dual2<N> operator*(const Dual2<N>& a, const Dual2<N>& b) {
+  Dual2<N> r(a.v * b.v);
+  r.g = a.v * b.g + b.v * a.g;
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < N; ++i) r.h(i, j) = a.v * b.h(i, j) + b.v * a.h(i, j) + a.g[i] * b.g[j] + b.g[i] * a.g[j];
+  return r;
+}
+template <int N> Dual1<N> operator*(const Dual1<N>& a, double s) {
+  Dual1<N> r(a.v * s);
   r.g = s * a.g;
-  addHessian(r, a, s);
+  return r;
+}
+template <int N> Dual2<N> operator*(const Dual2<N>& a, double s) {
+  Dual2<N> r(a.v * s);
+  r.g = s * a.g;
+  r.h = s * a.h;
   return r;
 }
 template <class D, EnableDual<D> = 0> D operator*(double s, const D& a) { return a * s; }

@@ -15,7 +15,8 @@ struct ProbeOptions {
   std::vector<int> supports;
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   double supportFraction = 0.05;
-  StaticOptions statics;
+  /** Residual forces below 1e-6 of the load are far below anything that changes a peak strain. */
+  StaticOptions statics{.tolerance = 1e-6};
 };
 
 /** One load case: a concentrated force at a node and the peak relative displacement it caused. */

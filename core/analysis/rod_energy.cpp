@@ -107,20 +107,102 @@ void evaluate(const Kernel& kernel, const LocalDofs& l, const Eigen::VectorXd& d
   throw std::logic_error("rod element with more than 20 local variables");
 }
 
+/** f(z(q)) by the chain rule: the few inner variables z (edge vectors, twists, rotations) are
+ *  differentiated in the N local variables, f only in the M <= 8 inner ones, then
+ *  g = J^T f_z and H = J^T f_zz J + sum_k f_z,k z_k,qq (the last term from body arms only). */
+template <class DN, class DM, int N, int M, class ZFn, class Inner>
+void evalChained(const ZFn& zOf, int m, const Inner& inner, const LocalDofs& l, const Eigen::VectorXd& delta,
+                 Accumulator& acc) {
+  std::array<DN, N> q;
+  for (int i = 0; i < N; ++i) q[i] = DN::variable(localValue(delta, l, i), i);
+  std::array<DN, M> z;
+  zOf(q.data(), z.data());
+  std::array<DM, M> w;
+  for (int k = 0; k < M; ++k) w[k] = DM::variable(k < m ? z[k].v : 0.0, k);
+  const DM e = inner(w.data());
+  acc.energy += e.v;
+  Eigen::Matrix<double, M, N> jac = Eigen::Matrix<double, M, N>::Zero();
+  for (int k = 0; k < m; ++k) jac.row(k) = z[k].g.transpose();
+  const Eigen::Matrix<double, N, 1> g = jac.transpose() * e.g;
+  for (int i = 0; i < l.count; ++i) (*acc.gradient)[l.global[i]] += g[i];
+  if constexpr (std::is_same_v<DM, ad::Dual2<M>>) {
+    Eigen::Matrix<double, N, N> h = jac.transpose() * e.h * jac;
+    for (int k = 0; k < m; ++k) h += e.g[k] * z[k].h;
+    for (int j = 0; j < l.count; ++j)
+      for (int i = 0; i < l.count; ++i) acc.triplets->emplace_back(l.global[i], l.global[j], h(i, j));  // structural zeros too
+  }
+}
+
+template <int M, class ZFn, class Inner>
+void evaluateChained(const ZFn& zOf, int m, const Inner& inner, const LocalDofs& l, const Eigen::VectorXd& delta,
+                     Accumulator& acc) {
+  if (!acc.gradient) {
+    std::array<double, LocalDofs::kMax> q{};
+    for (int i = 0; i < l.count; ++i) q[i] = localValue(delta, l, i);
+    std::array<double, M> z{};
+    zOf(q.data(), z.data());
+    acc.energy += inner(z.data());
+    return;
+  }
+  const bool second = acc.triplets != nullptr;
+#define CW_ROD_CHAIN(N)                                                                          \
+  if (l.count <= N) {                                                                            \
+    if (second) evalChained<ad::Dual2<N>, ad::Dual2<M>, N, M>(zOf, m, inner, l, delta, acc);     \
+    else evalChained<ad::Dual1<N>, ad::Dual1<M>, N, M>(zOf, m, inner, l, delta, acc);            \
+    return;                                                                                      \
+  }
+  CW_ROD_CHAIN(8)
+  CW_ROD_CHAIN(12)
+  CW_ROD_CHAIN(16)
+  CW_ROD_CHAIN(20)
+#undef CW_ROD_CHAIN
+  throw std::logic_error("rod element with more than 20 local variables");
+}
+
+Eigen::Vector3d edgeVector(const RodModel& m, const RodState& s, int edge) {
+  const RodEdge& e = m.edges()[edge];
+  return s.positions[e.b] - s.positions[e.a];
+}
+
 void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::VectorXd& delta, Accumulator& acc) {
   const double ea = m.stretchStiffness(), ei = m.bendingStiffness(), gj = m.twistStiffness();
-  for (const RodEdge& e : m.edges()) {
+  for (int i = 0; i < static_cast<int>(m.edges().size()); ++i) {
+    const RodEdge& e = m.edges()[i];
     LocalDofs l;
     const NodeSlot a = nodeSlot(m, s, e.a, l), b = nodeSlot(m, s, e.b, l);
     const double rest = e.restLength;
-    evaluate([&](const auto* q) { return rodkernel::stretchEnergy(a, b, rest, ea, q); }, l, delta, acc);
+    const Eigen::Vector3d current = edgeVector(m, s, i);
+    evaluateChained<4>(
+        [&](const auto* q, auto* z) {
+          const auto d = rodkernel::nodePosition(b, q) - rodkernel::nodePosition(a, q) - ad::vec(current);
+          z[0] = d.x;
+          z[1] = d.y;
+          z[2] = d.z;
+        },
+        3,
+        [&](const auto* z) {
+          using T = std::remove_cv_t<std::remove_reference_t<decltype(z[0])>>;
+          return rodkernel::stretchFromEdge(ad::vec(current) + ad::Vec3<T>(z[0], z[1], z[2]), rest, ea);
+        },
+        l, delta, acc);
   }
   for (const BendTwistElement& el : m.bendTwistElements()) {
     LocalDofs l;
     const FrameSlot a = frameSlot(m, s, el.a, l), b = frameSlot(m, s, el.b, l);
-    evaluate([&](const auto* q) {
-      return rodkernel::bendTwistEnergy(a, b, el.length, el.restCurvature, el.restTwist, ei, gj, q);
-    }, l, delta, acc);
+    const Eigen::Vector3d ea = a.body ? Eigen::Vector3d::Zero() : edgeVector(m, s, el.a.edge);
+    const Eigen::Vector3d eb = b.body ? Eigen::Vector3d::Zero() : edgeVector(m, s, el.b.edge);
+    const int ma = rodkernel::innerCount(a), mb = rodkernel::innerCount(b);
+    evaluateChained<8>(
+        [&](const auto* q, auto* z) {
+          rodkernel::innerOf(a, ea, q, z);
+          rodkernel::innerOf(b, eb, q, z + ma);
+        },
+        ma + mb,
+        [&](const auto* z) {
+          return rodkernel::bendTwistEnergy(rodkernel::innerFrame(a, ea, z), rodkernel::innerFrame(b, eb, z + ma),
+                                            el.length, el.restCurvature, el.restTwist, ei, gj);
+        },
+        l, delta, acc);
   }
 }
 

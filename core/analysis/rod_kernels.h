@@ -63,27 +63,63 @@ struct Frame {
   Vec3<T> t, m1, m2;
 };
 
+/** The frame of a rod edge with edge vector e and twist theta: the reference frame follows the
+ *  edge from its current tangent and director by time-parallel transport, then turns by theta. */
 template <class T>
-Frame<T> materialFrame(const FrameSlot& f, const T* q) {
+Frame<T> edgeFrame(const Eigen::Vector3d& tangent, const Eigen::Vector3d& director, const Vec3<T>& e, const T& theta) {
   Frame<T> out;
-  if (f.body) {
-    const Vec3<T> w(q[f.var], q[f.var + 1], q[f.var + 2]);
-    out.t = cayleyRotate(w, ad::vec(f.tangent));
-    out.m1 = cayleyRotate(w, ad::vec(f.director));
-  } else {
-    const Vec3<T> e = nodePosition(f.b, q) - nodePosition(f.a, q);
-    using std::sqrt;
-    out.t = ad::scale(1.0 / sqrt(ad::dot(e, e)), e);
-    // Reference frame by time-parallel transport from the current one, then the twist.
-    const Vec3<T> a1 = transport(ad::vec(f.tangent), out.t, ad::vec(f.director));
-    const Vec3<T> a2 = ad::cross(out.t, a1);
-    using std::cos;
-    using std::sin;
-    const T theta = q[f.var];
-    out.m1 = ad::scale(cos(theta), a1) + ad::scale(sin(theta), a2);
-  }
+  using std::sqrt;
+  out.t = ad::scale(1.0 / sqrt(ad::dot(e, e)), e);
+  const Vec3<T> a1 = transport(ad::vec(tangent), out.t, ad::vec(director));
+  const Vec3<T> a2 = ad::cross(out.t, a1);
+  using std::cos;
+  using std::sin;
+  out.m1 = ad::scale(cos(theta), a1) + ad::scale(sin(theta), a2);
   out.m2 = ad::cross(out.t, out.m1);
   return out;
+}
+
+/** The frame a body carries, turned by the Cayley rotation of w. */
+template <class T>
+Frame<T> bodyFrame(const Eigen::Vector3d& tangent, const Eigen::Vector3d& director, const Vec3<T>& w) {
+  Frame<T> out;
+  out.t = cayleyRotate(w, ad::vec(tangent));
+  out.m1 = cayleyRotate(w, ad::vec(director));
+  out.m2 = ad::cross(out.t, out.m1);
+  return out;
+}
+
+template <class T>
+Frame<T> materialFrame(const FrameSlot& f, const T* q) {
+  if (f.body) return bodyFrame(f.tangent, f.director, Vec3<T>(q[f.var], q[f.var + 1], q[f.var + 2]));
+  return edgeFrame(f.tangent, f.director, nodePosition(f.b, q) - nodePosition(f.a, q), q[f.var]);
+}
+
+/** Inner variables of a frame: an edge's frame depends on q only through its edge vector and
+ *  twist (4 numbers), a body's through its rotation (3). Elements are differentiated in these
+ *  and the result is chained to q, which is much cheaper than differentiating in q directly. */
+inline int innerCount(const FrameSlot& f) { return f.body ? 3 : 4; }
+
+/** The inner variables of f as functions of q, written to z: the edge vector's change from
+ *  `edge` (the current one) and the twist, or the rotation. */
+template <class T>
+void innerOf(const FrameSlot& f, const Eigen::Vector3d& edge, const T* q, T* z) {
+  if (f.body) {
+    for (int k = 0; k < 3; ++k) z[k] = q[f.var + k];
+    return;
+  }
+  const Vec3<T> e = nodePosition(f.b, q) - nodePosition(f.a, q) - ad::vec(edge);
+  z[0] = e.x;
+  z[1] = e.y;
+  z[2] = e.z;
+  z[3] = q[f.var];
+}
+
+/** The frame from inner variables (see innerOf). */
+template <class T>
+Frame<T> innerFrame(const FrameSlot& f, const Eigen::Vector3d& edge, const T* z) {
+  if (f.body) return bodyFrame(f.tangent, f.director, Vec3<T>(z[0], z[1], z[2]));
+  return edgeFrame(f.tangent, f.director, ad::vec(edge) + Vec3<T>(z[0], z[1], z[2]), z[3]);
 }
 
 /** Material curvatures (kappa1, kappa2) and twist of consecutive frames A -> B. kb is the
@@ -102,21 +138,31 @@ void bendTwistStrains(const Frame<T>& A, const Frame<T>& B, double restTwist, T&
 }
 
 template <class T>
-T bendTwistEnergy(const FrameSlot& a, const FrameSlot& b, double length, const Eigen::Vector2d& restCurvature,
-                  double restTwist, double ei, double gj, const T* q) {
+T bendTwistEnergy(const Frame<T>& a, const Frame<T>& b, double length, const Eigen::Vector2d& restCurvature,
+                  double restTwist, double ei, double gj) {
   T k1, k2, tw;
-  bendTwistStrains(materialFrame(a, q), materialFrame(b, q), restTwist, k1, k2, tw);
+  bendTwistStrains(a, b, restTwist, k1, k2, tw);
   const T d1 = k1 - restCurvature[0], d2 = k2 - restCurvature[1];
   return (0.5 * ei / length) * (d1 * d1 + d2 * d2) + (0.5 * gj / length) * (tw * tw);
 }
 
-/** Axial strain energy of an edge, EA / 2 (|e| / l - 1)^2 l. */
 template <class T>
-T stretchEnergy(const NodeSlot& a, const NodeSlot& b, double restLength, double ea, const T* q) {
-  const Vec3<T> e = nodePosition(b, q) - nodePosition(a, q);
+T bendTwistEnergy(const FrameSlot& a, const FrameSlot& b, double length, const Eigen::Vector2d& restCurvature,
+                  double restTwist, double ei, double gj, const T* q) {
+  return bendTwistEnergy(materialFrame(a, q), materialFrame(b, q), length, restCurvature, restTwist, ei, gj);
+}
+
+/** Axial strain energy of an edge vector e, EA / 2 (|e| / l - 1)^2 l. */
+template <class T>
+T stretchFromEdge(const Vec3<T>& e, double restLength, double ea) {
   using std::sqrt;
   const T strain = sqrt(ad::dot(e, e)) * (1.0 / restLength) - 1.0;
   return (0.5 * ea * restLength) * (strain * strain);
+}
+
+template <class T>
+T stretchEnergy(const NodeSlot& a, const NodeSlot& b, double restLength, double ea, const T* q) {
+  return stretchFromEdge(nodePosition(b, q) - nodePosition(a, q), restLength, ea);
 }
 
 /** Local variables of one element: blocks of global DOFs, each taken once. */

@@ -171,6 +171,8 @@ bool StaticSolver::equilibrate(std::span<const NodalLoad> loads, double toleranc
 
   Ldlt tangent;
   bool patternReady = false, useRest = true, haveTangent = false;
+  int restSteps = 0;
+  double twoBefore = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it) {
     out.residual = gr.lpNorm<Eigen::Infinity>() / forceScale;
     iterations = it;
@@ -271,9 +273,17 @@ bool StaticSolver::equilibrate(std::span<const NodalLoad> loads, double toleranc
     pi = rodPotential(model_, out.state, {}, loads, &g);
     gr = reduce(g);
     // Modified Newton and chord steps converge linearly; once they slow down, refactorise.
-    const bool fast = gr.lpNorm<Eigen::Infinity>() <= 0.25 * before;
-    if (useRest && !fast) useRest = false;
-    else if (chord && !fast) haveTangent = false;
+    // A rest-stiffness step costs a gradient and a back-substitution, an exact tangent some
+    // fifteen times more; so modified Newton goes on until it stalls (less than a halving over
+    // two steps; single steps may not shrink the residual, as each leaves the stretch of its
+    // straight-line motion behind) or takes too long. Chord steps stop at the first slow step.
+    const double now = gr.lpNorm<Eigen::Infinity>();
+    if (useRest) {
+      if ((++restSteps >= 2 && now > 0.5 * twoBefore) || restSteps > 25) useRest = false;
+      twoBefore = before;
+    } else if (chord && now > 0.25 * before) {
+      haveTangent = false;
+    }
   }
 }
 

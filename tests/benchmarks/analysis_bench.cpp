@@ -1,0 +1,111 @@
+// Structural analysis speed on a network of about 100 curves: small circles at Fibonacci points
+// of a 50 mm sphere, large enough that neighbours overlap, fused where they touch (the shape of
+// a circle packing). Model building (with contact fusing), the eigenanalysis (20 modes), the
+// virtual edges, the whole stability analysis, and probing loads.
+#include "core/analysis/probe.h"
+#include "core/analysis/stability_analysis.h"
+
+#include <Eigen/Geometry>
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+using namespace cw::core;
+
+namespace {
+
+constexpr double kSphere = 50.0;  // mm
+
+RodNetworkInput circlesOnSphere(int count) {
+  RodNetworkInput in;
+  in.rodRadius = 0.5;
+  // Angular radius: 0.56 of the hexagonal spacing of `count` points, so neighbours cross.
+  const double spacing = std::sqrt(8.0 * M_PI / (std::sqrt(3.0) * count));
+  const double alpha = 0.56 * spacing;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < count; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / count, r = std::sqrt(1.0 - z * z);
+    const Eigen::Vector3d c(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    const Eigen::Vector3d u = c.unitOrthogonal(), v = c.cross(u);
+    Polyline3 p;
+    p.closed = true;
+    for (int k = 0; k < 96; ++k) {
+      const double a = 2.0 * M_PI * k / 96;
+      const Eigen::Vector3d d = std::cos(alpha) * c + std::sin(alpha) * (std::cos(a) * u + std::sin(a) * v);
+      p.points.push_back(kSphere * d);
+      p.normals.push_back(d);
+    }
+    in.curves.push_back(std::move(p));
+  }
+  return in;
+}
+
+const RodNetworkInput& network() {
+  static const RodNetworkInput in = circlesOnSphere(100);
+  return in;
+}
+
+const RodModel& model() {
+  static const RodModel m = RodModel::build(network());
+  return m;
+}
+
+void BM_BuildRodModel(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(RodModel::build(network()));
+  const RodModel& m = model();
+  state.counters["curves"] = static_cast<double>(m.curves().size());
+  state.counters["components"] = static_cast<double>(m.components().size());
+  state.counters["junctions"] = static_cast<double>(m.junctions().size());
+}
+BENCHMARK(BM_BuildRodModel)->Unit(benchmark::kMillisecond);
+
+void BM_Modes20(benchmark::State& state) {
+  const RodModel& m = model();
+  std::optional<ModalAnalysis> r;
+  for (auto _ : state) r = computeModes(m);
+  state.counters["dofs"] = m.dofCount();
+  state.counters["nodes"] = static_cast<double>(m.nodes().size());
+  state.counters["bodies"] = static_cast<double>(m.bodies().size());
+  state.counters["operations"] = r->operations;
+  state.counters["lambda0"] = r->eigenvalues[0];
+}
+BENCHMARK(BM_Modes20)->Unit(benchmark::kMillisecond);
+
+void BM_VirtualEdges(benchmark::State& state) {
+  const RodModel& m = model();
+  VirtualEdgeOptions o;
+  o.radius = 8.0;
+  std::optional<std::vector<VirtualEdge>> e;
+  for (auto _ : state) e = findVirtualEdges(m, o, sphereDistances(Eigen::Vector3d::Zero(), kSphere));
+  state.counters["edges"] = static_cast<double>(e->size());
+}
+BENCHMARK(BM_VirtualEdges)->Unit(benchmark::kMillisecond);
+
+void BM_StabilityAnalysis(benchmark::State& state) {
+  StabilityOptions o;
+  o.virtualEdges.radius = 8.0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(analyzeStability(network(), o, sphereDistances(Eigen::Vector3d::Zero(), kSphere)));
+}
+BENCHMARK(BM_StabilityAnalysis)->Unit(benchmark::kMillisecond);
+
+/** Probing at 0.1 N, per load case (the CLI default runs 1000 of them). */
+void BM_ProbeLoads(benchmark::State& state) {
+  const RodModel& m = model();
+  VirtualEdgeOptions vo;
+  vo.radius = 8.0;
+  const std::vector<VirtualEdge> edges = *findVirtualEdges(m, vo, sphereDistances(Eigen::Vector3d::Zero(), kSphere));
+  ProbeOptions o;
+  o.loadCount = static_cast<int>(state.range(0));
+  std::optional<ProbeResult> r;
+  for (auto _ : state) r = probeNetwork(m, edges, o);
+  int iterations = 0;
+  for (const ProbeSample& s : r->samples) iterations += s.iterations;
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["newton_per_load"] = static_cast<double>(iterations) / state.range(0);
+  state.counters["unconverged"] = r->unconverged;
+  state.counters["average_peak"] = r->averagePeak;
+}
+BENCHMARK(BM_ProbeLoads)->Arg(10)->Unit(benchmark::kMillisecond);
+
+}  // namespace
