@@ -19,6 +19,15 @@ add_library(curvework_core STATIC
   library/curve_library.cpp
   library/svg_path.cpp
   library/svg_io.cpp
+  analysis/rod_input.cpp
+  analysis/rod_contacts.cpp
+  analysis/rod_model.cpp
+  analysis/rod_energy.cpp
+  analysis/rod_statics.cpp
+  analysis/modal_analysis.cpp
+  analysis/virtual_edges.cpp
+  analysis/stability_analysis.cpp
+  analysis/probe.cpp
   solver/curve_model.cpp
   solver/network.cpp
   solver/energies/bending.cpp
@@ -35,6 +44,7 @@ add_library(curvework_core STATIC
   solver/collision.cpp
   solver/network_energy.cpp
   solver/newton_solver.cpp
+  solver/reordered_ldlt.cpp
   solver/network_queries.cpp
   solver/network_json.cpp
   solver/pack_sphere.cpp

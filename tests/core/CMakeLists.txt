@@ -13,6 +13,13 @@ curvework_test(test_core_surface core LIBS curvework_core GTest::gtest_main SOUR
   limit_surface_test.cpp
   surface_tracing_test.cpp
   closest_point_test.cpp)
+curvework_test(test_core_analysis core LIBS curvework_core GTest::gtest_main SOURCES
+  analysis_rod_energy_test.cpp
+  analysis_statics_test.cpp
+  analysis_modal_test.cpp
+  analysis_contacts_test.cpp
+  analysis_weakness_test.cpp
+  analysis_probe_test.cpp)
 curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   solver_energies_test.cpp
   solver_network_test.cpp
