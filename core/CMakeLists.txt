@@ -28,6 +28,7 @@ add_library(curvework_core STATIC
   analysis/virtual_edges.cpp
   analysis/stability_analysis.cpp
   analysis/probe.cpp
+  analysis/network_to_rods.cpp
   solver/curve_model.cpp
   solver/network.cpp
   solver/energies/bending.cpp

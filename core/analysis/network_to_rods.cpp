@@ -1,0 +1,85 @@
+#include "core/analysis/network_to_rods.h"
+
+#include "core/util/input_error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace cw::core {
+
+SurfacePoint NetworkRods::nearestSurfacePoint(const RodSite& site) const {
+  const std::vector<double>& s = arcLength.at(site.curve);
+  const std::vector<SurfacePoint>& p = surfacePoints.at(site.curve);
+  const double length = input.curveLength(site.curve);
+  const bool closed = input.curves[site.curve].closed;
+  double t = closed ? std::fmod(std::fmod(site.t, length) + length, length) : std::clamp(site.t, 0.0, length);
+  const auto it = std::upper_bound(s.begin(), s.end(), t);
+  const int i = std::max(0, static_cast<int>(it - s.begin()) - 1);
+  const int n = static_cast<int>(p.size());
+  const bool last = i + 1 >= n;
+  const double next = last ? length : s[i + 1];
+  const int j = last ? (closed ? 0 : i) : i + 1;
+  return t - s[i] <= next - t ? p[i] : p[j];
+}
+
+NetworkRods networkToRods(const Network& network, const EmbeddingSurface& surface, const NetworkRodOptions& options) {
+  if (!(std::isfinite(options.millimetresPerUnit) && options.millimetresPerUnit > 0))
+    throw InputError("the model scale (millimetres per unit) must be positive");
+  if (!(std::isfinite(options.rodRadius) && options.rodRadius >= 0))
+    throw InputError("the rod radius must be zero (from the network) or positive");
+  if (network.curveCount() == 0) throw InputError("the network has no curves to analyse");
+  const double mm = options.millimetresPerUnit;
+  NetworkRods out;
+  out.millimetresPerUnit = mm;
+  out.input.material = options.material;
+  out.input.rodRadius = options.rodRadius > 0 ? options.rodRadius : network.parameters().rodRadius * mm;
+
+  for (int c = 0; c < network.curveCount(); ++c) {
+    const EmbeddedCurve& curve = network.curve(c);
+    for (std::size_t i = 0; i < curve.points.size(); ++i) {
+      std::ostringstream what;
+      what << "curve " << c << ", vertex " << i;
+      network.checkSurfacePoint(curve.points[i], what.str());
+    }
+    std::vector<SurfaceEval> evals(curve.points.size());
+    surface.evaluate(curve.points, evals);
+    Polyline3 line;
+    line.closed = curve.rest.closed;
+    std::vector<double> s;
+    for (std::size_t i = 0; i < evals.size(); ++i) {
+      line.points.push_back(mm * evals[i].x);
+      line.normals.push_back(evals[i].normal.normalized());
+      s.push_back(i == 0 ? 0.0 : s.back() + (line.points[i] - line.points[i - 1]).norm());
+    }
+    out.input.curves.push_back(std::move(line));
+    out.surfacePoints.push_back(curve.points);
+    out.arcLength.push_back(std::move(s));
+  }
+
+  // Connections sit at rest arc length; the rods need arc length along their 3D polylines.
+  const auto site = [&](int c, double t) {
+    const EmbeddedCurve& curve = network.curve(c);
+    const CurveLocation loc = locateOnCurve(curve.rest, t);
+    const int a = curve.rest.edgeStart(loc.edge), b = curve.rest.edgeEnd(loc.edge);
+    const Polyline3& line = out.input.curves[c];
+    return RodSite{c, out.arcLength[c][a] + loc.weight * (line.points[b] - line.points[a]).norm()};
+  };
+  for (const Connection& conn : network.connections())
+    out.input.junctions.push_back({{site(conn.curveA, conn.tA), site(conn.curveB, conn.tB)}});
+  validateRodInput(out.input);
+  return out;
+}
+
+GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistance& geodesics) {
+  return [&rods, &geodesics](const GeodesicEnd& source, std::span<const GeodesicEnd> targets, std::span<double> out) {
+    const SurfacePoint from = rods.nearestSurfacePoint(source.site);
+    std::vector<SurfacePoint> to;
+    to.reserve(targets.size());
+    for (const GeodesicEnd& t : targets) to.push_back(rods.nearestSurfacePoint(t.site));
+    const std::vector<double> d = geodesics.distances(std::span<const SurfacePoint>(&from, 1), to);
+    for (std::size_t i = 0; i < targets.size(); ++i) out[i] = rods.millimetresPerUnit * d[i];
+  };
+}
+
+}  // namespace cw::core

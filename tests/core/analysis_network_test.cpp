@@ -1,0 +1,137 @@
+#include "core/analysis/network_to_rods.h"
+#include "core/analysis/stability_analysis.h"
+#include "core/mesh/sample_meshes.h"
+#include "core/util/input_error.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace cw::core;
+
+namespace {
+
+constexpr double kScale = 40.0;  // mm per model unit
+
+/** A circle of `n` vertices about direction `axis` on the surface: points of a cone of half
+ *  angle `angle` pulled onto the surface by closest point, rest shape a flat circle of the same
+ *  length. */
+EmbeddedCurve circleOn(const LimitSurface& s, const Eigen::Vector3d& axis, double angle, int n) {
+  const Eigen::Vector3d c = axis.normalized(), u = c.unitOrthogonal(), v = c.cross(u);
+  EmbeddedCurve curve;
+  std::vector<Eigen::Vector2d> flat;
+  const double r = 0.7 * std::sin(angle);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    const Eigen::Vector3d d = std::cos(angle) * c + std::sin(angle) * (std::cos(a) * u + std::sin(a) * v);
+    curve.points.push_back(s.closestPoint(0.7 * d).point);
+    flat.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  curve.rest = makeRestShape(flat, true);
+  return curve;
+}
+
+struct Fixture {
+  LimitSurface surface{makeIcosphere(2)};
+  LimitSurfaceEmbedding embedding{surface};
+  Network network{surface.faceCount()};
+  Fixture() {
+    // Two circles side by side, connected where they meet: at each one's vertex nearest the
+    // other's centre.
+    const Eigen::Vector3d c0(1, 0, 0), c1(std::cos(0.6), std::sin(0.6), 0);
+    network.addCurve(circleOn(surface, c0, 0.3, 48));
+    network.addCurve(circleOn(surface, c1, 0.3, 48));
+    network.addConnection({0, network.curve(0).rest.arcLength[nearest(0, c1)], 1,
+                           network.curve(1).rest.arcLength[nearest(1, c0)]});
+  }
+  int nearest(int curve, const Eigen::Vector3d& direction) const {
+    int best = 0;
+    for (int i = 0; i < static_cast<int>(network.curve(curve).points.size()); ++i)
+      if (surface.position(network.curve(curve).points[i]).normalized().dot(direction) >
+          surface.position(network.curve(curve).points[best]).normalized().dot(direction))
+        best = i;
+    return best;
+  }
+};
+
+}  // namespace
+
+TEST(NetworkToRods, CurvesAndConnectionsInMillimetres) {
+  const Fixture f;
+  NetworkRodOptions o;
+  o.millimetresPerUnit = kScale;
+  const NetworkRods rods = networkToRods(f.network, f.embedding, o);
+  ASSERT_EQ(rods.input.curves.size(), 2u);
+  EXPECT_NEAR(rods.input.rodRadius, f.network.parameters().rodRadius * kScale, 1e-12);
+  for (int c = 0; c < 2; ++c) {
+    const Polyline3& line = rods.input.curves[c];
+    EXPECT_TRUE(line.closed);
+    ASSERT_EQ(line.points.size(), f.network.curve(c).points.size());
+    for (std::size_t i = 0; i < line.points.size(); ++i) {
+      EXPECT_TRUE(line.points[i].isApprox(kScale * f.surface.position(f.network.curve(c).points[i]), 1e-12));
+      EXPECT_NEAR(line.normals[i].norm(), 1.0, 1e-12);
+      EXPECT_GT(line.normals[i].dot(line.points[i].normalized()), 0.9);  // outward on a sphere-like surface
+    }
+  }
+  // The junction's sites are the connection's points, on the 3D polylines.
+  ASSERT_EQ(rods.input.junctions.size(), 1u);
+  const Connection& conn = f.network.connections()[0];
+  const Junction& j = rods.input.junctions[0];
+  for (const auto& [site, curve, t] : {std::tuple{j.members[0], conn.curveA, conn.tA}, std::tuple{j.members[1], conn.curveB, conn.tB}}) {
+    EXPECT_EQ(site.curve, curve);
+    const EmbeddedCurve& ec = f.network.curve(curve);
+    const CurveLocation loc = locateOnCurve(ec.rest, t);
+    const Eigen::Vector3d a = f.surface.position(ec.points[ec.rest.edgeStart(loc.edge)]);
+    const Eigen::Vector3d b = f.surface.position(ec.points[ec.rest.edgeEnd(loc.edge)]);
+    EXPECT_TRUE(rods.input.pointAt(site.curve, site.t).isApprox(kScale * ((1 - loc.weight) * a + loc.weight * b), 1e-9));
+  }
+  o.millimetresPerUnit = 0.0;
+  EXPECT_THROW(networkToRods(f.network, f.embedding, o), InputError);
+}
+
+TEST(NetworkToRods, HeatMethodGeodesicsInMillimetres) {
+  const Fixture f;
+  NetworkRodOptions o;
+  o.millimetresPerUnit = kScale;
+  const NetworkRods rods = networkToRods(f.network, f.embedding, o);
+  const GeodesicDistance heat(f.surface, 4);
+  const GeodesicDistances geo = surfaceGeodesics(rods, heat);
+  // Between the two circles' far sides: on a near-sphere the geodesic is the great-circle arc.
+  const GeodesicEnd a{{0, 0.0}, rods.input.pointAt(0, 0.0)};
+  std::vector<GeodesicEnd> targets;
+  for (int k = 0; k < 10; ++k) {
+    const double t = 0.1 * k * rods.input.curveLength(1);
+    targets.push_back({{1, t}, rods.input.pointAt(1, t)});
+  }
+  std::vector<double> d(targets.size());
+  geo(a, targets, d);
+  int far = 0;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const Eigen::Vector3d p = a.position, q = targets[i].position;
+    const double radius = 0.5 * (p.norm() + q.norm());
+    const double arc = radius * std::atan2(p.cross(q).norm(), p.dot(q));
+    if (arc < 5.0) continue;  // first-order accuracy: compare where the error is relatively small
+    ++far;
+    EXPECT_NEAR(d[i], arc, 0.05 * arc) << "target " << i;
+  }
+  EXPECT_GE(far, 5);
+}
+
+TEST(NetworkToRods, AnalysisRunsOnTheConvertedNetwork) {
+  const Fixture f;
+  NetworkRodOptions o;
+  o.millimetresPerUnit = kScale;
+  const NetworkRods rods = networkToRods(f.network, f.embedding, o);
+  const GeodesicDistance heat(f.surface, 3);
+  StabilityOptions so;
+  so.virtualEdges.radius = 6.0;
+  so.modal.modeCount = 10;
+  const auto r = analyzeStability(rods.input, so, surfaceGeodesics(rods, heat));
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->model->components().size(), 1u);  // the connection joins the two circles
+  EXPECT_EQ(r->modal.rigidModesExcluded, 6);
+  EXPECT_EQ(r->modal.mechanismCount, 0);
+  EXPECT_FALSE(r->virtualEdges.empty());
+  EXPECT_FALSE(r->weakSpots.empty());
+}
