@@ -1,6 +1,7 @@
 #include "core/solver/newton_solver.h"
 
 #include "core/solver/energies/segment_distance.h"
+#include "core/solver/reordered_ldlt.h"
 #include "core/util/input_error.h"
 
 #include <Eigen/SparseCholesky>
@@ -11,7 +12,6 @@ namespace cw::core {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>>;
 
 struct RegEntry {
   int row, col;
@@ -26,8 +26,8 @@ struct NetworkSolver::Internals {
   std::vector<VertexFrame> frames;
   std::vector<Eigen::Vector3d> positions;
   HessianAssembler assembler;
-  Eigen::SparseMatrix<double> regularized;
-  Ldlt ldlt;
+  std::vector<double> regularized;  // the Hessian's values plus the regulariser
+  ReorderedLdlt ldlt;
   bool analyzed = false;
   std::optional<int> lastRegularization;
   int holdRegularization = 0;   // steps to wait before trying a weaker regulariser again
@@ -153,8 +153,7 @@ StepReport NetworkSolver::step() {
     }
   for (const RegEntry& q : reg) I.assembler.addEntry(q.row, q.col, 0.0);
   if (I.assembler.finish() || !I.analyzed) {
-    I.regularized = I.assembler.lower();
-    I.ldlt.analyzePattern(I.regularized);
+    I.ldlt.analyze(I.assembler.lower());
     I.analyzed = true;
   }
   r.gradientNorm = I.assembler.gradient().lpNorm<Eigen::Infinity>();
@@ -202,14 +201,13 @@ StepReport NetworkSolver::step() {
   const std::optional<int> firstTry = n;
   Eigen::VectorXd dir;
   for (;;) {
-    std::copy(H.valuePtr(), H.valuePtr() + H.nonZeros(), I.regularized.valuePtr());
+    I.regularized.assign(H.valuePtr(), H.valuePtr() + H.nonZeros());
     if (n) {
       const double w = std::pow(settings_.regularizationBase, *n);
-      for (std::size_t i = 0; i < reg.size(); ++i) I.regularized.valuePtr()[regIndex[i]] += w * reg[i].value;
+      for (std::size_t i = 0; i < reg.size(); ++i) I.regularized[regIndex[i]] += w * reg[i].value;
     }
-    I.ldlt.factorize(I.regularized);
+    bool ok = I.ldlt.factorize(I.regularized.data()) && I.ldlt.positiveDefinite();
     ++r.factorizations;
-    bool ok = I.ldlt.info() == Eigen::Success && I.ldlt.vectorD().allFinite() && I.ldlt.vectorD().minCoeff() > 0;
     if (ok) {
       dir = I.ldlt.solve(-g);
       ok = dir.allFinite() && g.dot(dir) < 0;

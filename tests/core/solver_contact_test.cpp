@@ -123,11 +123,11 @@ TEST(SolverIntersections, CurvesPulledThroughEachOtherNeverCross) {
     ASSERT_FALSE(c.inside) << "iteration " << it;
     closest = std::min(closest, r.minDistance);
   }
-  // The test has teeth: the curves were pressed into contact and the check cut steps.
+  // The test has teeth: the curves were pressed into contact (whether a step had to be cut
+  // depends on step sizes; AStepThatWouldJumpAcrossACurveIsCutShort makes sure of that part).
   EXPECT_GT(accepted, 900);
   EXPECT_LT(closest, 2 * p.dMin());
   EXPECT_GT(closest, p.dMin());
-  EXPECT_GT(solver.intersectionCuts(), 0);
   EXPECT_GE(solver.minCurveDistance(), p.dMin());
   RecordProperty("closest_approach", std::to_string(closest));
   RecordProperty("intersection_cuts", solver.intersectionCuts());
