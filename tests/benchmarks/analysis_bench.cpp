@@ -1,9 +1,12 @@
 // Structural analysis speed on a network of about 100 curves: small circles at Fibonacci points
 // of a 50 mm sphere, large enough that neighbours overlap, fused where they touch (the shape of
 // a circle packing). Model building (with contact fusing), the eigenanalysis (20 modes), the
-// virtual edges, the whole stability analysis, and probing loads.
+// virtual edges, the whole stability analysis, and probing loads. Also the eigenanalysis of the
+// 83-circle pack-sphere result (section 6.1, grown by the network solver; set-up ~20 s).
+#include "core/analysis/network_to_rods.h"
 #include "core/analysis/probe.h"
 #include "core/analysis/stability_analysis.h"
+#include "core/solver/pack_sphere.h"
 
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
@@ -107,5 +110,33 @@ void BM_ProbeLoads(benchmark::State& state) {
   state.counters["average_peak"] = r->averagePeak;
 }
 BENCHMARK(BM_ProbeLoads)->Arg(10)->Unit(benchmark::kMillisecond);
+
+/** The 83-circle packing of Table 1 after 500 solver steps, scaled to a sphere of about 50 mm
+ *  radius (the Loop limit of the unit icosphere has radius ~0.7), its contacts fused. */
+const RodModel& packSphereModel() {
+  static const RodModel m = [] {
+    PackSphereOptions o;
+    o.curves = 83;
+    o.iterations = 500;
+    const PackSphereResult r = packSphere(o);
+    const LimitSurface surface(r.mesh);
+    const LimitSurfaceEmbedding embedding(surface);
+    NetworkRodOptions no;
+    no.millimetresPerUnit = 70.0;
+    return RodModel::build(networkToRods(r.network, embedding, no).input);
+  }();
+  return m;
+}
+
+void BM_Modes20_PackSphere83(benchmark::State& state) {
+  const RodModel& m = packSphereModel();
+  std::optional<ModalAnalysis> r;
+  for (auto _ : state) r = computeModes(m);
+  state.counters["dofs"] = m.dofCount();
+  state.counters["curves"] = static_cast<double>(m.curves().size());
+  state.counters["components"] = static_cast<double>(m.components().size());
+  state.counters["fused"] = static_cast<double>(m.junctions().size());
+}
+BENCHMARK(BM_Modes20_PackSphere83)->Unit(benchmark::kMillisecond);
 
 }  // namespace
