@@ -31,6 +31,7 @@ struct NetworkSolver::Internals {
   bool analyzed = false;
   std::optional<int> lastRegularization;
   int holdRegularization = 0;   // steps to wait before trying a weaker regulariser again
+  int holdLength = 2;           // doubles with each failed try, back to 2 after a success
   std::vector<EdgePair> pairs;  // candidate barrier pairs: all pairs closer than d_max are among them
 
   Internals(const Network& n, const std::vector<int>& active) : energy(n, active), state(energy.stateOf(n)) {}
@@ -234,7 +235,12 @@ StepReport NetworkSolver::step() {
       return r;
     }
   }
-  if (tryWeaker && firstTry != n) I.holdRegularization = 4;  // the weaker one failed
+  if (tryWeaker && firstTry != n) {  // the weaker one failed: wait longer before the next try
+    I.holdRegularization = I.holdLength;
+    I.holdLength = std::min(2 * I.holdLength, 32);
+  } else if (tryWeaker) {
+    I.holdLength = 2;
+  }
   I.lastRegularization = n;
   r.regularization = n;
   const double slope = g.dot(dir);

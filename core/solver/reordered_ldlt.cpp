@@ -17,32 +17,38 @@ void ReorderedLdlt::analyze(const Eigen::SparseMatrix<double>& lower) {
     amd(full, inverse);
     perm_ = inverse.inverse();
   }
-  // The permuted lower triangle, with where each of its values comes from.
-  struct Entry {
-    int row, col, source;
-  };
-  std::vector<Entry> entries;
-  entries.reserve(lower.nonZeros());
+  // The permuted lower triangle by counting sort: columns counted, then filled column by
+  // column of the input so that rows come out sorted within each permuted column after one
+  // pass over the entries sorted by (permuted) row.
   const int* p = perm_.indices().data();
-  for (int c = 0; c < lower.outerSize(); ++c)
+  const long nnz = lower.nonZeros();
+  std::vector<int> rowOf(nnz), colOf(nnz);
+  std::vector<int> rowCount(n + 1, 0);
+  for (int c = 0; c < n; ++c)
     for (int k = lower.outerIndexPtr()[c]; k < lower.outerIndexPtr()[c + 1]; ++k) {
-      const int r = lower.innerIndexPtr()[k];
-      const int pr = p[r], pc = p[c];
-      entries.push_back({std::max(pr, pc), std::min(pr, pc), k});
+      const int pr = p[lower.innerIndexPtr()[k]], pc = p[c];
+      rowOf[k] = std::max(pr, pc);
+      colOf[k] = std::min(pr, pc);
+      ++rowCount[rowOf[k] + 1];
     }
-  std::sort(entries.begin(), entries.end(),
-            [](const Entry& a, const Entry& b) { return a.col != b.col ? a.col < b.col : a.row < b.row; });
+  // Bucket by row, then stable-bucket by column: entries end sorted by (column, row).
+  std::partial_sum(rowCount.begin(), rowCount.end(), rowCount.begin());
+  std::vector<int> byRow(nnz);
+  for (long k = 0; k < nnz; ++k) byRow[rowCount[rowOf[k]]++] = int(k);
   permuted_.resize(n, n);
-  permuted_.resizeNonZeros(static_cast<Eigen::Index>(entries.size()));
-  std::fill(permuted_.outerIndexPtr(), permuted_.outerIndexPtr() + n + 1, 0);
-  gather_.resize(entries.size());
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    ++permuted_.outerIndexPtr()[entries[i].col + 1];
-    permuted_.innerIndexPtr()[i] = entries[i].row;
-    permuted_.valuePtr()[i] = 0.0;
-    gather_[i] = entries[i].source;
+  permuted_.resizeNonZeros(nnz);
+  int* outer = permuted_.outerIndexPtr();
+  std::fill(outer, outer + n + 1, 0);
+  for (long k = 0; k < nnz; ++k) ++outer[colOf[k] + 1];
+  std::partial_sum(outer, outer + n + 1, outer);
+  std::vector<int> next(outer, outer + n);
+  gather_.resize(nnz);
+  for (int k : byRow) {
+    const int slot = next[colOf[k]]++;
+    permuted_.innerIndexPtr()[slot] = rowOf[k];
+    permuted_.valuePtr()[slot] = 0.0;
+    gather_[slot] = k;
   }
-  std::partial_sum(permuted_.outerIndexPtr(), permuted_.outerIndexPtr() + n + 1, permuted_.outerIndexPtr());
   ldlt_.analyzePattern(permuted_);
 }
 

@@ -7,9 +7,10 @@ namespace cw::core {
 
 /** Sparse LDLT of a symmetric matrix given by its lower triangle. Eigen's SimplicialLDLT<AMD>
  *  permutes the whole matrix at every factorisation; here the AMD ordering and the permuted
- *  pattern are made once per pattern and each factorisation only gathers the values into it.
- *  (Keeping an ordering across pattern changes was tried: the extra fill cost more than the
- *  ordering saved, 35-60% more time per pack-sphere step.) */
+ *  pattern (counting-sorted) are made once per pattern and each factorisation only gathers the
+ *  values into it. Keeping an ordering across pattern changes was measured and rejected: even
+ *  while the pattern had grown by under 2%, the extra fill cost more (pack-sphere with 37
+ *  circles: 3.2 s of CPU against 2.3 s) than the reordering saved. */
 class ReorderedLdlt {
 public:
   /** A new pattern: fill-reducing ordering (AMD) and symbolic factorisation. */
