@@ -23,6 +23,32 @@ SurfacePoint NetworkRods::nearestSurfacePoint(const RodSite& site) const {
   return t - s[i] <= next - t ? p[i] : p[j];
 }
 
+double NetworkRods::restArcLength(const RodSite& site) const {
+  const std::vector<double>& s = arcLength.at(site.curve);
+  const RestShape& rest = restShapes.at(site.curve);
+  const double length = input.curveLength(site.curve);
+  const bool closed = input.curves[site.curve].closed;
+  const double t = closed ? std::fmod(std::fmod(site.t, length) + length, length) : std::clamp(site.t, 0.0, length);
+  const int edges = rest.edgeCount();
+  const int e = std::clamp(static_cast<int>(std::upper_bound(s.begin(), s.end(), t) - s.begin()) - 1, 0, edges - 1);
+  const double end = e + 1 < static_cast<int>(s.size()) ? s[e + 1] : length;
+  const double w = std::clamp((t - s[e]) / (end - s[e]), 0.0, 1.0);
+  return rest.arcLength[e] + w * rest.edgeLengths[e];
+}
+
+std::vector<Connection> contactsToConnections(const NetworkRods& rods, const std::vector<RodContact>& contacts) {
+  std::vector<Connection> out;
+  for (const RodContact& c : contacts) {
+    Connection conn;
+    conn.curveA = c.a.curve;
+    conn.tA = rods.restArcLength(c.a);
+    conn.curveB = c.b.curve;
+    conn.tB = rods.restArcLength(c.b);
+    out.push_back(conn);
+  }
+  return out;
+}
+
 NetworkRods networkToRods(const Network& network, const EmbeddingSurface& surface, const NetworkRodOptions& options) {
   if (!(std::isfinite(options.millimetresPerUnit) && options.millimetresPerUnit > 0))
     throw InputError("the model scale (millimetres per unit) must be positive");
@@ -54,6 +80,7 @@ NetworkRods networkToRods(const Network& network, const EmbeddingSurface& surfac
     }
     out.input.curves.push_back(std::move(line));
     out.surfacePoints.push_back(curve.points);
+    out.restShapes.push_back(curve.rest);
     out.arcLength.push_back(std::move(s));
   }
 

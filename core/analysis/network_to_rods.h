@@ -1,4 +1,5 @@
 #pragma once
+#include "core/analysis/rod_contacts.h"
 #include "core/analysis/rod_input.h"
 #include "core/analysis/virtual_edges.h"
 #include "core/solver/embedding_surface.h"
@@ -26,11 +27,19 @@ struct NetworkRods {
   RodNetworkInput input;
   std::vector<std::vector<SurfacePoint>> surfacePoints;  ///< per curve, per vertex
   std::vector<std::vector<double>> arcLength;            ///< per curve, mm along it at each vertex
+  std::vector<RestShape> restShapes;                     ///< per curve, as in the network
   double millimetresPerUnit = 1.0;
 
   /** The curve vertex nearest to a site, as a surface point (error at most half an edge). */
   SurfacePoint nearestSurfacePoint(const RodSite& site) const;
+  /** A site's rest arc length on its network curve (what a Connection's t measures): the same
+   *  edge and fraction of it. */
+  double restArcLength(const RodSite& site) const;
 };
+
+/** Contacts (see findContacts) as network connections, e.g. for "Convert contacts to
+ *  connections"; no target angle. */
+std::vector<Connection> contactsToConnections(const NetworkRods& rods, const std::vector<RodContact>& contacts);
 
 /** Evaluates the network's curves on `surface` and converts them. Throws InputError for a bad
  *  scale or radius, a network with no curves, or a curve point off the surface. */

@@ -86,8 +86,37 @@ TEST(NetworkToRods, CurvesAndConnectionsInMillimetres) {
     const Eigen::Vector3d b = f.surface.position(ec.points[ec.rest.edgeEnd(loc.edge)]);
     EXPECT_TRUE(rods.input.pointAt(site.curve, site.t).isApprox(kScale * ((1 - loc.weight) * a + loc.weight * b), 1e-9));
   }
+  // And back: the junction sites are the connection's rest arc lengths.
+  EXPECT_NEAR(rods.restArcLength(j.members[0]), conn.tA, 1e-9 * f.network.curve(0).rest.length);
+  EXPECT_NEAR(rods.restArcLength(j.members[1]), conn.tB, 1e-9 * f.network.curve(1).rest.length);
   o.millimetresPerUnit = 0.0;
   EXPECT_THROW(networkToRods(f.network, f.embedding, o), InputError);
+}
+
+TEST(NetworkToRods, ContactsBecomeConnectionsAtTheSamePlaces) {
+  Fixture f;
+  // Without the explicit connection the two circles still touch (on the Loop limit, which is
+  // not quite a sphere, they cross slightly: a contact at each crossing).
+  f.network.removeConnection(0);
+  NetworkRodOptions o;
+  o.millimetresPerUnit = kScale;
+  const NetworkRods rods = networkToRods(f.network, f.embedding, o);
+  const std::vector<RodContact> contacts = findContacts(rods.input);
+  ASSERT_FALSE(contacts.empty());
+  const std::vector<Connection> conns = contactsToConnections(rods, contacts);
+  ASSERT_EQ(conns.size(), contacts.size());
+  for (const Connection& c : conns) f.network.addConnection(c);  // valid for the network
+  const NetworkRods again = networkToRods(f.network, f.embedding, o);
+  ASSERT_EQ(again.input.junctions.size(), contacts.size());
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    for (int k = 0; k < 2; ++k) {
+      const RodSite& s = again.input.junctions[i].members[k];
+      const RodSite& c = k == 0 ? contacts[i].a : contacts[i].b;
+      EXPECT_EQ(s.curve, c.curve);
+      EXPECT_TRUE(again.input.pointAt(s.curve, s.t).isApprox(rods.input.pointAt(c.curve, c.t), 1e-9));
+    }
+  // Converted, the contact is now an explicit junction and no longer a contact.
+  EXPECT_TRUE(findContacts(again.input).empty());
 }
 
 TEST(NetworkToRods, HeatMethodGeodesicsInMillimetres) {
