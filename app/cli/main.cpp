@@ -22,6 +22,8 @@ const std::map<std::string, Subcommand>& subcommands() {
       {"library", {cw::app::cli::runLibrary, "curve libraries: import-svg, list, presets"}},
       {"demo", {cw::app::cli::runDemo, "the headless main job on the bundled sample"}},
       {"pack-sphere", {cw::app::cli::runPackSphere, "the circle-packing experiment of Table 1, with statistics"}},
+      {"analyze", {cw::app::cli::runAnalyze, "structural analysis: modes, virtual edges, weak spots (JSON)"}},
+      {"probe", {cw::app::cli::runProbe, "load probing: peak relative displacements between curves (JSON)"}},
   };
   return table;
 }

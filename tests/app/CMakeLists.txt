@@ -53,3 +53,12 @@ set_tests_properties(test_app_limit_cli PROPERTIES LABELS app TIMEOUT 120)
 add_test(NAME no_qt5_linkage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_qt5.sh
   $<TARGET_FILE:curvework> $<TARGET_FILE:curvework-cli> $<TARGET_FILE:test_app_main_window>)
 set_tests_properties(no_qt5_linkage PROPERTIES LABELS app)
+
+add_executable(test_app_analysis_cli analysis_cli_test.cpp)
+set_target_properties(test_app_analysis_cli PROPERTIES AUTOMOC ON)
+target_link_libraries(test_app_analysis_cli PRIVATE Qt6::Test)
+target_compile_definitions(test_app_analysis_cli PRIVATE
+  CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}" CURVEWORK_CLI="$<TARGET_FILE:curvework-cli>")
+add_dependencies(test_app_analysis_cli curvework-cli)
+add_test(NAME test_app_analysis_cli COMMAND test_app_analysis_cli)
+set_tests_properties(test_app_analysis_cli PROPERTIES LABELS app TIMEOUT 180)

@@ -1,0 +1,267 @@
+// curvework-cli analyze / probe: the structural analysis of a project's curve network (seed
+// paper, section 5) and load probing (section 6.3), as JSON.
+#include "app/cli/cli_commands.h"
+#include "app/cli/cli_support.h"
+#include "app/cli/load_surface.h"
+#include "core/analysis/network_to_rods.h"
+#include "core/analysis/probe.h"
+#include "core/analysis/stability_analysis.h"
+#include "core/surface/geodesic_distance.h"
+#include "core/util/atomic_file.h"
+#include "core/util/input_error.h"
+
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+namespace cw::app::cli {
+namespace {
+
+bool number(const QCommandLineParser& p, const QCommandLineOption& o, double& out, std::string& error) {
+  if (!p.isSet(o)) return true;
+  bool ok = false;
+  out = p.value(o).toDouble(&ok);
+  if (!ok) error = "--" + o.names().first().toStdString() + " must be a number";
+  return ok;
+}
+
+bool integer(const QCommandLineParser& p, const QCommandLineOption& o, int& out, std::string& error) {
+  if (!p.isSet(o)) return true;
+  bool ok = false;
+  out = p.value(o).toInt(&ok);
+  if (!ok) error = "--" + o.names().first().toStdString() + " must be an integer";
+  return ok;
+}
+
+/** Options both commands share: material, rod radius, discretisation, search radius, geodesics. */
+struct Common {
+  QCommandLineOption radius{"radius", "Virtual-edge search radius in mm (default 5% of the model size).", "MM"};
+  QCommandLineOption youngs{"youngs-modulus", "Young's modulus in MPa (default 1700, PA12).", "MPA"};
+  QCommandLineOption poisson{"poisson-ratio", "Poisson ratio (default 0.4).", "NU"};
+  QCommandLineOption rod{"rod-radius", "Printed rod radius in mm (default: the project's, scaled).", "MM"};
+  QCommandLineOption segment{"segment", "Rod edge length in mm after down-sampling (default 4 rod radii).", "MM"};
+  QCommandLineOption noFuse{"no-fuse", "Do not join curves where they touch."};
+  QCommandLineOption geodesics{"geodesics", "'heat' (heat method on the limit surface, default) or 'euclidean'.",
+                               "KIND", "heat"};
+  QCommandLineOption level{"geodesic-level", "Tessellation level of the heat method (default 2).", "L", "2"};
+  QCommandLineOption out{"out", "Write the JSON report here instead of printing it.", "FILE"};
+
+  void add(QCommandLineParser& p) { p.addOptions({radius, youngs, poisson, rod, segment, noFuse, geodesics, level, out}); }
+};
+
+/** The project's network as a rod model and its virtual edges, with everything they refer to. */
+struct Prepared {
+  LoadedSurface loaded;
+  std::unique_ptr<core::LimitSurface> surface;
+  std::unique_ptr<core::LimitSurfaceEmbedding> embedding;
+  std::unique_ptr<core::GeodesicDistance> heat;
+  core::NetworkRods rods;
+  core::RodModelOptions modelOptions;
+  double searchRadius = 0.0;
+  core::GeodesicDistances geodesics;
+};
+
+/** Reads the shared options and the project; "" on success, else the reason (usage errors start
+ *  with "usage: "). */
+std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out) {
+  std::string error;
+  core::NetworkRodOptions no;
+  double radius = 0.0, segment = 0.0;
+  int level = 2;
+  if (!number(p, c.youngs, no.material.youngsModulus, error) || !number(p, c.poisson, no.material.poissonRatio, error) ||
+      !number(p, c.rod, no.rodRadius, error) || !number(p, c.segment, segment, error) ||
+      !number(p, c.radius, radius, error) || !integer(p, c.level, level, error))
+    return "usage: " + error;
+  const QString kind = p.value(c.geodesics);
+  if (kind != "heat" && kind != "euclidean") return "usage: --geodesics must be 'heat' or 'euclidean'";
+
+  out.loaded = loadSurface(p.positionalArguments().first().toStdString());
+  if (out.loaded.network.curveCount() == 0) throw core::InputError("the project has no curves to analyse");
+  out.surface = std::make_unique<core::LimitSurface>(out.loaded.mesh);
+  out.embedding = std::make_unique<core::LimitSurfaceEmbedding>(*out.surface);
+  core::validateParameters(out.loaded.parameters);
+  no.millimetresPerUnit = out.loaded.parameters.modelSizeMm / out.surface->scale();
+  if (!p.isSet(c.rod)) no.rodRadius = out.loaded.parameters.rodRadius * no.millimetresPerUnit;
+  out.rods = core::networkToRods(out.loaded.network, *out.embedding, no);
+  out.modelOptions.segmentLength = segment;
+  out.modelOptions.fuseContacts = !p.isSet(c.noFuse);
+  out.searchRadius = p.isSet(c.radius) ? radius : 0.05 * out.loaded.parameters.modelSizeMm;
+  if (kind == "heat") {
+    out.heat = std::make_unique<core::GeodesicDistance>(*out.surface, level);
+    out.geodesics = core::surfaceGeodesics(out.rods, *out.heat);
+  }
+  return "";
+}
+
+nlohmann::json site(const core::RodSite& s) { return {{"curve", s.curve}, {"t_mm", s.t}}; }
+nlohmann::json point(const Eigen::Vector3d& x) { return {x.x(), x.y(), x.z()}; }
+
+void writeReport(const QCommandLineParser& p, const Common& c, const nlohmann::json& j) {
+  const std::string text = j.dump(1) + "\n";
+  if (p.isSet(c.out)) core::writeFileAtomically(p.value(c.out).toStdString(), text);
+  else std::fputs(text.c_str(), stdout);
+}
+
+nlohmann::json modelJson(const core::RodModel& m, const Prepared& prep) {
+  nlohmann::json comps = nlohmann::json::array();
+  for (const core::RodComponent& comp : m.components())
+    comps.push_back({{"curves", comp.curves}, {"length_mm", comp.length}, {"analysed", comp.modelled}});
+  return {{"millimetres_per_unit", prep.rods.millimetresPerUnit},
+          {"rod_radius_mm", m.rodRadius()},
+          {"segment_length_mm", m.segmentLength()},
+          {"youngs_modulus_mpa", m.material().youngsModulus},
+          {"poisson_ratio", m.material().poissonRatio},
+          {"curves", m.curves().size()},
+          {"nodes", m.nodes().size()},
+          {"dofs", m.dofCount()},
+          {"bodies", m.bodies().size()},
+          {"connections", m.explicitJunctionCount()},
+          {"fused_contacts", static_cast<int>(m.junctions().size()) - m.explicitJunctionCount()},
+          {"components", comps}};
+}
+
+}  // namespace
+
+int runAnalyze(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "Structural analysis of a project's curve network (seed paper, section 5): discrete elastic rods with rigid "
+      "junctions, the lowest deformation modes (K u = lambda M u, lumped mass; eigenvalues in 1/s^2, rigid-body "
+      "modes excluded), virtual edges between nearby curves scored by their strain rate (eq. 14, each mode scaled "
+      "to 1 N mm of elastic energy), and the weak spots, best first. Units: mm, N, MPa.");
+  parser.addPositionalArgument("project", "A .cwk project with curves.");
+  Common common;
+  common.add(parser);
+  const QCommandLineOption modes("modes", "Number of deformation modes (default 20).", "N", "20");
+  const QCommandLineOption spots("weak-spots", "Number of weak spots to list (default 10).", "N", "10");
+  parser.addOptions({modes, spots});
+  if (int rc = parseOrExit(parser, "analyze", args, 1, 1); rc >= 0) return rc;
+  try {
+    Prepared prep;
+    core::StabilityOptions o;
+    std::string error;
+    if (!integer(parser, modes, o.modal.modeCount, error) || !integer(parser, spots, o.weakSpotCount, error)) {
+      std::fprintf(stderr, "curvework-cli analyze: %s\n", error.c_str());
+      return 2;
+    }
+    if (const std::string e = prepare(parser, common, prep); !e.empty()) {
+      std::fprintf(stderr, "curvework-cli analyze: %s\n", e.substr(7).c_str());
+      return 2;
+    }
+    o.model = prep.modelOptions;
+    o.virtualEdges.radius = prep.searchRadius;
+    const auto r = core::analyzeStability(prep.rods.input, o, prep.geodesics);
+    const core::RodModel& m = *r->model;
+    nlohmann::json edges = nlohmann::json::array();
+    for (std::size_t e = 0; e < r->virtualEdges.size(); ++e) {
+      const core::VirtualEdge& v = r->virtualEdges[e];
+      edges.push_back({{"a", site(m.nodes()[v.a].site)},
+                       {"b", site(m.nodes()[v.b].site)},
+                       {"length_mm", v.length},
+                       {"geodesic_mm", v.geodesic},
+                       {"score", r->scores.edge[e]},
+                       {"mode", r->scores.mode[e]}});
+    }
+    nlohmann::json weak = nlohmann::json::array();
+    for (std::size_t k = 0; k < r->weakSpots.size(); ++k) {
+      const core::WeakSpot& w = r->weakSpots[k];
+      weak.push_back({{"rank", k + 1},
+                      {"score", w.score},
+                      {"mode", w.mode},
+                      {"location_mm", point(w.location)},
+                      {"a", site(w.a)},
+                      {"b", site(w.b)},
+                      {"connection", {{"curve_a", w.a.curve},
+                                      {"t_a", prep.rods.restArcLength(w.a)},
+                                      {"curve_b", w.b.curve},
+                                      {"t_b", prep.rods.restArcLength(w.b)}}}});
+    }
+    const nlohmann::json j = {
+        {"model", modelJson(m, prep)},
+        {"eigenvalues", std::vector<double>(r->modal.eigenvalues.data(), r->modal.eigenvalues.data() + r->modal.eigenvalues.size())},
+        {"frequencies_hz", [&] {
+           const Eigen::VectorXd f = r->modal.frequencies();
+           return std::vector<double>(f.data(), f.data() + f.size());
+         }()},
+        {"rigid_modes_excluded", r->modal.rigidModesExcluded},
+        {"mechanisms", r->modal.mechanismCount},
+        {"components", modelJson(m, prep)["components"]},
+        {"search_radius_mm", prep.searchRadius},
+        {"score_scaling", "unit_energy"},
+        {"peak_score", r->scores.peak},
+        {"mean_score", r->scores.mean},
+        {"virtual_edges", edges},
+        {"weak_spots", weak},
+    };
+    writeReport(parser, common, j);
+    return 0;
+  } catch (const core::InputError& e) {
+    return fail("analyze", e.what());
+  }
+}
+
+int runProbe(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "Load probing (seed paper, section 6.3): concentrated forces along the inward surface normal at LOADS "
+      "places spread over the network, each solved to its nonlinear static equilibrium with the lowest 5% of the "
+      "model (along UP) held as if it stood on a table; reports the peak relative displacement between nearby "
+      "curves (eq. 13) per load, their mean (average_peak) and maximum (peak).");
+  parser.addPositionalArgument("project", "A .cwk project with curves.");
+  Common common;
+  common.add(parser);
+  const QCommandLineOption loads("loads", "Number of load cases (default 1000).", "N", "1000");
+  const QCommandLineOption force("force", "Force per load in N (default 0.1).", "N", "0.1");
+  const QCommandLineOption up("up", "Up axis for the supports: x, y or z (default z).", "AXIS", "z");
+  parser.addOptions({loads, force, up});
+  if (int rc = parseOrExit(parser, "probe", args, 1, 1); rc >= 0) return rc;
+  try {
+    Prepared prep;
+    core::ProbeOptions o;
+    std::string error;
+    if (!integer(parser, loads, o.loadCount, error) || !number(parser, force, o.force, error)) {
+      std::fprintf(stderr, "curvework-cli probe: %s\n", error.c_str());
+      return 2;
+    }
+    const QString axis = parser.value(up);
+    if (axis != "x" && axis != "y" && axis != "z") {
+      std::fprintf(stderr, "curvework-cli probe: --up must be x, y or z\n");
+      return 2;
+    }
+    o.up = Eigen::Vector3d::Unit(axis == "x" ? 0 : axis == "y" ? 1 : 2);
+    if (const std::string e = prepare(parser, common, prep); !e.empty()) {
+      std::fprintf(stderr, "curvework-cli probe: %s\n", e.substr(7).c_str());
+      return 2;
+    }
+    const core::RodModel m = core::RodModel::build(prep.rods.input, prep.modelOptions);
+    core::VirtualEdgeOptions vo;
+    vo.radius = prep.searchRadius;
+    const std::vector<core::VirtualEdge> edges = *core::findVirtualEdges(m, vo, prep.geodesics);
+    const auto r = core::probeNetwork(m, edges, o);
+    nlohmann::json samples = nlohmann::json::array();
+    for (const core::ProbeSample& s : r->samples)
+      samples.push_back({{"site", site(m.nodes()[s.node].site)},
+                         {"position_mm", point(m.nodes()[s.node].rest)},
+                         {"force_n", point(s.force)},
+                         {"peak", s.peak},
+                         {"converged", s.converged}});
+    const nlohmann::json j = {
+        {"model", modelJson(m, prep)},
+        {"loads", r->samples.size()},
+        {"force_n", o.force},
+        {"supports", r->supports.size()},
+        {"virtual_edges", edges.size()},
+        {"search_radius_mm", prep.searchRadius},
+        {"average_peak", r->averagePeak},
+        {"peak", r->peak},
+        {"unconverged", r->unconverged},
+        {"samples", samples},
+    };
+    writeReport(parser, common, j);
+    return 0;
+  } catch (const core::InputError& e) {
+    return fail("probe", e.what());
+  }
+}
+
+}  // namespace cw::app::cli

@@ -1,0 +1,121 @@
+// curvework-cli analyze and probe: scripts compare designs with them, so their JSON keys and exit
+// codes are an interface.
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QTest>
+
+namespace {
+
+struct Run {
+  int exitCode;
+  QByteArray out, err;
+};
+
+Run cli(const QStringList& args) {
+  QProcess p;
+  p.start(CURVEWORK_CLI, args);
+  p.waitForFinished(120000);
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
+          p.readAllStandardError()};
+}
+
+}  // namespace
+
+class AnalysisCliTest : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  QString project_;
+
+private slots:
+  void initTestCase() {
+    // A small packing: thirteen circles grown until they touch, so contacts fuse them.
+    project_ = dir_.filePath("pack.cwk");
+    const Run r = cli({"pack-sphere", "--curves", "13", "--iterations", "200", "--out", project_});
+    QCOMPARE(r.exitCode, 0);
+  }
+
+  void analyzeReportsModesVirtualEdgesAndWeakSpots() {
+    const QString out = dir_.filePath("report.json");
+    const Run r = cli({"analyze", project_, "--modes", "12", "--geodesics", "euclidean", "--out", out});
+    QCOMPARE(r.exitCode, 0);
+    QFile f(out);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QJsonObject j = QJsonDocument::fromJson(f.readAll()).object();
+    const QJsonArray ev = j["eigenvalues"].toArray();
+    QCOMPARE(ev.size(), 12);
+    for (int i = 1; i < ev.size(); ++i) QVERIFY(ev[i].toDouble() >= ev[i - 1].toDouble());
+    QVERIFY(ev[0].toDouble() > 0.0);
+    QCOMPARE(j["frequencies_hz"].toArray().size(), 12);
+    QCOMPARE(j["rigid_modes_excluded"].toInt(), 6);
+    const QJsonArray comps = j["components"].toArray();
+    QVERIFY(!comps.isEmpty());
+    int analysed = 0;
+    for (const auto& c : comps) analysed += c.toObject()["analysed"].toBool();
+    QCOMPARE(analysed, 1);
+    QVERIFY(j["model"].toObject()["fused_contacts"].toInt() > 0);
+    const QJsonArray edges = j["virtual_edges"].toArray();
+    QVERIFY(!edges.isEmpty());
+    double peak = 0.0;
+    for (const auto& e : edges) {
+      const QJsonObject o = e.toObject();
+      QVERIFY(o["geodesic_mm"].toDouble() >= o["length_mm"].toDouble());
+      QVERIFY(o.contains("a") && o.contains("b") && o.contains("mode"));
+      peak = std::max(peak, o["score"].toDouble());
+    }
+    QCOMPARE(j["peak_score"].toDouble(), peak);
+    const QJsonArray spots = j["weak_spots"].toArray();
+    QVERIFY(!spots.isEmpty());
+    QCOMPARE(spots[0].toObject()["score"].toDouble(), peak);
+    for (int i = 1; i < spots.size(); ++i)
+      QVERIFY(spots[i].toObject()["score"].toDouble() <= spots[i - 1].toObject()["score"].toDouble());
+    QVERIFY(spots[0].toObject()["connection"].toObject().contains("t_a"));
+  }
+
+  void analyzePrintsToStdoutWithoutOut() {
+    const Run r = cli({"analyze", project_, "--modes", "4", "--geodesics", "euclidean"});
+    QCOMPARE(r.exitCode, 0);
+    QCOMPARE(QJsonDocument::fromJson(r.out).object()["eigenvalues"].toArray().size(), 4);
+  }
+
+  void probeReportsAveragePeakAndPeak() {
+    const Run r = cli({"probe", project_, "--loads", "3", "--force", "0.01", "--geodesics", "euclidean"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject j = QJsonDocument::fromJson(r.out).object();
+    QCOMPARE(j["loads"].toInt(), 3);
+    const QJsonArray samples = j["samples"].toArray();
+    QCOMPARE(samples.size(), 3);
+    double sum = 0.0, peak = 0.0;
+    for (const auto& s : samples) {
+      sum += s.toObject()["peak"].toDouble();
+      peak = std::max(peak, s.toObject()["peak"].toDouble());
+    }
+    QVERIFY(peak > 0.0);
+    QCOMPARE(j["peak"].toDouble(), peak);
+    QVERIFY(qAbs(j["average_peak"].toDouble() - sum / 3.0) <= 1e-12 * peak);
+    QVERIFY(j["supports"].toInt() > 0);
+  }
+
+  void badInputExitsWithOneLine_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<int>("code");
+    QTest::newRow("missing project") << QStringList{"analyze", dir_.filePath("missing.cwk")} << 1;
+    QTest::newRow("no curves") << QStringList{"analyze", QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/icosphere.obj")} << 1;
+    QTest::newRow("bad radius") << QStringList{"analyze", project_, "--radius", "wide"} << 2;
+    QTest::newRow("bad geodesics") << QStringList{"analyze", project_, "--geodesics", "straight"} << 2;
+    QTest::newRow("negative force") << QStringList{"probe", project_, "--force", "-1"} << 1;
+    QTest::newRow("bad axis") << QStringList{"probe", project_, "--up", "w"} << 2;
+  }
+  void badInputExitsWithOneLine() {
+    QFETCH(QStringList, args);
+    QFETCH(int, code);
+    const Run r = cli(args);
+    QCOMPARE(r.exitCode, code);
+    QCOMPARE(r.err.count('\n'), 1);
+  }
+};
+
+QTEST_GUILESS_MAIN(AnalysisCliTest)
+#include "analysis_cli_test.moc"
