@@ -45,7 +45,7 @@ add_library(curvework_core STATIC
   solver/collision.cpp
   solver/network_energy.cpp
   solver/newton_solver.cpp
-  solver/reordered_ldlt.cpp
+  solver/supernodal_cholesky.cpp
   solver/network_queries.cpp
   solver/network_json.cpp
   solver/pack_sphere.cpp

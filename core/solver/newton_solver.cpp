@@ -1,7 +1,7 @@
 #include "core/solver/newton_solver.h"
 
 #include "core/solver/energies/segment_distance.h"
-#include "core/solver/reordered_ldlt.h"
+#include "core/solver/supernodal_cholesky.h"
 #include "core/util/input_error.h"
 
 #include <Eigen/SparseCholesky>
@@ -27,7 +27,7 @@ struct NetworkSolver::Internals {
   std::vector<Eigen::Vector3d> positions;
   HessianAssembler assembler;
   std::vector<double> regularized;  // the Hessian's values plus the regulariser
-  ReorderedLdlt ldlt;
+  SupernodalCholesky ldlt;
   bool analyzed = false;
   std::optional<int> lastRegularization;
   int holdRegularization = 0;   // steps to wait before trying a weaker regulariser again
@@ -207,7 +207,7 @@ StepReport NetworkSolver::step() {
       const double w = std::pow(settings_.regularizationBase, *n);
       for (std::size_t i = 0; i < reg.size(); ++i) I.regularized[regIndex[i]] += w * reg[i].value;
     }
-    bool ok = I.ldlt.factorize(I.regularized.data()) && I.ldlt.positiveDefinite();
+    bool ok = I.ldlt.factorize(I.regularized.data());
     ++r.factorizations;
     if (ok) {
       dir = I.ldlt.solve(-g);

@@ -27,7 +27,8 @@ curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest
   solver_network_json_test.cpp
   solver_chain_rule_test.cpp
   solver_mechanics_test.cpp
-  solver_contact_test.cpp)
+  solver_contact_test.cpp
+  solver_sparse_cholesky_test.cpp)
 # Separate: CGAL's shortest-path reference compiles slowly.
 curvework_test(test_core_geodesic core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   geodesic_test.cpp)
