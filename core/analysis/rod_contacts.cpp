@@ -92,7 +92,7 @@ std::vector<RodContact> findContacts(const RodNetworkInput& input, const Contact
   };
 
   // Segments go into every grid cell their inflated box touches.
-  Grid grid{std::max(d, total / static_cast<double>(segs.size()))};
+  Grid grid{std::max(d, total / static_cast<double>(segs.size())), {}};
   for (int s = 0; s < static_cast<int>(segs.size()); ++s) {
     const Eigen::Vector3d lo = segs[s].p.cwiseMin(segs[s].q).array() - 0.5 * d;
     const Eigen::Vector3d hi = segs[s].p.cwiseMax(segs[s].q).array() + 0.5 * d;

@@ -189,17 +189,17 @@ void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::Vector
   for (const BendTwistElement& el : m.bendTwistElements()) {
     LocalDofs l;
     const FrameSlot a = frameSlot(m, s, el.a, l), b = frameSlot(m, s, el.b, l);
-    const Eigen::Vector3d ea = a.body ? Eigen::Vector3d::Zero() : edgeVector(m, s, el.a.edge);
-    const Eigen::Vector3d eb = b.body ? Eigen::Vector3d::Zero() : edgeVector(m, s, el.b.edge);
+    const Eigen::Vector3d edgeA = a.body ? Eigen::Vector3d::Zero() : edgeVector(m, s, el.a.edge);
+    const Eigen::Vector3d edgeB = b.body ? Eigen::Vector3d::Zero() : edgeVector(m, s, el.b.edge);
     const int ma = rodkernel::innerCount(a), mb = rodkernel::innerCount(b);
     evaluateChained<8>(
         [&](const auto* q, auto* z) {
-          rodkernel::innerOf(a, ea, q, z);
-          rodkernel::innerOf(b, eb, q, z + ma);
+          rodkernel::innerOf(a, edgeA, q, z);
+          rodkernel::innerOf(b, edgeB, q, z + ma);
         },
         ma + mb,
         [&](const auto* z) {
-          return rodkernel::bendTwistEnergy(rodkernel::innerFrame(a, ea, z), rodkernel::innerFrame(b, eb, z + ma),
+          return rodkernel::bendTwistEnergy(rodkernel::innerFrame(a, edgeA, z), rodkernel::innerFrame(b, edgeB, z + ma),
                                             el.length, el.restCurvature, el.restTwist, ei, gj);
         },
         l, delta, acc);

@@ -53,7 +53,9 @@ TEST(RodContacts, CrossingsAndParallelRuns) {
       EXPECT_NEAR(c.distance, 0.3, 1e-9);
     }
     if (c.a.curve == 2 && c.b.curve == 3) ++run;
-    if (c.a.curve == 1 && c.b.curve == 2) EXPECT_NEAR(c.a.t, 15.0, 1e-9);  // curve 1 crosses curve 2 too
+    if (c.a.curve == 1 && c.b.curve == 2) {
+      EXPECT_NEAR(c.a.t, 15.0, 1e-9);  // curve 1 crosses curve 2 too
+    }
   }
   EXPECT_EQ(crossing, 1);
   // 38 mm side by side, one contact per 10 rod radii (4 mm): windows from 0, 4, ..., 36.

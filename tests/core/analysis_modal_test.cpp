@@ -87,8 +87,11 @@ TEST(ModalAnalysis, FreeRingBendingMatchesRingTheory) {
       const int i = 2 * k + j;
       EXPECT_NEAR(r->eigenvalues[i], expected[k], 0.03 * expected[k]) << "mode " << i;
       // Mode shapes too: in-plane modes move in the ring's plane, out-of-plane modes across it.
-      if (planar[k]) EXPECT_GT(inPlaneShare(m, r->modes.col(i)), 0.999) << "mode " << i;
-      else EXPECT_LT(inPlaneShare(m, r->modes.col(i)), 0.001) << "mode " << i;
+      if (planar[k]) {
+        EXPECT_GT(inPlaneShare(m, r->modes.col(i)), 0.999) << "mode " << i;
+      } else {
+        EXPECT_LT(inPlaneShare(m, r->modes.col(i)), 0.001) << "mode " << i;
+      }
     }
 }
 
@@ -124,7 +127,9 @@ TEST(ModalAnalysis, ModesSolveTheGeneralisedProblemAndAreMassOrthogonal) {
     const Eigen::VectorXd u = r->modes.col(i);
     const Eigen::VectorXd ku = k * u;
     EXPECT_LT((ku - r->eigenvalues[i] * mass.cwiseProduct(u)).norm(), 1e-6 * ku.norm()) << "mode " << i;
-    if (i > 0) EXPECT_GE(r->eigenvalues[i], r->eigenvalues[i - 1]);
+    if (i > 0) {
+      EXPECT_GE(r->eigenvalues[i], r->eigenvalues[i - 1]);
+    }
   }
   const Eigen::MatrixXd g = r->modes.transpose() * mass.asDiagonal() * r->modes;
   const Eigen::MatrixXd off = g - Eigen::MatrixXd(g.diagonal().asDiagonal());

@@ -71,7 +71,7 @@ TEST(RodStatics, CantileverTipDeflectionMatchesBeamTheoryAt40Segments) {
   const StaticSolver solver(c.model, {c.root});
   const double p = 1e-4;  // N: tip deflection 0.4 mm, well inside the linear range
   const double expected = p * std::pow(kLength, 3) / (3.0 * ei);
-  for (const Eigen::Vector3d dir : {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, 1, 0)}) {
+  for (const Eigen::Vector3d& dir : {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, 1, 0)}) {
     const std::vector<NodalLoad> loads{{c.tip, p * dir, {}}};
     const auto sol = solver.solve(loads);
     ASSERT_TRUE(sol && sol->converged);

@@ -152,7 +152,9 @@ TEST(VirtualEdges, LinkDifferentCurvesAndFarApartPartsOfOneCurve) {
       EXPECT_LE(e.length, 3.5);
       EXPECT_GE(e.geodesic, e.length);
       const bool same = m.nodes()[e.a].site.curve == m.nodes()[e.b].site.curve;
-      if (same) EXPECT_GE(m.arcDistance(e.a, e.b), 3.0 * e.length);
+      if (same) {
+        EXPECT_GE(m.arcDistance(e.a, e.b), 3.0 * e.length);
+      }
       n += same == sameCurve;
     }
     return n;
