@@ -63,53 +63,64 @@ std::vector<Eigen::Vector3d> fibonacciDirections(int n) {
   return d;
 }
 
-PackSphereResult packSphere(const PackSphereOptions& o, const std::function<bool(int, const StepReport&)>& progress) {
+PackSphereSetup makePackSphere(const PackSphereOptions& o) {
   if (o.curves < 1) throw InputError("pack-sphere needs at least one curve");
   if (o.iterations < 0) throw InputError("the number of iterations cannot be negative");
   if (!std::isfinite(o.coverage) || o.coverage <= 0) throw InputError("coverage must be a positive number");
   if (o.vertices < 3) throw InputError("a circle needs at least 3 vertices");
   if (o.meshLevel < 0 || o.meshLevel > 5) throw InputError("mesh level must be between 0 and 5");
   if (!(o.startFraction > 0 && o.startFraction < 1)) throw InputError("start fraction must be in (0, 1)");
-  const auto start = std::chrono::steady_clock::now();
-  PackSphereResult res;
-  res.mesh = makeIcosphere(o.meshLevel);
-  const LimitSurface limit(res.mesh);
-  const LimitSurfaceEmbedding surface(limit);
-  res.surfaceArea = surfaceArea(surface);
+  PackSphereSetup set;
+  set.mesh = makeIcosphere(o.meshLevel);
+  set.limit = std::make_unique<LimitSurface>(set.mesh);
+  set.surface = std::make_unique<LimitSurfaceEmbedding>(*set.limit);
+  const LimitSurfaceEmbedding& surface = *set.surface;
+  set.surfaceArea = surfaceArea(surface);
 
   Network net(surface.faceCount());
   NetworkParameters p;
   p.rodRadius = o.rodRadius;
   p.dMax = o.dMax;
   net.setParameters(p);
-  res.dMin = p.dMin();
 
   // Target scale: N flat polygons of circumradius s_t cover `coverage` times the area.
   const std::vector<Eigen::Vector2d> polygon = regularPolygon(o.vertices);
   const double polygonArea = 0.5 * o.vertices * std::sin(2 * M_PI / o.vertices);
-  res.targetScale = std::sqrt(o.coverage * res.surfaceArea / (o.curves * polygonArea));
+  set.targetScale = std::sqrt(o.coverage * set.surfaceArea / (o.curves * polygonArea));
 
   std::vector<SurfacePoint> centres;
   std::vector<Eigen::Vector3d> x;
   for (const Eigen::Vector3d& d : fibonacciDirections(o.curves)) {
-    centres.push_back(chartPoint(res.mesh, d));
-    x.push_back(limit.position(centres.back()));
+    centres.push_back(chartPoint(set.mesh, d));
+    x.push_back(set.limit->position(centres.back()));
   }
-  double spacing = res.targetScale * 4;  // one curve: no neighbour, start at half the target
+  double spacing = set.targetScale * 4;  // one curve: no neighbour, start at half the target
   for (std::size_t i = 0; i < x.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) spacing = std::min(spacing, (x[i] - x[j]).norm());
-  const double s0 = std::min(0.5 * res.targetScale, o.startFraction * 0.5 * spacing);
+  const double s0 = std::min(0.5 * set.targetScale, o.startFraction * 0.5 * spacing);
   for (std::size_t i = 0; i < centres.size(); ++i) {
     // Orient each circle by the world's y axis (or x near the poles); circles are symmetric.
     const Eigen::Vector3d n = x[i].normalized();
     const Eigen::Vector3d ref = std::abs(n.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
     EmbeddedCurve c = makeEmbeddedCurve(surface, centres[i], ref, polygon, true, s0);
-    c.targetScale = res.targetScale;
+    c.targetScale = set.targetScale;
     net.addCurve(c);
   }
+  set.network = std::move(net);
+  return set;
+}
+
+PackSphereResult packSphere(const PackSphereOptions& o, const std::function<bool(int, const StepReport&)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  PackSphereSetup set = makePackSphere(o);
+  PackSphereResult res;
+  res.mesh = set.mesh;
+  res.surfaceArea = set.surfaceArea;
+  res.targetScale = set.targetScale;
+  res.dMin = set.network.parameters().dMin();
   std::vector<int> all(o.curves);
   for (int i = 0; i < o.curves; ++i) all[i] = i;
-  NetworkSolver solver(surface, net, all);
+  NetworkSolver solver(*set.surface, set.network, all);
   res.dofs = solver.dofCount();
   for (int it = 0; it < o.iterations; ++it) {
     const auto t0 = std::chrono::steady_clock::now();

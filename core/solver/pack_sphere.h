@@ -4,6 +4,7 @@
 #include "core/solver/newton_solver.h"
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace cw::core {
@@ -35,6 +36,20 @@ struct PackSphereResult {
   int intersectionCuts = 0;
   int rejectedSteps = 0;
 };
+
+/** The experiment's starting point: the control mesh, its limit surface, and the network of
+ *  small circles with their target scale. */
+struct PackSphereSetup {
+  ControlMesh mesh;
+  std::unique_ptr<LimitSurface> limit;
+  std::unique_ptr<LimitSurfaceEmbedding> surface;
+  Network network{0};
+  double targetScale = 0;
+  double surfaceArea = 0;
+};
+
+/** Builds the start of packSphere (below). Throws InputError for bad options. */
+PackSphereSetup makePackSphere(const PackSphereOptions& options);
 
 /** Area of a surface by quadrature: every triangle split into 8 x 8 parametric sub-triangles,
  *  |x_u x x_v| at their centroids (error O(h^2)). */
