@@ -16,7 +16,7 @@ bool displayAvailable() {
   return display != nullptr && *display != '\0';
 }
 
-void renderToPng(const core::ControlMesh& mesh, const RenderOptions& options, const std::string& path,
+void renderToPng(const core::LimitSurface& surface, const RenderOptions& options, const std::string& path,
                  const NetworkDisplay& network) {
   if (!displayAvailable())
     throw core::InputError("rendering needs an X display (VTK renders through GLX); run under "
@@ -28,7 +28,7 @@ void renderToPng(const core::ControlMesh& mesh, const RenderOptions& options, co
     throw core::InputError("cannot write " + path + ": folder " + parent.string() + " does not exist");
 
   SurfaceScene scene;
-  scene.setMesh(mesh, options.subdivisionLevel);
+  scene.setSurface(&surface, options.subdivisionLevel);
   scene.setControlMeshVisible(options.showControlMesh);
   scene.setNetwork(network);
   scene.resetCamera();

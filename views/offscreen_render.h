@@ -4,6 +4,8 @@
 
 #include <string>
 
+namespace cw::core { class LimitSurface; }
+
 namespace cw::views {
 
 struct RenderOptions {
@@ -18,7 +20,7 @@ bool displayAvailable();
 
 /** Renders the surface as the 3D view shows it into a PNG, without opening a window.
  *  Throws core::InputError when there is no display or the file cannot be written. */
-void renderToPng(const core::ControlMesh& mesh, const RenderOptions& options, const std::string& path,
+void renderToPng(const core::LimitSurface& surface, const RenderOptions& options, const std::string& path,
                  const NetworkDisplay& network = {});
 
 }  // namespace cw::views

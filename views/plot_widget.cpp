@@ -9,6 +9,13 @@
 namespace cw::views {
 namespace {
 
+/** Whole numbers print in full (iteration 12000, not 1.2e+04); others with 4 digits. */
+QString axisNumber(double v) {
+  if (std::abs(v) < 1e9 && std::abs(v - std::round(v)) < 1e-9 * std::max(1.0, std::abs(v)))
+    return QString::number(static_cast<long long>(std::llround(v)));
+  return QString::number(v, 'g', 4);
+}
+
 /** "Nice" tick step (1, 2 or 5 times a power of ten) giving about `target` ticks. */
 double niceStep(double span, int target) {
   if (!(span > 0)) return 1.0;
@@ -20,7 +27,7 @@ double niceStep(double span, int target) {
 
 QString tickLabel(double v, bool logY) {
   if (logY) return QStringLiteral("1e%1").arg(static_cast<int>(std::round(v)));
-  return QString::number(v, 'g', 4);
+  return axisNumber(v);
 }
 
 }  // namespace
@@ -75,11 +82,14 @@ void PlotWidget::paintEvent(QPaintEvent*) {
 
   // Grid and ticks.
   p.setPen(QPen(palette().mid().color(), 0.5, Qt::DotLine));
-  const double xs = niceStep(x1 - x0, 6), ys = logY_ ? std::max(1.0, std::round(niceStep(y1 - y0, 5))) : niceStep(y1 - y0, 5);
+  // As many x ticks as their labels leave room for.
+  const int labelWidth = fm.horizontalAdvance(axisNumber(std::max(std::abs(x0), std::abs(x1))) + QStringLiteral("00"));
+  const int xTicks = std::clamp(static_cast<int>(area.width()) / std::max(1, labelWidth), 2, 8);
+  const double xs = niceStep(x1 - x0, xTicks), ys = logY_ ? std::max(1.0, std::round(niceStep(y1 - y0, 5))) : niceStep(y1 - y0, 5);
   for (double x = std::ceil(x0 / xs) * xs; x <= x1 + 1e-12 * xs; x += xs) {
     p.drawLine(QPointF(mapX(x), area.top()), QPointF(mapX(x), area.bottom()));
     p.save(); p.setPen(palette().text().color());
-    p.drawText(QRectF(mapX(x) - 40, area.bottom() + 2, 80, fm.height()), Qt::AlignHCenter, QString::number(x, 'g', 4));
+    p.drawText(QRectF(mapX(x) - 40, area.bottom() + 2, 80, fm.height()), Qt::AlignHCenter, axisNumber(x));
     p.restore();
   }
   for (double y = std::ceil(y0 / ys) * ys; y <= y1 + 1e-12 * ys; y += ys) {
@@ -96,7 +106,7 @@ void PlotWidget::paintEvent(QPaintEvent*) {
     p.translate(fm.height() / 2.0 + 1, area.center().y());
     p.rotate(-90);
     p.drawText(QRectF(-area.height() / 2, -fm.height() / 2.0, area.height(), fm.height()), Qt::AlignCenter,
-               yLabel_ + (logY_ ? tr(" (log)") : QString()));
+               yLabel_);
     p.restore();
   }
 

@@ -154,15 +154,16 @@ int SurfaceScene::curveOfActor(vtkProp* actor) const {
   return -1;
 }
 
-void SurfaceScene::setMesh(const core::ControlMesh& control, int level) {
-  hasSurface_ = !control.empty();
+void SurfaceScene::setSurface(const core::LimitSurface* surface, int level) {
+  hasSurface_ = surface != nullptr;
   surface_->SetVisibility(hasSurface_);
   if (!hasSurface_) {
     wireframe_->VisibilityOff();
     return;
   }
+  const core::ControlMesh& control = surface->controlMesh();
   // The limit surface itself, with its exact normals (no normals filter needed).
-  const core::LimitTessellation t = core::LimitSurface(control).tessellate(level);
+  const core::LimitTessellation t = surface->tessellate(level);
   vtkSmartPointer<vtkPolyData> limit = toPolyData(core::ControlMesh{t.positions, t.triangles});
   vtkNew<vtkDoubleArray> normals;
   normals->SetNumberOfComponents(3);

@@ -3,6 +3,8 @@
 #include "core/mesh/control_mesh.h"
 #include "views/network_display.h"
 
+namespace cw::core { class LimitSurface; }
+
 #include <vtkActor.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
@@ -20,8 +22,9 @@ public:
   vtkRenderer* renderer() { return renderer_; }
   vtkActor* surfaceActor() { return surface_; }
 
-  /** Replaces the shown mesh: `level` Loop refinements of `control` for the smooth surface. */
-  void setMesh(const core::ControlMesh& control, int level);
+  /** Replaces the shown surface: its limit tessellation at `level` (2^level segments per
+   *  control edge) and the control mesh for the wireframe. Null shows nothing. */
+  void setSurface(const core::LimitSurface* surface, int level);
   void setControlMeshVisible(bool visible);
   bool controlMeshVisible() const;
   bool hasSurface() const { return hasSurface_; }

@@ -28,6 +28,7 @@ struct SurfaceView::Internals {
   vtkNew<vtkInteractorStyleTrackballCamera> style;
   vtkNew<vtkCellPicker> picker;
   vtkNew<vtkCellPicker> curvePicker;
+  std::shared_ptr<const core::LimitSurface> surface;
   PointerHandler handler;
   KeyHandler keyHandler;
   bool pointerCaptured = false;  ///< a press went to the handler: its moves and release follow
@@ -158,9 +159,10 @@ void SurfaceView::paintGL() {
   }
 }
 
-void SurfaceView::setMesh(const core::ControlMesh& control, int subdivisionLevel) {
+void SurfaceView::setSurface(std::shared_ptr<const core::LimitSurface> surface, int subdivisionLevel) {
   const bool first = !d_->scene.hasSurface();
-  d_->scene.setMesh(control, subdivisionLevel);
+  d_->surface = std::move(surface);
+  d_->scene.setSurface(d_->surface.get(), subdivisionLevel);
   if (first) d_->scene.resetCamera();
   update();
 }

@@ -7,6 +7,8 @@
 #include <functional>
 #include <memory>
 
+namespace cw::core { class LimitSurface; }
+
 namespace cw::views {
 
 /** A pointer event on the 3D view, with what lies under the cursor. */
@@ -38,7 +40,8 @@ public:
    *  core, depth buffer, no multisampling). Call before constructing the QApplication. */
   static void useVtkSurfaceFormat();
 
-  void setMesh(const core::ControlMesh& control, int subdivisionLevel);
+  /** Shows a limit surface (null: none). The view keeps it alive for picking. */
+  void setSurface(std::shared_ptr<const core::LimitSurface> surface, int subdivisionLevel);
   /** Draws the curve network on the surface (replaces the previous one). */
   void setNetwork(const NetworkDisplay& network);
   void setControlMeshVisible(bool visible);

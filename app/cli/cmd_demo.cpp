@@ -3,6 +3,7 @@
 #include "app/resource_paths.h"
 #include "core/mesh/mesh_import.h"
 #include "core/project/info_report.h"
+#include "core/surface/limit_surface.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
 #include "views/offscreen_render.h"
@@ -28,7 +29,7 @@ int runDemo(const QStringList& args) {
     if (!std::filesystem::is_directory(dir)) throw core::InputError("cannot create folder " + dir.string());
     const std::string bunny = sampleMesh("bunny.obj");
     core::writeFileAtomically((dir / "info.json").string(), core::fileInfoJson(bunny).dump(2) + "\n");
-    views::renderToPng(core::importMesh(bunny).mesh, {}, (dir / "render.png").string());
+    views::renderToPng(core::LimitSurface(core::importMesh(bunny).mesh), {}, (dir / "render.png").string());
     std::cout << "wrote " << (dir / "info.json").string() << " and " << (dir / "render.png").string() << "\n";
     return 0;
   } catch (const core::InputError& e) {

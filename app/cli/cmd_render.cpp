@@ -29,12 +29,11 @@ int runRender(const QStringList& args) {
     o.height = m.captured(2).toInt();
     o.subdivisionLevel = s.parameters.displaySubdivisionLevel;
     o.showControlMesh = parser.isSet(control);
+    const core::LimitSurface surface(s.mesh);
     views::NetworkDisplay network;
-    if (s.network.curveCount() > 0) {
-      const core::LimitSurface surface(s.mesh);
+    if (s.network.curveCount() > 0)
       network = views::makeNetworkDisplay(s.network, surface, {}, s.network.parameters().rodRadius);
-    }
-    views::renderToPng(s.mesh, o, parser.value(out).toStdString(), network);
+    views::renderToPng(surface, o, parser.value(out).toStdString(), network);
     return 0;
   } catch (const core::InputError& e) {
     return fail("render", e.what());

@@ -91,6 +91,7 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
   refreshMesh();
   refreshTitle();
   resize(1400, 900);
+  view_->setFocus();  // the keyboard starts with the 3D view, not a dock's text field
   statusBar()->showMessage(tr("Ready"));
 }
 
@@ -258,7 +259,7 @@ void MainWindow::wireDocument() {
 
 void MainWindow::refreshMesh() {
   const core::ControlMesh& mesh = document_->mesh();
-  view_->setMesh(mesh, document_->project().parameters.displaySubdivisionLevel);
+  view_->setSurface(document_->surface(), document_->project().parameters.displaySubdivisionLevel);
   if (mesh.empty()) {
     meshStatus_->setText(tr("No mesh"));
     properties_->setMeshSummary(tr("No mesh loaded. Use File > Import Mesh."));

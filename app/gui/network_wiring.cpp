@@ -14,7 +14,7 @@ namespace cw::app {
 NetworkWiring::NetworkWiring(commands::Document& doc, commands::LiveSolver& solver, views::SurfaceView& view,
                              views::PlotWidget& energyPlot, QLabel& solverStatus, QObject* parent)
     : QObject(parent), doc_(doc), solver_(solver), view_(view), plot_(energyPlot), status_(solverStatus) {
-  plot_.setTitle(tr("Network energy per iteration"));
+  plot_.setTitle(tr("Network energy per iteration (log scale)"));
   plot_.setAxisLabels(tr("iteration"), tr("energy"));
   plot_.setLogY(true);
   plot_.setSeries({{tr("energy"), QColor(200, 60, 40), views::PlotWidget::Style::Line, {}, {}}});

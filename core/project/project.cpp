@@ -125,10 +125,16 @@ Project projectFromJson(const std::string& text) {
   validateParameters(p.parameters);
   // Added within version 1: files written before the library existed simply have none.
   if (auto lib = j.find("library"); lib != j.end()) p.library = libraryFromJson(*lib, "library");
-  if (auto net = j.find("network"); net != j.end())
-    p.network = networkFromJson(*net, p.mesh.faceCount());
-  else
-    p.network = Network(p.mesh.faceCount());
+  p.network = Network(p.mesh.faceCount());
+  if (auto net = j.find("network"); net != j.end()) {
+    const auto curves = net->find("curves");
+    if (net->is_object() && curves != net->end() && curves->is_array() && curves->empty()) {
+      // No curve lives on any surface yet: only the parameters carry over.
+      p.network.setParameters(networkFromJson(*net).parameters());
+    } else {
+      p.network = networkFromJson(*net, p.mesh.faceCount());
+    }
+  }
   return p;
 }
 

@@ -413,11 +413,18 @@ bool ManualMode::release(const ViewEvent& e) {
       break;
     case Tool::Select:
     case Tool::Rotate:
-    case Tool::Scale:
-      if (context_->solver) context_->solver->setPulls({});
-      stopSolver(true);  // the gesture's state, without its pulls, is the action's result
+      // The curve stays where it was let go (section 4.2: edited curves lock again). Relaxing
+      // on without the pull would let it drift back toward where the residual bending energy
+      // of a curved surface is lowest, undoing the move.
+      stopSolver(true);
       commitAction();
-      restartSolver({gesture_->curve});  // relax without the pulls; folded into the same step
+      active_.clear();
+      updateHighlight();
+      break;
+    case Tool::Scale:
+      stopSolver(true);
+      commitAction();
+      restartSolver({gesture_->curve});  // grow or shrink on to the new target scale
       break;
     default:
       break;

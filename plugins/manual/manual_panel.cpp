@@ -146,6 +146,7 @@ ManualPanel::ManualPanel(ManualMode& mode, QWidget* parent) : QWidget(parent), m
   connect(&mode_, &ManualMode::selectionChanged, this, &ManualPanel::refreshSelection);
   connect(&mode_, &ManualMode::networkEdited, this, &ManualPanel::refreshSelection);
   connect(&mode_, &ManualMode::solverProgress, this, [this](int it, double energy, double ips, bool converged) {
+    refreshInfo();  // the scale grows live; the editable fields stay as the designer left them
     solver_->setText(converged ? tr("Settled after %1 iterations, energy %2").arg(it).arg(energy, 0, 'g', 5)
                                : tr("%1 it/s, iteration %2, energy %3").arg(ips, 0, 'f', 1).arg(it).arg(energy, 0, 'g', 5));
   });
@@ -178,6 +179,18 @@ int ManualPanel::selectedConnection() const {
   return item ? item->data(Qt::UserRole).toInt() : -1;
 }
 
+void ManualPanel::refreshInfo() {
+  auto* doc = mode_.document();
+  const auto sel = mode_.selected();
+  if (!doc || !sel || *sel >= doc->network().curveCount()) return;
+  const auto& c = doc->network().curve(*sel);
+  curveInfo_->setText(tr("curve %1: %2 vertices, %3\nscale %4")
+                          .arg(*sel)
+                          .arg(c.rest.vertexCount())
+                          .arg(c.rest.closed ? tr("closed") : tr("open"))
+                          .arg(c.scale, 0, 'g', 5));
+}
+
 void ManualPanel::refreshSelection() {
   updating_ = true;
   auto* doc = mode_.document();
@@ -191,11 +204,7 @@ void ManualPanel::refreshSelection() {
   } else {
     const auto& net = doc->network();
     const auto& c = net.curve(*sel);
-    curveInfo_->setText(tr("curve %1: %2 vertices, %3\nscale %4")
-                            .arg(*sel)
-                            .arg(c.rest.vertexCount())
-                            .arg(c.rest.closed ? tr("closed") : tr("open"))
-                            .arg(c.scale, 0, 'g', 5));
+    refreshInfo();
     targetScale_->setValue(c.targetScale.value_or(c.scale));
     locked_->setChecked(net.isLocked(*sel));
     for (int k = 0; k < static_cast<int>(net.connections().size()); ++k) {

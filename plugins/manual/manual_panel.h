@@ -26,6 +26,7 @@ public:
 private:
   void refreshLibrary();
   void refreshSelection();
+  void refreshInfo();
   int selectedConnection() const;
 
   ManualMode& mode_;

@@ -136,6 +136,8 @@ private slots:
     QVERIFY(w.isWindowModified());
     QVERIFY(w.windowTitle().startsWith("Untitled"));
     QCOMPARE(w.document().mesh().vertexCount(), 162);
+    // A click in the 3D view takes the keyboard from any text field (where Ctrl+Z undoes typing).
+    QTest::mouseClick(&w.view(), Qt::LeftButton, {}, w.view().rect().center());
     QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
     QVERIFY(w.document().mesh().empty());
     QVERIFY(!w.isWindowModified());

@@ -33,12 +33,13 @@ void moveTo(QWidget* view, const QPoint& p, Qt::MouseButtons buttons) {
 }
 
 /** A press-drag-release with intermediate moves, as a hand makes it. */
-void dragOnView(QWidget* view, const QPoint& from, const QPoint& to, int steps = 8) {
+void dragOnView(QWidget* view, const QPoint& from, const QPoint& to, int steps = 8, int holdMs = 0) {
   QTest::mousePress(view, Qt::LeftButton, {}, from);
   for (int i = 1; i <= steps; ++i) {
     moveTo(view, from + (to - from) * i / steps, Qt::LeftButton);
     QTest::qWait(15);
   }
+  QTest::qWait(holdMs);  // the hand rests at the end of the drag before letting go
   QTest::mouseRelease(view, Qt::LeftButton, {}, to);
 }
 
@@ -90,7 +91,7 @@ private slots:
     // Three circles, each: press where it goes, drag to size it.
     mode->setTool(ManualMode::Tool::Place);
     const QPoint c = view->rect().center();
-    const QPoint spots[] = {c + QPoint(-130, -60), c + QPoint(130, -60), c + QPoint(0, 120)};
+    const QPoint spots[] = {c + QPoint(-75, -60), c + QPoint(75, -60), c + QPoint(0, 120)};
     for (int i = 0; i < 3; ++i) {
       dragOnView(view, spots[i], spots[i] + QPoint(45, 0));
       settle(w, *mode);
@@ -128,10 +129,17 @@ private slots:
     mode->setTool(ManualMode::Tool::Select);
     const QPoint grab = onCurve(w, 2, 10);
     const auto before = w.document().network().curve(2).points;
-    dragOnView(view, grab, grab + QPoint(0, 70), 12);
+    auto surface = w.document().surface();
+    const Eigen::Vector3d startPoint = surface->position(before[10]);
+    Eigen::Vector3d target;
+    QVERIFY(w.view().pickSurface(grab + QPoint(0, 70), &target));
+    dragOnView(view, grab, grab + QPoint(0, 70), 12, 400);
     QCOMPARE(mode->selected().value_or(-1), 2);
     settle(w, *mode);
-    QVERIFY(w.document().network().curve(2).points != before);
+    // The grabbed point followed the pointer most of the way.
+    const Eigen::Vector3d endPoint = surface->position(w.document().network().curve(2).points[10]);
+    QVERIFY2((endPoint - target).norm() < 0.35 * (startPoint - target).norm(),
+             qPrintable(QString("moved %1 of %2").arg((endPoint - startPoint).norm()).arg((target - startPoint).norm())));
     QVERIFY(w.document().network().pulls().empty());  // the drag's pull ended with it
     states.push_back(w.document().network());
     saveShot(w, "manual_5_dragged.png");

@@ -1,4 +1,5 @@
 #include "core/mesh/sample_meshes.h"
+#include "core/surface/limit_surface.h"
 #include "views/surface_view.h"
 
 #include <QApplication>
@@ -14,7 +15,7 @@ private slots:
     v.show();
     QVERIFY(QTest::qWaitForWindowExposed(&v));
     const QImage empty = v.grabView();
-    v.setMesh(cw::core::makeIcosphere(1), 2);
+    v.setSurface(std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1)), 2);
     const QImage sphere = v.grabView();
     QVERIFY(!sphere.isNull());
     const QPoint c(sphere.width() / 2, sphere.height() / 2);
