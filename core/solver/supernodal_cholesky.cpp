@@ -20,10 +20,10 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& lower) {
   // 1. Fill-reducing ordering: AMD on the full symmetric pattern (Eigen gives the inverse).
   std::vector<int> p0(n);
   {
-    const Eigen::SparseMatrix<double> full = lower.selfadjointView<Eigen::Lower>();
+    // Eigen's AMD orders the pattern of A + A^T, which the lower triangle alone gives.
     Eigen::AMDOrdering<int> amd;
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
-    amd(full, inverse);
+    amd(lower, inverse);
     const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p = inverse.inverse();
     for (int i = 0; i < n; ++i) p0[i] = p.indices()[i];
   }
