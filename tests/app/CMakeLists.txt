@@ -62,3 +62,11 @@ target_compile_definitions(test_app_analysis_cli PRIVATE
 add_dependencies(test_app_analysis_cli curvework-cli)
 add_test(NAME test_app_analysis_cli COMMAND test_app_analysis_cli)
 set_tests_properties(test_app_analysis_cli PROPERTIES LABELS app TIMEOUT 180)
+
+add_executable(test_app_pack_sphere_cli pack_sphere_cli_test.cpp)
+set_target_properties(test_app_pack_sphere_cli PROPERTIES AUTOMOC ON)
+target_link_libraries(test_app_pack_sphere_cli PRIVATE Qt6::Test curvework_core)
+target_compile_definitions(test_app_pack_sphere_cli PRIVATE CURVEWORK_CLI="$<TARGET_FILE:curvework-cli>")
+add_dependencies(test_app_pack_sphere_cli curvework-cli)
+add_test(NAME test_app_pack_sphere_cli COMMAND test_app_pack_sphere_cli)
+set_tests_properties(test_app_pack_sphere_cli PROPERTIES LABELS app TIMEOUT 180)
