@@ -9,6 +9,7 @@ add_library(curvework_views STATIC
   curve_canvas.cpp
   curve_library_dock.cpp
   plot_widget.cpp
+  analysis_panel.cpp
 )
 set_target_properties(curvework_views PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_views

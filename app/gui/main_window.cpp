@@ -1,5 +1,6 @@
 #include "app/gui/main_window.h"
 
+#include "app/gui/analysis_wiring.h"
 #include "app/gui/library_wiring.h"
 
 #include "app/gui/network_wiring.h"
@@ -49,15 +50,6 @@ QDockWidget* makeDock(QMainWindow* w, const QString& title, const QString& name,
   dock->setWidget(content);
   w->addDockWidget(area, dock);
   return dock;
-}
-
-QLabel* placeholder(const QString& text) {
-  auto* l = new QLabel(text);
-  l->setWordWrap(true);
-  l->setAlignment(Qt::AlignTop | Qt::AlignLeft);
-  l->setMargin(8);
-  l->setEnabled(false);
-  return l;
 }
 
 }  // namespace
@@ -184,9 +176,10 @@ void MainWindow::buildDocks() {
       [this](const QString& message) { statusBar()->showMessage(message, 8000); });
   QDockWidget* library = makeDock(this, tr("Curve Library"), "curveLibraryDock", libraryDock, Qt::LeftDockWidgetArea);
   QDockWidget* props = makeDock(this, tr("Properties"), "propertiesDock", properties_, Qt::RightDockWidgetArea);
-  QDockWidget* analysis = makeDock(this, tr("Analysis"), "analysisDock",
-                                   placeholder(tr("Structural analysis results appear here.")),
-                                   Qt::RightDockWidgetArea);
+  auto* analysisPanel = new views::AnalysisPanel(this);
+  analysisPanel->setObjectName("analysisPanel");
+  new AnalysisWiring(*document_, *analysisPanel, this);
+  QDockWidget* analysis = makeDock(this, tr("Analysis"), "analysisDock", analysisPanel, Qt::RightDockWidgetArea);
   QDockWidget* history = makeDock(this, tr("Undo History"), "undoHistoryDock", undoView_, Qt::LeftDockWidgetArea);
   energyPlot_ = new views::PlotWidget(this);
   energyPlot_->setObjectName("energyPlot");

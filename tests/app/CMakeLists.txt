@@ -17,6 +17,7 @@ endfunction()
 curvework_gui_test(test_app_main_window main_window_test.cpp)
 curvework_gui_test(test_app_manual_mode manual_mode_test.cpp)
 curvework_gui_test(test_app_library_dock library_dock_test.cpp)
+curvework_gui_test(test_app_analysis_dock analysis_dock_test.cpp)
 
 add_executable(test_app_cli cli_test.cpp)
 set_target_properties(test_app_cli PROPERTIES AUTOMOC ON)

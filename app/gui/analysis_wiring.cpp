@@ -1,0 +1,169 @@
+#include "app/gui/analysis_wiring.h"
+
+#include "commands/document.h"
+#include "core/analysis/network_to_rods.h"
+#include "core/analysis/stability_analysis.h"
+#include "core/solver/embedding_surface.h"
+#include "core/surface/geodesic_distance.h"
+#include "core/surface/limit_surface.h"
+#include "core/util/input_error.h"
+
+#include <QMetaObject>
+#include <exception>
+
+namespace cw::app {
+
+namespace {
+
+constexpr int kGeodesicLevel = 2;  // as the CLI's default: fine enough for a few-mm radius
+
+views::AnalysisResultRows rowsOf(const core::StabilityReport& r, double mmPerUnit, double searchRadiusMm) {
+  views::AnalysisResultRows rows;
+  rows.eigenvalues.assign(r.modal.eigenvalues.data(), r.modal.eigenvalues.data() + r.modal.eigenvalues.size());
+  rows.rigidModesExcluded = r.modal.rigidModesExcluded;
+  rows.virtualEdgeCount = static_cast<int>(r.virtualEdges.size());
+  rows.peakScore = r.scores.peak;
+  rows.meanScore = r.scores.mean;
+  for (const core::WeakSpot& w : r.weakSpots) {
+    views::AnalysisWeakSpotRow row;
+    row.score = w.score;
+    row.mode = w.mode;
+    row.curveA = w.a.curve;
+    row.curveB = w.b.curve;
+    row.location = w.location / mmPerUnit;  // rods are the network scaled to mm, nothing else
+    row.radius = searchRadiusMm / mmPerUnit;
+    rows.weakSpots.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+views::AnalysisSettings defaultAnalysisSettings(const core::ProjectParameters& parameters,
+                                                const core::LimitSurface* surface) {
+  views::AnalysisSettings s;
+  s.searchRadiusMm = 0.05 * parameters.modelSizeMm;
+  const double mmPerUnit = surface && surface->scale() > 0 ? parameters.modelSizeMm / surface->scale() : 1.0;
+  s.rodRadiusMm = parameters.rodRadius * mmPerUnit;
+  return s;
+}
+
+std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network,
+                                                    std::shared_ptr<const core::LimitSurface> surface,
+                                                    const core::ProjectParameters& parameters,
+                                                    const views::AnalysisSettings& settings,
+                                                    const std::function<bool(double)>& progress) {
+  if (!surface) throw core::InputError("there is no surface to analyse on");
+  if (network.curveCount() == 0) throw core::InputError("the network has no curves to analyse");
+  core::LimitSurfaceEmbedding embedding(*surface);
+  core::NetworkRodOptions no;
+  no.millimetresPerUnit = parameters.modelSizeMm / surface->scale();
+  no.material.youngsModulus = settings.youngsModulusMpa;
+  no.material.poissonRatio = settings.poissonRatio;
+  no.rodRadius = settings.rodRadiusMm;
+  const core::NetworkRods rods = core::networkToRods(network, embedding, no);
+  if (progress && !progress(0.0)) return std::nullopt;
+  const core::GeodesicDistance heat(*surface, kGeodesicLevel);  // not cancellable: check after
+  if (progress && !progress(0.0)) return std::nullopt;
+  core::StabilityOptions o;
+  o.modal.modeCount = settings.modeCount;
+  o.virtualEdges.radius = settings.searchRadiusMm;
+  auto report = core::analyzeStability(rods.input, o, core::surfaceGeodesics(rods, heat), progress);
+  if (!report) return std::nullopt;
+  AnalysisOutcome out;
+  out.millimetresPerUnit = rods.millimetresPerUnit;
+  out.rows = rowsOf(*report, rods.millimetresPerUnit, settings.searchRadiusMm);
+  out.report = std::make_shared<const core::StabilityReport>(std::move(*report));
+  return out;
+}
+
+AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& panel, QObject* parent)
+    : QObject(parent), doc_(doc), panel_(panel) {
+  connect(&panel_, &views::AnalysisPanel::runRequested, this, &AnalysisWiring::start);
+  connect(&panel_, &views::AnalysisPanel::cancelRequested, this, [this] {
+    if (cancel_) *cancel_ = true;
+    panel_.setStatus(tr("Cancelling..."));
+  });
+  // Settings follow the document until the designer runs; a new document drops the old result.
+  connect(&doc_, &commands::Document::documentReset, this, [this] {
+    stopWorker();
+    outcome_.reset();
+    panel_.clearResult();
+    panel_.setStatus(tr("Not run yet."));
+    refreshDefaults();
+  });
+  connect(&doc_, &commands::Document::parametersChanged, this, &AnalysisWiring::refreshDefaults);
+  connect(&doc_, &commands::Document::meshChanged, this, &AnalysisWiring::refreshDefaults);
+  refreshDefaults();
+}
+
+AnalysisWiring::~AnalysisWiring() { stopWorker(); }
+
+void AnalysisWiring::refreshDefaults() {
+  if (panel_.running()) return;
+  const auto surface = doc_.mesh().vertexCount() > 0 ? doc_.surface() : nullptr;
+  views::AnalysisSettings s = defaultAnalysisSettings(doc_.project().parameters, surface.get());
+  const views::AnalysisSettings current = panel_.settings();
+  s.modeCount = current.modeCount;  // not document-derived: keep what the designer chose
+  s.youngsModulusMpa = current.youngsModulusMpa;
+  s.poissonRatio = current.poissonRatio;
+  panel_.setSettings(s);
+}
+
+void AnalysisWiring::stopWorker() {
+  if (cancel_) *cancel_ = true;
+  if (worker_.joinable()) worker_.join();
+  cancel_.reset();
+  ++run_;
+  panel_.setRunning(false);
+}
+
+void AnalysisWiring::start(const views::AnalysisSettings& settings) {
+  stopWorker();
+  const auto surface = doc_.mesh().vertexCount() > 0 ? doc_.surface() : nullptr;
+  if (!surface || doc_.network().curveCount() == 0) {
+    panel_.setStatus(tr("Nothing to analyse: the network has no curves."));
+    emit runEnded();
+    return;
+  }
+  auto cancel = std::make_shared<std::atomic<bool>>(false);
+  cancel_ = cancel;
+  const int run = ++run_;
+  panel_.setRunning(true);
+  panel_.setStatus(tr("Analysing..."));
+  // The worker owns copies, so the document can change while it runs.
+  worker_ = std::thread([this, cancel, run, network = doc_.network(), surface, params = doc_.project().parameters,
+                         settings] {
+    std::optional<AnalysisOutcome> result;
+    QString error;
+    try {
+      result = runStabilityAnalysis(network, surface, params, settings, [this, cancel, run](double f) {
+        QMetaObject::invokeMethod(this, [this, run, f] {
+          if (run == run_) panel_.setProgress(f);
+        }, Qt::QueuedConnection);
+        return !*cancel;
+      });
+    } catch (const std::exception& e) {
+      error = QString::fromUtf8(e.what());
+    }
+    auto shared = std::make_shared<std::optional<AnalysisOutcome>>(std::move(result));
+    QMetaObject::invokeMethod(this, [this, run, shared, error] {
+      if (run != run_) return;  // stopped meanwhile
+      if (worker_.joinable()) worker_.join();
+      cancel_.reset();
+      panel_.setRunning(false);
+      if (!error.isEmpty()) {
+        panel_.setStatus(tr("Analysis failed: %1").arg(error));
+      } else if (!*shared) {
+        panel_.setStatus(tr("Analysis cancelled."));
+      } else {
+        outcome_ = std::make_unique<AnalysisOutcome>(std::move(**shared));
+        panel_.setProgress(1.0);
+        panel_.setResult(outcome_->rows);
+      }
+      emit runEnded();
+    }, Qt::QueuedConnection);
+  });
+}
+
+}  // namespace cw::app

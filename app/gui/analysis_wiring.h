@@ -1,0 +1,67 @@
+#pragma once
+#include "views/analysis_panel.h"
+
+#include <QObject>
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <thread>
+
+namespace cw::commands { class Document; }
+namespace cw::core { class LimitSurface; class Network; struct ProjectParameters; struct StabilityReport; }
+
+namespace cw::app {
+
+/** One finished structural analysis of the document's network, kept app-side (not saved in
+ *  the project): the core report plus the scale that maps its millimetres back to the model. */
+struct AnalysisOutcome {
+  std::shared_ptr<const core::StabilityReport> report;
+  double millimetresPerUnit = 1.0;
+  views::AnalysisResultRows rows;
+};
+
+/** Runs the structural analysis exactly as the panel and the GUI do: the network on the limit
+ *  surface converted to rods in mm, heat-method geodesics, analyzeStability. std::nullopt when
+ *  `progress` returns false. Throws core::InputError for bad input. */
+std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network,
+                                                    std::shared_ptr<const core::LimitSurface> surface,
+                                                    const core::ProjectParameters& parameters,
+                                                    const views::AnalysisSettings& settings,
+                                                    const std::function<bool(double)>& progress = {});
+
+/** The panel's defaults for a document: 5% of the printed size as search radius, the
+ *  document's rod radius in mm, PA12. */
+views::AnalysisSettings defaultAnalysisSettings(const core::ProjectParameters& parameters,
+                                                const core::LimitSurface* surface);
+
+/** Connects the Analysis dock to the document: Run takes a copy of the network, surface and
+ *  parameters and analyses them on a worker thread; progress, results and errors come back
+ *  queued to the GUI thread. Cancel (or a new document) stops the worker at its next progress
+ *  report. */
+class AnalysisWiring : public QObject {
+  Q_OBJECT
+public:
+  AnalysisWiring(commands::Document& doc, views::AnalysisPanel& panel, QObject* parent = nullptr);
+  ~AnalysisWiring() override;
+
+  /** The last finished analysis, or null. */
+  const AnalysisOutcome* outcome() const { return outcome_.get(); }
+
+signals:
+  /** A run ended: finished with a result, cancelled, or failed. */
+  void runEnded();
+
+private:
+  void start(const views::AnalysisSettings& settings);
+  void stopWorker();
+  void refreshDefaults();
+
+  commands::Document& doc_;
+  views::AnalysisPanel& panel_;
+  std::thread worker_;
+  std::shared_ptr<std::atomic<bool>> cancel_;
+  std::unique_ptr<AnalysisOutcome> outcome_;
+  int run_ = 0;  ///< serial of the current run; stale reports from a stopped one are dropped
+};
+
+}  // namespace cw::app

@@ -1,0 +1,182 @@
+// The Analysis dock as a designer uses it: two connected circles on the icosphere, Run in the
+// background, the spectrum and weak spots compared with a direct core call; Cancel stops a run.
+#include "app/gui/analysis_wiring.h"
+#include "app/gui/main_window.h"
+#include "commands/document.h"
+#include "core/analysis/network_to_rods.h"
+#include "core/analysis/stability_analysis.h"
+#include "core/solver/embedding_surface.h"
+#include "core/surface/geodesic_distance.h"
+#include "core/surface/limit_surface.h"
+#include "views/analysis_panel.h"
+#include "views/plot_widget.h"
+
+#include <QApplication>
+#include <QDir>
+#include <QLabel>
+#include <QListWidget>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+using namespace cw;
+
+namespace {
+
+/** A circle of n vertices about `axis` (cone half angle `angle`), pulled onto the surface. */
+core::EmbeddedCurve circleOn(const core::LimitSurface& s, const Eigen::Vector3d& axis, double angle, int n) {
+  const Eigen::Vector3d c = axis.normalized(), u = c.unitOrthogonal(), v = c.cross(u);
+  core::EmbeddedCurve curve;
+  std::vector<Eigen::Vector2d> flat;
+  const double radius = s.position(s.closestPoint(c).point).norm();  // of the sphere-like surface
+  const double r = radius * std::sin(angle);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    const Eigen::Vector3d d = std::cos(angle) * c + std::sin(angle) * (std::cos(a) * u + std::sin(a) * v);
+    curve.points.push_back(s.closestPoint(radius * d).point);
+    flat.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  curve.rest = core::makeRestShape(flat, true);
+  return curve;
+}
+
+int nearest(const core::LimitSurface& s, const core::Network& net, int curve, const Eigen::Vector3d& dir) {
+  int best = 0;
+  const auto& pts = net.curve(curve).points;
+  for (int i = 0; i < static_cast<int>(pts.size()); ++i)
+    if (s.position(pts[i]).normalized().dot(dir) > s.position(pts[best]).normalized().dot(dir)) best = i;
+  return best;
+}
+
+/** Two circles side by side, connected where they meet. */
+core::Network twoCircles(const core::LimitSurface& s) {
+  core::Network net(s.faceCount());
+  const Eigen::Vector3d c0(1, 0, 0), c1(std::cos(0.6), std::sin(0.6), 0);
+  net.addCurve(circleOn(s, c0, 0.3, 48));
+  net.addCurve(circleOn(s, c1, 0.3, 48));
+  net.addConnection({0, net.curve(0).rest.arcLength[nearest(s, net, 0, c1)], 1,
+                     net.curve(1).rest.arcLength[nearest(s, net, 1, c0)]});
+  return net;
+}
+
+void saveShot(QWidget& w, const QString& name) {
+  QDir().mkpath(CURVEWORK_SCREENSHOT_DIR);
+  QTest::qWait(50);
+  w.grab().toImage().save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/") + name);
+}
+
+}  // namespace
+
+class AnalysisDockTest : public QObject {
+  Q_OBJECT
+  QTemporaryDir recovery_;
+
+  struct Setup {
+    app::MainWindow* w;
+    views::AnalysisPanel* panel;
+    app::AnalysisWiring* wiring;
+  };
+
+  Setup open(app::MainWindow& w) {
+    w.resize(1600, 1000);
+    w.show();
+    QString error;
+    if (!w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/icosphere.obj"), &error))
+      qFatal("open: %s", qPrintable(error));
+    w.document().setNetworkLive(twoCircles(*w.document().surface()));
+    return {&w, w.findChild<views::AnalysisPanel*>("analysisPanel"), w.findChild<app::AnalysisWiring*>()};
+  }
+
+private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QApplication::setOrganizationName("CurveworkTest");
+  }
+
+  void runMatchesCore() {
+    app::MainWindow w(recovery_.path());
+    const Setup s = open(w);
+    QVERIFY(s.panel && s.wiring);
+    views::AnalysisSettings settings = s.panel->settings();
+    // Defaults come from the document: 5% of the printed size, its rod radius in mm.
+    const core::ProjectParameters& params = w.document().project().parameters;
+    const double mmPerUnit = params.modelSizeMm / w.document().surface()->scale();
+    QCOMPARE(settings.searchRadiusMm, 0.05 * params.modelSizeMm);
+    QVERIFY(std::abs(settings.rodRadiusMm - params.rodRadius * mmPerUnit) < 1e-3);
+    settings.modeCount = 8;
+    settings.searchRadiusMm = 15.0;
+    s.panel->setSettings(settings);
+    settings = s.panel->settings();  // what the spin boxes hold (rounded to their decimals)
+
+    QSignalSpy ended(s.wiring, &app::AnalysisWiring::runEnded);
+    QTest::mouseClick(s.panel->runButton(), Qt::LeftButton);
+    QVERIFY(s.panel->running());
+    QVERIFY(ended.wait(120000));
+    QVERIFY2(s.wiring->outcome(), qPrintable(s.panel->statusLabel()->text()));
+    QCOMPARE(s.panel->progressBar()->value(), 1000);
+
+    // The same analysis called directly on the core.
+    const auto surface = w.document().surface();
+    core::LimitSurfaceEmbedding embedding(*surface);
+    core::NetworkRodOptions no;
+    no.millimetresPerUnit = mmPerUnit;
+    no.material.youngsModulus = settings.youngsModulusMpa;
+    no.material.poissonRatio = settings.poissonRatio;
+    no.rodRadius = settings.rodRadiusMm;
+    const core::NetworkRods rods = core::networkToRods(w.document().network(), embedding, no);
+    const core::GeodesicDistance heat(*surface, 2);
+    core::StabilityOptions o;
+    o.modal.modeCount = settings.modeCount;
+    o.virtualEdges.radius = settings.searchRadiusMm;
+    const auto direct = core::analyzeStability(rods.input, o, core::surfaceGeodesics(rods, heat));
+    QVERIFY(direct);
+
+    const auto& plotted = s.panel->spectrumPlot()->series();
+    QCOMPARE(plotted.size(), std::size_t(1));
+    QCOMPARE(static_cast<int>(plotted[0].y.size()), static_cast<int>(direct->modal.eigenvalues.size()));
+    QCOMPARE(static_cast<int>(plotted[0].y.size()), settings.modeCount);
+    for (std::size_t i = 0; i < plotted[0].y.size(); ++i) {
+      const double ref = direct->modal.eigenvalues[static_cast<Eigen::Index>(i)];
+      QVERIFY2(std::abs(plotted[0].y[i] - ref) <= 1e-8 * std::abs(ref), qPrintable(QString::number(i)));
+      QCOMPARE(plotted[0].x[i], double(i + 1));
+    }
+    const auto& spots = s.panel->result().weakSpots;
+    QVERIFY(!direct->weakSpots.empty());
+    QCOMPARE(spots.size(), direct->weakSpots.size());
+    QCOMPARE(s.panel->weakSpotList()->count(), static_cast<int>(spots.size()));
+    for (std::size_t i = 0; i < spots.size(); ++i) {
+      QVERIFY(std::abs(spots[i].score - direct->weakSpots[i].score) <= 1e-8 * direct->weakSpots[i].score);
+      QCOMPARE(spots[i].mode, direct->weakSpots[i].mode);
+      QVERIFY((spots[i].location * mmPerUnit - direct->weakSpots[i].location).norm() < 1e-9);
+      if (i > 0) QVERIFY(spots[i].score <= spots[i - 1].score);  // ranked
+    }
+    QVERIFY(s.panel->weakSpotList()->item(0)->text().contains(QString::number(spots[0].score, 'g', 4)));
+    s.panel->weakSpotList()->setCurrentRow(0);
+    saveShot(w, "analysis_dock_result.png");
+    saveShot(*s.panel, "analysis_panel_result.png");
+  }
+
+  void cancelStopsTheRun() {
+    app::MainWindow w(recovery_.path());
+    const Setup s = open(w);
+    QSignalSpy ended(s.wiring, &app::AnalysisWiring::runEnded);
+    QTest::mouseClick(s.panel->runButton(), Qt::LeftButton);
+    QVERIFY(s.panel->cancelButton()->isEnabled());
+    QTest::mouseClick(s.panel->cancelButton(), Qt::LeftButton);
+    QVERIFY(ended.wait(120000));
+    QVERIFY(!s.wiring->outcome());
+    QVERIFY(!s.panel->running());
+    QVERIFY(s.panel->runButton()->isEnabled());
+    QCOMPARE(s.panel->statusLabel()->text(), QStringLiteral("Analysis cancelled."));
+    QVERIFY(s.panel->spectrumPlot()->series().empty());
+  }
+};
+
+QTEST_MAIN(AnalysisDockTest)
+#include "analysis_dock_test.moc"

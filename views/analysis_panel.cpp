@@ -1,0 +1,160 @@
+#include "views/analysis_panel.h"
+
+#include "views/plot_widget.h"
+
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QListWidget>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <algorithm>
+
+namespace cw::views {
+
+namespace {
+
+QDoubleSpinBox* spin(QWidget* parent, const char* name, double lo, double hi, int decimals, const QString& suffix,
+                     const QString& tip) {
+  auto* s = new QDoubleSpinBox(parent);
+  s->setObjectName(name);
+  s->setRange(lo, hi);
+  s->setDecimals(decimals);
+  s->setSuffix(suffix);
+  s->setToolTip(tip);
+  return s;
+}
+
+}  // namespace
+
+AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  radius_ = spin(this, "analysisSearchRadius", 1e-3, 1e4, 3, tr(" mm"),
+                 tr("Virtual edges link nodes of different curves closer than this"));
+  modes_ = new QSpinBox(this);
+  modes_->setObjectName("analysisModeCount");
+  modes_->setRange(1, 200);
+  modes_->setToolTip(tr("Number of lowest deformation modes (rigid-body modes are excluded)"));
+  youngs_ = spin(this, "analysisYoungsModulus", 1.0, 1e6, 1, tr(" MPa"), tr("Young's modulus E (PA12: about 1700 MPa)"));
+  poisson_ = spin(this, "analysisPoissonRatio", 0.0, 0.499, 3, {}, tr("Poisson ratio (PA12: about 0.4)"));
+  rod_ = spin(this, "analysisRodRadius", 1e-3, 1e3, 3, tr(" mm"), tr("Printed rod radius"));
+  form->addRow(tr("Search radius"), radius_);
+  form->addRow(tr("Modes"), modes_);
+  form->addRow(tr("Young's modulus"), youngs_);
+  form->addRow(tr("Poisson ratio"), poisson_);
+  form->addRow(tr("Rod radius"), rod_);
+  layout->addLayout(form);
+
+  auto* buttons = new QHBoxLayout;
+  run_ = new QPushButton(tr("Run"), this);
+  run_->setObjectName("analysisRun");
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setObjectName("analysisCancel");
+  buttons->addWidget(run_);
+  buttons->addWidget(cancel_);
+  layout->addLayout(buttons);
+  progress_ = new QProgressBar(this);
+  progress_->setObjectName("analysisProgress");
+  progress_->setRange(0, 1000);
+  progress_->setTextVisible(false);
+  layout->addWidget(progress_);
+  status_ = new QLabel(tr("Not run yet."), this);
+  status_->setObjectName("analysisStatus");
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+
+  spectrum_ = new PlotWidget(this);
+  spectrum_->setObjectName("analysisSpectrum");
+  spectrum_->setTitle(tr("Eigenvalue spectrum"));
+  spectrum_->setAxisLabels(tr("mode"), tr("lambda (1/s^2)"));
+  spectrum_->setLogY(true);  // eigenvalues span decades
+  spectrum_->setMinimumHeight(160);
+  layout->addWidget(spectrum_, 1);
+
+  layout->addWidget(new QLabel(tr("Weak spots (click to show):"), this));
+  weakSpots_ = new QListWidget(this);
+  weakSpots_->setObjectName("analysisWeakSpots");
+  layout->addWidget(weakSpots_, 1);
+
+  connect(run_, &QPushButton::clicked, this, [this] { emit runRequested(settings()); });
+  connect(cancel_, &QPushButton::clicked, this, &AnalysisPanel::cancelRequested);
+  connect(weakSpots_, &QListWidget::currentRowChanged, this, [this](int row) {
+    if (row >= 0) emit weakSpotActivated(row);
+  });
+  setSettings({});
+  setRunning(false);
+}
+
+AnalysisSettings AnalysisPanel::settings() const {
+  AnalysisSettings s;
+  s.searchRadiusMm = radius_->value();
+  s.modeCount = modes_->value();
+  s.youngsModulusMpa = youngs_->value();
+  s.poissonRatio = poisson_->value();
+  s.rodRadiusMm = rod_->value();
+  return s;
+}
+
+void AnalysisPanel::setSettings(const AnalysisSettings& s) {
+  radius_->setValue(s.searchRadiusMm);
+  modes_->setValue(s.modeCount);
+  youngs_->setValue(s.youngsModulusMpa);
+  poisson_->setValue(s.poissonRatio);
+  rod_->setValue(s.rodRadiusMm);
+}
+
+void AnalysisPanel::setRunning(bool running) {
+  running_ = running;
+  run_->setEnabled(!running);
+  cancel_->setEnabled(running);
+  if (running) progress_->setValue(0);
+}
+
+void AnalysisPanel::setProgress(double fraction) {
+  progress_->setValue(static_cast<int>(std::clamp(fraction, 0.0, 1.0) * 1000.0 + 0.5));
+}
+
+void AnalysisPanel::setStatus(const QString& text) { status_->setText(text); }
+
+void AnalysisPanel::setResult(const AnalysisResultRows& result) {
+  result_ = result;
+  PlotWidget::Series bars;
+  bars.name = tr("eigenvalue");
+  bars.color = QColor(40, 110, 200);
+  bars.style = PlotWidget::Style::Bars;
+  for (std::size_t i = 0; i < result.eigenvalues.size(); ++i) {
+    bars.x.push_back(static_cast<double>(i + 1));  // modes numbered from 1, as a designer counts
+    bars.y.push_back(result.eigenvalues[i]);
+  }
+  spectrum_->setSeries({bars});
+  weakSpots_->blockSignals(true);  // refilling is not a click
+  weakSpots_->clear();
+  for (std::size_t i = 0; i < result.weakSpots.size(); ++i) {
+    const AnalysisWeakSpotRow& w = result.weakSpots[i];
+    weakSpots_->addItem(tr("%1. score %2  (mode %3, curves %4-%5)")
+                            .arg(i + 1)
+                            .arg(w.score, 0, 'g', 4)
+                            .arg(w.mode + 1)
+                            .arg(w.curveA)
+                            .arg(w.curveB));
+  }
+  weakSpots_->blockSignals(false);
+  status_->setText(tr("%1 modes (%2 rigid excluded), %3 virtual edges; peak score %4, mean %5")
+                       .arg(result.eigenvalues.size())
+                       .arg(result.rigidModesExcluded)
+                       .arg(result.virtualEdgeCount)
+                       .arg(result.peakScore, 0, 'g', 4)
+                       .arg(result.meanScore, 0, 'g', 4));
+}
+
+void AnalysisPanel::clearResult() {
+  result_ = {};
+  spectrum_->clear();
+  weakSpots_->clear();
+}
+
+}  // namespace cw::views

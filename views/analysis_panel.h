@@ -1,0 +1,91 @@
+#pragma once
+#include <Eigen/Core>
+#include <QString>
+#include <QWidget>
+#include <vector>
+
+class QDoubleSpinBox;
+class QLabel;
+class QListWidget;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+
+namespace cw::views {
+
+class PlotWidget;
+
+/** What the designer sets before a structural analysis; lengths in mm. */
+struct AnalysisSettings {
+  double searchRadiusMm = 5.0;     ///< virtual-edge search radius
+  int modeCount = 20;              ///< deformation modes to compute
+  double youngsModulusMpa = 1700;  ///< E (PA12 by default)
+  double poissonRatio = 0.4;
+  double rodRadiusMm = 1.0;        ///< printed rod radius
+};
+
+/** A weak spot as the panel lists it: plain data, so the panel needs no analysis types. */
+struct AnalysisWeakSpotRow {
+  double score = 0.0;
+  int mode = -1;                                       ///< 0-based deformation mode
+  int curveA = -1, curveB = -1;                        ///< the network curves it links
+  Eigen::Vector3d location = Eigen::Vector3d::Zero();  ///< in model units, for the 3D view
+  double radius = 0.0;                                 ///< a neighbourhood to frame, model units
+};
+
+/** The figures of one finished analysis, as the panel shows them. */
+struct AnalysisResultRows {
+  std::vector<double> eigenvalues;  ///< ascending, 1/s^2, deformation modes only
+  std::vector<AnalysisWeakSpotRow> weakSpots;  ///< ranked, highest score first
+  int rigidModesExcluded = 0;
+  int virtualEdgeCount = 0;
+  double peakScore = 0.0, meanScore = 0.0;
+};
+
+/** The Analysis dock: settings, Run/Cancel with progress, the eigenvalue spectrum (log y) and
+ *  the ranked weak spots. It only asks and shows; the app runs the analysis. */
+class AnalysisPanel : public QWidget {
+  Q_OBJECT
+public:
+  explicit AnalysisPanel(QWidget* parent = nullptr);
+
+  AnalysisSettings settings() const;
+  void setSettings(const AnalysisSettings& s);
+
+  /** Running: Run disabled, Cancel enabled, progress shown. */
+  void setRunning(bool running);
+  bool running() const { return running_; }
+  /** fraction in [0, 1]. */
+  void setProgress(double fraction);
+  void setStatus(const QString& text);
+  void setResult(const AnalysisResultRows& result);
+  void clearResult();
+
+  // For tests and wiring.
+  PlotWidget* spectrumPlot() const { return spectrum_; }
+  QListWidget* weakSpotList() const { return weakSpots_; }
+  QPushButton* runButton() const { return run_; }
+  QPushButton* cancelButton() const { return cancel_; }
+  QProgressBar* progressBar() const { return progress_; }
+  QLabel* statusLabel() const { return status_; }
+  const AnalysisResultRows& result() const { return result_; }
+
+signals:
+  void runRequested(const cw::views::AnalysisSettings& settings);
+  void cancelRequested();
+  /** A weak spot was clicked (index into result().weakSpots). */
+  void weakSpotActivated(int index);
+
+private:
+  QDoubleSpinBox *radius_, *youngs_, *poisson_, *rod_;
+  QSpinBox* modes_;
+  QPushButton *run_, *cancel_;
+  QProgressBar* progress_;
+  QLabel* status_;
+  PlotWidget* spectrum_;
+  QListWidget* weakSpots_;
+  AnalysisResultRows result_;
+  bool running_ = false;
+};
+
+}  // namespace cw::views
