@@ -123,14 +123,23 @@ void AnalysisPanel::setStatus(const QString& text) { status_->setText(text); }
 void AnalysisPanel::setResult(const AnalysisResultRows& result) {
   result_ = result;
   PlotWidget::Series bars;
-  bars.name = tr("eigenvalue");
   bars.color = QColor(40, 110, 200);
   bars.style = PlotWidget::Style::Bars;
   for (std::size_t i = 0; i < result.eigenvalues.size(); ++i) {
     bars.x.push_back(static_cast<double>(i + 1));  // modes numbered from 1, as a designer counts
     bars.y.push_back(result.eigenvalues[i]);
   }
-  spectrum_->setSeries({bars});
+  // PlotWidget fits its range to the data, which would put the end bars on the frame and give
+  // the lowest bar no height on a log axis: an invisible series pads the range.
+  PlotWidget::Series pad;
+  pad.color = Qt::transparent;
+  pad.style = PlotWidget::Style::Points;
+  if (!bars.y.empty()) {
+    const auto [lo, hi] = std::minmax_element(bars.y.begin(), bars.y.end());
+    pad.x = {0.4, bars.x.back() + 0.6};
+    pad.y = {*lo > 0 ? *lo / 3.0 : *lo, *hi > 0 ? *hi * 1.5 : *hi};
+  }
+  spectrum_->setSeries({bars, pad});
   weakSpots_->blockSignals(true);  // refilling is not a click
   weakSpots_->clear();
   for (std::size_t i = 0; i < result.weakSpots.size(); ++i) {

@@ -138,7 +138,7 @@ private slots:
     QVERIFY(direct);
 
     const auto& plotted = s.panel->spectrumPlot()->series();
-    QCOMPARE(plotted.size(), std::size_t(1));
+    QVERIFY(!plotted.empty());  // the eigenvalues first (then an invisible range pad)
     QCOMPARE(static_cast<int>(plotted[0].y.size()), static_cast<int>(direct->modal.eigenvalues.size()));
     QCOMPARE(static_cast<int>(plotted[0].y.size()), settings.modeCount);
     for (std::size_t i = 0; i < plotted[0].y.size(); ++i) {
