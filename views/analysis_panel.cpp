@@ -75,6 +75,16 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
   spectrum_->setMinimumHeight(160);
   layout->addWidget(spectrum_, 1);
 
+  auto* colours = new QFormLayout;
+  colourLo_ = spin(this, "analysisColourMin", 0.0, 1e9, 4, {}, tr("Scores at or below this are drawn blue"));
+  colourHi_ = spin(this, "analysisColourMax", 0.0, 1e9, 4, {}, tr("Scores at or above this are drawn red"));
+  colourHi_->setValue(1.0);
+  colours->addRow(tr("Colour from score"), colourLo_);
+  colours->addRow(tr("to score"), colourHi_);
+  layout->addLayout(colours);
+  for (QDoubleSpinBox* b : {colourLo_, colourHi_})
+    connect(b, &QDoubleSpinBox::editingFinished, this, [this] { emit colourRangeChanged(colourMin(), colourMax()); });
+
   layout->addWidget(new QLabel(tr("Weak spots (click to show):"), this));
   weakSpots_ = new QListWidget(this);
   weakSpots_->setObjectName("analysisWeakSpots");
@@ -159,6 +169,14 @@ void AnalysisPanel::setResult(const AnalysisResultRows& result) {
                        .arg(result.peakScore, 0, 'g', 4)
                        .arg(result.meanScore, 0, 'g', 4));
 }
+
+void AnalysisPanel::setColourRange(double lo, double hi) {
+  colourLo_->setValue(lo);
+  colourHi_->setValue(hi);
+}
+
+double AnalysisPanel::colourMin() const { return colourLo_->value(); }
+double AnalysisPanel::colourMax() const { return colourHi_->value(); }
 
 void AnalysisPanel::clearResult() {
   result_ = {};

@@ -60,6 +60,10 @@ public:
   void setStatus(const QString& text);
   void setResult(const AnalysisResultRows& result);
   void clearResult();
+  /** The heatmap's colour interval (scores at or below lo are blue, at or above hi red). */
+  void setColourRange(double lo, double hi);
+  double colourMin() const;
+  double colourMax() const;
 
   // For tests and wiring.
   PlotWidget* spectrumPlot() const { return spectrum_; }
@@ -75,9 +79,11 @@ signals:
   void cancelRequested();
   /** A weak spot was clicked (index into result().weakSpots). */
   void weakSpotActivated(int index);
+  /** The designer changed the heatmap's colour interval. */
+  void colourRangeChanged(double lo, double hi);
 
 private:
-  QDoubleSpinBox *radius_, *youngs_, *poisson_, *rod_;
+  QDoubleSpinBox *radius_, *youngs_, *poisson_, *rod_, *colourLo_, *colourHi_;
   QSpinBox* modes_;
   QPushButton *run_, *cancel_;
   QProgressBar* progress_;

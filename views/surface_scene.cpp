@@ -12,10 +12,13 @@
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkPointData.h>
+#include <vtkCellData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
+#include <vtkLookupTable.h>
+#include <vtkTextProperty.h>
 
 namespace cw::views {
 namespace {
@@ -62,6 +65,19 @@ SurfaceScene::SurfaceScene() {
     a->VisibilityOff();
     renderer_->AddActor(a);
   }
+  virtualEdges_->PickableOff();
+  virtualEdges_->VisibilityOff();
+  virtualEdges_->GetProperty()->SetLineWidth(3.0);
+  virtualEdges_->GetProperty()->LightingOff();  // the colour is the datum: no shading
+  renderer_->AddActor(virtualEdges_);
+  scalarBar_->SetTitle("score");
+  scalarBar_->SetNumberOfLabels(5);
+  scalarBar_->SetMaximumWidthInPixels(90);
+  scalarBar_->SetPosition(0.88, 0.1);
+  scalarBar_->SetWidth(0.1);
+  scalarBar_->SetHeight(0.8);
+  scalarBar_->VisibilityOff();
+  renderer_->AddActor2D(scalarBar_);
 }
 
 namespace {
@@ -192,5 +208,42 @@ void SurfaceScene::resetCamera() {
   renderer_->ResetCamera();
   cam->Zoom(1.15);
 }
+
+void SurfaceScene::setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi) {
+  const bool show = !edges.empty();
+  virtualEdges_->SetVisibility(show);
+  scalarBar_->SetVisibility(show);
+  if (!show) return;
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  auto scores = vtkSmartPointer<vtkDoubleArray>::New();
+  scores->SetName("score");
+  for (const ScoredSegment& e : edges) {
+    if (e.points.size() < 2) continue;
+    lines->InsertNextCell(static_cast<vtkIdType>(e.points.size()));
+    for (const Eigen::Vector3d& p : e.points) lines->InsertCellPoint(points->InsertNextPoint(p.data()));
+    scores->InsertNextValue(e.score);
+  }
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(points);
+  poly->SetLines(lines);
+  poly->GetCellData()->SetScalars(scores);
+  if (!(hi > lo)) hi = lo + 1e-12;  // a degenerate interval still draws
+  auto table = vtkSmartPointer<vtkLookupTable>::New();
+  table->SetHueRange(0.667, 0.0);  // blue (sound) to red (weak)
+  table->SetTableRange(lo, hi);
+  table->Build();
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(poly);
+  mapper->SetLookupTable(table);
+  mapper->SetScalarModeToUseCellData();
+  mapper->SetScalarRange(lo, hi);
+  mapper->ScalarVisibilityOn();
+  virtualEdges_->SetMapper(mapper);
+  scalarBar_->SetLookupTable(table);
+}
+
+bool SurfaceScene::virtualEdgesVisible() const { return virtualEdges_->GetVisibility() != 0; }
 
 }  // namespace cw::views

@@ -2,12 +2,14 @@
 // Internal to views/: VTK types appear here, so app/ never includes this header.
 #include "core/mesh/control_mesh.h"
 #include "views/network_display.h"
+#include "views/scored_segment.h"
 
 namespace cw::core { class LimitSurface; }
 
 #include <vtkActor.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
 #include <vtkSmartPointer.h>
 #include <vector>
 
@@ -38,6 +40,12 @@ public:
   int curveOfActor(vtkProp* actor) const;
   const std::vector<vtkSmartPointer<vtkActor>>& curveActors() const { return curveActors_; }
 
+  /** Replaces the drawn scored segments (the analysis heatmap): lines coloured from blue at
+   *  `lo` to red at `hi` (scores outside clamp), with a scalar bar. Empty hides both. Leaves
+   *  the surface and network as they are. */
+  void setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi);
+  bool virtualEdgesVisible() const;
+
 private:
   vtkNew<vtkRenderer> renderer_;
   vtkNew<vtkActor> surface_;
@@ -47,6 +55,8 @@ private:
   vtkNew<vtkActor> connections_;
   vtkNew<vtkActor> pins_;
   vtkNew<vtkActor> marker_;
+  vtkNew<vtkActor> virtualEdges_;
+  vtkNew<vtkScalarBarActor> scalarBar_;
 };
 
 }  // namespace cw::views

@@ -220,6 +220,36 @@ void SurfaceView::rotateCamera(double azimuthDegrees, double elevationDegrees) {
   emit cameraChanged();
 }
 
+void SurfaceView::setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi) {
+  d_->scene.setVirtualEdges(edges, lo, hi);
+  update();
+}
+
+bool SurfaceView::virtualEdgesVisible() const { return d_->scene.virtualEdgesVisible(); }
+
+void SurfaceView::focusOn(const Eigen::Vector3d& point, double radius) {
+  if (!(radius > 0)) return;
+  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
+  double pos[3], focal[3];
+  cam->GetPosition(pos);
+  cam->GetFocalPoint(focal);
+  Eigen::Vector3d dir(pos[0] - focal[0], pos[1] - focal[1], pos[2] - focal[2]);
+  if (dir.norm() == 0) dir = Eigen::Vector3d::UnitZ();
+  const double halfAngle = 0.5 * cam->GetViewAngle() * M_PI / 180.0;
+  const Eigen::Vector3d eye = point + dir.normalized() * (1.2 * radius / std::sin(halfAngle));
+  cam->SetFocalPoint(point.data());
+  cam->SetPosition(eye.data());
+  d_->scene.renderer()->ResetCameraClippingRange();
+  update();
+  emit cameraChanged();
+}
+
+Eigen::Vector3d SurfaceView::focalPoint() const {
+  double f[3];
+  d_->scene.renderer()->GetActiveCamera()->GetFocalPoint(f);
+  return {f[0], f[1], f[2]};
+}
+
 QImage SurfaceView::grabView() { return grabFramebuffer(); }
 
 void SurfaceView::setPointerHandler(PointerHandler handler) { d_->handler = std::move(handler); }

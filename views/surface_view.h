@@ -1,6 +1,7 @@
 #pragma once
 #include "core/mesh/control_mesh.h"
 #include "views/network_display.h"
+#include "views/scored_segment.h"
 
 #include <Eigen/Core>
 #include <QOpenGLWidget>
@@ -49,6 +50,16 @@ public:
   void resetCamera();
   /** Turns the camera about the view-up axis; used by tests and the view menu. */
   void rotateCamera(double azimuthDegrees, double elevationDegrees);
+
+  /** Draws scored segments (the analysis heatmap) coloured over [lo, hi] with a scalar bar;
+   *  empty removes them. The surface and network stay as they are. */
+  void setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi);
+  bool virtualEdgesVisible() const;
+  /** Turns the camera to look at `point` from its current direction, close enough that a
+   *  sphere of `radius` about it fills most of the view. */
+  void focusOn(const Eigen::Vector3d& point, double radius);
+  /** The camera's focal point, for tests. */
+  Eigen::Vector3d focalPoint() const;
 
   /** Renders now and returns the framebuffer as an image (what the user sees). */
   QImage grabView();

@@ -7,8 +7,11 @@
 #include "core/surface/geodesic_distance.h"
 #include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
+#include "views/surface_view.h"
 
 #include <QMetaObject>
+#include <algorithm>
+#include <cmath>
 #include <exception>
 
 namespace cw::app {
@@ -35,6 +38,26 @@ views::AnalysisResultRows rowsOf(const core::StabilityReport& r, double mmPerUni
     rows.weakSpots.push_back(row);
   }
   return rows;
+}
+
+/** A virtual edge as a path just above the surface: the chord between its nodes would cut
+ *  through a convex surface and hide, so it is lifted along the interpolated normals by a rod
+ *  radius plus the sag of an arc turning as much as the normals do. Model units. */
+std::vector<Eigen::Vector3d> overSurface(const core::RodNode& a, const core::RodNode& b, double rodRadiusMm,
+                                         double mmPerUnit) {
+  constexpr int kPieces = 6;
+  const double length = (b.rest - a.rest).norm();
+  const bool haveNormals = a.normal.norm() > 0.5 && b.normal.norm() > 0.5;
+  const double turn = haveNormals ? std::acos(std::clamp(a.normal.dot(b.normal), -1.0, 1.0)) : 0.0;
+  const double sag = 0.125 * length * turn;  // L^2 / 8R with R = L / turn
+  std::vector<Eigen::Vector3d> path;
+  for (int i = 0; i <= kPieces; ++i) {
+    const double t = static_cast<double>(i) / kPieces;
+    Eigen::Vector3d p = (1 - t) * a.rest + t * b.rest;
+    if (haveNormals) p += ((1 - t) * a.normal + t * b.normal).normalized() * (rodRadiusMm + 4 * t * (1 - t) * sag);
+    path.push_back(p / mmPerUnit);
+  }
+  return path;
 }
 
 }  // namespace
@@ -73,12 +96,25 @@ std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network
   AnalysisOutcome out;
   out.millimetresPerUnit = rods.millimetresPerUnit;
   out.rows = rowsOf(*report, rods.millimetresPerUnit, settings.searchRadiusMm);
+  const auto& nodes = report->model->nodes();
+  for (std::size_t e = 0; e < report->virtualEdges.size(); ++e)
+    out.segments.push_back(
+        {overSurface(nodes[report->virtualEdges[e].a], nodes[report->virtualEdges[e].b], rods.input.rodRadius,
+                     out.millimetresPerUnit),
+         report->scores.edge[e]});
   out.report = std::make_shared<const core::StabilityReport>(std::move(*report));
   return out;
 }
 
-AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& panel, QObject* parent)
-    : QObject(parent), doc_(doc), panel_(panel) {
+AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& panel, views::SurfaceView& view,
+                               QObject* parent)
+    : QObject(parent), doc_(doc), panel_(panel), view_(view) {
+  connect(&panel_, &views::AnalysisPanel::colourRangeChanged, this, &AnalysisWiring::drawHeatmap);
+  connect(&panel_, &views::AnalysisPanel::weakSpotActivated, this, [this](int i) {
+    if (!outcome_ || i < 0 || i >= static_cast<int>(outcome_->rows.weakSpots.size())) return;
+    const views::AnalysisWeakSpotRow& w = outcome_->rows.weakSpots[static_cast<std::size_t>(i)];
+    view_.focusOn(w.location, w.radius);
+  });
   connect(&panel_, &views::AnalysisPanel::runRequested, this, &AnalysisWiring::start);
   connect(&panel_, &views::AnalysisPanel::cancelRequested, this, [this] {
     if (cancel_) *cancel_ = true;
@@ -89,6 +125,7 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
     stopWorker();
     outcome_.reset();
     panel_.clearResult();
+    drawHeatmap();
     panel_.setStatus(tr("Not run yet."));
     refreshDefaults();
   });
@@ -108,6 +145,14 @@ void AnalysisWiring::refreshDefaults() {
   s.youngsModulusMpa = current.youngsModulusMpa;
   s.poissonRatio = current.poissonRatio;
   panel_.setSettings(s);
+}
+
+void AnalysisWiring::drawHeatmap() {
+  if (!outcome_) {
+    view_.setVirtualEdges({}, 0.0, 1.0);
+    return;
+  }
+  view_.setVirtualEdges(outcome_->segments, panel_.colourMin(), panel_.colourMax());
 }
 
 void AnalysisWiring::stopWorker() {
@@ -160,6 +205,8 @@ void AnalysisWiring::start(const views::AnalysisSettings& settings) {
         outcome_ = std::make_unique<AnalysisOutcome>(std::move(**shared));
         panel_.setProgress(1.0);
         panel_.setResult(outcome_->rows);
+        panel_.setColourRange(0.0, outcome_->rows.peakScore);  // the whole range until the designer narrows it
+        drawHeatmap();
       }
       emit runEnded();
     }, Qt::QueuedConnection);

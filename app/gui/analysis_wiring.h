@@ -1,5 +1,6 @@
 #pragma once
 #include "views/analysis_panel.h"
+#include "views/scored_segment.h"
 
 #include <QObject>
 #include <atomic>
@@ -8,6 +9,7 @@
 #include <thread>
 
 namespace cw::commands { class Document; }
+namespace cw::views { class SurfaceView; }
 namespace cw::core { class LimitSurface; class Network; struct ProjectParameters; struct StabilityReport; }
 
 namespace cw::app {
@@ -18,6 +20,7 @@ struct AnalysisOutcome {
   std::shared_ptr<const core::StabilityReport> report;
   double millimetresPerUnit = 1.0;
   views::AnalysisResultRows rows;
+  std::vector<views::ScoredSegment> segments;  ///< the virtual edges in model units, scored
 };
 
 /** Runs the structural analysis exactly as the panel and the GUI do: the network on the limit
@@ -36,12 +39,14 @@ views::AnalysisSettings defaultAnalysisSettings(const core::ProjectParameters& p
 
 /** Connects the Analysis dock to the document: Run takes a copy of the network, surface and
  *  parameters and analyses them on a worker thread; progress, results and errors come back
- *  queued to the GUI thread. Cancel (or a new document) stops the worker at its next progress
+ *  queued to the GUI thread; the result's virtual edges are drawn as a heatmap in the 3D view
+ *  and a clicked weak spot is framed there. Cancel (or a new document) stops the worker at its next progress
  *  report. */
 class AnalysisWiring : public QObject {
   Q_OBJECT
 public:
-  AnalysisWiring(commands::Document& doc, views::AnalysisPanel& panel, QObject* parent = nullptr);
+  AnalysisWiring(commands::Document& doc, views::AnalysisPanel& panel, views::SurfaceView& view,
+                 QObject* parent = nullptr);
   ~AnalysisWiring() override;
 
   /** The last finished analysis, or null. */
@@ -55,9 +60,11 @@ private:
   void start(const views::AnalysisSettings& settings);
   void stopWorker();
   void refreshDefaults();
+  void drawHeatmap();
 
   commands::Document& doc_;
   views::AnalysisPanel& panel_;
+  views::SurfaceView& view_;
   std::thread worker_;
   std::shared_ptr<std::atomic<bool>> cancel_;
   std::unique_ptr<AnalysisOutcome> outcome_;

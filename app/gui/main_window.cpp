@@ -178,7 +178,7 @@ void MainWindow::buildDocks() {
   QDockWidget* props = makeDock(this, tr("Properties"), "propertiesDock", properties_, Qt::RightDockWidgetArea);
   auto* analysisPanel = new views::AnalysisPanel(this);
   analysisPanel->setObjectName("analysisPanel");
-  new AnalysisWiring(*document_, *analysisPanel, this);
+  new AnalysisWiring(*document_, *analysisPanel, *view_, this);
   QDockWidget* analysis = makeDock(this, tr("Analysis"), "analysisDock", analysisPanel, Qt::RightDockWidgetArea);
   QDockWidget* history = makeDock(this, tr("Undo History"), "undoHistoryDock", undoView_, Qt::LeftDockWidgetArea);
   energyPlot_ = new views::PlotWidget(this);

@@ -10,6 +10,7 @@
 #include "core/surface/limit_surface.h"
 #include "views/analysis_panel.h"
 #include "views/plot_widget.h"
+#include "views/surface_view.h"
 
 #include <QApplication>
 #include <QDir>
@@ -65,6 +66,18 @@ core::Network twoCircles(const core::LimitSurface& s) {
   return net;
 }
 
+/** Pixels that differ noticeably between two images of the same size. */
+int differingPixels(const QImage& a, const QImage& b) {
+  if (a.size() != b.size()) return a.width() * a.height();
+  int n = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const QColor p = a.pixelColor(x, y), q = b.pixelColor(x, y);
+      if (std::abs(p.red() - q.red()) + std::abs(p.green() - q.green()) + std::abs(p.blue() - q.blue()) > 30) ++n;
+    }
+  return n;
+}
+
 void saveShot(QWidget& w, const QString& name) {
   QDir().mkpath(CURVEWORK_SCREENSHOT_DIR);
   QTest::qWait(50);
@@ -114,6 +127,9 @@ private slots:
     s.panel->setSettings(settings);
     settings = s.panel->settings();  // what the spin boxes hold (rounded to their decimals)
 
+    QTest::qWait(50);
+    const QImage before = w.view().grabView();
+    QVERIFY(!w.view().virtualEdgesVisible());
     QSignalSpy ended(s.wiring, &app::AnalysisWiring::runEnded);
     QTest::mouseClick(s.panel->runButton(), Qt::LeftButton);
     QVERIFY(s.panel->running());
@@ -157,7 +173,27 @@ private slots:
       if (i > 0) QVERIFY(spots[i].score <= spots[i - 1].score);  // ranked
     }
     QVERIFY(s.panel->weakSpotList()->item(0)->text().contains(QString::number(spots[0].score, 'g', 4)));
+
+    // The heatmap: virtual edges drawn over [0, peak], and redrawn when the interval narrows.
+    QVERIFY(w.view().virtualEdgesVisible());
+    QCOMPARE(s.panel->colourMin(), 0.0);
+    QVERIFY(std::abs(s.panel->colourMax() - direct->scores.peak) < 1e-4);
+    QTest::qWait(50);
+    const QImage heatmap = w.view().grabView();
+    heatmap.save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_heatmap.png"));
+    QVERIFY2(differingPixels(before, heatmap) > 500, qPrintable(QString::number(differingPixels(before, heatmap))));
+    s.panel->setColourRange(0.0, 0.2 * direct->scores.peak);
+    emit s.panel->colourRangeChanged(s.panel->colourMin(), s.panel->colourMax());
+    QTest::qWait(50);
+    const QImage narrowed = w.view().grabView();
+    narrowed.save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_heatmap_narrow.png"));
+    QVERIFY(differingPixels(heatmap, narrowed) > 100);
+
+    // Clicking a weak spot frames it.
     s.panel->weakSpotList()->setCurrentRow(0);
+    QVERIFY((w.view().focalPoint() - spots[0].location).norm() < 1e-9);
+    QTest::qWait(50);
+    w.view().grabView().save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_weak_spot_focus.png"));
     saveShot(w, "analysis_dock_result.png");
     saveShot(*s.panel, "analysis_panel_result.png");
   }
