@@ -450,34 +450,47 @@ bool ManualMode::placeCurve(const ViewEvent&, bool extrude) {
     Eigen::Vector3d dir = g.dragPoint - g.pressPoint;
     const double size = std::max(dir.norm(), 0.04 * surface->scale());
     if (dir.norm() < 1e-9 * surface->scale()) dir = g.viewDirection.unitOrthogonal();
-    const core::ClosestPoint origin = surface->closestPoint(g.pressPoint);
     // Placed small and grown by the scale energy (section 4.1), so it starts clear of others.
     const double start = extrude ? 0.5 * size : 0.3 * size;
-    core::EmbeddedCurve curve = core::makeEmbeddedCurve(emb, origin.point, dir, poly, lc.closed, start);
-    curve.targetScale = size;
     beginAction(extrude ? tr("Extrude %1").arg(QString::fromStdString(lc.name))
                         : tr("Place %1").arg(QString::fromStdString(lc.name)));
-    core::Network n = network();
-    const int idx = n.addCurve(std::move(curve));
-    if (extrude) {
-      const auto pos = core::curvePositions(emb, n.curve(g.curve));
-      const auto newPos = core::curvePositions(emb, n.curve(idx));
-      core::Connection k;
-      k.curveA = idx;
-      k.tA = 0.0;
-      k.curveB = g.curve;
-      k.tB = g.t;
-      const double c = std::clamp(tangentAt(n.curve(idx), newPos, 0.0).dot(tangentAt(n.curve(g.curve), pos, g.t)), -1.0, 1.0);
-      k.angle = std::acos(c);  // keep the angle it was drawn at
-      n.addConnection(k);
+    // An extruded curve that would start inside the curve it grows from is moved out along
+    // the drag, a few rod radii at a time; the contact spring then closes the gap.
+    const double dMin = network().parameters().dMin();
+    std::string lastProblem;
+    for (int attempt = 0; attempt < (extrude ? 6 : 1); ++attempt) {
+      const double offset = attempt == 0 ? 0.0 : dMin * 4.0 * (1 << (attempt - 1));
+      const core::ClosestPoint origin = surface->closestPoint(g.pressPoint + offset * dir.normalized());
+      core::EmbeddedCurve curve = core::makeEmbeddedCurve(emb, origin.point, dir, poly, lc.closed, start);
+      curve.targetScale = size;
+      core::Network n = network();
+      const int idx = n.addCurve(std::move(curve));
+      if (extrude) {
+        const auto pos = core::curvePositions(emb, n.curve(g.curve));
+        const auto newPos = core::curvePositions(emb, n.curve(idx));
+        core::Connection k;
+        k.curveA = idx;
+        k.tA = 0.0;
+        k.curveB = g.curve;
+        k.tB = g.t;
+        const double c = std::clamp(tangentAt(n.curve(idx), newPos, 0.0).dot(tangentAt(n.curve(g.curve), pos, g.t)), -1.0, 1.0);
+        k.angle = std::acos(c);  // keep the angle it was drawn at
+        n.addConnection(k);
+      }
+      try {
+        // The solver refuses a start that crosses another curve: no room here.
+        core::NetworkSolver probe(emb, n, {idx});
+      } catch (const core::InputError& err) {
+        lastProblem = err.what();
+        continue;
+      }
+      applyLive(n);
+      commitAction();
+      select(idx);
+      restartSolver({idx});
+      return true;
     }
-    // The solver refuses a start that crosses another curve: no room here.
-    core::NetworkSolver probe(emb, n, {idx});
-    applyLive(n);
-    commitAction();
-    select(idx);
-    restartSolver({idx});
-    return true;
+    throw core::InputError(lastProblem);
   } catch (const core::InputError& err) {
     before_.reset();
     status(tr("Cannot place %1 here: %2").arg(QString::fromStdString(lc.name), QString::fromUtf8(err.what())));

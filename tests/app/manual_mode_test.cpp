@@ -14,6 +14,7 @@
 #include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -164,6 +165,72 @@ private slots:
     reloaded.open(dir.filePath("manual.cwk"));
     QVERIFY(reloaded.project() == w.document().project());
     QVERIFY(!w.isWindowModified());
+    w.document().newDocument();
+  }
+
+  void extrudePinRotateLockDeleteAndUndoThemAll() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QString error;
+    QVERIFY(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/icosphere.obj"), &error));
+    w.document().addPresetCurve("Circle");
+    w.document().addPresetCurve("S-scroll");
+    QVERIFY(w.activateMode("manual"));
+    auto* mode = dynamic_cast<ManualMode*>(w.modes().active());
+    QWidget* view = &w.view();
+    QTest::qWait(50);
+    const cw::core::Network start = w.document().network();
+    const int base = w.document().undoStack()->index();
+
+    mode->setTool(ManualMode::Tool::Place);
+    const QPoint c = view->rect().center();
+    dragOnView(view, c + QPoint(-40, 0), c + QPoint(5, 0));
+    settle(w, *mode);
+    QCOMPARE(w.document().network().curveCount(), 1);
+
+    // Extrude an S-scroll from the circle's right-hand point: a new curve, connected there.
+    mode->setLibraryCurve(1);
+    mode->setTool(ManualMode::Tool::Extrude);
+    const QPoint from = onCurve(w, 0, 0);
+    dragOnView(view, from, from + QPoint(60, -20));
+    settle(w, *mode, 20000);
+    QVERIFY2(w.document().network().curveCount() == 2, qPrintable(w.statusBar()->currentMessage()));
+    QCOMPARE(int(w.document().network().connections().size()), 1);
+    const auto& k = w.document().network().connections()[0];
+    QCOMPARE(k.curveA, 1);
+    QCOMPARE(k.curveB, 0);
+    QVERIFY(k.angle.has_value());
+    saveShot(w, "manual_extruded.png");
+
+    // Pin the circle's vertex 10 where it is.
+    mode->setTool(ManualMode::Tool::Pin);
+    QTest::mouseClick(view, Qt::LeftButton, {}, onCurve(w, 0, 10));
+    QCOMPARE(int(w.document().network().pins().size()), 1);
+    QCOMPARE(w.document().network().pins()[0].curve, 0);
+
+    // Rotate the S-scroll a quarter turn about its centre, with the mouse.
+    mode->setTool(ManualMode::Tool::Rotate);
+    const auto before = w.document().network().curve(1).points;
+    const QPoint grip = onCurve(w, 1, 30);
+    dragOnView(view, grip, grip + QPoint(-30, 40), 10, 300);
+    settle(w, *mode);
+    QVERIFY(w.document().network().curve(1).points != before);
+    QCOMPARE(mode->selected().value_or(-1), 1);
+
+    // L locks the selected curve, Delete removes it (with its connection).
+    QTest::keyClick(view, Qt::Key_L);
+    QVERIFY(w.document().network().isLocked(1));
+    QTest::keyClick(view, Qt::Key_Delete);
+    QCOMPARE(w.document().network().curveCount(), 1);
+    QVERIFY(w.document().network().connections().empty());
+    saveShot(w, "manual_deleted.png");
+
+    const int actions = w.document().undoStack()->index() - base;
+    QCOMPARE(actions, 6);  // place, extrude, pin, rotate, lock, delete
+    for (int i = 0; i < actions; ++i) QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(w.document().network() == start);
     w.document().newDocument();
   }
 };
