@@ -85,6 +85,21 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
   for (QDoubleSpinBox* b : {colourLo_, colourHi_})
     connect(b, &QDoubleSpinBox::editingFinished, this, [this] { emit colourRangeChanged(colourMin(), colourMax()); });
 
+  auto* modeRow = new QFormLayout;
+  shownMode_ = new QSpinBox(this);
+  shownMode_->setObjectName("analysisShownMode");
+  shownMode_->setRange(0, 0);
+  shownMode_->setSpecialValueText(tr("none"));
+  shownMode_->setToolTip(tr("Animate the network along this deformation mode"));
+  amplitude_ = spin(this, "analysisModeAmplitude", 0.01, 1e4, 2, tr(" mm"), tr("Largest displacement shown"));
+  amplitude_->setValue(5.0);
+  modeRow->addRow(tr("Show mode"), shownMode_);
+  modeRow->addRow(tr("Amplitude"), amplitude_);
+  layout->addLayout(modeRow);
+  auto emitMode = [this] { emit modeViewChanged(shownMode(), modeAmplitudeMm()); };
+  connect(shownMode_, &QSpinBox::valueChanged, this, emitMode);
+  connect(amplitude_, &QDoubleSpinBox::valueChanged, this, emitMode);
+
   layout->addWidget(new QLabel(tr("Weak spots (click to show):"), this));
   weakSpots_ = new QListWidget(this);
   weakSpots_->setObjectName("analysisWeakSpots");
@@ -162,6 +177,8 @@ void AnalysisPanel::setResult(const AnalysisResultRows& result) {
                             .arg(w.curveB));
   }
   weakSpots_->blockSignals(false);
+  shownMode_->setValue(0);  // a new result stops the old animation
+  shownMode_->setRange(0, static_cast<int>(result.eigenvalues.size()));
   status_->setText(tr("%1 modes (%2 rigid excluded), %3 virtual edges; peak score %4, mean %5")
                        .arg(result.eigenvalues.size())
                        .arg(result.rigidModesExcluded)
@@ -178,7 +195,13 @@ void AnalysisPanel::setColourRange(double lo, double hi) {
 double AnalysisPanel::colourMin() const { return colourLo_->value(); }
 double AnalysisPanel::colourMax() const { return colourHi_->value(); }
 
+int AnalysisPanel::shownMode() const { return shownMode_->value(); }
+void AnalysisPanel::setShownMode(int mode) { shownMode_->setValue(mode); }
+double AnalysisPanel::modeAmplitudeMm() const { return amplitude_->value(); }
+
 void AnalysisPanel::clearResult() {
+  shownMode_->setValue(0);
+  shownMode_->setRange(0, 0);
   result_ = {};
   spectrum_->clear();
   weakSpots_->clear();

@@ -64,6 +64,10 @@ public:
   void setColourRange(double lo, double hi);
   double colourMin() const;
   double colourMax() const;
+  /** The mode to animate, 1-based; 0 shows none. */
+  int shownMode() const;
+  void setShownMode(int mode);
+  double modeAmplitudeMm() const;
 
   // For tests and wiring.
   PlotWidget* spectrumPlot() const { return spectrum_; }
@@ -81,10 +85,13 @@ signals:
   void weakSpotActivated(int index);
   /** The designer changed the heatmap's colour interval. */
   void colourRangeChanged(double lo, double hi);
+  /** Animate the network along `mode` (1-based; 0 stops), peak displacement in mm. */
+  void modeViewChanged(int mode, double amplitudeMm);
 
 private:
   QDoubleSpinBox *radius_, *youngs_, *poisson_, *rod_, *colourLo_, *colourHi_;
-  QSpinBox* modes_;
+  QSpinBox *modes_, *shownMode_;
+  QDoubleSpinBox* amplitude_;
   QPushButton *run_, *cancel_;
   QProgressBar* progress_;
   QLabel* status_;

@@ -78,6 +78,12 @@ SurfaceScene::SurfaceScene() {
   scalarBar_->SetHeight(0.8);
   scalarBar_->VisibilityOff();
   renderer_->AddActor2D(scalarBar_);
+  modeShape_->PickableOff();
+  modeShape_->VisibilityOff();
+  modeShape_->GetProperty()->SetColor(0.10, 0.85, 0.35);
+  modeShape_->GetProperty()->SetLineWidth(4.0);
+  modeShape_->GetProperty()->LightingOff();
+  renderer_->AddActor(modeShape_);
 }
 
 namespace {
@@ -245,5 +251,26 @@ void SurfaceScene::setVirtualEdges(const std::vector<ScoredSegment>& edges, doub
 }
 
 bool SurfaceScene::virtualEdgesVisible() const { return virtualEdges_->GetVisibility() != 0; }
+
+void SurfaceScene::setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines) {
+  modeShape_->SetVisibility(!polylines.empty());
+  if (polylines.empty()) return;
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  for (const auto& line : polylines) {
+    if (line.size() < 2) continue;
+    lines->InsertNextCell(static_cast<vtkIdType>(line.size()));
+    for (const Eigen::Vector3d& p : line) lines->InsertCellPoint(points->InsertNextPoint(p.data()));
+  }
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(points);
+  poly->SetLines(lines);
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(poly);
+  modeShape_->SetMapper(mapper);
+}
+
+bool SurfaceScene::modeShapeVisible() const { return modeShape_->GetVisibility() != 0; }
 
 }  // namespace cw::views

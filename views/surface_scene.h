@@ -45,6 +45,10 @@ public:
    *  the surface and network as they are. */
   void setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi);
   bool virtualEdgesVisible() const;
+  /** Replaces the drawn mode shape (the network displaced along a mode): green lines over the
+   *  network. Empty hides it. */
+  void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
+  bool modeShapeVisible() const;
 
 private:
   vtkNew<vtkRenderer> renderer_;
@@ -57,6 +61,7 @@ private:
   vtkNew<vtkActor> marker_;
   vtkNew<vtkActor> virtualEdges_;
   vtkNew<vtkScalarBarActor> scalarBar_;
+  vtkNew<vtkActor> modeShape_;
 };
 
 }  // namespace cw::views

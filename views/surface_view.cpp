@@ -227,6 +227,13 @@ void SurfaceView::setVirtualEdges(const std::vector<ScoredSegment>& edges, doubl
 
 bool SurfaceView::virtualEdgesVisible() const { return d_->scene.virtualEdgesVisible(); }
 
+void SurfaceView::setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines) {
+  d_->scene.setModeShape(polylines);
+  update();
+}
+
+bool SurfaceView::modeShapeVisible() const { return d_->scene.modeShapeVisible(); }
+
 void SurfaceView::focusOn(const Eigen::Vector3d& point, double radius) {
   if (!(radius > 0)) return;
   vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();

@@ -55,6 +55,9 @@ public:
    *  empty removes them. The surface and network stay as they are. */
   void setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi);
   bool virtualEdgesVisible() const;
+  /** Draws polylines as the network's mode shape (empty removes them). */
+  void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
+  bool modeShapeVisible() const;
   /** Turns the camera to look at `point` from its current direction, close enough that a
    *  sphere of `radius` about it fills most of the view. */
   void focusOn(const Eigen::Vector3d& point, double radius);

@@ -2,6 +2,7 @@
 
 #include "commands/document.h"
 #include "core/analysis/network_to_rods.h"
+#include "core/analysis/rod_energy.h"
 #include "core/analysis/stability_analysis.h"
 #include "core/solver/embedding_surface.h"
 #include "core/surface/geodesic_distance.h"
@@ -110,6 +111,10 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
                                QObject* parent)
     : QObject(parent), doc_(doc), panel_(panel), view_(view) {
   connect(&panel_, &views::AnalysisPanel::colourRangeChanged, this, &AnalysisWiring::drawHeatmap);
+  connect(&panel_, &views::AnalysisPanel::modeViewChanged, this, &AnalysisWiring::showMode);
+  animation_ = new QTimer(this);
+  animation_->setInterval(40);
+  connect(animation_, &QTimer::timeout, this, &AnalysisWiring::drawModeFrame);
   connect(&panel_, &views::AnalysisPanel::weakSpotActivated, this, [this](int i) {
     if (!outcome_ || i < 0 || i >= static_cast<int>(outcome_->rows.weakSpots.size())) return;
     const views::AnalysisWeakSpotRow& w = outcome_->rows.weakSpots[static_cast<std::size_t>(i)];
@@ -153,6 +158,37 @@ void AnalysisWiring::drawHeatmap() {
     return;
   }
   view_.setVirtualEdges(outcome_->segments, panel_.colourMin(), panel_.colourMax());
+}
+
+void AnalysisWiring::showMode(int mode, double amplitudeMm) {
+  displacement_.clear();
+  animation_->stop();
+  view_.setModeShape({});
+  if (!outcome_ || mode < 1 || mode > outcome_->report->modal.modes.cols()) return;
+  displacement_ = core::nodeDisplacements(*outcome_->report->model, outcome_->report->modal.modes.col(mode - 1));
+  double largest = 0.0;
+  for (const Eigen::Vector3d& u : displacement_) largest = std::max(largest, u.norm());
+  if (largest > 0)
+    for (Eigen::Vector3d& u : displacement_) u *= amplitudeMm / largest;
+  phase_ = 0.5 * M_PI;  // the first frame at full displacement
+  drawModeFrame();
+  animation_->start();
+}
+
+void AnalysisWiring::drawModeFrame() {
+  if (!outcome_ || displacement_.empty()) return;
+  const core::RodModel& model = *outcome_->report->model;
+  const double s = std::sin(phase_);
+  std::vector<std::vector<Eigen::Vector3d>> lines;
+  for (const core::RodCurve& c : model.curves()) {
+    std::vector<Eigen::Vector3d> line;
+    for (int n : c.nodes) line.push_back((model.nodes()[n].rest + s * displacement_[n]) / outcome_->millimetresPerUnit);
+    if (c.closed && !line.empty()) line.push_back(line.front());
+    lines.push_back(std::move(line));
+  }
+  view_.setModeShape(lines);
+  phase_ += 0.25;
+  ++frames_;
 }
 
 void AnalysisWiring::stopWorker() {

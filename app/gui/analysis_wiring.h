@@ -3,6 +3,8 @@
 #include "views/scored_segment.h"
 
 #include <QObject>
+#include <QTimer>
+#include <vector>
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -51,6 +53,10 @@ public:
 
   /** The last finished analysis, or null. */
   const AnalysisOutcome* outcome() const { return outcome_.get(); }
+  /** Nodal displacements (mm) of the shown mode as animated, scaled to the amplitude; empty
+   *  when no mode is shown. */
+  const std::vector<Eigen::Vector3d>& shownDisplacement() const { return displacement_; }
+  int animationFrames() const { return frames_; }
 
 signals:
   /** A run ended: finished with a result, cancelled, or failed. */
@@ -61,6 +67,8 @@ private:
   void stopWorker();
   void refreshDefaults();
   void drawHeatmap();
+  void showMode(int mode, double amplitudeMm);
+  void drawModeFrame();
 
   commands::Document& doc_;
   views::AnalysisPanel& panel_;
@@ -68,6 +76,10 @@ private:
   std::thread worker_;
   std::shared_ptr<std::atomic<bool>> cancel_;
   std::unique_ptr<AnalysisOutcome> outcome_;
+  std::vector<Eigen::Vector3d> displacement_;
+  QTimer* animation_ = nullptr;
+  double phase_ = 0.0;
+  int frames_ = 0;
   int run_ = 0;  ///< serial of the current run; stale reports from a stopped one are dropped
 };
 

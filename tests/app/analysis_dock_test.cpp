@@ -4,6 +4,7 @@
 #include "app/gui/main_window.h"
 #include "commands/document.h"
 #include "core/analysis/network_to_rods.h"
+#include "core/analysis/rod_energy.h"
 #include "core/analysis/stability_analysis.h"
 #include "core/solver/embedding_surface.h"
 #include "core/surface/geodesic_distance.h"
@@ -194,6 +195,26 @@ private slots:
     QVERIFY((w.view().focalPoint() - spots[0].location).norm() < 1e-9);
     QTest::qWait(50);
     w.view().grabView().save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_weak_spot_focus.png"));
+
+    // The mode viewer animates the network along the core's mode, scaled to the amplitude.
+    QVERIFY(!w.view().modeShapeVisible());
+    s.panel->setShownMode(1);
+    QVERIFY(w.view().modeShapeVisible());
+    const auto u = core::nodeDisplacements(*direct->model, direct->modal.modes.col(0));
+    const auto& shown = s.wiring->shownDisplacement();
+    QCOMPARE(shown.size(), u.size());
+    double largest = 0.0;
+    for (const auto& x : u) largest = std::max(largest, x.norm());
+    const double k = s.panel->modeAmplitudeMm() / largest;
+    for (std::size_t i = 0; i < u.size(); ++i) QVERIFY((shown[i] - k * u[i]).norm() < 1e-6 * s.panel->modeAmplitudeMm());
+    QTest::qWait(50);
+    const QImage frame0 = w.view().grabView();
+    frame0.save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_mode1.png"));
+    const int frames = s.wiring->animationFrames();
+    QTest::qWait(500);
+    QVERIFY(s.wiring->animationFrames() >= frames + 5);  // the timer keeps it moving
+    s.panel->setShownMode(0);
+    QVERIFY(!w.view().modeShapeVisible());
     saveShot(w, "analysis_dock_result.png");
     saveShot(*s.panel, "analysis_panel_result.png");
   }
