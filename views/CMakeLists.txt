@@ -10,6 +10,7 @@ add_library(curvework_views STATIC
   curve_library_dock.cpp
   plot_widget.cpp
   analysis_panel.cpp
+  analysis_comparison.cpp
 )
 set_target_properties(curvework_views PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_views

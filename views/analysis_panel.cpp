@@ -57,6 +57,16 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(run_);
   buttons->addWidget(cancel_);
   layout->addLayout(buttons);
+  auto* snapshot = new QHBoxLayout;
+  keep_ = new QPushButton(tr("Keep as A"), this);
+  keep_->setObjectName("analysisKeepA");
+  keep_->setToolTip(tr("Keep this result as the 'before' of a before/after comparison"));
+  compare_ = new QPushButton(tr("Compare A / B"), this);
+  compare_->setObjectName("analysisCompare");
+  compare_->setToolTip(tr("Show the kept result A beside the current one B"));
+  snapshot->addWidget(keep_);
+  snapshot->addWidget(compare_);
+  layout->addLayout(snapshot);
   progress_ = new QProgressBar(this);
   progress_->setObjectName("analysisProgress");
   progress_->setRange(0, 1000);
@@ -107,6 +117,8 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
 
   connect(run_, &QPushButton::clicked, this, [this] { emit runRequested(settings()); });
   connect(cancel_, &QPushButton::clicked, this, &AnalysisPanel::cancelRequested);
+  connect(keep_, &QPushButton::clicked, this, &AnalysisPanel::keepRequested);
+  connect(compare_, &QPushButton::clicked, this, &AnalysisPanel::compareRequested);
   connect(weakSpots_, &QListWidget::currentRowChanged, this, [this](int row) {
     if (row >= 0) emit weakSpotActivated(row);
   });
@@ -136,7 +148,15 @@ void AnalysisPanel::setRunning(bool running) {
   running_ = running;
   run_->setEnabled(!running);
   cancel_->setEnabled(running);
+  const bool haveResult = !result_.eigenvalues.empty();
+  keep_->setEnabled(!running && haveResult);
+  compare_->setEnabled(!running && haveResult && kept_);
   if (running) progress_->setValue(0);
+}
+
+void AnalysisPanel::setSnapshotKept(bool kept) {
+  kept_ = kept;
+  setRunning(running_);
 }
 
 void AnalysisPanel::setProgress(double fraction) {
@@ -179,6 +199,7 @@ void AnalysisPanel::setResult(const AnalysisResultRows& result) {
   weakSpots_->blockSignals(false);
   shownMode_->setValue(0);  // a new result stops the old animation
   shownMode_->setRange(0, static_cast<int>(result.eigenvalues.size()));
+  setRunning(running_);
   status_->setText(tr("%1 modes (%2 rigid excluded), %3 virtual edges; peak score %4, mean %5")
                        .arg(result.eigenvalues.size())
                        .arg(result.rigidModesExcluded)
@@ -203,6 +224,7 @@ void AnalysisPanel::clearResult() {
   shownMode_->setValue(0);
   shownMode_->setRange(0, 0);
   result_ = {};
+  setRunning(running_);
   spectrum_->clear();
   weakSpots_->clear();
 }

@@ -74,6 +74,10 @@ public:
   QListWidget* weakSpotList() const { return weakSpots_; }
   QPushButton* runButton() const { return run_; }
   QPushButton* cancelButton() const { return cancel_; }
+  QPushButton* keepButton() const { return keep_; }
+  QPushButton* compareButton() const { return compare_; }
+  /** Whether a snapshot A is kept (enables Compare once there is a result). */
+  void setSnapshotKept(bool kept);
   QProgressBar* progressBar() const { return progress_; }
   QLabel* statusLabel() const { return status_; }
   const AnalysisResultRows& result() const { return result_; }
@@ -81,6 +85,10 @@ public:
 signals:
   void runRequested(const cw::views::AnalysisSettings& settings);
   void cancelRequested();
+  /** Keep the current result as snapshot A (before). */
+  void keepRequested();
+  /** Show A against the current result (B) side by side. */
+  void compareRequested();
   /** A weak spot was clicked (index into result().weakSpots). */
   void weakSpotActivated(int index);
   /** The designer changed the heatmap's colour interval. */
@@ -92,13 +100,14 @@ private:
   QDoubleSpinBox *radius_, *youngs_, *poisson_, *rod_, *colourLo_, *colourHi_;
   QSpinBox *modes_, *shownMode_;
   QDoubleSpinBox* amplitude_;
-  QPushButton *run_, *cancel_;
+  QPushButton *run_, *cancel_, *keep_, *compare_;
   QProgressBar* progress_;
   QLabel* status_;
   PlotWidget* spectrum_;
   QListWidget* weakSpots_;
   AnalysisResultRows result_;
   bool running_ = false;
+  bool kept_ = false;
 };
 
 }  // namespace cw::views

@@ -257,6 +257,24 @@ Eigen::Vector3d SurfaceView::focalPoint() const {
   return {f[0], f[1], f[2]};
 }
 
+SurfaceView::CameraPose SurfaceView::camera() const {
+  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
+  CameraPose p;
+  cam->GetPosition(p.position.data());
+  cam->GetFocalPoint(p.focalPoint.data());
+  cam->GetViewUp(p.viewUp.data());
+  return p;
+}
+
+void SurfaceView::setCamera(const CameraPose& pose) {
+  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
+  cam->SetPosition(pose.position.data());
+  cam->SetFocalPoint(pose.focalPoint.data());
+  cam->SetViewUp(pose.viewUp.data());
+  d_->scene.renderer()->ResetCameraClippingRange();
+  update();
+}
+
 QImage SurfaceView::grabView() { return grabFramebuffer(); }
 
 void SurfaceView::setPointerHandler(PointerHandler handler) { d_->handler = std::move(handler); }

@@ -63,6 +63,11 @@ public:
   void focusOn(const Eigen::Vector3d& point, double radius);
   /** The camera's focal point, for tests. */
   Eigen::Vector3d focalPoint() const;
+  /** The camera as position, focal point and view-up (to link two views); setCamera does not
+   *  emit cameraChanged, so linked views do not echo. */
+  struct CameraPose { Eigen::Vector3d position, focalPoint, viewUp; };
+  CameraPose camera() const;
+  void setCamera(const CameraPose& pose);
 
   /** Renders now and returns the framebuffer as an image (what the user sees). */
   QImage grabView();

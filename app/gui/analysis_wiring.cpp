@@ -8,6 +8,7 @@
 #include "core/surface/geodesic_distance.h"
 #include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
+#include "views/analysis_comparison.h"
 #include "views/surface_view.h"
 
 #include <QMetaObject>
@@ -112,6 +113,14 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
     : QObject(parent), doc_(doc), panel_(panel), view_(view) {
   connect(&panel_, &views::AnalysisPanel::colourRangeChanged, this, &AnalysisWiring::drawHeatmap);
   connect(&panel_, &views::AnalysisPanel::modeViewChanged, this, &AnalysisWiring::showMode);
+  connect(&panel_, &views::AnalysisPanel::keepRequested, this, [this] {
+    if (!outcome_) return;
+    snapshotA_ = *outcome_;
+    panel_.setSnapshotKept(true);
+    panel_.setStatus(tr("Kept as A (peak score %1). Edit the network and Run again for B.")
+                         .arg(snapshotA_->rows.peakScore, 0, 'g', 4));
+  });
+  connect(&panel_, &views::AnalysisPanel::compareRequested, this, &AnalysisWiring::showComparison);
   animation_ = new QTimer(this);
   animation_->setInterval(40);
   connect(animation_, &QTimer::timeout, this, &AnalysisWiring::drawModeFrame);
@@ -129,6 +138,9 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
   connect(&doc_, &commands::Document::documentReset, this, [this] {
     stopWorker();
     outcome_.reset();
+    snapshotA_.reset();
+    panel_.setSnapshotKept(false);
+    if (comparison_) comparison_->hide();
     panel_.clearResult();
     drawHeatmap();
     panel_.setStatus(tr("Not run yet."));
@@ -191,6 +203,25 @@ void AnalysisWiring::drawModeFrame() {
   ++frames_;
 }
 
+void AnalysisWiring::showComparison() {
+  if (!outcome_ || !snapshotA_) return;
+  if (!comparison_) {
+    comparison_ = new views::AnalysisComparison(&panel_);
+    comparison_->setWindowFlag(Qt::Window);  // its own window: two 3D views need room
+  }
+  comparison_->setSurface(doc_.surface(), doc_.project().parameters.displaySubdivisionLevel);
+  // One scale for both: the larger peak, so equal colours mean equal scores.
+  const double upper = std::max(snapshotA_->rows.peakScore, outcome_->rows.peakScore);
+  constexpr int kBins = 20;
+  auto side = [&](const AnalysisOutcome& o) {
+    const core::StabilitySummary s = core::summarize(o.report->scores, kBins, upper);
+    return views::ComparisonSide{o.segments, s.peak, s.meanPeak, s.histogram};
+  };
+  comparison_->setSides(side(*snapshotA_), side(*outcome_), upper > 0 ? upper : 1.0, upper > 0 ? upper : 1.0);
+  comparison_->show();
+  comparison_->raise();
+}
+
 void AnalysisWiring::stopWorker() {
   if (cancel_) *cancel_ = true;
   if (worker_.joinable()) worker_.join();
@@ -243,6 +274,7 @@ void AnalysisWiring::start(const views::AnalysisSettings& settings) {
         panel_.setResult(outcome_->rows);
         panel_.setColourRange(0.0, outcome_->rows.peakScore);  // the whole range until the designer narrows it
         drawHeatmap();
+        if (comparison_ && comparison_->isVisible()) showComparison();  // B is the new result
       }
       emit runEnded();
     }, Qt::QueuedConnection);

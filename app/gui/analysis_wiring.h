@@ -11,7 +11,7 @@
 #include <thread>
 
 namespace cw::commands { class Document; }
-namespace cw::views { class SurfaceView; }
+namespace cw::views { class AnalysisComparison; class SurfaceView; }
 namespace cw::core { class LimitSurface; class Network; struct ProjectParameters; struct StabilityReport; }
 
 namespace cw::app {
@@ -57,6 +57,10 @@ public:
    *  when no mode is shown. */
   const std::vector<Eigen::Vector3d>& shownDisplacement() const { return displacement_; }
   int animationFrames() const { return frames_; }
+  /** Snapshot A of a before/after comparison, or null. */
+  const AnalysisOutcome* snapshotA() const { return snapshotA_ ? &*snapshotA_ : nullptr; }
+  /** The before/after window, null until first shown. */
+  views::AnalysisComparison* comparison() const { return comparison_; }
 
 signals:
   /** A run ended: finished with a result, cancelled, or failed. */
@@ -69,6 +73,7 @@ private:
   void drawHeatmap();
   void showMode(int mode, double amplitudeMm);
   void drawModeFrame();
+  void showComparison();
 
   commands::Document& doc_;
   views::AnalysisPanel& panel_;
@@ -80,6 +85,8 @@ private:
   QTimer* animation_ = nullptr;
   double phase_ = 0.0;
   int frames_ = 0;
+  std::optional<AnalysisOutcome> snapshotA_;
+  views::AnalysisComparison* comparison_ = nullptr;
   int run_ = 0;  ///< serial of the current run; stale reports from a stopped one are dropped
 };
 

@@ -9,6 +9,7 @@
 #include "core/solver/embedding_surface.h"
 #include "core/surface/geodesic_distance.h"
 #include "core/surface/limit_surface.h"
+#include "views/analysis_comparison.h"
 #include "views/analysis_panel.h"
 #include "views/plot_widget.h"
 #include "views/surface_view.h"
@@ -217,6 +218,68 @@ private slots:
     QVERIFY(!w.view().modeShapeVisible());
     saveShot(w, "analysis_dock_result.png");
     saveShot(*s.panel, "analysis_panel_result.png");
+  }
+
+  void beforeAfterComparison() {
+    app::MainWindow w(recovery_.path());
+    const Setup s = open(w);
+    views::AnalysisSettings settings = s.panel->settings();
+    settings.modeCount = 6;
+    settings.searchRadiusMm = 15.0;
+    s.panel->setSettings(settings);
+    QSignalSpy ended(s.wiring, &app::AnalysisWiring::runEnded);
+    QVERIFY(!s.panel->keepButton()->isEnabled());
+    QTest::mouseClick(s.panel->runButton(), Qt::LeftButton);
+    QVERIFY(ended.wait(120000));
+    QVERIFY(s.wiring->outcome());
+    QVERIFY(s.panel->keepButton()->isEnabled());
+    QVERIFY(!s.panel->compareButton()->isEnabled());
+    QTest::mouseClick(s.panel->keepButton(), Qt::LeftButton);
+    QVERIFY(s.wiring->snapshotA());
+    QVERIFY(s.panel->compareButton()->isEnabled());
+    const double peakA = s.wiring->snapshotA()->rows.peakScore;
+
+    // An edit: one more connection between the curves near the top weak spot.
+    const views::AnalysisWeakSpotRow spot = s.wiring->outcome()->rows.weakSpots.front();  // a copy: Run replaces it
+    const auto surface = w.document().surface();
+    core::Network net = w.document().network();
+    auto nearestTo = [&](int c) {
+      int best = 0;
+      const auto& pts = net.curve(c).points;
+      for (int i = 0; i < static_cast<int>(pts.size()); ++i)
+        if ((surface->position(pts[i]) - spot.location).norm() < (surface->position(pts[best]) - spot.location).norm())
+          best = i;
+      return net.curve(c).rest.arcLength[best];
+    };
+    net.addConnection({spot.curveA, nearestTo(spot.curveA), spot.curveB, nearestTo(spot.curveB)});
+    w.document().setNetworkLive(net);
+    QTest::mouseClick(s.panel->runButton(), Qt::LeftButton);
+    QVERIFY(ended.wait(120000));
+    QCOMPARE(ended.count(), 2);
+    const double peakB = s.wiring->outcome()->rows.peakScore;
+    QVERIFY(peakB != peakA);  // the edit changed the structure (whether for the better is the core's business)
+
+    QTest::mouseClick(s.panel->compareButton(), Qt::LeftButton);
+    views::AnalysisComparison* cmp = s.wiring->comparison();
+    QVERIFY(cmp && cmp->isVisible());
+    QVERIFY(cmp->viewA()->virtualEdgesVisible() && cmp->viewB()->virtualEdgesVisible());
+    const QString summary = cmp->summaryLabel()->text();
+    QVERIFY(summary.contains(QString::number(peakA, 'g', 4)) && summary.contains(QString::number(peakB, 'g', 4)));
+    const auto& hist = cmp->histogramPlot()->series();
+    QCOMPARE(hist.size(), std::size_t(2));
+    const int counts[2] = {s.wiring->snapshotA()->rows.virtualEdgeCount, s.wiring->outcome()->rows.virtualEdgeCount};
+    for (int k = 0; k < 2; ++k) {
+      double total = 0;
+      for (double y : hist[k].y) total += y;
+      QCOMPARE(static_cast<int>(total), counts[k]);
+    }
+    // Linked cameras: turning A turns B.
+    cmp->viewA()->rotateCamera(40, 15);
+    QVERIFY((cmp->viewA()->camera().position - cmp->viewB()->camera().position).norm() < 1e-9);
+    QVERIFY((cmp->viewA()->camera().viewUp - cmp->viewB()->camera().viewUp).norm() < 1e-9);
+    cmp->viewB()->focusOn(spot.location, spot.radius * 2);
+    QVERIFY((cmp->viewA()->focalPoint() - spot.location).norm() < 1e-9);
+    saveShot(*cmp, "analysis_before_after.png");
   }
 
   void cancelStopsTheRun() {
