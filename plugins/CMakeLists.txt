@@ -3,6 +3,7 @@ add_library(curvework_plugins STATIC
   mode_registry.cpp
   inspect/inspect_mode.cpp
   manual/manual_mode.cpp
+  manual/manual_mode_edits.cpp
   manual/manual_panel.cpp
 )
 set_target_properties(curvework_plugins PROPERTIES AUTOMOC ON)

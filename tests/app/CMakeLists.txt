@@ -58,6 +58,7 @@ set_tests_properties(no_qt5_linkage PROPERTIES LABELS app)
 add_executable(test_app_analysis_cli analysis_cli_test.cpp)
 set_target_properties(test_app_analysis_cli PROPERTIES AUTOMOC ON)
 target_link_libraries(test_app_analysis_cli PRIVATE Qt6::Test)
+target_include_directories(test_app_analysis_cli PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_app_analysis_cli PRIVATE
   CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}" CURVEWORK_CLI="$<TARGET_FILE:curvework-cli>")
 add_dependencies(test_app_analysis_cli curvework-cli)

@@ -7,20 +7,14 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include "tests/app/cli_runner.h"
+
 namespace {
 
-struct Run {
-  int exitCode;
-  QByteArray out, err;
-};
+using Run = cw::test::CliRun;
 
 Run cli(const QStringList& args, const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
-  QProcess p;
-  p.setProcessEnvironment(env);
-  p.start(CURVEWORK_CLI, args);
-  p.waitForFinished(120000);
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
-          p.readAllStandardError()};
+  return cw::test::runCli(args, env);
 }
 
 QString sample(const char* name) { return QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/") + name; }

@@ -13,20 +13,13 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include "tests/app/cli_runner.h"
+
 namespace {
 
-struct Run {
-  int exitCode;
-  QByteArray out, err;
-};
+using Run = cw::test::CliRun;
 
-Run cli(const QStringList& args) {
-  QProcess p;
-  p.start(CURVEWORK_CLI, args);
-  p.waitForFinished(60000);
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
-          p.readAllStandardError()};
-}
+Run cli(const QStringList& args) { return cw::test::runCli(args); }
 
 QString svg(const char* name) { return QStringLiteral(CURVEWORK_TEST_DATA_DIR "/svg/") + name; }
 
