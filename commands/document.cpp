@@ -108,6 +108,12 @@ void Document::setFilePath(const QString& path) {
 void Document::resetTo(core::Project project, const QString& path, bool dirty) {
   undo_.clear();
   project_ = std::move(project);
+  if (project_.network.curveCount() == 0 && project_.network.faceCount() != project_.mesh.faceCount()) {
+    // An empty network fits any surface: make it this mesh's, so edits can begin.
+    core::Network n(project_.mesh.faceCount());
+    n.setParameters(project_.network.parameters());
+    project_.network = std::move(n);
+  }
   surface_.reset();
   dirtyWithoutUndo_ = dirty;
   setFilePath(path);

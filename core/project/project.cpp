@@ -129,8 +129,9 @@ Project projectFromJson(const std::string& text) {
   if (auto net = j.find("network"); net != j.end()) {
     const auto curves = net->find("curves");
     if (net->is_object() && curves != net->end() && curves->is_array() && curves->empty()) {
-      // No curve lives on any surface yet: only the parameters carry over.
-      p.network.setParameters(networkFromJson(*net).parameters());
+      // No curve lives on any surface yet, so any face count fits; keep the stored one so a
+      // project reads back exactly as it was written (the Document adopts its mesh's).
+      p.network = networkFromJson(*net);
     } else {
       p.network = networkFromJson(*net, p.mesh.faceCount());
     }

@@ -11,7 +11,9 @@ function(curvework_gui_test name)
     CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}"
     CURVEWORK_SCREENSHOT_DIR="${CURVEWORK_SCREENSHOT_DIR}")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT 300)
+  # Serial: windows of tests running side by side in one X server steal each other's
+  # keyboard focus, and shortcuts reach only the active window.
+  set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
 endfunction()
 
 curvework_gui_test(test_app_main_window main_window_test.cpp)
