@@ -9,6 +9,7 @@
 #include <QListWidget>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -31,7 +32,16 @@ QDoubleSpinBox* spin(QWidget* parent, const char* name, double lo, double hi, in
 }  // namespace
 
 AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
-  auto* layout = new QVBoxLayout(this);
+  // Scrolls rather than asking the dock area for its full height (which would grow the window).
+  auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(0, 0, 0, 0);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  outer->addWidget(scroll);
+  auto* content = new QWidget(scroll);
+  scroll->setWidget(content);
+  auto* layout = new QVBoxLayout(content);
   auto* form = new QFormLayout;
   radius_ = spin(this, "analysisSearchRadius", 1e-3, 1e4, 3, tr(" mm"),
                  tr("Virtual edges link nodes of different curves closer than this"));
