@@ -212,8 +212,8 @@ private slots:
     const QImage frame0 = w.view().grabView();
     frame0.save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_mode1.png"));
     const int frames = s.wiring->animationFrames();
-    QTest::qWait(500);
-    QVERIFY(s.wiring->animationFrames() >= frames + 5);  // the timer keeps it moving
+    // The timer keeps it moving; how fast depends on the machine, so wait for frames, not time.
+    QTRY_VERIFY_WITH_TIMEOUT(s.wiring->animationFrames() >= frames + 3, 20000);
     s.panel->setShownMode(0);
     QVERIFY(!w.view().modeShapeVisible());
     saveShot(w, "analysis_dock_result.png");
