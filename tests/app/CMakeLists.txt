@@ -21,6 +21,20 @@ curvework_gui_test(test_app_manual_mode manual_mode_test.cpp)
 curvework_gui_test(test_app_library_dock library_dock_test.cpp)
 curvework_gui_test(test_app_analysis_dock analysis_dock_test.cpp)
 
+# curvework_cli_test(NAME SOURCE TIMEOUT): a QtTest that runs curvework-cli as a script would.
+function(curvework_cli_test name source timeout)
+  add_executable(${name} ${source})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE Qt6::Test curvework_core)
+  target_compile_definitions(${name} PRIVATE
+    CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}"
+    CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}"
+    CURVEWORK_CLI="$<TARGET_FILE:curvework-cli>")
+  add_dependencies(${name} curvework-cli)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS app TIMEOUT ${timeout})
+endfunction()
+
 add_executable(test_app_cli cli_test.cpp)
 set_target_properties(test_app_cli PROPERTIES AUTOMOC ON)
 target_link_libraries(test_app_cli PRIVATE Qt6::Test Qt6::Gui curvework_core)
@@ -33,44 +47,14 @@ add_dependencies(test_app_cli curvework-cli curvework)
 add_test(NAME test_app_cli COMMAND test_app_cli)
 set_tests_properties(test_app_cli PROPERTIES LABELS gui TIMEOUT 300)
 
-add_executable(test_app_library_cli library_cli_test.cpp)
-set_target_properties(test_app_library_cli PROPERTIES AUTOMOC ON)
-target_link_libraries(test_app_library_cli PRIVATE Qt6::Test curvework_core)
-target_compile_definitions(test_app_library_cli PRIVATE
-  CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}" CURVEWORK_CLI="$<TARGET_FILE:curvework-cli>")
-add_dependencies(test_app_library_cli curvework-cli)
-add_test(NAME test_app_library_cli COMMAND test_app_library_cli)
-set_tests_properties(test_app_library_cli PROPERTIES LABELS app TIMEOUT 120)
+curvework_cli_test(test_app_library_cli library_cli_test.cpp 120)
 
-add_executable(test_app_limit_cli limit_cli_test.cpp)
-set_target_properties(test_app_limit_cli PROPERTIES AUTOMOC ON)
-target_link_libraries(test_app_limit_cli PRIVATE Qt6::Test curvework_core)
-target_compile_definitions(test_app_limit_cli PRIVATE
-  CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}"
-  CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}"
-  CURVEWORK_CLI="$<TARGET_FILE:curvework-cli>")
-add_dependencies(test_app_limit_cli curvework-cli)
-add_test(NAME test_app_limit_cli COMMAND test_app_limit_cli)
-set_tests_properties(test_app_limit_cli PROPERTIES LABELS app TIMEOUT 120)
+curvework_cli_test(test_app_limit_cli limit_cli_test.cpp 120)
 
 add_test(NAME no_qt5_linkage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_qt5.sh
   $<TARGET_FILE:curvework> $<TARGET_FILE:curvework-cli> $<TARGET_FILE:test_app_main_window>)
 set_tests_properties(no_qt5_linkage PROPERTIES LABELS app)
 
-add_executable(test_app_analysis_cli analysis_cli_test.cpp)
-set_target_properties(test_app_analysis_cli PROPERTIES AUTOMOC ON)
-target_link_libraries(test_app_analysis_cli PRIVATE Qt6::Test)
-target_include_directories(test_app_analysis_cli PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(test_app_analysis_cli PRIVATE
-  CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}" CURVEWORK_CLI="$<TARGET_FILE:curvework-cli>")
-add_dependencies(test_app_analysis_cli curvework-cli)
-add_test(NAME test_app_analysis_cli COMMAND test_app_analysis_cli)
-set_tests_properties(test_app_analysis_cli PROPERTIES LABELS app TIMEOUT 180)
+curvework_cli_test(test_app_analysis_cli analysis_cli_test.cpp 180)
 
-add_executable(test_app_pack_sphere_cli pack_sphere_cli_test.cpp)
-set_target_properties(test_app_pack_sphere_cli PROPERTIES AUTOMOC ON)
-target_link_libraries(test_app_pack_sphere_cli PRIVATE Qt6::Test curvework_core)
-target_compile_definitions(test_app_pack_sphere_cli PRIVATE CURVEWORK_CLI="$<TARGET_FILE:curvework-cli>")
-add_dependencies(test_app_pack_sphere_cli curvework-cli)
-add_test(NAME test_app_pack_sphere_cli COMMAND test_app_pack_sphere_cli)
-set_tests_properties(test_app_pack_sphere_cli PROPERTIES LABELS app TIMEOUT 180)
+curvework_cli_test(test_app_pack_sphere_cli pack_sphere_cli_test.cpp 180)
