@@ -3,9 +3,10 @@
 #include <algorithm>
 
 namespace cw::core {
-void HessianAssembler::begin(const DofLayout& layout, const std::vector<VertexFrame>& frames) {
+void HessianAssembler::begin(const DofLayout& layout, const std::vector<VertexFrame>& frames, HessianModel model) {
   layout_ = &layout;
   frames_ = &frames;
+  model_ = model;
   gradient_.setZero(layout.dofCount);
   if (matrix_.rows() != layout.dofCount) {
     matrix_.resize(layout.dofCount, layout.dofCount);
@@ -96,7 +97,7 @@ void HessianAssembler::addBlock(int r, int c, const Eigen::Matrix2d& R) {
   }
 }
 
-void HessianAssembler::addLocal(const Slot* slots, int slotCount, const double* g, const double* H, int n) {
+void HessianAssembler::addLocal(const Slot* slots, int slotCount, const double* g, const double* H, int n, bool spring) {
   // DOF groups: a free vertex (two DOFs, reached through its position slot via J and through its
   // normal slot via N) or a free scalar. Slots of one vertex are merged before scattering.
   struct Part {
@@ -171,6 +172,7 @@ void HessianAssembler::addLocal(const Slot* slots, int slotCount, const double* 
     }
   }
   // The surface's second derivatives: (dE/dx) . d2x/dp2 on the vertex's own 2x2 block.
+  if (spring && model_ == HessianModel::SpringsGaussNewton) return;
   for (int s = 0, off = 0; s < slotCount; ++s) {
     const Slot& slot = slots[s];
     if (slot.kind != SlotKind::Position) {

@@ -26,6 +26,18 @@ struct DofLayout {
   }
 };
 
+/** Which Hessian the assembler builds. Exact: the full chain rule below. SpringsGaussNewton:
+ *  the same, except that the spring terms (contact springs and pulls) are Gauss-Newton: they
+ *  leave out their surface second-derivative term (dE/dx_c) d2x_c/dp2, and the contact spring
+ *  its own second derivatives in the sliding parameters. Those terms are proportional to the
+ *  spring force,
+ *  so with mu_c = 1e7 and two far-apart connection points it makes the Hessian strongly
+ *  indefinite; the regulariser that then has to be added penalises moving whole curves and
+ *  Newton drags single vertices out into spikes instead. Without it the spring's Hessian is
+ *  J^T H J, positive semidefinite, and once the spring is closed the term vanishes anyway, so
+ *  the convergence near a solution is unchanged. */
+enum class HessianModel : std::uint8_t { Exact, SpringsGaussNewton };
+
 /** Gathers gradient and Hessian of a sum of local energies in the parametric DOFs, applying the
  *  chain rule of section 3.5 once for every energy:
  *    dE/dp = J^T dE/dx + N^T dE/dn,
@@ -40,14 +52,15 @@ struct DofLayout {
 class HessianAssembler {
 public:
   /** Starts an assembly: zero gradient and values. */
-  void begin(const DofLayout& layout, const std::vector<VertexFrame>& frames);
+  void begin(const DofLayout& layout, const std::vector<VertexFrame>& frames, HessianModel model = HessianModel::Exact);
 
   /** Adds a local energy with `slotCount` slots whose variables (3 per Position or Normal slot,
-   *  1 per Scalar) are in slot order; g has n entries and H is n x n, column-major. */
-  void addLocal(const Slot* slotList, int slotCount, const double* g, const double* H, int n);
+   *  1 per Scalar) are in slot order; g has n entries and H is n x n, column-major. `spring`
+   *  marks a spring term, whose surface second-derivative term the HessianModel may leave out. */
+  void addLocal(const Slot* slotList, int slotCount, const double* g, const double* H, int n, bool spring = false);
   template <int N>
-  void add(const Slot* slotList, int slotCount, const energy::Derivatives<N>& d) {
-    addLocal(slotList, slotCount, d.gradient.data(), d.hessian.data(), N);
+  void add(const Slot* slotList, int slotCount, const energy::Derivatives<N>& d, bool spring = false) {
+    addLocal(slotList, slotCount, d.gradient.data(), d.hessian.data(), N, spring);
   }
   /** Adds v to the lower-triangle entry (row, col), row >= col. */
   void addEntry(int row, int col, double v);
@@ -66,6 +79,7 @@ public:
   const Eigen::VectorXd& gradient() const { return gradient_; }
   /** The assembled Hessian, lower triangle. */
   const Eigen::SparseMatrix<double>& lower() const { return matrix_; }
+  HessianModel model() const { return model_; }
   /** Index of entry (row, col) in lower().valuePtr(), or -1. */
   int find(int row, int col) const;
 
@@ -73,6 +87,7 @@ private:
   int position(int row, int col);  // value index via the replay cache or a search; -1 if absent
   const DofLayout* layout_ = nullptr;
   const std::vector<VertexFrame>* frames_ = nullptr;
+  HessianModel model_ = HessianModel::Exact;
   Eigen::VectorXd gradient_;
   Eigen::SparseMatrix<double> matrix_;
   std::vector<Eigen::Triplet<double>> pending_;

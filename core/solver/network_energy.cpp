@@ -131,13 +131,13 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
   };
   auto x = [&](int v) -> const Eigen::Vector3d& { return frames[v].x; };
   // Adds one term; false when it is infinite (the state is rejected as a whole).
-  auto term = [&](double& bucket, double value, const Slot* slots, int n, const auto& d) {
+  auto term = [&](double& bucket, double value, const Slot* slots, int n, const auto& d, bool spring = false) {
     if (!std::isfinite(value)) {
       bucket = kInf;
       return false;
     }
     bucket += value;
-    if (assembler) assembler->add(slots, n, d);
+    if (assembler) assembler->add(slots, n, d, spring);
     return true;
   };
   const auto S = SlotKind::Scalar, X = SlotKind::Position, Nrm = SlotKind::Normal;
@@ -187,7 +187,7 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
       if (!anyFree(slots, 2)) continue;
       energy::Derivatives<6> d;
       const double v = energy::pull(x(a), x(b), loc.weight, p.target, mu.pull, assembler ? &d : nullptr);
-      term(out.pull, v, slots, 2, d);
+      term(out.pull, v, slots, 2, d, true);
     }
 
   for (std::size_t k = 0; k < network.connections().size(); ++k) {
@@ -202,8 +202,9 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
       if (anyFree(slots, 6)) {
         energy::Derivatives<14> d;
         const double v = energy::contact(x(a0), x(a1), la.weight, ra.edgeLengths[la.edge], x(b0), x(b1), lb.weight,
-                                         rb.edgeLengths[lb.edge], mu.contact, assembler ? &d : nullptr);
-        term(out.contact, v, slots, 6, d);
+                                         rb.edgeLengths[lb.edge], mu.contact, assembler ? &d : nullptr,
+                                         assembler && assembler->model() == HessianModel::SpringsGaussNewton);
+        term(out.contact, v, slots, 6, d, true);
       }
     }
     if (cn.angle && mu.tangent > 0) {

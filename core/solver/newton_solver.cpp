@@ -113,7 +113,7 @@ StepReport NetworkSolver::step() {
   std::vector<EdgePair> pairs;
   for (const EdgePair& p : I.pairs)
     if (!exempt.contains(p.a, p.b)) pairs.push_back(p);
-  I.assembler.begin(layout, I.frames);
+  I.assembler.begin(layout, I.frames, settings_.hessianModel);
   const EnergyBreakdown e0 = E.evaluate(network_, I.state, I.frames, pairs, &I.assembler);
   const double energy0 = e0.total();
 

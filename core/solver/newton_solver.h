@@ -26,6 +26,9 @@ struct SolverSettings {
   /** A step may close at most this fraction of the gap between a pair of edges and d_min (the
    *  rest is left for later steps, where the barrier sees the pair). */
   double approachFraction = 0.9;
+  /** SpringsGaussNewton by default: see HessianModel for why the exact spring Hessian fails
+   *  when a connection joins far-apart points. */
+  HessianModel hessianModel = HessianModel::SpringsGaussNewton;
 };
 
 /** What one Newton step did. */

@@ -154,6 +154,7 @@ public:
   int dofs() const { return energy_.layout().dofCount; }
   const NetworkState& base() const { return base_; }
   const std::vector<EdgePair>& pairs() const { return pairs_; }
+  const Network& network() const { return network_; }
 
   // The state with DOF i moved by h.
   NetworkState moved(int i, double h) const {
@@ -297,6 +298,55 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) {
       return std::string(std::get<0>(info.param).name) + "_" + std::get<1>(info.param).name;
     });
+
+TEST(SolverChainRule, GaussNewtonSpringsDropOnlyTheSpringsSurfaceTermAndArePositiveSemidefinite) {
+  // The solver's HessianModel: for the spring terms, J^T H J alone. Checked against the exact
+  // assembly: unchanged gradients; the difference only on the vertices' own 2 x 2 blocks and
+  // the sliding parameters' rows; for an open contact spring, exact is indefinite and
+  // Gauss-Newton is not.
+  const Fixture f = loopSphereFixture();
+  for (const TermCase t : {TermCase{"contact", &Stiffness::contact, 1e7}, TermCase{"pull", &Stiffness::pull, 1e3},
+                           TermCase{"bending", &Stiffness::bending, 5.0}}) {
+    const ChainRule c(f, only(t.term, t.mu));
+    NetworkEnergy E(c.network(), {0, 1});
+    const NetworkState s = c.base();
+    const auto frames = c.frames(s);
+    auto assemble = [&](HessianModel model, Eigen::VectorXd& g) {
+      HessianAssembler A;
+      A.begin(E.layout(), frames, model);
+      E.evaluate(c.network(), s, frames, c.pairs(), &A);
+      A.finish();
+      g = A.gradient();
+      const Eigen::MatrixXd lower = Eigen::MatrixXd(A.lower());
+      Eigen::MatrixXd full = lower + lower.transpose();
+      full.diagonal() = lower.diagonal();
+      return full;
+    };
+    Eigen::VectorXd ge, gg;
+    const Eigen::MatrixXd exact = assemble(HessianModel::Exact, ge), gn = assemble(HessianModel::SpringsGaussNewton, gg);
+    EXPECT_EQ((ge - gg).norm(), 0.0) << t.name;
+    Eigen::MatrixXd offBlocks = exact - gn;
+    for (int v = 0; v < E.vertexCount(); ++v)
+      if (const int d = E.layout().vertexDof[v]; d >= 0) offBlocks.block<2, 2>(d, d).setZero();
+    for (int side = 0; side < 2; ++side)  // the contact's own terms in its sliding parameter
+      if (const int d = E.layout().scalarDof[E.tScalar(0, side)]; d >= 0) {
+        offBlocks.row(d).setZero();
+        offBlocks.col(d).setZero();
+      }
+    EXPECT_EQ(offBlocks.norm(), 0.0) << t.name;
+    const double minGn = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(gn).eigenvalues().minCoeff();
+    const double minExact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(exact).eigenvalues().minCoeff();
+    if (std::string(t.name) == "bending") {
+      EXPECT_EQ((exact - gn).norm(), 0.0);  // not a spring: untouched
+    } else {
+      EXPECT_GT((exact - gn).norm(), 1e-6 * exact.norm()) << t.name;  // the term is really there...
+      EXPECT_GT(minGn, -1e-9 * gn.norm()) << t.name;                 // ...and without it: no negative curvature
+      if (std::string(t.name) == "contact") EXPECT_LT(minExact, -1e-6 * exact.norm());
+    }
+    RecordProperty(std::string(t.name) + "_min_eigenvalue_exact", sci(minExact));
+    RecordProperty(std::string(t.name) + "_min_eigenvalue_gauss_newton", sci(minGn));
+  }
+}
 
 TEST(SolverChainRule, DroppedNormalCurvatureTermIsSmallAgainstTheBendingHessian) {
   // What leaving out dE/dn . d2n/dp2 costs, measured: the assembled bending Hessian against

@@ -7,8 +7,11 @@
 #include "core/solver/curve_placement.h"
 #include "core/solver/energies/energies.h"
 #include "core/solver/newton_solver.h"
+#include "core/project/project.h"
+#include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
 #include "tests/core/solver_test_support.h"
+#include "tests/test_paths.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -387,4 +390,50 @@ TEST(SolverRun, RefusesAStartWithCurvesCloserThanDMin) {
   net.addCurve(makeEmbeddedCurve(plane, cw::test::planarPoint(plane.mesh(), 0.0, 0.0), Vector3d(1, 0, 0), circle, true, 0.2));
   net.addCurve(makeEmbeddedCurve(plane, cw::test::planarPoint(plane.mesh(), 0.1, 0.0), Vector3d(1, 0, 0), circle, true, 0.2));
   EXPECT_THROW(NetworkSolver(plane, net, {0, 1}), InputError);
+}
+
+TEST(SolverContact, AConnectionBetweenFarApartCurvesClosesWithoutTearingThem) {
+  // A network saved from the GUI just after two circles on the icosphere were connected at
+  // points far apart (the gap is several circle radii). With the exact spring Hessian, Newton
+  // dragged the two connection points out into spikes and stalled there (regulariser 10^19,
+  // steps of 1e-6); see HessianModel. The circles must instead glide together and join.
+  const Project project = loadProject(cw::test::dataFile("solver/stuck_connection.cwk"));
+  const LimitSurface limit(project.mesh);
+  const LimitSurfaceEmbedding surface(limit);
+  const Network& start = project.network;
+  ASSERT_EQ(start.connections().size(), 1u);
+  const Connection cn = start.connections()[0];
+  auto gapOverLength = [&](const NetworkSolver& s) {
+    const RestShape &ra = s.network().curve(cn.curveA).rest, &rb = s.network().curve(cn.curveB).rest;
+    const double gap = (pointAt(s.curvePositions(cn.curveA), ra, cn.tA) - pointAt(s.curvePositions(cn.curveB), rb, cn.tB)).norm();
+    return gap / (s.network().curve(cn.curveA).scale * ra.length);
+  };
+  std::vector<int> all(start.curveCount());
+  for (int c = 0; c < start.curveCount(); ++c) all[c] = c;
+  NetworkSolver solver(surface, start, all);
+  EXPECT_GT(gapOverLength(solver), 0.5);
+  int rejected = 0;
+  solver.run(1000, [&](const StepReport& r) {
+    rejected += r.status == StepReport::Status::Rejected;
+    return true;
+  });
+  EXPECT_EQ(rejected, 0);
+  EXPECT_LT(gapOverLength(solver), 1e-4);
+  EXPECT_GT(solver.minCurveDistance(), start.parameters().dMin());
+  // Joined, not torn: every edge within 5% of its scaled rest length, energy back near rest.
+  double worstStrain = 0;
+  for (int c = 0; c < start.curveCount(); ++c) {
+    const auto x = solver.curvePositions(c);
+    const RestShape& rest = solver.network().curve(c).rest;
+    for (int e = 0; e < rest.edgeCount(); ++e) {
+      const double length = (x[rest.edgeEnd(e)] - x[rest.edgeStart(e)]).norm();
+      ASSERT_TRUE(std::isfinite(length));
+      worstStrain = std::max(worstStrain, std::abs(length / (solver.network().curve(c).scale * rest.edgeLengths[e]) - 1));
+    }
+  }
+  EXPECT_LT(worstStrain, 0.05);
+  EXPECT_LT(solver.energy().total(), 1.0);
+  RecordProperty("gap_over_length", sci(gapOverLength(solver)));
+  RecordProperty("worst_edge_strain", sci(worstStrain));
+  RecordProperty("energy", sci(solver.energy().total()));
 }

@@ -9,7 +9,7 @@ namespace cw::core::energy {
 using Eigen::Matrix3d;
 
 double contact(const Vector3d& a0, const Vector3d& a1, double wa, double La, const Vector3d& b0,
-               const Vector3d& b1, double wb, double Lb, double mu, Derivatives<14>* d) {
+               const Vector3d& b1, double wb, double Lb, double mu, Derivatives<14>* d, bool gaussNewton) {
   const Vector3d ea = a1 - a0, eb = b1 - b0;
   const Vector3d delta = (a0 + wa * ea) - (b0 + wb * eb);
   const double value = 0.5 * mu * delta.squaredNorm();
@@ -26,11 +26,13 @@ double contact(const Vector3d& a0, const Vector3d& a1, double wa, double La, con
     d->hessian.block<3, 1>(3 * k, 13) = mu * c[k] * dB;
   }
   // Second derivatives of delta: d2 delta / (dtA da1) = I / La = -d2 delta / (dtA da0), and
-  // d2 delta / (dtB db1) = -I / Lb = -d2 delta / (dtB db0).
-  d->hessian.block<3, 1>(0, 12) += -mu * delta / La;
-  d->hessian.block<3, 1>(3, 12) += mu * delta / La;
-  d->hessian.block<3, 1>(6, 13) += mu * delta / Lb;
-  d->hessian.block<3, 1>(9, 13) += -mu * delta / Lb;
+  // d2 delta / (dtB db1) = -I / Lb = -d2 delta / (dtB db0). Gauss-Newton leaves them out.
+  if (!gaussNewton) {
+    d->hessian.block<3, 1>(0, 12) += -mu * delta / La;
+    d->hessian.block<3, 1>(3, 12) += mu * delta / La;
+    d->hessian.block<3, 1>(6, 13) += mu * delta / Lb;
+    d->hessian.block<3, 1>(9, 13) += -mu * delta / Lb;
+  }
   d->hessian.block<2, 12>(12, 0) = d->hessian.block<12, 2>(0, 12).transpose();
   d->gradient(12) = mu * delta.dot(dA);
   d->gradient(13) = mu * delta.dot(dB);

@@ -52,9 +52,11 @@ double barrier(const Vector3d& p0, const Vector3d& p1, const Vector3d& q0, const
 
 /** Eq. 6: mu / 2 |c_a - c_b|^2 with c_a = a0 + wa (a1 - a0) the point at parameter tA on
  *  edge (a0, a1) of rest length La (so dc_a / dtA = (a1 - a0) / La), likewise for b.
- *  Variables: a0, a1, b0, b1, tA, tB (14). */
+ *  Variables: a0, a1, b0, b1, tA, tB (14). With gaussNewton the Hessian is mu D^T D (D the
+ *  Jacobian of c_a - c_b): the exact one without the terms proportional to c_a - c_b, which
+ *  make it indefinite in the sliding parameters while the spring is open. */
 double contact(const Vector3d& a0, const Vector3d& a1, double wa, double La, const Vector3d& b0,
-               const Vector3d& b1, double wb, double Lb, double mu, Derivatives<14>* d);
+               const Vector3d& b1, double wb, double Lb, double mu, Derivatives<14>* d, bool gaussNewton = false);
 
 /** Eq. 7: mu (angle(a1 - a0, b1 - b0) - alpha)^2, angle in [0, pi]. Variables: a0, a1, b0, b1
  *  (12). The angle is not differentiable where the edges are parallel or antiparallel; there
