@@ -67,6 +67,10 @@ public:
   /** Finish whatever runs in the background (the solver) and fold its result into the last
    *  undo step; called before undo, redo, save and mode changes. */
   virtual void settle() {}
+  /** Let the solver relax the network around `curves` after an edit made elsewhere (e.g. a
+   *  connection the analysis suggested), folding the result into the last undo step. Returns
+   *  false when this mode does not run the solver. */
+  virtual bool relax(const std::vector<int>& /*curves*/) { return false; }
 };
 
 }  // namespace cw::plugins

@@ -26,9 +26,20 @@ AnalysisComparison::AnalysisComparison(QWidget* parent) : QWidget(parent) {
   a_->setObjectName("comparisonViewA");
   b_ = new SurfaceView(this);
   b_->setObjectName("comparisonViewB");
-  for (SurfaceView* v : {a_, b_}) v->setMinimumSize(320, 320);
-  views->addWidget(a_);
-  views->addWidget(b_);
+  captionA_ = new QLabel(this);
+  captionA_->setObjectName("comparisonCaptionA");
+  captionB_ = new QLabel(this);
+  captionB_->setObjectName("comparisonCaptionB");
+  const std::pair<SurfaceView*, QLabel*> sides[2] = {{a_, captionA_}, {b_, captionB_}};
+  for (const auto& [view, caption] : sides) {
+    view->setMinimumSize(320, 320);
+    caption->setAlignment(Qt::AlignCenter);
+    caption->setStyleSheet(QStringLiteral("font-weight: bold; padding: 2px"));
+    auto* column = new QVBoxLayout;
+    column->addWidget(caption);
+    column->addWidget(view, 1);
+    views->addLayout(column);
+  }
   layout->addLayout(views, 3);
   // Linked cameras: whichever view the designer turns, the other follows.
   connect(a_, &SurfaceView::cameraChanged, this, [this] { b_->setCamera(a_->camera()); });
@@ -54,6 +65,10 @@ void AnalysisComparison::setSurface(std::shared_ptr<const core::LimitSurface> su
 
 void AnalysisComparison::setSides(const ComparisonSide& a, const ComparisonSide& b, double colourMax,
                                   double histogramUpper) {
+  captionA_->setText(a.caption);
+  captionB_->setText(b.caption);
+  a_->setNetwork(a.network);
+  b_->setNetwork(b.network);
   a_->setVirtualEdges(a.segments, 0.0, colourMax);
   b_->setVirtualEdges(b.segments, 0.0, colourMax);
   b_->setCamera(a_->camera());

@@ -124,14 +124,29 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
   weakSpots_ = new QListWidget(this);
   weakSpots_->setObjectName("analysisWeakSpots");
   layout->addWidget(weakSpots_, 1);
+  auto* edits = new QHBoxLayout;
+  connectSpot_ = new QPushButton(tr("Connect Weak Spot"), this);
+  connectSpot_->setObjectName("analysisConnectSpot");
+  connectSpot_->setToolTip(tr("Add the connection across the selected weak spot (one undo step)"));
+  convertContacts_ = new QPushButton(tr("Convert Contacts"), this);
+  convertContacts_->setObjectName("analysisConvertContacts");
+  convertContacts_->setToolTip(tr("Turn touching curves, which fuse when printed, into connections you can see and edit"));
+  edits->addWidget(connectSpot_);
+  edits->addWidget(convertContacts_);
+  layout->addLayout(edits);
 
   connect(run_, &QPushButton::clicked, this, [this] { emit runRequested(settings()); });
   connect(cancel_, &QPushButton::clicked, this, &AnalysisPanel::cancelRequested);
   connect(keep_, &QPushButton::clicked, this, &AnalysisPanel::keepRequested);
   connect(compare_, &QPushButton::clicked, this, &AnalysisPanel::compareRequested);
   connect(weakSpots_, &QListWidget::currentRowChanged, this, [this](int row) {
+    setRunning(running_);  // Connect follows the selection
     if (row >= 0) emit weakSpotActivated(row);
   });
+  connect(connectSpot_, &QPushButton::clicked, this, [this] {
+    if (weakSpots_->currentRow() >= 0) emit connectWeakSpotRequested(weakSpots_->currentRow());
+  });
+  connect(convertContacts_, &QPushButton::clicked, this, &AnalysisPanel::convertContactsRequested);
   setSettings({});
   setRunning(false);
 }
@@ -161,6 +176,16 @@ void AnalysisPanel::setRunning(bool running) {
   const bool haveResult = !result_.eigenvalues.empty();
   keep_->setEnabled(!running && haveResult);
   compare_->setEnabled(!running && haveResult && kept_);
+  // A connection joins two different curves; a spot between far parts of one curve needs a
+  // new curve instead.
+  const int row = weakSpots_->currentRow();
+  const bool joinable = row >= 0 && row < static_cast<int>(result_.weakSpots.size()) &&
+                        result_.weakSpots[static_cast<std::size_t>(row)].curveA !=
+                            result_.weakSpots[static_cast<std::size_t>(row)].curveB;
+  connectSpot_->setEnabled(!running && joinable);
+  convertContacts_->setEnabled(!running && result_.contactCount > 0);
+  convertContacts_->setText(result_.contactCount > 0 ? tr("Convert %n Contact(s)", nullptr, result_.contactCount)
+                                                     : tr("Convert Contacts"));
   if (running) progress_->setValue(0);
 }
 

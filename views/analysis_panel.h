@@ -39,6 +39,7 @@ struct AnalysisResultRows {
   std::vector<AnalysisWeakSpotRow> weakSpots;  ///< ranked, highest score first
   int rigidModesExcluded = 0;
   int virtualEdgeCount = 0;
+  int contactCount = 0;  ///< touching curves fused without a connection
   double peakScore = 0.0, meanScore = 0.0;
 };
 
@@ -76,6 +77,8 @@ public:
   QPushButton* cancelButton() const { return cancel_; }
   QPushButton* keepButton() const { return keep_; }
   QPushButton* compareButton() const { return compare_; }
+  QPushButton* connectSpotButton() const { return connectSpot_; }
+  QPushButton* convertContactsButton() const { return convertContacts_; }
   /** Whether a snapshot A is kept (enables Compare once there is a result). */
   void setSnapshotKept(bool kept);
   QProgressBar* progressBar() const { return progress_; }
@@ -91,6 +94,10 @@ signals:
   void compareRequested();
   /** A weak spot was clicked (index into result().weakSpots). */
   void weakSpotActivated(int index);
+  /** Add the connection the weak spot suggests (index into result().weakSpots). */
+  void connectWeakSpotRequested(int index);
+  /** Turn the fused contacts into explicit connections. */
+  void convertContactsRequested();
   /** The designer changed the heatmap's colour interval. */
   void colourRangeChanged(double lo, double hi);
   /** Animate the network along `mode` (1-based; 0 stops), peak displacement in mm. */
@@ -100,7 +107,7 @@ private:
   QDoubleSpinBox *radius_, *youngs_, *poisson_, *rod_, *colourLo_, *colourHi_;
   QSpinBox *modes_, *shownMode_;
   QDoubleSpinBox* amplitude_;
-  QPushButton *run_, *cancel_, *keep_, *compare_;
+  QPushButton *run_, *cancel_, *keep_, *compare_, *connectSpot_, *convertContacts_;
   QProgressBar* progress_;
   QLabel* status_;
   PlotWidget* spectrum_;

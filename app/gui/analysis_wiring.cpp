@@ -2,6 +2,7 @@
 
 #include "commands/document.h"
 #include "core/analysis/network_to_rods.h"
+#include "core/analysis/rod_contacts.h"
 #include "core/analysis/rod_energy.h"
 #include "core/analysis/stability_analysis.h"
 #include "core/solver/embedding_surface.h"
@@ -9,6 +10,7 @@
 #include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
 #include "views/analysis_comparison.h"
+#include "views/network_display.h"
 #include "views/surface_view.h"
 
 #include <QMetaObject>
@@ -96,6 +98,7 @@ std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network
   auto report = core::analyzeStability(rods.input, o, core::surfaceGeodesics(rods, heat), progress);
   if (!report) return std::nullopt;
   AnalysisOutcome out;
+  out.network = std::make_shared<const core::Network>(network);
   out.millimetresPerUnit = rods.millimetresPerUnit;
   out.rows = rowsOf(*report, rods.millimetresPerUnit, settings.searchRadiusMm);
   const auto& nodes = report->model->nodes();
@@ -104,6 +107,11 @@ std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network
         {overSurface(nodes[report->virtualEdges[e].a], nodes[report->virtualEdges[e].b], rods.input.rodRadius,
                      out.millimetresPerUnit),
          report->scores.edge[e]});
+  for (const core::WeakSpot& w : report->weakSpots)
+    out.suggestedConnections.push_back({w.a.curve, rods.restArcLength(w.a), w.b.curve, rods.restArcLength(w.b)});
+  for (const core::Connection& c : core::contactsToConnections(rods, core::findContacts(rods.input)))
+    if (c.curveA != c.curveB) out.contactConnections.push_back(c);  // a self-contact cannot be a connection
+  out.rows.contactCount = static_cast<int>(out.contactConnections.size());
   out.report = std::make_shared<const core::StabilityReport>(std::move(*report));
   return out;
 }
@@ -121,6 +129,13 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
                          .arg(snapshotA_->rows.peakScore, 0, 'g', 4));
   });
   connect(&panel_, &views::AnalysisPanel::compareRequested, this, &AnalysisWiring::showComparison);
+  connect(&panel_, &views::AnalysisPanel::connectWeakSpotRequested, this, [this](int i) {
+    if (!outcome_ || i < 0 || i >= static_cast<int>(outcome_->suggestedConnections.size())) return;
+    requestConnections({outcome_->suggestedConnections[static_cast<std::size_t>(i)]}, tr("Connect Weak Spot"));
+  });
+  connect(&panel_, &views::AnalysisPanel::convertContactsRequested, this, [this] {
+    if (outcome_) requestConnections(outcome_->contactConnections, tr("Convert Contacts to Connections"));
+  });
   animation_ = new QTimer(this);
   animation_->setInterval(40);
   connect(animation_, &QTimer::timeout, this, &AnalysisWiring::drawModeFrame);
@@ -213,13 +228,50 @@ void AnalysisWiring::showComparison() {
   // One scale for both: the larger peak, so equal colours mean equal scores.
   const double upper = std::max(snapshotA_->rows.peakScore, outcome_->rows.peakScore);
   constexpr int kBins = 20;
-  auto side = [&](const AnalysisOutcome& o) {
+  const auto surface = doc_.surface();
+  auto side = [&](const AnalysisOutcome& o, const QString& name) {
     const core::StabilitySummary s = core::summarize(o.report->scores, kBins, upper);
-    return views::ComparisonSide{o.segments, s.peak, s.meanPeak, s.histogram};
+    views::ComparisonSide out;
+    out.caption = tr("%1: curves %2, connections %3, peak score %4")
+                      .arg(name)
+                      .arg(o.network->curveCount())
+                      .arg(o.network->connections().size())
+                      .arg(s.peak, 0, 'g', 4);
+    if (surface && surface->faceCount() == o.network->faceCount())  // a mesh change leaves A without tubes
+      out.network = views::makeNetworkDisplay(*o.network, *surface, {}, o.network->parameters().rodRadius);
+    out.segments = o.segments;
+    out.peak = s.peak;
+    out.meanPeak = s.meanPeak;
+    out.histogram = s.histogram;
+    return out;
   };
-  comparison_->setSides(side(*snapshotA_), side(*outcome_), upper > 0 ? upper : 1.0, upper > 0 ? upper : 1.0);
+  comparison_->setSides(side(*snapshotA_, tr("A (before)")), side(*outcome_, tr("B (after)")), upper > 0 ? upper : 1.0,
+                        upper > 0 ? upper : 1.0);
   comparison_->show();
   comparison_->raise();
+}
+
+void AnalysisWiring::requestConnections(const std::vector<core::Connection>& connections, const QString& text) {
+  if (connections.empty()) return;
+  // Sites name curves and rest arc lengths: valid while the curves are the analysed ones.
+  const core::Network& now = doc_.network();
+  bool sameCurves = now.curveCount() == outcome_->network->curveCount();
+  for (int c = 0; sameCurves && c < now.curveCount(); ++c)
+    sameCurves = now.curve(c).rest == outcome_->network->curve(c).rest;
+  if (!sameCurves) {
+    panel_.setStatus(tr("The curves changed since this analysis: run it again first."));
+    return;
+  }
+  try {
+    core::Network check = now;
+    for (const core::Connection& c : connections) check.addConnection(c);
+  } catch (const core::InputError& e) {
+    panel_.setStatus(tr("Cannot connect: %1").arg(QString::fromUtf8(e.what())));  // nothing changed
+    return;
+  }
+  emit connectionsRequested(connections, text);
+  panel_.setStatus(tr("Added %n connection(s). Run again to see what the edit bought.", nullptr,
+                      static_cast<int>(connections.size())));
 }
 
 void AnalysisWiring::stopWorker() {

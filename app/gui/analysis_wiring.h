@@ -1,4 +1,5 @@
 #pragma once
+#include "core/solver/network.h"
 #include "views/analysis_panel.h"
 #include "views/scored_segment.h"
 
@@ -12,7 +13,7 @@
 
 namespace cw::commands { class Document; }
 namespace cw::views { class AnalysisComparison; class SurfaceView; }
-namespace cw::core { class LimitSurface; class Network; struct ProjectParameters; struct StabilityReport; }
+namespace cw::core { class LimitSurface; struct ProjectParameters; struct StabilityReport; }
 
 namespace cw::app {
 
@@ -20,9 +21,14 @@ namespace cw::app {
  *  the project): the core report plus the scale that maps its millimetres back to the model. */
 struct AnalysisOutcome {
   std::shared_ptr<const core::StabilityReport> report;
+  std::shared_ptr<const core::Network> network;  ///< the network as analysed
   double millimetresPerUnit = 1.0;
   views::AnalysisResultRows rows;
   std::vector<views::ScoredSegment> segments;  ///< the virtual edges in model units, scored
+  /** Per weak spot, the connection across it (between its two curve sites). */
+  std::vector<core::Connection> suggestedConnections;
+  /** The contacts the analysis fused, as connections between different curves. */
+  std::vector<core::Connection> contactConnections;
 };
 
 /** Runs the structural analysis exactly as the panel and the GUI do: the network on the limit
@@ -65,6 +71,10 @@ public:
 signals:
   /** A run ended: finished with a result, cancelled, or failed. */
   void runEnded();
+  /** The designer asked for connections the analysis suggests (a weak spot's, or the fused
+   *  contacts'), checked against the document's network; the receiver adds them as one undo
+   *  step named `text` and lets the solver join them. */
+  void connectionsRequested(const std::vector<cw::core::Connection>& connections, const QString& text);
 
 private:
   void start(const views::AnalysisSettings& settings);
@@ -74,6 +84,8 @@ private:
   void showMode(int mode, double amplitudeMm);
   void drawModeFrame();
   void showComparison();
+  /** Adds `connections` to the document's network as one edit, or says why not. */
+  void requestConnections(const std::vector<core::Connection>& connections, const QString& text);
 
   commands::Document& doc_;
   views::AnalysisPanel& panel_;

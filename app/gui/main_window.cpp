@@ -17,6 +17,7 @@
 #include "views/surface_view.h"
 
 #include <QActionGroup>
+#include <algorithm>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDateTime>
@@ -94,6 +95,30 @@ MainWindow::~MainWindow() {
 
 void MainWindow::settleMode() {
   if (modes_.active()) modes_.active()->settle();
+}
+
+bool MainWindow::addConnections(const std::vector<core::Connection>& connections, const QString& text,
+                                QString* error) {
+  settleMode();  // the running solver's result first, so the edit starts from it
+  const core::Network before = document_->network();
+  core::Network after = before;
+  std::vector<int> curves;
+  try {
+    for (const core::Connection& c : connections) {
+      after.addConnection(c);
+      curves.insert(curves.end(), {c.curveA, c.curveB});
+    }
+    document_->setNetworkLive(after);
+  } catch (const core::InputError& e) {
+    if (error) *error = QString::fromUtf8(e.what());
+    return false;
+  }
+  document_->commitNetworkEdit(before, text);
+  std::sort(curves.begin(), curves.end());
+  curves.erase(std::unique(curves.begin(), curves.end()), curves.end());
+  if (!(modes_.active() && modes_.active()->relax(curves)) && activateMode(QStringLiteral("manual")))
+    modes_.active()->relax(curves);
+  return true;
 }
 
 bool MainWindow::activateMode(const QString& id) {
@@ -178,7 +203,12 @@ void MainWindow::buildDocks() {
   QDockWidget* props = makeDock(this, tr("Properties"), "propertiesDock", properties_, Qt::RightDockWidgetArea);
   auto* analysisPanel = new views::AnalysisPanel(this);
   analysisPanel->setObjectName("analysisPanel");
-  new AnalysisWiring(*document_, *analysisPanel, *view_, this);
+  auto* analysisWiring = new AnalysisWiring(*document_, *analysisPanel, *view_, this);
+  connect(analysisWiring, &AnalysisWiring::connectionsRequested, this,
+          [this](const std::vector<core::Connection>& connections, const QString& text) {
+            QString error;
+            if (!addConnections(connections, text, &error)) showError(text, error);
+          });
   QDockWidget* analysis = makeDock(this, tr("Analysis"), "analysisDock", analysisPanel, Qt::RightDockWidgetArea);
   QDockWidget* history = makeDock(this, tr("Undo History"), "undoHistoryDock", undoView_, Qt::LeftDockWidgetArea);
   energyPlot_ = new views::PlotWidget(this);

@@ -3,6 +3,7 @@
 
 #include <QMainWindow>
 #include <memory>
+#include <vector>
 
 class QAction;
 class QDockWidget;
@@ -12,6 +13,7 @@ class QMenu;
 class QUndoView;
 
 namespace cw::commands { class Autosave; class Document; class LiveSolver; }
+namespace cw::core { struct Connection; }
 namespace cw::views { class PlotWidget; class PropertiesPanel; class SurfaceView; }
 
 namespace cw::app {
@@ -36,6 +38,10 @@ public:
   bool activateMode(const QString& id);
   /** Lets the active mode finish background work before the document is undone or saved. */
   void settleMode();
+  /** Adds connections to the network as one undo step named `text`, then lets the solver join
+   *  them (switching to Manual when the active mode does not run it). False and `error` set
+   *  when they are not valid for the network (nothing changes). */
+  bool addConnections(const std::vector<core::Connection>& connections, const QString& text, QString* error);
 
   /** Opens a project (.cwk) or imports a mesh file. Returns false and sets `error` (the
    *  document unchanged) on failure; the interactive paths show the error in a dialog. */

@@ -220,6 +220,12 @@ void ManualMode::stopSolver(bool keepResult) {
 
 void ManualMode::settle() { stopSolver(true); }
 
+bool ManualMode::relax(const std::vector<int>& curves) {
+  if (!context_ || !context_->solver || before_) return false;  // not active, or inside an action
+  restartSolver(curves);
+  return context_->solver->isRunning();
+}
+
 void ManualMode::onSolverStepped() {
   if (!context_ || !solverOurs_ || !context_->solver->isRunning()) return;  // a stale notification
   const auto snap = context_->solver->latestSnapshot();

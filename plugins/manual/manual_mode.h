@@ -40,6 +40,7 @@ public:
   bool key(int qtKey, Qt::KeyboardModifiers modifiers) override;
   QWidget* panel() override;
   void settle() override;
+  bool relax(const std::vector<int>& curves) override;
 
   // The operations behind the panel (and the tests).
   Tool tool() const { return tool_; }

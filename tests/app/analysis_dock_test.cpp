@@ -9,6 +9,7 @@
 #include "core/solver/embedding_surface.h"
 #include "core/surface/geodesic_distance.h"
 #include "core/surface/limit_surface.h"
+#include "plugins/layout_mode.h"
 #include "views/analysis_comparison.h"
 #include "views/analysis_panel.h"
 #include "views/plot_widget.h"
@@ -24,6 +25,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QUndoStack>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -46,6 +48,7 @@ core::EmbeddedCurve circleOn(const core::LimitSurface& s, const Eigen::Vector3d&
     flat.emplace_back(r * std::cos(a), r * std::sin(a));
   }
   curve.rest = core::makeRestShape(flat, true);
+  curve.targetScale = 1.0;  // as placed in the GUI: without a target a curve may shrink freely
   return curve;
 }
 
@@ -239,30 +242,65 @@ private slots:
     QVERIFY(s.panel->compareButton()->isEnabled());
     const double peakA = s.wiring->snapshotA()->rows.peakScore;
 
-    // An edit: one more connection between the curves near the top weak spot.
-    const views::AnalysisWeakSpotRow spot = s.wiring->outcome()->rows.weakSpots.front();  // a copy: Run replaces it
+    // The edit the analysis suggests: select the best weak spot between two curves, Connect.
+    const auto& rows = s.wiring->outcome()->rows.weakSpots;
+    int pick = -1;
+    for (int i = 0; i < static_cast<int>(rows.size()) && pick < 0; ++i)
+      if (rows[i].curveA != rows[i].curveB) pick = i;
+    QVERIFY(pick >= 0);
+    const views::AnalysisWeakSpotRow spot = rows[pick];  // a copy: Run replaces it
+    const core::Connection suggested = s.wiring->outcome()->suggestedConnections[pick];
+    QVERIFY(!s.panel->connectSpotButton()->isEnabled());  // nothing selected yet
+    s.panel->weakSpotList()->setCurrentRow(pick);
+    QVERIFY(s.panel->connectSpotButton()->isEnabled());
+    const int undoBefore = w.document().undoStack()->count();
+    QTest::mouseClick(s.panel->connectSpotButton(), Qt::LeftButton);
+    QCOMPARE(w.document().network().connections().size(), std::size_t(2));
+    QCOMPARE(w.document().network().connections()[1], suggested);
+    QCOMPARE(w.document().undoStack()->count(), undoBefore + 1);
+    QCOMPARE(w.document().undoStack()->undoText(), QStringLiteral("Connect Weak Spot"));
+    QCOMPARE(w.modes().active()->id(), QStringLiteral("manual"));  // the solver joins it
+    // The two sites were a search radius apart; the solver pulls them together.
     const auto surface = w.document().surface();
-    core::Network net = w.document().network();
-    auto nearestTo = [&](int c) {
-      int best = 0;
-      const auto& pts = net.curve(c).points;
-      for (int i = 0; i < static_cast<int>(pts.size()); ++i)
-        if ((surface->position(pts[i]) - spot.location).norm() < (surface->position(pts[best]) - spot.location).norm())
-          best = i;
-      return net.curve(c).rest.arcLength[best];
+    auto gap = [&] {
+      const core::Network& n = w.document().network();
+      const core::Connection& c = n.connections()[1];
+      auto at = [&](int curve, double t) {
+        const core::RestShape& r = n.curve(curve).rest;
+        const core::CurveLocation l = core::locateOnCurve(r, t);
+        return ((1 - l.weight) * surface->position(n.curve(curve).points[r.edgeStart(l.edge)]) +
+                l.weight * surface->position(n.curve(curve).points[r.edgeEnd(l.edge)])).eval();
+      };
+      return (at(c.curveA, c.tA) - at(c.curveB, c.tB)).norm();
     };
-    net.addConnection({spot.curveA, nearestTo(spot.curveA), spot.curveB, nearestTo(spot.curveB)});
-    w.document().setNetworkLive(net);
+    // Closed as the solver tests require: within 1e-4 of the curve's length.
+    const double length = w.document().network().curve(suggested.curveA).rest.length;
+    QVERIFY(gap() > 1e-2 * length);
+    QTRY_VERIFY_WITH_TIMEOUT(gap() < 1e-4 * length, 60000);
+    w.settleMode();
+    QTest::qWait(50);
+    w.view().grabView().save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_weak_spot_connected.png"));
     QTest::mouseClick(s.panel->runButton(), Qt::LeftButton);
     QVERIFY(ended.wait(120000));
     QCOMPARE(ended.count(), 2);
     const double peakB = s.wiring->outcome()->rows.peakScore;
-    QVERIFY(peakB != peakA);  // the edit changed the structure (whether for the better is the core's business)
+    QVERIFY2(peakB < peakA, qPrintable(QStringLiteral("%1 -> %2").arg(peakA).arg(peakB)));  // what the edit bought
 
     QTest::mouseClick(s.panel->compareButton(), Qt::LeftButton);
     views::AnalysisComparison* cmp = s.wiring->comparison();
     QVERIFY(cmp && cmp->isVisible());
     QVERIFY(cmp->viewA()->virtualEdgesVisible() && cmp->viewB()->virtualEdgesVisible());
+    // Each side captioned with its own network, and drawing its tubes: a pick on a curve point
+    // finds a curve in both views.
+    QVERIFY(cmp->captionA()->text().contains("A (before)") && cmp->captionA()->text().contains("connections 1"));
+    QVERIFY(cmp->captionB()->text().contains("B (after)") && cmp->captionB()->text().contains("connections 2"));
+    QTest::qWait(50);
+    const std::pair<views::SurfaceView*, const core::Network*> shown[2] = {
+        {cmp->viewA(), s.wiring->snapshotA()->network.get()}, {cmp->viewB(), s.wiring->outcome()->network.get()}};
+    for (const auto& [v, n] : shown) {
+      const Eigen::Vector3d onCurve = surface->position(n->curve(0).points[12]);
+      QVERIFY(v->pickCurve(v->project(onCurve), nullptr) == 0);
+    }
     const QString summary = cmp->summaryLabel()->text();
     QVERIFY(summary.contains(QString::number(peakA, 'g', 4)) && summary.contains(QString::number(peakB, 'g', 4)));
     const auto& hist = cmp->histogramPlot()->series();
@@ -280,6 +318,49 @@ private slots:
     cmp->viewB()->focusOn(spot.location, spot.radius * 2);
     QVERIFY((cmp->viewA()->focalPoint() - spot.location).norm() < 1e-9);
     saveShot(*cmp, "analysis_before_after.png");
+
+    // One undo step takes the suggested connection (and the relaxation after it) back.
+    w.settleMode();
+    w.document().undoStack()->undo();
+    QCOMPARE(w.document().network().connections().size(), std::size_t(1));
+  }
+
+  void convertContactsToConnections() {
+    // Two circles that touch but are not connected: printed, they fuse there. The analysis
+    // finds the contact, and Convert turns it into a connection the designer can see and edit.
+    app::MainWindow w(recovery_.path());
+    const Setup s = open(w);
+    core::Network touching = w.document().network();
+    touching.removeConnection(0);
+    w.document().setNetworkLive(touching);
+    views::AnalysisSettings settings = s.panel->settings();
+    settings.modeCount = 6;
+    s.panel->setSettings(settings);
+    QSignalSpy ended(s.wiring, &app::AnalysisWiring::runEnded);
+    QVERIFY(!s.panel->convertContactsButton()->isEnabled());
+    QTest::mouseClick(s.panel->runButton(), Qt::LeftButton);
+    QVERIFY(ended.wait(120000));
+    QVERIFY2(s.wiring->outcome(), qPrintable(s.panel->statusLabel()->text()));
+    const auto contacts = s.wiring->outcome()->contactConnections;
+    QVERIFY(!contacts.empty());
+    QCOMPARE(s.wiring->outcome()->rows.contactCount, static_cast<int>(contacts.size()));
+    QVERIFY(s.panel->convertContactsButton()->isEnabled());
+    QVERIFY(s.panel->convertContactsButton()->text().contains(QString::number(contacts.size())));
+    const auto surface = w.document().surface();
+    for (const core::Connection& c : contacts) {
+      QVERIFY((c.curveA == 0 && c.curveB == 1) || (c.curveA == 1 && c.curveB == 0));
+      // Where the circles meet: the point between their centres.
+      const core::RestShape& r = touching.curve(c.curveA).rest;
+      const core::CurveLocation l = core::locateOnCurve(r, c.tA);
+      const Eigen::Vector3d p = surface->position(touching.curve(c.curveA).points[r.edgeStart(l.edge)]).normalized();
+      QVERIFY(p.dot(Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0)) > std::cos(0.1));
+    }
+    QTest::mouseClick(s.panel->convertContactsButton(), Qt::LeftButton);
+    w.settleMode();
+    QCOMPARE(w.document().network().connections().size(), contacts.size());
+    QCOMPARE(w.document().undoStack()->undoText(), QStringLiteral("Convert Contacts to Connections"));
+    w.document().undoStack()->undo();
+    QVERIFY(w.document().network().connections().empty());
   }
 
   void cancelStopsTheRun() {
