@@ -16,7 +16,36 @@ using Ldlt = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrderin
 
 struct StaticSolver::Factor {
   SparseMatrix select;  // reduced x full
-  Ldlt ldlt;
+  Ldlt ldlt;            // the supported rest stiffness
+  // Every Hessian has the sparsity of the rest stiffness (the elements' local blocks in full,
+  // structural zeros too): its compressed pattern, and the supported part of it with, per
+  // entry, where its value sits in the full matrix.
+  std::vector<int> fullOuter, fullInner;
+  SparseMatrix reduced;
+  std::vector<int> gather;
+};
+
+struct StaticSolver::Workspace::State {
+  Ldlt tangent;
+  std::vector<int> outer, inner;  // the pattern `tangent` was analysed for
+  bool analysed = false;
+
+  /** Factorises `m` into `tangent`, reusing the symbolic analysis while the pattern stays the
+   *  same (the numeric factorisation does not depend on what was factorised before). */
+  void factorize(const SparseMatrix& m);
+};
+
+StaticSolver::Workspace::Workspace() : state_(std::make_unique<State>()) {}
+StaticSolver::Workspace::~Workspace() = default;
+StaticSolver::Workspace::Workspace(Workspace&&) noexcept = default;
+StaticSolver::Workspace& StaticSolver::Workspace::operator=(Workspace&&) noexcept = default;
+
+/** Where a load step starts: the applied generalised forces' largest entry, and the potential
+ *  and gradient at the starting state when already known. */
+struct StaticSolver::Start {
+  double scale = 0.0;
+  const Eigen::VectorXd* gradient = nullptr;
+  double potential = 0.0;
 };
 
 namespace {
@@ -27,7 +56,24 @@ bool positiveDefinite(const Ldlt& f) {
   return d.size() == 0 || d.minCoeff() > 1e-13 * d.cwiseAbs().maxCoeff();
 }
 
+bool hasPattern(const SparseMatrix& m, const std::vector<int>& outer, const std::vector<int>& inner) {
+  return m.isCompressed() && static_cast<std::size_t>(m.outerSize()) + 1 == outer.size() &&
+         static_cast<std::size_t>(m.nonZeros()) == inner.size() &&
+         std::equal(outer.begin(), outer.end(), m.outerIndexPtr()) &&
+         std::equal(inner.begin(), inner.end(), m.innerIndexPtr());
+}
+
 }  // namespace
+
+void StaticSolver::Workspace::State::factorize(const SparseMatrix& m) {
+  if (!analysed || !hasPattern(m, outer, inner)) {
+    tangent.analyzePattern(m);
+    outer.assign(m.outerIndexPtr(), m.outerIndexPtr() + m.outerSize() + 1);
+    inner.assign(m.innerIndexPtr(), m.innerIndexPtr() + m.nonZeros());
+    analysed = m.isCompressed();
+  }
+  tangent.factorize(m);
+}
 
 std::vector<int> defaultSupports(const RodModel& model, const Eigen::Vector3d& up, double fraction) {
   if (!up.allFinite() || up.norm() == 0.0) throw InputError("the up direction must be a non-zero vector");
@@ -89,10 +135,36 @@ StaticSolver::StaticSolver(const RodModel& model, std::vector<int> supports)
 
   SparseMatrix k;
   rodEnergy(model, restState(model), {}, nullptr, &k);
-  const SparseMatrix kr = rest_->select * k * rest_->select.transpose();
+  k.makeCompressed();
+  rest_->fullOuter.assign(k.outerIndexPtr(), k.outerIndexPtr() + k.outerSize() + 1);
+  rest_->fullInner.assign(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
+  const int nr = static_cast<int>(freeDofs_.size());
+  SparseMatrix& kr = rest_->reduced;
+  kr.resize(nr, nr);
+  for (int c = 0; c < nr; ++c) {
+    kr.startVec(c);
+    const int j = freeDofs_[c];
+    for (int p = k.outerIndexPtr()[j]; p < k.outerIndexPtr()[j + 1]; ++p)
+      if (const int r = reducedIndex_[k.innerIndexPtr()[p]]; r >= 0) {  // rows ascend, and so do their indices
+        kr.insertBack(r, c) = k.valuePtr()[p];
+        rest_->gather.push_back(p);
+      }
+  }
+  kr.finalize();
   rest_->ldlt.compute(kr);
   if (!positiveDefinite(rest_->ldlt))
     throw InputError("the supported network is a mechanism: its stiffness is singular");
+}
+
+SparseMatrix StaticSolver::reducedHessian(const RodState& state, std::span<const NodalLoad> loads) const {
+  SparseMatrix h;
+  rodPotential(model_, state, {}, loads, nullptr, &h);
+  if (!hasPattern(h, rest_->fullOuter, rest_->fullInner)) return rest_->select * h * rest_->select.transpose();
+  SparseMatrix hr = rest_->reduced;
+  double* to = hr.valuePtr();
+  const double* from = h.valuePtr();
+  for (std::size_t p = 0; p < rest_->gather.size(); ++p) to[p] = from[rest_->gather[p]];
+  return hr;
 }
 
 StaticSolver::~StaticSolver() = default;
@@ -108,6 +180,12 @@ Eigen::VectorXd StaticSolver::linearResponse(std::span<const NodalLoad> loads) c
 
 std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loads, const StaticOptions& options,
                                                   const AnalysisProgress& progress) const {
+  Workspace workspace;
+  return solve(loads, options, progress, workspace);
+}
+
+std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loads, const StaticOptions& options,
+                                                  const AnalysisProgress& progress, Workspace& workspace) const {
   if (options.maxIterations < 1 || !(options.tolerance > 0) || options.maxLoadSteps < 1)
     throw InputError("invalid static solver options");
   for (const NodalLoad& l : loads) {
@@ -120,14 +198,21 @@ std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loa
     }
   }
   // Load steps: as many as keep the linear response of each below a quarter radian of edge
-  // turn, so that large deflections are followed rather than jumped at.
-  const std::vector<Eigen::Vector3d> u = nodeDisplacements(model_, linearResponse(loads));
+  // turn, so that large deflections are followed rather than jumped at. The gradient at rest is
+  // also the applied generalised forces (the elastic one vanishes there), and where a single
+  // step starts.
+  const RodState rest = restState(model_);
+  Eigen::VectorXd restGradient;
+  const double restPotential = rodPotential(model_, rest, {}, loads, &restGradient);
+  const Eigen::VectorXd restReduced = reduce(restGradient);
+  const double appliedScale = restReduced.lpNorm<Eigen::Infinity>();
+  const std::vector<Eigen::Vector3d> u = nodeDisplacements(model_, expand(rest_->ldlt.solve(-restReduced)));
   double turn = 0.0;
   for (const RodEdge& e : model_.edges()) turn = std::max(turn, (u[e.b] - u[e.a]).norm() / e.restLength);
   const int steps = std::clamp(static_cast<int>(std::ceil(turn / 0.25)), 1, options.maxLoadSteps);
 
   StaticSolution out;
-  out.state = restState(model_);
+  out.state = rest;
   double momentWork = 0.0;
   std::vector<NodalLoad> scaled(loads.begin(), loads.end());
   for (int k = 1; k <= steps; ++k) {
@@ -141,7 +226,14 @@ std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loa
     // Intermediate steps only need to be close; the last one is solved to the tolerance.
     const double tol = k == steps ? options.tolerance : std::max(options.tolerance, 1e-4);
     int iterations = 0;
-    if (!equilibrate(scaled, tol, options.maxIterations, inner, out, momentWork, iterations)) return std::nullopt;
+    Start start{.scale = f * appliedScale};
+    if (steps == 1) {  // scaled == loads, and the state is the rest state
+      start.gradient = &restGradient;
+      start.potential = restPotential;
+    }
+    if (!equilibrate(scaled, tol, options.maxIterations, inner, start, *workspace.state_, out, momentWork,
+                     iterations))
+      return std::nullopt;
     out.iterations += iterations;
     if (!out.converged && k < steps) break;
   }
@@ -153,14 +245,18 @@ std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loa
 }
 
 bool StaticSolver::equilibrate(std::span<const NodalLoad> loads, double tolerance, int maxIterations,
-                               const AnalysisProgress& progress, StaticSolution& out, double& momentWork,
-                               int& iterations) const {
+                               const AnalysisProgress& progress, const Start& start, Workspace::State& ws,
+                               StaticSolution& out, double& momentWork, int& iterations) const {
   Eigen::VectorXd g;
-  double pi = rodPotential(model_, out.state, {}, loads, &g);
+  double pi = 0.0;
+  if (start.gradient) {
+    g = *start.gradient;
+    pi = start.potential;
+  } else {
+    pi = rodPotential(model_, out.state, {}, loads, &g);
+  }
   Eigen::VectorXd gr = reduce(g);
-  Eigen::VectorXd applied;
-  rodPotential(model_, restState(model_), {}, loads, &applied);
-  const double scale = reduce(applied).lpNorm<Eigen::Infinity>();  // the applied generalised forces
+  const double scale = start.scale;
   out.converged = false;
   if (scale == 0.0) {
     out.converged = gr.lpNorm<Eigen::Infinity>() == 0.0;
@@ -169,8 +265,8 @@ bool StaticSolver::equilibrate(std::span<const NodalLoad> loads, double toleranc
   }
   const double forceScale = scale > 0 ? scale : 1.0;
 
-  Ldlt tangent;
-  bool patternReady = false, useRest = true, haveTangent = false;
+  Ldlt& tangent = ws.tangent;
+  bool useRest = true, haveTangent = false;
   int restSteps = 0;
   double twoBefore = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it) {
@@ -192,20 +288,14 @@ bool StaticSolver::equilibrate(std::span<const NodalLoad> loads, double toleranc
       // step of turning edges leaves behind, at the price of one back-substitution.
       step = tangent.solve(-gr);
     } else {
-      SparseMatrix h;
-      rodPotential(model_, out.state, {}, loads, nullptr, &h);
-      SparseMatrix hr = rest_->select * h * rest_->select.transpose();
-      if (!patternReady) {
-        tangent.analyzePattern(hr);
-        patternReady = true;
-      }
-      tangent.factorize(hr);
+      const SparseMatrix hr = reducedHessian(out.state, loads);
+      ws.factorize(hr);
       // Past a limit point the tangent is indefinite: shift it until it is a descent metric.
       double shift = 1e-8 * hr.diagonal().cwiseAbs().maxCoeff();
       for (int tries = 0; !positiveDefinite(tangent) && tries < 8; ++tries, shift *= 100.0) {
         SparseMatrix id(hr.rows(), hr.cols());
         id.setIdentity();
-        tangent.factorize(hr + shift * id);
+        ws.factorize(hr + shift * id);
       }
       haveTangent = positiveDefinite(tangent);
       step = haveTangent ? Eigen::VectorXd(tangent.solve(-gr)) : Eigen::VectorXd(rest_->ldlt.solve(-gr));

@@ -2,6 +2,7 @@
 #include "core/analysis/rod_energy.h"
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <memory>
 #include <optional>
 #include <span>
@@ -47,7 +48,7 @@ struct StaticSolution {
  *  potential. Large deflections of slender rods still take tens of iterations per load step.
  *
  *  Keeps a reference to `model`, which must outlive it. solve() is const and may run from several
- *  threads at once. */
+ *  threads at once, each with its own Workspace (or none). */
 class StaticSolver {
 public:
   /** Throws InputError for an unknown node, or supports that let the model move rigidly or leave
@@ -57,6 +58,23 @@ public:
   StaticSolver(const StaticSolver&) = delete;
   StaticSolver& operator=(const StaticSolver&) = delete;
 
+  /** Scratch state that solves reuse: the symbolic analysis (fill-reducing ordering and
+   *  elimination tree) of the tangent stiffness, whose sparsity is the same in every state.
+   *  Results do not depend on what a workspace was used for before. A workspace serves one
+   *  solve at a time: give each thread its own. */
+  class Workspace {
+  public:
+    Workspace();
+    ~Workspace();
+    Workspace(Workspace&&) noexcept;
+    Workspace& operator=(Workspace&&) noexcept;
+
+  private:
+    friend class StaticSolver;
+    struct State;
+    std::unique_ptr<State> state_;
+  };
+
   const std::vector<int>& supports() const { return supports_; }
   /** Whether DOF i is held by a support. */
   bool isFixed(int dof) const { return reducedIndex_[dof] < 0; }
@@ -65,6 +83,9 @@ public:
    *  an invalid load (see rodPotential) or a load on a supported node. */
   std::optional<StaticSolution> solve(std::span<const NodalLoad> loads, const StaticOptions& options = {},
                                       const AnalysisProgress& progress = {}) const;
+  /** The same, reusing `workspace` (many load cases in a row: probing). */
+  std::optional<StaticSolution> solve(std::span<const NodalLoad> loads, const StaticOptions& options,
+                                      const AnalysisProgress& progress, Workspace& workspace) const;
 
   /** Linear response at rest, K u = f, as a full DOF vector (zero at supports). */
   Eigen::VectorXd linearResponse(std::span<const NodalLoad> loads) const;
@@ -74,10 +95,14 @@ public:
 private:
   /** Newton iterations on `out.state` under `loads` until converged or maxIterations; false
    *  when cancelled. Moment work done is added to momentWork. */
+  struct Start;
   bool equilibrate(std::span<const NodalLoad> loads, double tolerance, int maxIterations,
-                   const AnalysisProgress& progress, StaticSolution& out, double& momentWork, int& iterations) const;
+                   const AnalysisProgress& progress, const Start& start, Workspace::State& ws, StaticSolution& out,
+                   double& momentWork, int& iterations) const;
   Eigen::VectorXd reduce(const Eigen::VectorXd& full) const;
   Eigen::VectorXd expand(const Eigen::VectorXd& reduced) const;
+  /** The supported (reduced) tangent stiffness of `state` under `loads`. */
+  Eigen::SparseMatrix<double> reducedHessian(const RodState& state, std::span<const NodalLoad> loads) const;
 
   const RodModel& model_;
   std::vector<int> supports_;
@@ -85,7 +110,7 @@ private:
   std::vector<int> freeDofs_;
   std::vector<bool> isAngle_;
   double precision_ = 0.0;  ///< position change below which a Newton step is rounding
-  std::unique_ptr<Factor> rest_;
+  std::unique_ptr<Factor> rest_;  ///< also the sparsity of the full and the reduced Hessian
 };
 
 }  // namespace cw::core
