@@ -8,6 +8,9 @@
 
 namespace cw::core {
 
+/** std::thread::hardware_concurrency(), or 1 when that is unknown. */
+int hardwareThreadCount();
+
 struct ProbeOptions {
   int loadCount = 1000;  ///< number of load cases (capped at the number of loadable nodes)
   double force = 0.1;    ///< N, pressing along the inward surface normal
@@ -17,6 +20,9 @@ struct ProbeOptions {
   double supportFraction = 0.05;
   /** Residual forces below 1e-6 of the load are far below anything that changes a peak strain. */
   StaticOptions statics{.tolerance = 1e-6};
+  /** Load cases solved at once, each on its own thread (the calling one among them; at most
+   *  one per load case). The result does not depend on it. */
+  int threads = hardwareThreadCount();
 };
 
 /** One load case: a concentrated force at a node and the peak relative displacement it caused. */
@@ -43,8 +49,19 @@ struct ProbeResult {
  *  model by farthest-point sampling) with a dead force of the given size along the inward
  *  normal (the input's surface normal, or else pointing at the model's centroid), solves each to
  *  its nonlinear static equilibrium on the supported network, and measures the relative
- *  displacement of eq. (13) on the virtual edges. std::nullopt when `progress` asks to stop.
- *  Throws InputError for bad options or supports that do not hold the network. */
+ *  displacement of eq. (13) on the virtual edges. Load cases are independent and run on
+ *  options.threads threads; the samples come in the order of probeLocations, and equal those of
+ *  a single-threaded run bit for bit.
+ *
+ *  `progress` is called on the calling thread only, with non-decreasing fractions of the load
+ *  cases done (in-flight ones counted by their Newton iterations), at least once per Newton
+ *  iteration of the calling thread's own load cases and every few milliseconds while it waits
+ *  for the other threads. When it returns false, every thread stops at its next Newton
+ *  iteration and probeNetwork returns std::nullopt once they all have.
+ *
+ *  Throws InputError for bad options (threads < 1 among them) or supports that do not hold the
+ *  network; an exception in any load case stops all threads and is rethrown (the first load
+ *  case's, in sample order). */
 std::optional<ProbeResult> probeNetwork(const RodModel& model, const std::vector<VirtualEdge>& edges,
                                         const ProbeOptions& options = {}, const AnalysisProgress& progress = {});
 

@@ -5,6 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <ctime>
+#include <stdexcept>
+#include <string>
+#include <thread>
 #include <unordered_set>
 
 using namespace cw::core;
@@ -98,6 +104,7 @@ TEST(Probe, CancellingStopsProbing) {
   ProbeOptions o;
   o.loadCount = 50;
   o.force = 0.002;
+  o.threads = 1;  // progress advances by the Newton iterations of one load case at a time
   int calls = 0;
   double last = 0.0;
   const auto r = probeNetwork(*p.model, p.edges, o, [&](double f) {
@@ -110,4 +117,132 @@ TEST(Probe, CancellingStopsProbing) {
   EXPECT_LT(calls, 40);
   EXPECT_THROW(probeNetwork(*p.model, p.edges, ProbeOptions{.loadCount = 0}), InputError);
   EXPECT_THROW(probeNetwork(*p.model, p.edges, ProbeOptions{.force = -1.0}), InputError);
+}
+
+TEST(Probe, ThreadsGiveTheSingleThreadedResult) {
+  const Hemispheres h = twoHemispheres();
+  const Probed p = prepare(h.input, h.radius);
+  ProbeOptions o;
+  o.loadCount = 4;
+  o.force = 0.002;  // the weak design bends visibly: exact tangents, chord steps, line searches
+  o.threads = 1;
+  const auto one = probeNetwork(*p.model, p.edges, o);
+  ASSERT_TRUE(one);
+  ASSERT_EQ(one->samples.size(), 4u);
+  int iterations = 0;
+  for (const ProbeSample& s : one->samples) iterations += s.iterations;
+  EXPECT_GT(iterations, 4 * 8);
+  for (int threads : {2, 64}) {  // 64: more threads than load cases
+    SCOPED_TRACE(threads);
+    o.threads = threads;
+    const auto many = probeNetwork(*p.model, p.edges, o);
+    ASSERT_TRUE(many);
+    ASSERT_EQ(many->samples.size(), one->samples.size());
+    for (std::size_t i = 0; i < one->samples.size(); ++i) {
+      const ProbeSample &a = one->samples[i], &b = many->samples[i];
+      EXPECT_EQ(a.node, b.node);
+      EXPECT_EQ(a.force, b.force);
+      EXPECT_EQ(a.peak, b.peak);  // bit for bit
+      EXPECT_EQ(a.peakEdge, b.peakEdge);
+      EXPECT_EQ(a.converged, b.converged);
+      EXPECT_EQ(a.iterations, b.iterations);
+    }
+    EXPECT_EQ(many->averagePeak, one->averagePeak);
+    EXPECT_EQ(many->peak, one->peak);
+    EXPECT_EQ(many->peakSample, one->peakSample);
+    EXPECT_EQ(many->unconverged, one->unconverged);
+    EXPECT_EQ(many->supports, one->supports);
+  }
+}
+
+TEST(Probe, ProgressRisesOnTheCallingThread) {
+  const Hemispheres h = twoHemispheres();
+  const Probed p = prepare(h.input, h.radius);
+  ProbeOptions o;
+  o.loadCount = 6;
+  o.force = 0.0005;
+  o.threads = 3;
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<double> seen;
+  bool elsewhere = false;
+  const auto r = probeNetwork(*p.model, p.edges, o, [&](double f) {
+    elsewhere |= std::this_thread::get_id() != caller;
+    seen.push_back(f);
+    return true;
+  });
+  ASSERT_TRUE(r);
+  EXPECT_FALSE(elsewhere);
+  ASSERT_GT(seen.size(), 6u);
+  EXPECT_EQ(seen.front(), 0.0);
+  EXPECT_EQ(seen.back(), 1.0);
+  for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_LE(seen[i - 1], seen[i]);
+}
+
+namespace {
+
+/** CPU time of the whole process (all threads), in seconds. */
+double processSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+}  // namespace
+
+TEST(Probe, CancellingStopsEveryThread) {
+  const Hemispheres h = twoHemispheres();
+  const Probed p = prepare(h.input, h.radius);
+  ProbeOptions o;
+  o.loadCount = 20;
+  o.force = 0.0005;
+  o.threads = 1;
+  double t0 = processSeconds();
+  ASSERT_TRUE(probeNetwork(*p.model, p.edges, o));
+  const double full = processSeconds() - t0;
+
+  // Cancelled by the progress callback, on the calling thread.
+  o.threads = 3;
+  t0 = processSeconds();
+  double last = 0.0;
+  const auto a = probeNetwork(*p.model, p.edges, o, [&](double f) {
+    last = f;
+    return f < 0.1;
+  });
+  EXPECT_FALSE(a.has_value());
+  EXPECT_GE(last, 0.1);
+  EXPECT_LT(last, 0.5);
+  // Every thread stops at its next Newton iteration: far less work than the whole run.
+  EXPECT_LT(processSeconds() - t0, 0.6 * full);
+
+  // Cancelled from another thread, as a GUI's cancel button does: the callback only reads a flag.
+  std::atomic<bool> cancel{false}, started{false};
+  std::thread canceller([&] {
+    while (!started) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    cancel = true;
+  });
+  t0 = processSeconds();
+  const auto b = probeNetwork(*p.model, p.edges, o, [&](double f) {
+    if (f >= 0.1) started = true;
+    return !cancel;
+  });
+  canceller.join();
+  EXPECT_FALSE(b.has_value());
+  EXPECT_LT(processSeconds() - t0, 0.6 * full);
+
+  // An exception from the callback stops the other threads too, and reaches the caller.
+  EXPECT_THROW(probeNetwork(*p.model, p.edges, o, [](double f) -> bool {
+    if (f >= 0.1) throw std::runtime_error("stop");
+    return true;
+  }), std::runtime_error);
+}
+
+TEST(Probe, ThreadCountMustBePositive) {
+  const Hemispheres h = twoHemispheres();
+  const Probed p = prepare(h.input, h.radius);
+  EXPECT_GE(ProbeOptions{}.threads, 1);
+  EXPECT_EQ(ProbeOptions{}.threads, hardwareThreadCount());
+  for (int threads : {0, -2}) {
+    try {
+      probeNetwork(*p.model, p.edges, ProbeOptions{.loadCount = 2, .threads = threads});
+      ADD_FAILURE() << "no InputError for " << threads << " threads";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("thread"), std::string::npos) << e.what();
+    }
+  }
 }
