@@ -213,14 +213,25 @@ int runProbe(const QStringList& args) {
   const QCommandLineOption loads("loads", "Number of load cases (default 1000).", "N", "1000");
   const QCommandLineOption force("force", "Force per load in N (default 0.1).", "N", "0.1");
   const QCommandLineOption up("up", "Up axis for the supports: x, y or z (default z).", "AXIS", "z");
-  parser.addOptions({loads, force, up});
+  const QCommandLineOption threads(
+      "threads",
+      QString("Load cases solved at once, one per thread (default: the hardware threads, here %1). The "
+              "report does not depend on it.")
+          .arg(core::hardwareThreadCount()),
+      "N");
+  parser.addOptions({loads, force, up, threads});
   if (int rc = parseOrExit(parser, "probe", args, 1, 1); rc >= 0) return rc;
   try {
     Prepared prep;
     core::ProbeOptions o;
     std::string error;
-    if (!integer(parser, loads, o.loadCount, error) || !number(parser, force, o.force, error)) {
+    if (!integer(parser, loads, o.loadCount, error) || !number(parser, force, o.force, error) ||
+        !integer(parser, threads, o.threads, error)) {
       std::fprintf(stderr, "curvework-cli probe: %s\n", error.c_str());
+      return 2;
+    }
+    if (o.threads < 1) {  // before the model is built: a typo should not cost the set-up
+      std::fprintf(stderr, "curvework-cli probe: --threads must be at least 1, not %d\n", o.threads);
       return 2;
     }
     const QString axis = parser.value(up);

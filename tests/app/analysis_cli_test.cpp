@@ -91,6 +91,38 @@ private slots:
     QVERIFY(j["supports"].toInt() > 0);
   }
 
+  void probeThreadsDoNotChangeTheReport() {
+    const QStringList args{"probe", project_, "--loads", "4", "--force", "0.01", "--geodesics", "euclidean"};
+    const Run one = cli(args + QStringList{"--threads", "1"});
+    const Run three = cli(args + QStringList{"--threads", "3"});
+    QCOMPARE(one.exitCode, 0);
+    QCOMPARE(three.exitCode, 0);
+    QCOMPARE(QJsonDocument::fromJson(one.out).object()["loads"].toInt(), 4);
+    QCOMPARE(three.out, one.out);  // byte for byte
+  }
+
+  void probeRejectsBadThreadCounts_data() {
+    QTest::addColumn<QString>("value");
+    QTest::addColumn<QString>("message");
+    QTest::newRow("zero") << "0" << "curvework-cli probe: --threads must be at least 1, not 0\n";
+    QTest::newRow("negative") << "-2" << "curvework-cli probe: --threads must be at least 1, not -2\n";
+    QTest::newRow("not a number") << "many" << "curvework-cli probe: --threads must be an integer\n";
+  }
+  void probeRejectsBadThreadCounts() {
+    QFETCH(QString, value);
+    QFETCH(QString, message);
+    const Run r = cli({"probe", project_, "--threads", value});
+    QCOMPARE(r.exitCode, 2);
+    QCOMPARE(QString::fromUtf8(r.err), message);
+    QVERIFY(r.out.isEmpty());
+  }
+
+  void probeHelpNamesThreads() {
+    const Run r = cli({"probe", "--help"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.out.contains("--threads <N>"));
+  }
+
   void badInputExitsWithOneLine_data() {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<int>("code");
