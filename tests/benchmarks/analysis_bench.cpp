@@ -92,14 +92,22 @@ void BM_StabilityAnalysis(benchmark::State& state) {
 }
 BENCHMARK(BM_StabilityAnalysis)->Unit(benchmark::kMillisecond);
 
-/** Probing at 0.1 N, per load case (the CLI default runs 1000 of them). */
+const std::vector<VirtualEdge>& probeEdges() {
+  static const std::vector<VirtualEdge> edges = [] {
+    VirtualEdgeOptions vo;
+    vo.radius = 8.0;
+    return *findVirtualEdges(model(), vo, sphereDistances(Eigen::Vector3d::Zero(), kSphere));
+  }();
+  return edges;
+}
+
+/** Probing at 0.1 N on one thread, per load case (the CLI default runs 1000 of them). */
 void BM_ProbeLoads(benchmark::State& state) {
   const RodModel& m = model();
-  VirtualEdgeOptions vo;
-  vo.radius = 8.0;
-  const std::vector<VirtualEdge> edges = *findVirtualEdges(m, vo, sphereDistances(Eigen::Vector3d::Zero(), kSphere));
+  const std::vector<VirtualEdge>& edges = probeEdges();
   ProbeOptions o;
   o.loadCount = static_cast<int>(state.range(0));
+  o.threads = 1;
   std::optional<ProbeResult> r;
   for (auto _ : state) r = probeNetwork(m, edges, o);
   int iterations = 0;
@@ -110,6 +118,27 @@ void BM_ProbeLoads(benchmark::State& state) {
   state.counters["average_peak"] = r->averagePeak;
 }
 BENCHMARK(BM_ProbeLoads)->Arg(10)->Unit(benchmark::kMillisecond);
+
+/** Probing at 0.1 N: 50 load cases on 1 and on 2 threads (wall time; CPU time of all threads). */
+void BM_ProbeLoadsThreads(benchmark::State& state) {
+  const RodModel& m = model();
+  const std::vector<VirtualEdge>& edges = probeEdges();
+  ProbeOptions o;
+  o.loadCount = static_cast<int>(state.range(0));
+  o.threads = static_cast<int>(state.range(1));
+  std::optional<ProbeResult> r;
+  for (auto _ : state) r = probeNetwork(m, edges, o);
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["unconverged"] = r->unconverged;
+  state.counters["average_peak"] = r->averagePeak;
+}
+BENCHMARK(BM_ProbeLoadsThreads)
+    ->ArgNames({"loads", "threads"})
+    ->Args({50, 1})
+    ->Args({50, 2})
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 /** The 83-circle packing of Table 1 after 500 solver steps, scaled to a sphere of about 50 mm
  *  radius (the Loop limit of the unit icosphere has radius ~0.7), its contacts fused. */
