@@ -2,6 +2,7 @@
 
 #include "core/solver/energies/segment_distance.h"
 #include "core/solver/supernodal_cholesky.h"
+#include "core/solver/work_pool.h"
 #include "core/util/input_error.h"
 
 #include <Eigen/SparseCholesky>
@@ -33,8 +34,11 @@ struct NetworkSolver::Internals {
   int holdRegularization = 0;   // steps to wait before trying a weaker regulariser again
   int holdLength = 2;           // doubles with each failed try, back to 2 after a success
   std::vector<EdgePair> pairs;  // candidate barrier pairs: all pairs closer than d_max are among them
+  WorkPool pool;
 
-  Internals(const Network& n, const std::vector<int>& active) : energy(n, active), state(energy.stateOf(n)) {}
+  Internals(const Network& n, const std::vector<int>& active, const SolverSettings& settings)
+      : energy(n, active), state(energy.stateOf(n)),
+        pool(settings.threads != 1 && std::thread::hardware_concurrency() > 1) {}
 
   // Frames and positions of every vertex of `s` (false if the surface gave non-finite values).
   bool computeFrames(const EmbeddingSurface& surface, const NetworkState& s, std::vector<VertexFrame>& f,
@@ -58,7 +62,7 @@ NetworkSolver::NetworkSolver(const EmbeddingSurface& surface, const Network& net
   if (surface.faceCount() != network.faceCount())
     throw InputError("the network belongs to a surface with " + std::to_string(network.faceCount()) +
                      " faces, not " + std::to_string(surface.faceCount()));
-  in_ = std::make_unique<Internals>(network_, activeCurves);
+  in_ = std::make_unique<Internals>(network_, activeCurves, settings_);
   if (!in_->computeFrames(surface_, in_->state, in_->frames, in_->positions))
     throw InputError("the surface is degenerate at a curve vertex");
   const double dMax = network_.parameters().dMax;
@@ -207,7 +211,7 @@ StepReport NetworkSolver::step() {
       const double w = std::pow(settings_.regularizationBase, *n);
       for (std::size_t i = 0; i < reg.size(); ++i) I.regularized[regIndex[i]] += w * reg[i].value;
     }
-    bool ok = I.ldlt.factorize(I.regularized.data());
+    bool ok = I.ldlt.factorize(I.regularized.data(), &I.pool);
     ++r.factorizations;
     if (ok) {
       dir = I.ldlt.solve(-g);

@@ -29,6 +29,10 @@ struct SolverSettings {
   /** SpringsGaussNewton by default: see HessianModel for why the exact spring Hessian fails
    *  when a connection joins far-apart points. */
   HessianModel hessianModel = HessianModel::SpringsGaussNewton;
+  /** 1: everything on the calling thread. Otherwise, where the machine has a second core, a
+   *  helper thread shares the work that splits (see WorkPool). The results do not depend on
+   *  it. */
+  int threads = 0;
 };
 
 /** What one Newton step did. */

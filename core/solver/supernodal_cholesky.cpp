@@ -1,10 +1,14 @@
 #include "core/solver/supernodal_cholesky.h"
 
+#include "core/solver/work_pool.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/OrderingMethods>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
+#include <queue>
 
 namespace cw::core {
 namespace {
@@ -12,63 +16,147 @@ namespace {
 using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using ConstBlock = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
+// Parts the parallel subtrees are dealt into: more than the two threads, so that a thread
+// delayed by the machine leaves less of the work to wait for.
+constexpr int kParts = 4;
+
+// Counting sort of (key, value) pairs into CSR-like arrays: start has keys + 1 entries.
+template <class KeyOf, class ValueOf>
+void bucket(int keys, int count, KeyOf key, ValueOf value, std::vector<int>& start, std::vector<int>& out) {
+  start.assign(keys + 1, 0);
+  for (int k = 0; k < count; ++k) ++start[key(k) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  out.resize(count);
+  std::vector<int> next(start.begin(), start.end() - 1);
+  for (int k = 0; k < count; ++k) out[next[key(k)]++] = value(k);
+}
+
 }  // namespace
 
-void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& lower) {
-  n_ = static_cast<int>(lower.rows());
+void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
+  Eigen::SparseMatrix<double> copy;
+  const Eigen::SparseMatrix<double>* in = &input;
+  if (!input.isCompressed()) {
+    copy = input;
+    copy.makeCompressed();
+    in = &copy;
+  }
+  const int* cp = in->outerIndexPtr();
+  const int* ri = in->innerIndexPtr();
+  n_ = static_cast<int>(in->rows());
   const int n = n_;
-  // 1. Fill-reducing ordering: AMD on the full symmetric pattern (Eigen gives the inverse).
-  std::vector<int> p0(n);
-  {
-    // Eigen's AMD orders the pattern of A + A^T, which the lower triangle alone gives.
-    Eigen::AMDOrdering<int> amd;
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
-    amd(lower, inverse);
-    const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p = inverse.inverse();
-    for (int i = 0; i < n; ++i) p0[i] = p.indices()[i];
-  }
-  // Entries (row > col after permuting), by row: what the elimination tree needs.
-  struct Entry {
-    int row, col, source;
-  };
-  std::vector<Entry> entries;
-  entries.reserve(lower.nonZeros());
+  // Every stored entry as (row >= col, source): an entry above the diagonal stands for its mirror.
+  std::vector<int> entryCol(cp[n]), entryRow(cp[n]);
   for (int c = 0; c < n; ++c)
-    for (int k = lower.outerIndexPtr()[c]; k < lower.outerIndexPtr()[c + 1]; ++k) {
-      const int a = p0[lower.innerIndexPtr()[k]], b = p0[c];
-      entries.push_back({std::max(a, b), std::min(a, b), k});
+    for (int k = cp[c]; k < cp[c + 1]; ++k) {
+      entryCol[k] = std::min(ri[k], c);
+      entryRow[k] = std::max(ri[k], c);
     }
-  std::vector<int> rowStartA(n + 1, 0);
-  for (const Entry& e : entries) ++rowStartA[e.row + 1];
-  std::partial_sum(rowStartA.begin(), rowStartA.end(), rowStartA.begin());
-  std::vector<int> rowCols(entries.size());
+  const int nnz = cp[n];
+
+  // 1. The structure by column (lower triangle), without duplicates.
+  std::vector<int> cs, cr, mark(n, -1);
+  bucket(n, nnz, [&](int k) { return entryCol[k]; }, [&](int k) { return entryRow[k]; }, cs, cr);
   {
-    std::vector<int> next(rowStartA.begin(), rowStartA.end() - 1);
-    for (const Entry& e : entries) rowCols[next[e.row]++] = e.col;
+    int out = 0;
+    for (int c = 0; c < n; ++c) {
+      const int b = cs[c], e = cs[c + 1];
+      cs[c] = out;
+      for (int k = b; k < e; ++k)
+        if (mark[cr[k]] != c) mark[cr[k]] = c, cr[out++] = cr[k];
+    }
+    cs[n] = out;
   }
-  // 2. Elimination tree (Liu's algorithm with path compression).
-  std::vector<int> parent(n, -1), ancestor(n, -1);
-  for (int i = 0; i < n; ++i)
-    for (int k = rowStartA[i]; k < rowStartA[i + 1]; ++k) {
+  // 2. Supervariables: same[j] when columns j and j + 1 of the symmetric matrix have the same
+  // structure (each in the other's): in every earlier column both rows or neither, column j
+  // holding j + 1 and otherwise the rows of column j + 1.
+  std::vector<char> same(n, 1);
+  if (n > 0) same[n - 1] = 0;
+  std::fill(mark.begin(), mark.end(), -1);
+  for (int k = 0; k < n; ++k) {
+    mark[k] = k;
+    for (int t = cs[k]; t < cs[k + 1]; ++t) mark[cr[t]] = k;
+    for (int t = cs[k]; t < cs[k + 1]; ++t) {
+      const int r = cr[t];
+      if (r <= k) continue;
+      if (r + 1 < n && mark[r + 1] != k) same[r] = 0;
+      if (r - 1 > k && mark[r - 1] != k) same[r - 1] = 0;
+    }
+    if (k + 1 < n && same[k]) {
+      int below = 0, belowNext = 0;
+      bool ok = mark[k + 1] == k;
+      for (int t = cs[k]; t < cs[k + 1]; ++t) below += cr[t] > k + 1;
+      for (int t = cs[k + 1]; t < cs[k + 2]; ++t)
+        if (cr[t] > k + 1) ++belowNext, ok = ok && mark[cr[t]] == k;
+      if (!ok || below != belowNext) same[k] = 0;
+    }
+  }
+  std::vector<int> nodeOf(n), nodeFirst;
+  for (int j = 0; j < n; ++j) {
+    if (j == 0 || !same[j - 1]) nodeFirst.push_back(j);
+    nodeOf[j] = static_cast<int>(nodeFirst.size()) - 1;
+  }
+  const int M = static_cast<int>(nodeFirst.size());
+  nodeFirst.push_back(n);
+  // The node graph, lower triangle without the diagonal, from each node's first column.
+  std::vector<int> edgeA, edgeB;  // edge k joins edgeA[k] < edgeB[k]
+  std::fill(mark.begin(), mark.end(), -1);
+  for (int a = 0; a < M; ++a) {
+    const int f = nodeFirst[a];
+    mark[a] = a;
+    for (int t = cs[f]; t < cs[f + 1]; ++t) {
+      const int b = nodeOf[cr[t]];
+      if (mark[b] != a) mark[b] = a, edgeA.push_back(a), edgeB.push_back(b);
+    }
+  }
+  const int E = static_cast<int>(edgeA.size());
+
+  // 3. Fill-reducing ordering: Eigen's AMD (internal::minimum_degree_ordering, what
+  // AMDOrdering runs) on the node graph's symmetric pattern, built here directly: AMDOrdering
+  // would form A^T + A through two sparse copies, which cost about as much as the ordering.
+  // Eigen's port of it expects the diagonal in the pattern (without, the fill grew sixfold).
+  std::vector<int> p0(M);  // node -> position
+  std::iota(p0.begin(), p0.end(), 0);
+  if (M >= 3 && E > 0) {
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> G(M, M);
+    G.resizeNonZeros(2 * E + M);
+    int* gp = G.outerIndexPtr();
+    int* gi = G.innerIndexPtr();
+    std::fill(gp, gp + M + 1, 0);
+    for (int a = 0; a < M; ++a) ++gp[a + 1];
+    for (int k = 0; k < E; ++k) ++gp[edgeA[k] + 1], ++gp[edgeB[k] + 1];
+    std::partial_sum(gp, gp + M + 1, gp);
+    std::vector<int> next(gp, gp + M);
+    for (int a = 0; a < M; ++a) gi[next[a]++] = a;
+    for (int k = 0; k < E; ++k) gi[next[edgeA[k]]++] = edgeB[k], gi[next[edgeB[k]]++] = edgeA[k];
+    std::fill(G.valuePtr(), G.valuePtr() + 2 * E + M, 0.0);
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
+    Eigen::internal::minimum_degree_ordering(G, order);
+    for (int k = 0; k < M; ++k) p0[order.indices()[k]] = k;
+  }
+  // Node graph entries by row in the AMD order: what the elimination tree needs.
+  std::vector<int> rowStart, rowCols;
+  bucket(M, E, [&](int k) { return std::max(p0[edgeA[k]], p0[edgeB[k]]); },
+         [&](int k) { return std::min(p0[edgeA[k]], p0[edgeB[k]]); }, rowStart, rowCols);
+  // 4. Elimination tree of the nodes (Liu's algorithm with path compression).
+  std::vector<int> parent(M, -1), ancestor(M, -1);
+  for (int i = 0; i < M; ++i)
+    for (int k = rowStart[i]; k < rowStart[i + 1]; ++k) {
       int j = rowCols[k];
-      if (j == i) continue;
       while (ancestor[j] != -1 && ancestor[j] != i) {
         const int next = ancestor[j];
         ancestor[j] = i;
         j = next;
       }
-      if (ancestor[j] == -1) {
-        ancestor[j] = i;
-        parent[j] = i;
-      }
+      if (ancestor[j] == -1) ancestor[j] = i, parent[j] = i;
     }
-  // 3. Postorder, so that every supernode is a run of consecutive columns.
-  std::vector<int> childHead(n, -1), sibling(n, -1), post;
-  post.reserve(n);
-  for (int j = n - 1; j >= 0; --j)
+  // 5. Postorder, so that every supernode is a run of consecutive nodes.
+  std::vector<int> childHead(M, -1), sibling(M, -1), post;
+  post.reserve(M);
+  for (int j = M - 1; j >= 0; --j)
     if (parent[j] >= 0) sibling[j] = childHead[parent[j]], childHead[parent[j]] = j;
   std::vector<int> stack;
-  for (int root = 0; root < n; ++root) {
+  for (int root = 0; root < M; ++root) {
     if (parent[root] != -1) continue;
     stack.push_back(root);
     while (!stack.empty()) {
@@ -83,93 +171,153 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& lower) {
       }
     }
   }
-  std::vector<int> q(n);
-  for (int i = 0; i < n; ++i) q[post[i]] = i;
-  perm_.resize(n);
-  for (int i = 0; i < n; ++i) perm_[i] = q[p0[i]];
-  std::vector<int> par(n, -1);
-  for (int j = 0; j < n; ++j)
+  std::vector<int> q(M), fin(M), par(M, -1), size(M), colFirst(M + 1, 0);
+  for (int i = 0; i < M; ++i) q[post[i]] = i;
+  for (int a = 0; a < M; ++a) fin[a] = q[p0[a]], size[fin[a]] = nodeFirst[a + 1] - nodeFirst[a];
+  for (int j = 0; j < M; ++j)
     if (parent[j] >= 0) par[q[j]] = q[parent[j]];
-  // 4. A in the final order, by column with sorted rows (two counting sorts: by row, then
-  // stably by column), and by row for step 5.
-  const int nnz = static_cast<int>(entries.size());
-  for (Entry& e : entries) {
-    const int r = q[e.row], c = q[e.col];
-    e.row = std::max(r, c);
-    e.col = std::min(r, c);
-  }
-  std::vector<int> byRow(nnz), rowStart(n + 1, 0);
-  for (const Entry& e : entries) ++rowStart[e.row + 1];
-  std::partial_sum(rowStart.begin(), rowStart.end(), rowStart.begin());
-  {
-    std::vector<int> next(rowStart.begin(), rowStart.end() - 1);
-    for (int k = 0; k < nnz; ++k) byRow[next[entries[k].row]++] = k;
-  }
-  aStart_.assign(n + 1, 0);
-  for (const Entry& e : entries) ++aStart_[e.col + 1];
-  std::partial_sum(aStart_.begin(), aStart_.end(), aStart_.begin());
+  for (int i = 0; i < M; ++i) colFirst[i + 1] = colFirst[i] + size[i];
+  perm_.resize(n);
+  for (int c = 0; c < n; ++c) perm_[c] = colFirst[fin[nodeOf[c]]] + (c - nodeFirst[nodeOf[c]]);
+  // 6. A in the final order, by column, and where each value comes from.
+  bucket(n, nnz, [&](int k) { return std::min(perm_[entryRow[k]], perm_[entryCol[k]]); }, [](int k) { return k; },
+         aStart_, aSource_);
   aRow_.resize(nnz);
-  aSource_.resize(nnz);
-  {
-    std::vector<int> next(aStart_.begin(), aStart_.end() - 1);
-    for (int k : byRow) {
-      const int slot = next[entries[k].col]++;
-      aRow_[slot] = entries[k].row;
-      aSource_[slot] = entries[k].source;
-    }
+  for (int t = 0; t < nnz; ++t) {
+    const int k = aSource_[t];
+    aRow_[t] = std::max(perm_[entryRow[k]], perm_[entryCol[k]]);
   }
-  // 5. Row i of L is the set of columns reached from A's row i up the elimination tree. First
-  // pass: column counts; then supernodes; second pass: each supernode's rows, which come out
-  // sorted because rows are visited in order.
-  std::vector<int> mark(n, -1), colCount(n, 0), childCount(n, 0);
-  for (int j = 0; j < n; ++j)
+  // 7. Row i of L (in nodes) is the set of nodes reached from the graph's row i up the
+  // elimination tree. First pass: column counts in rows; then supernodes; second pass: each
+  // supernode's rows, which come out sorted because rows are visited in order.
+  bucket(M, E, [&](int k) { return std::max(fin[edgeA[k]], fin[edgeB[k]]); },
+         [&](int k) { return std::min(fin[edgeA[k]], fin[edgeB[k]]); }, rowStart, rowCols);
+  std::vector<int> nodeMark(M, -1), below(M, 0), childCount(M, 0);
+  for (int j = 0; j < M; ++j)
     if (par[j] >= 0) ++childCount[par[j]];
   auto reach = [&](int i, auto&& visit) {
-    mark[i] = i;
+    nodeMark[i] = i;
     for (int k = rowStart[i]; k < rowStart[i + 1]; ++k)
-      for (int j = entries[byRow[k]].col; mark[j] != i; j = par[j]) {
-        mark[j] = i;
+      for (int j = rowCols[k]; nodeMark[j] != i; j = par[j]) {
+        nodeMark[j] = i;
         visit(j);
       }
   };
-  for (int i = 0; i < n; ++i) reach(i, [&](int j) { ++colCount[j]; });
-  // Fundamental supernodes: j joins j - 1's when it is j - 1's only parent-child link and has
-  // j - 1's structure minus itself.
-  first_.clear();
-  superOf_.assign(n, 0);
-  for (int j = 0; j < n; ++j) {
-    const bool joins = j > 0 && par[j - 1] == j && colCount[j - 1] == colCount[j] + 1 && childCount[j] == 1;
-    if (!joins) first_.push_back(j);
-    superOf_[j] = static_cast<int>(first_.size()) - 1;
+  for (int i = 0; i < M; ++i) reach(i, [&](int j) { below[j] += size[i]; });
+  // Fundamental supernodes: node j joins j - 1's when it is j - 1's only parent-child link and
+  // has j - 1's structure minus itself.
+  std::vector<int> superFirst, superOfNode(M);
+  for (int j = 0; j < M; ++j) {
+    const bool joins = j > 0 && par[j - 1] == j && below[j - 1] == below[j] + size[j] && childCount[j] == 1;
+    if (!joins) superFirst.push_back(j);
+    superOfNode[j] = static_cast<int>(superFirst.size()) - 1;
   }
-  const int S = static_cast<int>(first_.size());
-  first_.push_back(n);
-  // Rows of supernode s below its own columns: colCount of its last column.
+  const int S = static_cast<int>(superFirst.size());
+  superFirst.push_back(M);
+  first_.resize(S + 1);
+  for (int s = 0; s <= S; ++s) first_[s] = colFirst[superFirst[s]];
+  superOf_.resize(n);
+  for (int s = 0; s < S; ++s) std::fill(superOf_.begin() + first_[s], superOf_.begin() + first_[s + 1], s);
+  // Rows of supernode s below its own columns: those below its last node.
   rowStart_.assign(S + 1, 0);
   valStart_.assign(S + 1, 0);
   for (int s = 0; s < S; ++s) {
-    const int f = first_[s], l = first_[s + 1];
-    const long m = (l - f) + colCount[l - 1];
+    const long w = first_[s + 1] - first_[s];
+    const long m = w + below[superFirst[s + 1] - 1];
     rowStart_[s + 1] = rowStart_[s] + static_cast<int>(m);
-    valStart_[s + 1] = valStart_[s] + m * (l - f);
+    valStart_[s + 1] = valStart_[s] + m * w;
   }
   rows_.resize(rowStart_[S]);
   std::vector<int> fillAt(S), lastRow(S, -1);
   for (int s = 0; s < S; ++s) {
-    const int f = first_[s], l = first_[s + 1];
-    for (int j = f; j < l; ++j) rows_[rowStart_[s] + (j - f)] = j;
-    fillAt[s] = rowStart_[s] + (l - f);
+    for (int j = first_[s]; j < first_[s + 1]; ++j) rows_[rowStart_[s] + (j - first_[s])] = j;
+    fillAt[s] = rowStart_[s] + (first_[s + 1] - first_[s]);
   }
-  std::fill(mark.begin(), mark.end(), -1);
-  for (int i = 0; i < n; ++i)
+  std::fill(nodeMark.begin(), nodeMark.end(), -1);
+  for (int i = 0; i < M; ++i)
     reach(i, [&](int j) {
-      const int t = superOf_[j];
-      if (i >= first_[t + 1] && lastRow[t] != i) {
+      const int t = superOfNode[j];
+      if (i >= superFirst[t + 1] && lastRow[t] != i) {
         lastRow[t] = i;
-        rows_[fillAt[t]++] = i;
+        for (int c = colFirst[i]; c < colFirst[i + 1]; ++c) rows_[fillAt[t]++] = c;
       }
     });
-  L_.assign(valStart_[S], 0.0);
+  L_.resize(valStart_[S]);
+
+  // 8. The parallel split. Supernodes are in postorder: the subtree of s is the run of
+  // supernodes ending at s. Greedily move the heaviest subtree's root to the serial rest (its
+  // children become candidates) while that lowers the estimated time, rest + max(heaviest
+  // candidate, half of all candidates); then deal the candidates into parts, heaviest first.
+  std::vector<int> sparent(S, -1), count(S, 1);
+  std::vector<double> cost(S), sub(S);
+  for (int s = 0; s < S; ++s) {
+    const double w = first_[s + 1] - first_[s], m = rowStart_[s + 1] - rowStart_[s];
+    cost[s] = w * m * m + 20.0 * m;
+    if (m > w) sparent[s] = superOf_[rows_[rowStart_[s] + static_cast<int>(w)]];
+  }
+  std::vector<std::vector<int>> children(S);
+  double total = 0;
+  for (int s = 0; s < S; ++s) {
+    sub[s] += cost[s];
+    total += cost[s];
+    if (sparent[s] >= 0) sub[sparent[s]] += sub[s], count[sparent[s]] += count[s], children[sparent[s]].push_back(s);
+  }
+  auto lighter = [&](int a, int b) { return sub[a] < sub[b] || (sub[a] == sub[b] && a > b); };
+  std::vector<int> roots;
+  for (int s = 0; s < S; ++s)
+    if (sparent[s] < 0) roots.push_back(s);
+  auto greedy = [&](int steps, std::vector<int>* rest) {
+    std::priority_queue<int, std::vector<int>, decltype(lighter)> heap(lighter, roots);
+    double restCost = 0, candidates = total, best = total;
+    int bestSteps = 0;
+    for (int k = 0; k < steps && !heap.empty(); ++k) {
+      const int h = heap.top();
+      heap.pop();
+      if (rest) rest->push_back(h);
+      restCost += cost[h];
+      candidates -= cost[h];
+      for (int c : children[h]) heap.push(c);
+      const double estimate = restCost + std::max(heap.empty() ? 0.0 : sub[heap.top()], 0.5 * candidates);
+      if (estimate < best) best = estimate, bestSteps = k + 1;
+      if (restCost >= best) break;
+    }
+    std::vector<int> left;
+    while (!heap.empty()) left.push_back(heap.top()), heap.pop();
+    return std::pair(bestSteps, left);
+  };
+  order_.clear();
+  partStart_.assign(1, 0);
+  partOf_.assign(S, -1);
+  serialShare_ = 1.0;
+  std::vector<int> rest;
+  const std::vector<int> candidates = greedy(greedy(S, nullptr).first, &rest).second;
+  if (candidates.size() >= 2 && total > 0) {
+    // candidates come heaviest first: deal each to the lightest part.
+    const int parts = std::min<int>(kParts, static_cast<int>(candidates.size()));
+    std::vector<double> load(parts, 0.0);
+    std::vector<std::vector<int>> members(parts);
+    for (int c : candidates) {
+      const int p = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
+      load[p] += sub[c];
+      members[p].push_back(c);
+    }
+    for (int p = 0; p < parts; ++p) {
+      std::sort(members[p].begin(), members[p].end());
+      for (int root : members[p])
+        for (int s = root - count[root] + 1; s <= root; ++s) order_.push_back(s), partOf_[s] = p;
+      partStart_.push_back(static_cast<int>(order_.size()));
+    }
+    double restCost = 0;
+    for (int s : rest) restCost += cost[s];
+    serialShare_ = restCost / total;
+  }
+  for (int s = 0; s < S; ++s)
+    if (partOf_[s] < 0) order_.push_back(s);
+  head_.assign(S, -1);
+  link_.assign(S, -1);
+  pos_.assign(S, 0);
+  scratch_.resize(std::max(1, parallelParts()));
+  for (Scratch& w : scratch_) w.relpos.assign(n, -1);
 }
 
 long SupernodalCholesky::factorNonZeros() const {
@@ -181,41 +329,51 @@ long SupernodalCholesky::factorNonZeros() const {
   return total;
 }
 
-bool SupernodalCholesky::factorize(const double* values) {
-  const int S = static_cast<int>(first_.size()) - 1;
-  std::fill(L_.begin(), L_.end(), 0.0);
-  std::vector<int> relpos(n_, -1), head(S, -1), link(S, -1), pos(S, 0);
-  Eigen::MatrixXd C;
-  for (int s = 0; s < S; ++s) {
+void SupernodalCholesky::linkTo(int d, int target, Scratch& w, bool deferOutside) {
+  if (deferOutside && partOf_[target] < 0) {
+    w.deferred.emplace_back(target, d);
+  } else {
+    link_[d] = head_[target];
+    head_[target] = d;
+  }
+}
+
+bool SupernodalCholesky::factorizeRange(const int* list, int count, const double* values, Scratch& sc,
+                                        bool deferOutside, const std::atomic<bool>* failed) {
+  std::vector<int>& relpos = sc.relpos;
+  for (int idx = 0; idx < count; ++idx) {
+    if (failed && failed->load(std::memory_order_relaxed)) return false;
+    const int s = list[idx];
     const int f = first_[s], l = first_[s + 1], w = l - f;
     const int* rs = rows_.data() + rowStart_[s];
     const int m = rowStart_[s + 1] - rowStart_[s];
     Block Ls(L_.data() + valStart_[s], m, w, Eigen::OuterStride<>(m));
+    Ls.setZero();
     for (int i = 0; i < m; ++i) relpos[rs[i]] = i;
     for (int j = f; j < l; ++j)
       for (int k = aStart_[j]; k < aStart_[j + 1]; ++k) Ls(relpos[aRow_[k]], j - f) += values[aSource_[k]];
     // Updates from every earlier supernode with rows among this one's columns.
-    for (int d = head[s]; d != -1;) {
-      const int nextD = link[d];
+    for (int d = head_[s]; d != -1;) {
+      const int nextD = link_[d];
       const int* rd = rows_.data() + rowStart_[d];
       const int md = rowStart_[d + 1] - rowStart_[d], wd = first_[d + 1] - first_[d];
       const ConstBlock Ld(L_.data() + valStart_[d], md, wd, Eigen::OuterStride<>(md));
-      const int p = pos[d];
+      const int p = pos_[d];
       int p2 = p;
       while (p2 < md && rd[p2] < l) ++p2;
+      const std::size_t need = std::size_t(md - p) * (p2 - p);
+      if (sc.update.size() < need) sc.update.resize(need);
+      Eigen::Map<Eigen::MatrixXd> C(sc.update.data(), md - p, p2 - p);
       C.noalias() = Ld.middleRows(p, md - p) * Ld.middleRows(p, p2 - p).transpose();
       for (int jj = 0; jj < p2 - p; ++jj) {
         const int col = rd[p + jj] - f;
         for (int ii = jj; ii < md - p; ++ii) Ls(relpos[rd[p + ii]], col) -= C(ii, jj);
       }
-      pos[d] = p2;
-      if (p2 < md) {
-        const int t = superOf_[rd[p2]];
-        link[d] = head[t];
-        head[t] = d;
-      }
+      pos_[d] = p2;
+      if (p2 < md) linkTo(d, superOf_[rd[p2]], sc, deferOutside);
       d = nextD;
     }
+    for (int i = 0; i < m; ++i) relpos[rs[i]] = -1;
     // Dense Cholesky of the diagonal block, then the rows below it.
     Block top(Ls.data(), w, w, Eigen::OuterStride<>(m));
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(top);
@@ -225,16 +383,36 @@ bool SupernodalCholesky::factorize(const double* values) {
     if (m > w) {
       Block below(Ls.data() + w, m - w, w, Eigen::OuterStride<>(m));
       top.transpose().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(below);
-      pos[s] = w;
-      const int t = superOf_[rs[w]];
-      link[s] = head[t];
-      head[t] = s;
+      pos_[s] = w;
+      linkTo(s, superOf_[rs[w]], sc, deferOutside);
     }
-    for (int i = 0; i < m; ++i) relpos[rs[i]] = -1;
   }
   return true;
 }
 
+bool SupernodalCholesky::factorize(const double* values, WorkPool* pool) {
+  std::fill(head_.begin(), head_.end(), -1);
+  const int parts = parallelParts();
+  std::atomic<bool> failed{false};
+  auto part = [&](int p) {
+    Scratch& sc = scratch_[p];
+    sc.deferred.clear();
+    if (!factorizeRange(order_.data() + partStart_[p], partStart_[p + 1] - partStart_[p], values, sc, true, &failed))
+      failed.store(true, std::memory_order_relaxed);
+  };
+  if (pool) {
+    pool->run(parts, part);
+  } else {
+    for (int p = 0; p < parts; ++p) part(p);
+  }
+  if (failed.load()) return false;
+  // The serial rest: first the links from the parts into it, in part order (deterministic).
+  for (int p = 0; p < parts; ++p)
+    for (const auto& [target, d] : scratch_[p].deferred) link_[d] = head_[target], head_[target] = d;
+  const int begin = partStart_.back();
+  return factorizeRange(order_.data() + begin, static_cast<int>(order_.size()) - begin, values, scratch_[0], false,
+                        nullptr);
+}
 Eigen::VectorXd SupernodalCholesky::solve(const Eigen::VectorXd& b) const {
   const int S = static_cast<int>(first_.size()) - 1;
   Eigen::VectorXd x(n_);

@@ -1,15 +1,25 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <atomic>
 #include <vector>
 
 namespace cw::core {
+
+class WorkPool;
 
 /** Sparse Cholesky factorisation A = L L^T of a symmetric matrix given by its lower triangle,
  *  supernodal and left-looking: columns of L with the same structure are stored and updated
  *  as dense blocks, so the work runs in dense kernels instead of column by column (Eigen's
  *  SimplicialLLT/LDLT). Fill is reduced by an AMD ordering, followed by a postorder of the
  *  elimination tree so that supernodes are contiguous.
+ *
+ *  The analysis works on the graph of supervariables (runs of consecutive columns with the
+ *  same structure: the u and v of a curve vertex), which has a quarter of the entries.
+ *
+ *  With a WorkPool, independent subtrees of the elimination tree are factorised in parallel
+ *  (the solver's Hessian is nearly block diagonal per curve), then the rest of the tree
+ *  serially. The split is fixed in analyze, so the result does not depend on the threads.
  *
  *  The factorisation fails, and says so, at the first pivot that is not positive: that is the
  *  test the network solver uses to decide that its Hessian is not positive definite.
@@ -24,14 +34,24 @@ public:
   void analyze(const Eigen::SparseMatrix<double>& lower);
   /** Numeric factorisation of the matrix with the analysed pattern and these values, in the
    *  order of the lower triangle given to analyze. False at a pivot <= 0 or not finite. */
-  bool factorize(const double* values);
+  bool factorize(const double* values, WorkPool* pool = nullptr);
   /** x with A x = b; only after a successful factorize. */
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
 
   int size() const { return n_; }
   long factorNonZeros() const;  ///< stored entries of L (supernode blocks, lower parts)
+  /** Independent parts factorised in parallel, and the share of the (estimated) work left
+   *  for the serial rest; for tests and benchmarks. */
+  int parallelParts() const { return static_cast<int>(partStart_.size()) - 1; }
+  double serialShare() const { return serialShare_; }
 
 private:
+  // Factorises supernodes `list` (ascending) with scratch `w`; false at a bad pivot.
+  struct Scratch;
+  bool factorizeRange(const int* list, int count, const double* values, Scratch& w, bool deferOutside,
+                      const std::atomic<bool>* failed);
+  void linkTo(int d, int target, Scratch& w, bool deferOutside);
+
   int n_ = 0;
   std::vector<int> perm_;       // perm_[old] = new
   // A in the new order, lower triangle by column, and where each value comes from.
@@ -42,6 +62,19 @@ private:
   std::vector<long> valStart_;
   std::vector<int> superOf_;    // supernode of each column
   std::vector<double> L_;
+  // Parallel split: part p holds supernodes order_[partStart_[p] .. partStart_[p + 1]), whole
+  // subtrees; the serial rest follows up to order_.end(). partOf_[s]: s's part, -1 for the rest.
+  std::vector<int> order_, partStart_, partOf_;
+  double serialShare_ = 1.0;
+  // Left-looking update lists: head_[s] the first supernode with rows in s's columns not yet
+  // applied, link_[d] the next in the same list, pos_[d] where d's next rows start.
+  std::vector<int> head_, link_, pos_;
+  struct Scratch {
+    std::vector<int> relpos;
+    std::vector<double> update;
+    std::vector<std::pair<int, int>> deferred;  // (target, d) links into the serial rest
+  };
+  std::vector<Scratch> scratch_;
 };
 
 }  // namespace cw::core

@@ -1,29 +1,36 @@
 // The supernodal Cholesky against Eigen's simplicial LDLT on sparse symmetric matrices shaped
-// like the solver's (rings of 2 x 2 blocks coupled at random), positive definite or not.
+// like the solver's (rings of 2 x 2 blocks coupled at random), positive definite or not; its
+// parallel factorisation against the serial one; the work pool it runs on.
 #include "core/solver/supernodal_cholesky.h"
+#include "core/solver/work_pool.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <gtest/gtest.h>
+#include <atomic>
+#include <chrono>
 #include <random>
+#include <thread>
 
 using cw::core::SupernodalCholesky;
+using cw::core::WorkPool;
 
 namespace {
 
 // Lower triangle of B^T B + shift I for a sparse B with ring and random couplings: symmetric
 // positive definite for shift > 0, indefinite for a negative shift below the smallest eigenvalue.
-Eigen::SparseMatrix<double> ringMatrix(int rings, int ringSize, int couplings, double shift, unsigned seed) {
+Eigen::SparseMatrix<double> ringMatrix(int rings, int ringSize, int couplings, double shift, unsigned seed,
+                                       int blockSize = 2) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   std::uniform_int_distribution<int> any(0, rings * ringSize - 1);
-  const int n = 2 * rings * ringSize;
+  const int n = blockSize * rings * ringSize;
   std::vector<Eigen::Triplet<double>> t;
   int row = 0;
   auto link = [&](int a, int b) {  // a row of B touching the DOFs of vertices a and b
-    for (int k = 0; k < 2; ++k) {
-      t.emplace_back(row, 2 * a + k, u(rng));
-      t.emplace_back(row, 2 * b + k, u(rng));
+    for (int k = 0; k < blockSize; ++k) {
+      t.emplace_back(row, blockSize * a + k, u(rng));
+      t.emplace_back(row, blockSize * b + k, u(rng));
     }
     ++row;
   };
@@ -67,6 +74,87 @@ TEST(SupernodalCholesky, SolvesLikeEigensLdlt) {
     ASSERT_TRUE(chol.factorize(scaled.valuePtr()));
     EXPECT_LT((chol.solve(b) - 0.5 * x).norm(), 1e-9 * x.norm());
   }
+}
+
+TEST(SupernodalCholesky, SolvesMatricesWithoutBlockStructure) {
+  // Blocks of 1 and 3 DOFs per vertex: the analysis finds what runs of columns share a pattern.
+  for (int block : {1, 3}) {
+    const Eigen::SparseMatrix<double> lower = ringMatrix(6, 21, 150, 0.1, 11u + block, block);
+    SupernodalCholesky chol;
+    chol.analyze(lower);
+    ASSERT_TRUE(chol.factorize(lower.valuePtr()));
+    Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(lower.rows(), -1.0, 2.0);
+    const Eigen::SparseMatrix<double> A = lower.selfadjointView<Eigen::Lower>();
+    EXPECT_LT((A * chol.solve(b) - b).norm(), 1e-10 * b.norm()) << "block " << block;
+  }
+}
+
+TEST(SupernodalCholesky, ParallelFactorisationEqualsSerial) {
+  // Loosely coupled rings, like the circles of pack-sphere: independent subtrees to split.
+  WorkPool pool(true);
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const Eigen::SparseMatrix<double> lower = ringMatrix(24, 39, 15 * seed, 0.1, seed);
+    SupernodalCholesky chol;
+    chol.analyze(lower);
+    EXPECT_GE(chol.parallelParts(), 2) << "seed " << seed;
+    EXPECT_LT(chol.serialShare(), 0.5) << "seed " << seed;
+    Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(lower.rows(), -1.0, 2.0);
+    ASSERT_TRUE(chol.factorize(lower.valuePtr()));
+    const Eigen::VectorXd serial = chol.solve(b);
+    for (int repeat = 0; repeat < 20; ++repeat) {
+      ASSERT_TRUE(chol.factorize(lower.valuePtr(), &pool));
+      const Eigen::VectorXd parallel = chol.solve(b);
+      // The split is fixed by the analysis, so the operations are the same: equal, not close.
+      ASSERT_LE((parallel - serial).norm(), 1e-12 * serial.norm()) << "seed " << seed;
+      ASSERT_EQ(parallel, serial) << "seed " << seed;
+    }
+    const Eigen::SparseMatrix<double> A = lower.selfadjointView<Eigen::Lower>();
+    EXPECT_LT((A * serial - b).norm(), 1e-10 * b.norm());
+    // An indefinite matrix with the same pattern fails in parallel too, and the next good one works.
+    Eigen::SparseMatrix<double> bad = lower;
+    for (int c = 0; c < bad.outerSize(); c += 97) bad.coeffRef(c, c) = -1.0;
+    EXPECT_FALSE(chol.factorize(bad.valuePtr(), &pool));
+    ASSERT_TRUE(chol.factorize(lower.valuePtr(), &pool));
+    EXPECT_EQ(chol.solve(b), serial);
+  }
+}
+
+TEST(WorkPool, RunsEveryTaskOnceAndWaitsForAll) {
+  WorkPool pool(true);
+  EXPECT_TRUE(pool.parallel());
+  std::vector<std::atomic<int>> hits(64);
+  long expected = 0;
+  for (int run = 0; run < 20000; ++run) {
+    const int count = run % 9;
+    std::atomic<long> sum{0};
+    pool.run(count, [&](int i) {
+      hits[i].fetch_add(1, std::memory_order_relaxed);
+      sum.fetch_add(i + 1, std::memory_order_relaxed);
+    });
+    ASSERT_EQ(sum.load(), long(count) * (count + 1) / 2) << "run " << run;  // all done on return
+    expected += count;
+  }
+  long total = 0;
+  for (auto& h : hits) total += h.load();
+  EXPECT_EQ(total, expected);
+  // Tasks long enough for the helper to take some (a few microseconds each).
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<int> onHelper{0}, longRan{0};
+  for (int run = 0; run < 2000; ++run)
+    pool.run(8, [&](int) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(3);
+      while (std::chrono::steady_clock::now() < until) {
+      }
+      longRan.fetch_add(1);
+      if (std::this_thread::get_id() != caller) onHelper.fetch_add(1);
+    });
+  EXPECT_EQ(longRan.load(), 16000);
+  if (std::thread::hardware_concurrency() > 1) EXPECT_GT(onHelper.load(), 0);
+  RecordProperty("tasks_on_helper", onHelper.load());
+  WorkPool serial(false);
+  int ran = 0;
+  serial.run(5, [&](int) { ++ran; });
+  EXPECT_EQ(ran, 5);
 }
 
 TEST(SupernodalCholesky, RefusesMatricesThatAreNotPositiveDefinite) {

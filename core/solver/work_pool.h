@@ -1,0 +1,140 @@
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <thread>
+#include <type_traits>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
+namespace cw::core {
+
+/** One helper thread for the network solver's data-parallel loops (it is tuned for two cores).
+ *  run(count, task) calls task(i) for every i in [0, count) and returns when all have returned.
+ *  The caller and the helper take indices from one shared counter, so a helper that the OS has
+ *  not scheduled (a busy machine) costs nothing: the caller runs what is left. How the work is
+ *  split into tasks is up to the caller and must not depend on which thread runs a task; the
+ *  results are then the same with and without the helper.
+ *
+ *  Written by hand rather than with OpenMP or a task library: the solver needs a few short
+ *  fork-joins per Newton step (about 10 to 1000 us each), where a thread started per loop
+ *  (about 50 us) or a blocking wake-up on every loop would cost a good part of the gain. After
+ *  a loop the helper spins for a short while for the next one, then sleeps.
+ *
+ *  Tasks must not throw. One run at a time (the pool belongs to one solver). */
+class WorkPool {
+public:
+  explicit WorkPool(bool helper = std::thread::hardware_concurrency() > 1) {
+    if (helper) helper_ = std::thread([this] { helperLoop(); });
+  }
+  ~WorkPool() {
+    if (!helper_.joinable()) return;
+    stop_.store(true, std::memory_order_relaxed);
+    publish(0, {});
+    helper_.join();
+  }
+  WorkPool(const WorkPool&) = delete;
+  WorkPool& operator=(const WorkPool&) = delete;
+
+  bool parallel() const { return helper_.joinable(); }
+
+  template <class F>
+  void run(int count, F&& task) {
+    using Fn = std::remove_reference_t<F>;
+    if (!helper_.joinable() || count <= 1 || count > 0xffff) {
+      for (int i = 0; i < count; ++i) task(i);
+      return;
+    }
+    runJob(count, {[](void* ctx, int i) noexcept { (*static_cast<Fn*>(ctx))(i); }, const_cast<void*>(static_cast<const void*>(&task))});
+  }
+
+private:
+  struct Job {
+    void (*fn)(void*, int) = nullptr;
+    void* ctx = nullptr;
+  };
+  // state_: generation (32 bits) | task count (16) | next unclaimed task (16).
+  static std::uint32_t generation(std::uint64_t s) { return std::uint32_t(s >> 32); }
+
+  static void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#else
+    std::this_thread::yield();
+#endif
+  }
+
+  void publish(int count, Job job) {
+    const std::uint32_t g = ++generation_;
+    jobs_[g & 1] = job;  // read by the helper only after it has claimed a task of generation g
+    done_.store(0, std::memory_order_relaxed);
+    state_.store(std::uint64_t(g) << 32 | std::uint64_t(count) << 16, std::memory_order_release);
+    state_.notify_one();
+  }
+
+  // Claims the next task of generation g; false when none is left (or g is over).
+  bool claim(std::uint32_t g, int& index) {
+    std::uint64_t s = state_.load(std::memory_order_acquire);
+    for (;;) {
+      if (generation(s) != g) return false;
+      const int next = int(s & 0xffff), count = int((s >> 16) & 0xffff);
+      if (next >= count) return false;
+      if (state_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel, std::memory_order_acquire)) {
+        index = next;
+        return true;
+      }
+    }
+  }
+
+  void runJob(int count, Job job) {
+    publish(count, job);
+    const std::uint32_t g = generation_;
+    int index, mine = 0;
+    while (claim(g, index)) {
+      job.fn(job.ctx, index);
+      ++mine;
+    }
+    // The helper's tasks: it is running them now, so this wait is short.
+    for (int spins = 0; done_.load(std::memory_order_acquire) != count - mine; ++spins)
+      if (spins < 4096) relax();
+      else std::this_thread::yield();
+  }
+
+  void helperLoop() {
+    std::uint32_t seen = 0;
+    for (;;) {
+      std::uint64_t s = state_.load(std::memory_order_acquire);
+      if (generation(s) == seen) {
+        // Spin for the next loop of the same step, then sleep until one is published.
+        const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+        for (int spins = 0; generation(s) == seen; ++spins) {
+          relax();
+          s = state_.load(std::memory_order_acquire);
+          if ((spins & 63) == 63 && std::chrono::steady_clock::now() > until) break;
+        }
+        while (generation(s) == seen) {
+          state_.wait(s, std::memory_order_acquire);
+          s = state_.load(std::memory_order_acquire);
+        }
+      }
+      seen = generation(s);
+      if (stop_.load(std::memory_order_relaxed)) return;
+      int index;
+      while (claim(seen, index)) {
+        const Job job = jobs_[seen & 1];
+        job.fn(job.ctx, index);
+        done_.fetch_add(1, std::memory_order_release);
+      }
+    }
+  }
+
+  std::atomic<std::uint64_t> state_{0};
+  std::atomic<int> done_{0};
+  std::atomic<bool> stop_{false};
+  std::uint32_t generation_ = 0;  // the caller's copy of the current generation
+  Job jobs_[2];
+  std::thread helper_;
+};
+
+}  // namespace cw::core
