@@ -49,6 +49,7 @@ add_library(curvework_core STATIC
   solver/network_queries.cpp
   solver/network_json.cpp
   solver/pack_sphere.cpp
+  solver/pack_surface.cpp
   project/project.cpp
   project/info_report.cpp
   util/atomic_file.cpp

@@ -3,6 +3,7 @@
 #include "core/solver/network.h"
 #include "core/solver/newton_solver.h"
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -54,6 +55,13 @@ PackSphereSetup makePackSphere(const PackSphereOptions& options);
 /** Area of a surface by quadrature: every triangle split into 8 x 8 parametric sub-triangles,
  *  |x_u x x_v| at their centroids (error O(h^2)). */
 double surfaceArea(const EmbeddingSurface& surface);
+
+/** The target scale of a packing: the circumradius at which `curves` flat regular polygons of
+ *  `vertices` vertices cover `coverage` times `area`. */
+inline double coverageTargetScale(double coverage, double area, int curves, int vertices) {
+  const double polygonArea = 0.5 * vertices * std::sin(2 * M_PI / vertices);
+  return std::sqrt(coverage * area / (curves * polygonArea));
+}
 
 /** N points spread evenly (Fibonacci lattice) over the sphere of directions. */
 std::vector<Eigen::Vector3d> fibonacciDirections(int n);

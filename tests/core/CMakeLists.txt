@@ -32,3 +32,5 @@ curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest
 # Separate: CGAL's shortest-path reference compiles slowly.
 curvework_test(test_core_geodesic core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   geodesic_test.cpp)
+curvework_test(test_core_pack core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
+  solver_pack_surface_test.cpp)
