@@ -11,6 +11,7 @@ int runLimit(const QStringList& args);
 int runDemo(const QStringList& args);
 int runLibrary(const QStringList& args);
 int runPackSphere(const QStringList& args);
+int runPack(const QStringList& args);
 int runAnalyze(const QStringList& args);
 int runProbe(const QStringList& args);
 

@@ -1,32 +1,14 @@
 #include "app/cli/cli_commands.h"
 #include "app/cli/cli_support.h"
+#include "app/cli/pack_support.h"
 #include "core/project/project.h"
 #include "core/solver/pack_sphere.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
 
-#include <algorithm>
 #include <cstdio>
-#include <nlohmann/json.hpp>
-#include <numeric>
 
 namespace cw::app::cli {
-namespace {
-
-// Parses option `o` as a number (integer if asked); false and a message on failure.
-bool read(const QCommandLineParser& p, const QCommandLineOption& o, double& out, bool integer, std::string& error) {
-  if (!p.isSet(o)) return true;
-  bool ok = false;
-  const double v = integer ? double(p.value(o).toInt(&ok)) : p.value(o).toDouble(&ok);
-  if (!ok) {
-    error = "--" + o.names().first().toStdString() + " must be " + (integer ? "an integer" : "a number");
-    return false;
-  }
-  out = v;
-  return true;
-}
-
-}  // namespace
 
 int runPackSphere(const QStringList& args) {
   QCommandLineParser parser;
@@ -54,10 +36,10 @@ int runPackSphere(const QStringList& args) {
   core::PackSphereOptions o;
   double n = 0, it = o.iterations, v = o.vertices, lv = o.meshLevel;
   std::string error;
-  if (!read(parser, curves, n, true, error) || !read(parser, iterations, it, true, error) ||
-      !read(parser, coverage, o.coverage, false, error) || !read(parser, vertices, v, true, error) ||
-      !read(parser, level, lv, true, error) || !read(parser, rod, o.rodRadius, false, error) ||
-      !read(parser, dmax, o.dMax, false, error)) {
+  if (!readNumber(parser, curves, n, true, error) || !readNumber(parser, iterations, it, true, error) ||
+      !readNumber(parser, coverage, o.coverage, false, error) || !readNumber(parser, vertices, v, true, error) ||
+      !readNumber(parser, level, lv, true, error) || !readNumber(parser, rod, o.rodRadius, false, error) ||
+      !readNumber(parser, dmax, o.dMax, false, error)) {
     std::fprintf(stderr, "curvework-cli pack-sphere: %s\n", error.c_str());
     return 2;
   }
@@ -82,26 +64,9 @@ int runPackSphere(const QStringList& args) {
       project.network = r.network;
       core::saveProject(project, parser.value(out).toStdString());
     }
-    std::vector<double> sorted = r.secondsPerIteration;
-    std::sort(sorted.begin(), sorted.end());
-    const std::size_t k = sorted.size();
-    const double mean = k ? std::accumulate(sorted.begin(), sorted.end(), 0.0) / double(k) : 0.0;
-    const double median = k == 0 ? 0.0 : (k % 2 ? sorted[k / 2] : 0.5 * (sorted[k / 2 - 1] + sorted[k / 2]));
-    nlohmann::json j = {
-        {"dofs", r.dofs},
-        {"curves", o.curves},
-        {"iterations", int(r.secondsPerIteration.size())},
-        {"seconds_per_iteration", {{"mean", mean}, {"median", median}, {"max", k ? sorted.back() : 0.0}}},
-        {"total_seconds", r.totalSeconds},
-        {"energy", r.energy},
-        {"min_curve_distance", r.minCurveDistance},
-        {"d_min", r.dMin},
-        {"intersection_cuts", r.intersectionCuts},
-    };
-    if (parser.isSet(stats)) core::writeFileAtomically(parser.value(stats).toStdString(), j.dump(1) + "\n");
-    std::printf("pack-sphere: %d curves, %d DOFs, %d iterations, %.4f s per iteration (mean), min distance %.6g "
-                "(d_min %.6g), %d cuts, %d rejected steps\n",
-                o.curves, r.dofs, int(k), mean, r.minCurveDistance, r.dMin, r.intersectionCuts, r.rejectedSteps);
+    if (parser.isSet(stats))
+      core::writeFileAtomically(parser.value(stats).toStdString(), packStatistics(r, o.curves).dump(1) + "\n");
+    printPackSummary("pack-sphere", r, o.curves);
     return 0;
   } catch (const core::InputError& e) {
     return fail("pack-sphere", e.what());

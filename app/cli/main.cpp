@@ -21,6 +21,7 @@ const std::map<std::string, Subcommand>& subcommands() {
       {"limit", {cw::app::cli::runLimit, "the limit surface at surface points, as JSON"}},
       {"library", {cw::app::cli::runLibrary, "curve libraries: import-svg, list, presets"}},
       {"demo", {cw::app::cli::runDemo, "the headless main job on the bundled sample"}},
+      {"pack", {cw::app::cli::runPack, "deformable packing of circles on any mesh or project, with statistics"}},
       {"pack-sphere", {cw::app::cli::runPackSphere, "the circle-packing experiment of Table 1, with statistics"}},
       {"analyze", {cw::app::cli::runAnalyze, "structural analysis: modes, virtual edges, weak spots (JSON)"}},
       {"probe", {cw::app::cli::runProbe, "load probing: peak relative displacements between curves (JSON)"}},

@@ -58,3 +58,5 @@ set_tests_properties(no_qt5_linkage PROPERTIES LABELS app)
 curvework_cli_test(test_app_analysis_cli analysis_cli_test.cpp 180)
 
 curvework_cli_test(test_app_pack_sphere_cli pack_sphere_cli_test.cpp 180)
+
+curvework_cli_test(test_app_pack_cli pack_cli_test.cpp 180)
