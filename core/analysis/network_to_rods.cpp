@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <thread>
 
 namespace cw::core {
 
@@ -98,14 +99,25 @@ NetworkRods networkToRods(const Network& network, const EmbeddingSurface& surfac
   return out;
 }
 
-GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistance& geodesics) {
-  return [&rods, &geodesics](const GeodesicEnd& source, std::span<const GeodesicEnd> targets, std::span<double> out) {
-    const SurfacePoint from = rods.nearestSurfacePoint(source.site);
-    std::vector<SurfacePoint> to;
-    to.reserve(targets.size());
-    for (const GeodesicEnd& t : targets) to.push_back(rods.nearestSurfacePoint(t.site));
-    const std::vector<double> d = geodesics.distances(std::span<const SurfacePoint>(&from, 1), to);
-    for (std::size_t i = 0; i < targets.size(); ++i) out[i] = rods.millimetresPerUnit * d[i];
+GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistance& geodesics, int threads) {
+  if (threads < 0) throw InputError("the geodesic thread count must be 0 (all cores) or positive");
+  const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return [&rods, &geodesics, n](std::vector<GeodesicQuery>& queries, const AnalysisProgress& progress) {
+    std::vector<SurfacePoint> from;
+    std::vector<std::vector<SurfacePoint>> to(queries.size());
+    for (std::size_t q = 0; q < queries.size(); ++q) {
+      from.push_back(rods.nearestSurfacePoint(queries[q].source.site));
+      for (const GeodesicEnd& t : queries[q].targets) to[q].push_back(rods.nearestSurfacePoint(t.site));
+    }
+    // One heat solve per source: the heat method's distance from a set of sources is not the
+    // distance from each of them, so sources cannot share a solve; they run in parallel instead.
+    const auto d = geodesics.distancesFromEach(from, to, n, progress);
+    if (d.size() != queries.size()) return false;  // cancelled
+    for (std::size_t q = 0; q < queries.size(); ++q) {
+      queries[q].distances.resize(d[q].size());
+      for (std::size_t k = 0; k < d[q].size(); ++k) queries[q].distances[k] = rods.millimetresPerUnit * d[q][k];
+    }
+    return true;
   };
 }
 

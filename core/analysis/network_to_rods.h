@@ -47,8 +47,9 @@ NetworkRods networkToRods(const Network& network, const EmbeddingSurface& surfac
                           const NetworkRodOptions& options = {});
 
 /** Geodesic distances for findVirtualEdges from the heat method on the surface (one solve per
- *  source node): sites snap to their nearest curve vertex, distances come back in mm. Keeps
- *  references to both arguments, which must outlive it. */
-GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistance& geodesics);
+ *  source node, on `threads` threads, 0 for all cores): sites snap to their nearest curve
+ *  vertex, distances come back in mm. Keeps references to both arguments, which must outlive
+ *  it. Throws InputError for a negative thread count. */
+GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistance& geodesics, int threads = 0);
 
 }  // namespace cw::core

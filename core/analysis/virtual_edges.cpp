@@ -18,21 +18,34 @@ std::uint64_t cellKey(long x, long y, long z) {
 
 }  // namespace
 
-GeodesicDistances euclideanDistances() {
-  return [](const GeodesicEnd& s, std::span<const GeodesicEnd> t, std::span<double> out) {
-    for (std::size_t i = 0; i < t.size(); ++i) out[i] = (t[i].position - s.position).norm();
+GeodesicDistances perSource(PerSourceDistances distances) {
+  return [distances = std::move(distances)](std::vector<GeodesicQuery>& queries, const AnalysisProgress& progress) {
+    for (std::size_t q = 0; q < queries.size(); ++q) {
+      if (progress && q % 64 == 0 && !progress(static_cast<double>(q) / static_cast<double>(queries.size())))
+        return false;
+      GeodesicQuery& query = queries[q];
+      query.distances.assign(query.targets.size(), 0.0);
+      distances(query.source, query.targets, query.distances);
+    }
+    return true;
   };
+}
+
+GeodesicDistances euclideanDistances() {
+  return perSource([](const GeodesicEnd& s, std::span<const GeodesicEnd> t, std::span<double> out) {
+    for (std::size_t i = 0; i < t.size(); ++i) out[i] = (t[i].position - s.position).norm();
+  });
 }
 
 GeodesicDistances sphereDistances(const Eigen::Vector3d& center, double radius) {
   if (!(radius > 0)) throw InputError("sphere radius must be positive");
-  return [center, radius](const GeodesicEnd& s, std::span<const GeodesicEnd> t, std::span<double> out) {
+  return perSource([center, radius](const GeodesicEnd& s, std::span<const GeodesicEnd> t, std::span<double> out) {
     const Eigen::Vector3d a = (s.position - center).normalized();
     for (std::size_t i = 0; i < t.size(); ++i) {
       const Eigen::Vector3d b = (t[i].position - center).normalized();
       out[i] = radius * std::atan2(a.cross(b).norm(), a.dot(b));
     }
-  };
+  });
 }
 
 std::optional<std::vector<VirtualEdge>> findVirtualEdges(const RodModel& model, const VirtualEdgeOptions& options,
@@ -56,12 +69,12 @@ std::optional<std::vector<VirtualEdge>> findVirtualEdges(const RodModel& model, 
     grid[cellKey(c[0], c[1], c[2])].push_back(i);
   }
 
-  std::vector<VirtualEdge> edges;
+  // Candidate pairs first (cheap), then all their geodesics in one batch.
+  std::vector<GeodesicQuery> queries;
+  std::vector<int> sourceNode;
+  std::vector<std::vector<int>> targetNodes;
   std::vector<int> targets;
-  std::vector<GeodesicEnd> ends;
-  std::vector<double> out;
   for (int i = 0; i < n; ++i) {
-    if (progress && i % 64 == 0 && !progress(static_cast<double>(i) / n)) return std::nullopt;
     targets.clear();
     long c[3];
     cellOf(nodes[i].rest, c);
@@ -83,19 +96,30 @@ std::optional<std::vector<VirtualEdge>> findVirtualEdges(const RodModel& model, 
         }
     if (targets.empty()) continue;
     std::sort(targets.begin(), targets.end());
-    ends.clear();
-    for (int j : targets) ends.push_back({nodes[j].site, nodes[j].rest});
-    out.assign(targets.size(), 0.0);
-    distance({nodes[i].site, nodes[i].rest}, ends, out);
-    for (std::size_t k = 0; k < targets.size(); ++k) {
-      const double d = (nodes[targets[k]].rest - nodes[i].rest).norm();
+    GeodesicQuery q;
+    q.source = {nodes[i].site, nodes[i].rest};
+    for (int j : targets) q.targets.push_back({nodes[j].site, nodes[j].rest});
+    queries.push_back(std::move(q));
+    sourceNode.push_back(i);
+    targetNodes.push_back(targets);
+  }
+  if (!distance(queries, progress)) return std::nullopt;
+
+  std::vector<VirtualEdge> edges;
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const int i = sourceNode[q];
+    const std::vector<double>& out = queries[q].distances;
+    if (out.size() != targetNodes[q].size()) throw InputError("the geodesic distances are missing for some targets");
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const int j = targetNodes[q][k];
+      const double d = (nodes[j].rest - nodes[i].rest).norm();
       if (!std::isfinite(out[k]) || out[k] < 0) {
         std::ostringstream s;
-        s << "geodesic distance between nodes " << i << " and " << targets[k] << " is " << out[k];
+        s << "geodesic distance between nodes " << i << " and " << j << " is " << out[k];
         throw InputError(s.str());
       }
       // A geodesic is never shorter than the chord; approximate ones can be.
-      edges.push_back({i, targets[k], d, std::max(out[k], d)});
+      edges.push_back({i, j, d, std::max(out[k], d)});
     }
   }
   if (progress && !progress(1.0)) return std::nullopt;

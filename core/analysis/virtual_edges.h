@@ -33,11 +33,22 @@ struct GeodesicEnd {
   Eigen::Vector3d position;
 };
 
-/** Geodesic distances on the surface from `source` to each of `targets`, written to `out` (same
- *  size): the hook for the heat method on the limit surface. One call per source node, so an
- *  implementation can run one solve per call. */
-using GeodesicDistances =
+/** A source node and the nodes it needs geodesic distances to. */
+struct GeodesicQuery {
+  GeodesicEnd source;
+  std::vector<GeodesicEnd> targets;
+  std::vector<double> distances;  ///< filled in: one per target, mm
+};
+
+/** Fills in the distances of a batch of queries: the hook for the heat method on the limit
+ *  surface. Getting the whole batch lets an implementation share one solve among sources that
+ *  are far apart. Returns false when `progress` (fraction of the batch done) asks to stop. */
+using GeodesicDistances = std::function<bool(std::vector<GeodesicQuery>& queries, const AnalysisProgress& progress)>;
+
+/** Distances from one source at a time, as a GeodesicDistances (one call per query). */
+using PerSourceDistances =
     std::function<void(const GeodesicEnd& source, std::span<const GeodesicEnd> targets, std::span<double> out)>;
+GeodesicDistances perSource(PerSourceDistances distances);
 
 /** Straight-line distances (what findVirtualEdges uses when no geodesics are given). */
 GeodesicDistances euclideanDistances();

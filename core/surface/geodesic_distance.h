@@ -1,6 +1,7 @@
 #pragma once
 #include "core/surface/limit_surface.h"
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -33,6 +34,15 @@ public:
   double distance(std::span<const SurfacePoint> sources, const SurfacePoint& target) const;
   /** Distances to several targets from one source set (one solve at most). */
   std::vector<double> distances(std::span<const SurfacePoint> sources, std::span<const SurfacePoint> targets) const;
+
+  /** Distances for many single sources at once, solved in parallel on `threads` threads (each
+   *  with its own copy of the heat method's matrices, built on first use and kept):
+   *  result[i][k] = distance from sources[i] to targets[i][k], as distances() gives them.
+   *  `progress` (fraction of the sources done) is called from the calling thread; returning
+   *  false stops all workers and gives an empty result. Bypasses the cache. */
+  std::vector<std::vector<double>> distancesFromEach(std::span<const SurfacePoint> sources,
+                                                     const std::vector<std::vector<SurfacePoint>>& targets, int threads,
+                                                     const std::function<bool(double)>& progress = {}) const;
 
   /** Number of heat-method solves run so far (cache misses). */
   int solveCount() const;

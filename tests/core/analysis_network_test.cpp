@@ -6,7 +6,9 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 using namespace cw::core;
 
@@ -133,8 +135,10 @@ TEST(NetworkToRods, HeatMethodGeodesicsInMillimetres) {
     const double t = 0.1 * k * rods.input.curveLength(1);
     targets.push_back({{1, t}, rods.input.pointAt(1, t)});
   }
-  std::vector<double> d(targets.size());
-  geo(a, targets, d);
+  std::vector<GeodesicQuery> batch{{a, targets, {}}};
+  ASSERT_TRUE(geo(batch, {}));
+  const std::vector<double>& d = batch[0].distances;
+  ASSERT_EQ(d.size(), targets.size());
   int far = 0;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const Eigen::Vector3d p = a.position, q = targets[i].position;
@@ -145,6 +149,49 @@ TEST(NetworkToRods, HeatMethodGeodesicsInMillimetres) {
     EXPECT_NEAR(d[i], arc, 0.05 * arc) << "target " << i;
   }
   EXPECT_GE(far, 5);
+}
+
+TEST(NetworkToRods, ParallelHeatSolvesGiveTheSerialDistances) {
+  const Fixture f;
+  NetworkRodOptions o;
+  o.millimetresPerUnit = kScale;
+  const NetworkRods rods = networkToRods(f.network, f.embedding, o);
+  // Every curve vertex a source, its targets the vertices of either curve within 3 mm.
+  std::vector<GeodesicQuery> queries;
+  for (int c = 0; c < 2; ++c)
+    for (double t0 : rods.arcLength[c]) {
+      GeodesicQuery q{{{c, t0}, rods.input.pointAt(c, t0)}, {}, {}};
+      for (int c2 = 0; c2 < 2; ++c2)
+        for (double t : rods.arcLength[c2]) {
+          const Eigen::Vector3d x = rods.input.pointAt(c2, t);
+          const double d = (x - q.source.position).norm();
+          if (d > 0 && d < 3.0) q.targets.push_back({{c2, t}, x});
+        }
+      if (!q.targets.empty()) queries.push_back(std::move(q));
+    }
+  ASSERT_GT(queries.size(), 80u);
+  const GeodesicDistance parallel(f.surface, 3), serial(f.surface, 3);
+  std::vector<double> progress;
+  ASSERT_TRUE(surfaceGeodesics(rods, parallel, 3)(queries, [&](double p) {
+    progress.push_back(p);
+    return true;
+  }));
+  EXPECT_EQ(parallel.solveCount(), static_cast<int>(queries.size()));
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+  for (const GeodesicQuery& q : queries) {
+    const SurfacePoint from = rods.nearestSurfacePoint(q.source.site);
+    std::vector<SurfacePoint> to;
+    for (const GeodesicEnd& t : q.targets) to.push_back(rods.nearestSurfacePoint(t.site));
+    const std::vector<double> ref = serial.distances(std::span<const SurfacePoint>(&from, 1), to);
+    ASSERT_EQ(q.distances.size(), ref.size());
+    for (std::size_t k = 0; k < ref.size(); ++k) EXPECT_EQ(q.distances[k], kScale * ref[k]);  // the same solves
+  }
+  // Cancelling stops the workers and reports it; bad thread counts are refused.
+  int calls = 0;
+  EXPECT_FALSE(surfaceGeodesics(rods, parallel, 2)(queries, [&](double) { return ++calls < 3; }));
+  EXPECT_LT(parallel.solveCount(), 2 * static_cast<int>(queries.size()));
+  EXPECT_THROW(surfaceGeodesics(rods, parallel, -1), InputError);
+  EXPECT_THROW(parallel.distancesFromEach({}, {{}}, 1), InputError);
 }
 
 TEST(NetworkToRods, AnalysisRunsOnTheConvertedNetwork) {

@@ -192,13 +192,13 @@ TEST(VirtualEdges, GeodesicsComeFromTheCallbackAndNeverUndercutTheChord) {
     EXPECT_NEAR(e.geodesic, std::max(e.length, h.radius * std::acos(std::clamp(a.dot(b), -1.0, 1.0))), 1e-9);
   }
   // An approximate geodesic shorter than the chord is raised to it; bad values are refused.
-  const auto shortOnes = findVirtualEdges(m, o, [](const GeodesicEnd&, std::span<const GeodesicEnd> t, std::span<double> out) {
+  const auto shortOnes = findVirtualEdges(m, o, perSource([](const GeodesicEnd&, std::span<const GeodesicEnd> t, std::span<double> out) {
     std::fill(out.begin(), out.begin() + static_cast<long>(t.size()), 1e-3);
-  });
+  }));
   for (const VirtualEdge& e : *shortOnes) EXPECT_EQ(e.geodesic, e.length);
-  EXPECT_THROW(findVirtualEdges(m, o, [](const GeodesicEnd&, std::span<const GeodesicEnd>, std::span<double> out) {
+  EXPECT_THROW(findVirtualEdges(m, o, perSource([](const GeodesicEnd&, std::span<const GeodesicEnd>, std::span<double> out) {
                  std::fill(out.begin(), out.end(), std::nan(""));
-               }),
+               })),
                InputError);
   o.radius = 0.0;
   EXPECT_THROW(findVirtualEdges(m, o), InputError);
@@ -222,10 +222,10 @@ TEST(VirtualEdges, CancellingStopsTheSearch) {
   VirtualEdgeOptions o;
   o.radius = 20.0;
   int geodesicCalls = 0;
-  const GeodesicDistances counting = [&](const GeodesicEnd& s, std::span<const GeodesicEnd> t, std::span<double> out) {
+  const GeodesicDistances counting = perSource([&](const GeodesicEnd& s, std::span<const GeodesicEnd> t, std::span<double> out) {
     ++geodesicCalls;
-    euclideanDistances()(s, t, out);
-  };
+    for (std::size_t i = 0; i < t.size(); ++i) out[i] = (t[i].position - s.position).norm();
+  });
   const auto r = findVirtualEdges(m, o, counting, [](double f) { return f < 0.2; });
   EXPECT_FALSE(r.has_value());
   EXPECT_LT(geodesicCalls, static_cast<int>(0.3 * m.nodes().size()));
