@@ -2,11 +2,15 @@
 // of a 50 mm sphere, large enough that neighbours overlap, fused where they touch (the shape of
 // a circle packing). Model building (with contact fusing), the eigenanalysis (20 modes), the
 // virtual edges, the whole stability analysis, and probing loads. Also the eigenanalysis of the
-// 83-circle pack-sphere result (section 6.1, grown by the network solver; set-up ~20 s).
+// 83-circle pack-sphere result (section 6.1, grown by the network solver; set-up ~20 s) and of
+// 100 circles packed on the bunny until they touch (section 4.3; set-up ~30 s).
 #include "core/analysis/network_to_rods.h"
 #include "core/analysis/probe.h"
 #include "core/analysis/stability_analysis.h"
+#include "core/mesh/mesh_import.h"
+#include "core/project/project.h"
 #include "core/solver/pack_sphere.h"
+#include "core/solver/pack_surface.h"
 
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
@@ -18,6 +22,7 @@ using namespace cw::core;
 namespace {
 
 constexpr double kSphere = 50.0;  // mm
+constexpr int kBunnyIterations = 1000;
 
 RodNetworkInput circlesOnSphere(int count) {
   RodNetworkInput in;
@@ -167,5 +172,39 @@ void BM_Modes20_PackSphere83(benchmark::State& state) {
   state.counters["fused"] = static_cast<double>(m.junctions().size());
 }
 BENCHMARK(BM_Modes20_PackSphere83)->Unit(benchmark::kMillisecond);
+
+/** 100 circles packed on the bunny (curvework-cli pack's defaults) for enough solver steps that
+ *  they touch, at the project's default size (100 mm bounding-box diagonal), contacts fused.
+ *  The circles on the two ears and two more stay apart from the rest: five components, the
+ *  largest (the one analysed) holds 90 curves. */
+const RodModel& packBunnyModel() {
+  static const RodModel m = [] {
+    const ControlMesh mesh = importMesh(std::string(CURVEWORK_RESOURCES_DIR) + "/samples/bunny.obj").mesh;
+    PackSurfaceOptions o;
+    o.curves = 100;
+    o.iterations = kBunnyIterations;
+    const PackSurfaceResult r = packSurface(mesh, o);
+    const LimitSurface surface(mesh);
+    const LimitSurfaceEmbedding embedding(surface);
+    NetworkRodOptions no;
+    no.millimetresPerUnit = ProjectParameters{}.modelSizeMm / surface.scale();
+    return RodModel::build(networkToRods(r.network, embedding, no).input);
+  }();
+  return m;
+}
+
+void BM_Modes20_PackBunny100(benchmark::State& state) {
+  const RodModel& m = packBunnyModel();
+  std::optional<ModalAnalysis> r;
+  for (auto _ : state) r = computeModes(m);
+  std::size_t curves = 0;  // in all components; the model holds the largest
+  for (const RodComponent& c : m.components()) curves += c.curves.size();
+  state.counters["dofs"] = m.dofCount();
+  state.counters["curves"] = static_cast<double>(curves);
+  state.counters["components"] = static_cast<double>(m.components().size());
+  state.counters["analysed_curves"] = static_cast<double>(m.curves().size());
+  state.counters["fused"] = static_cast<double>(m.junctions().size());
+}
+BENCHMARK(BM_Modes20_PackBunny100)->Unit(benchmark::kMillisecond);
 
 }  // namespace
