@@ -60,8 +60,8 @@ struct ProbeResult {
  *  iteration and probeNetwork returns std::nullopt once they all have.
  *
  *  Throws InputError for bad options (threads < 1 among them) or supports that do not hold the
- *  network; an exception in any load case stops all threads and is rethrown (the first load
- *  case's, in sample order). */
+ *  network. An exception in a load case (or from `progress`) stops all threads and is rethrown
+ *  once they have stopped; of several, the one of the earliest load case. */
 std::optional<ProbeResult> probeNetwork(const RodModel& model, const std::vector<VirtualEdge>& edges,
                                         const ProbeOptions& options = {}, const AnalysisProgress& progress = {});
 
