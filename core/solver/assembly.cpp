@@ -3,6 +3,20 @@
 #include <algorithm>
 
 namespace cw::core {
+namespace {
+
+using Mat32 = Eigen::Matrix<double, 3, 2>;
+
+// [g . x_uu, g . x_uv; g . x_uv, g . x_vv]: the surface's second derivatives weighted by dE/dx.
+Eigen::Matrix2d surfaceTerm(const Eigen::Vector3d& g, const VertexFrame& f) {
+  const double uv = g.dot(f.xuv);
+  Eigen::Matrix2d S;
+  S << g.dot(f.xuu), uv, uv, g.dot(f.xvv);
+  return S;
+}
+
+}  // namespace
+
 void HessianAssembler::begin(const DofLayout& layout, const std::vector<VertexFrame>& frames, HessianModel model) {
   layout_ = &layout;
   frames_ = &frames;
@@ -11,98 +25,117 @@ void HessianAssembler::begin(const DofLayout& layout, const std::vector<VertexFr
   if (matrix_.rows() != layout.dofCount) {
     matrix_.resize(layout.dofCount, layout.dofCount);
     matrix_.makeCompressed();
+    for (Lane& l : lanes_) l.cacheValid = false;
   }
   std::fill(matrix_.valuePtr(), matrix_.valuePtr() + matrix_.nonZeros(), 0.0);
   touched_.assign(matrix_.nonZeros(), 0);
-  pending_.clear();
-  if (mode_ == Mode::Record) cacheValid_ = false;  // an assembly abandoned halfway
-  mode_ = Mode::Search;
-}
-
-void HessianAssembler::beginFixedBlock() {
-  cursor_ = 0;
-  if (cacheValid_) {
-    mode_ = Mode::Replay;
-  } else {
-    mode_ = Mode::Record;
-    cache_.clear();
-    recordFailed_ = false;
+  for (Lane& l : lanes_) {
+    l.pending.clear();
+    if (l.mode == Mode::Record) l.cacheValid = false;  // an assembly abandoned halfway
+    l.mode = Mode::Search;
   }
 }
 
-void HessianAssembler::endFixedBlock() {
-  if (mode_ == Mode::Record) cacheValid_ = !recordFailed_;
-  if (mode_ == Mode::Replay && cursor_ != cache_.size()) cacheValid_ = false;
-  mode_ = Mode::Search;
+void HessianAssembler::setLanes(int count) {
+  if (count != lanes()) lanes_.resize(std::max(1, count));
+}
+
+void HessianAssembler::beginFixedBlock(int lane) {
+  Lane& l = lanes_[lane];
+  l.cursor = 0;
+  if (l.cacheValid) {
+    l.mode = Mode::Replay;
+  } else {
+    l.mode = Mode::Record;
+    l.cache.clear();
+    l.recordFailed = false;
+  }
+}
+
+void HessianAssembler::endFixedBlock(int lane) {
+  Lane& l = lanes_[lane];
+  if (l.mode == Mode::Record) l.cacheValid = !l.recordFailed;
+  if (l.mode == Mode::Replay && l.cursor != l.cache.size()) l.cacheValid = false;
+  l.mode = Mode::Search;
 }
 
 int HessianAssembler::find(int row, int col) const {
   const int* inner = matrix_.innerIndexPtr();
   const int* begin = inner + matrix_.outerIndexPtr()[col];
   const int* end = inner + matrix_.outerIndexPtr()[col + 1];
+  // Rows are sorted and the lower triangle starts at the diagonal, so the diagonal and a
+  // vertex's second DOF are found without a search.
+  if (row - col < end - begin && begin[row - col] == row) return static_cast<int>(begin + (row - col) - inner);
   const int* it = std::lower_bound(begin, end, row);
   return (it != end && *it == row) ? static_cast<int>(it - inner) : -1;
 }
 
-int HessianAssembler::position(int row, int col) {
-  if (mode_ == Mode::Replay) {
-    if (cursor_ < cache_.size()) return cache_[cursor_++];
-    cacheValid_ = false;  // the sequence changed: search from here on
-    mode_ = Mode::Search;
+int HessianAssembler::position(int row, int col, Lane& l) {
+  if (l.mode == Mode::Replay) {
+    if (l.cursor < l.cache.size()) return l.cache[l.cursor++];
+    l.cacheValid = false;  // the sequence changed: search from here on
+    l.mode = Mode::Search;
   }
   const int k = find(row, col);
-  if (mode_ == Mode::Record) {
-    cache_.push_back(k);
-    recordFailed_ = recordFailed_ || k < 0;
+  if (l.mode == Mode::Record) {
+    l.cache.push_back(k);
+    l.recordFailed = l.recordFailed || k < 0;
   }
   return k;
 }
 
-void HessianAssembler::addEntry(int row, int col, double v) {
-  const int k = position(row, col);
+void HessianAssembler::addTo(int row, int col, double v, Lane& l) {
+  const int k = position(row, col, l);
   if (k >= 0) {
     matrix_.valuePtr()[k] += v;
     touched_[k] = 1;
   } else {
-    pending_.emplace_back(row, col, v);
+    l.pending.emplace_back(row, col, v);
   }
 }
 
-void HessianAssembler::addBlock(int r, int c, const Eigen::Matrix2d& R) {
+void HessianAssembler::addEntry(int row, int col, double v, int lane) { addTo(row, col, v, lanes_[lane]); }
+
+void HessianAssembler::addBlock(int r, int c, const Eigen::Matrix2d& R, int lane) { addBlockTo(r, c, R, lanes_[lane]); }
+
+void HessianAssembler::addBlockTo(int r, int c, const Eigen::Matrix2d& R, Lane& l) {
   double* val = matrix_.valuePtr();
   const int* inner = matrix_.innerIndexPtr();
   // Column c holds rows r and r + 1 next to each other, and so does column c + 1 (or just row
   // r + 1 of a diagonal block).
-  const int k0 = position(r, c);
+  const int k0 = position(r, c, l);
   if (k0 >= 0 && k0 + 1 < matrix_.outerIndexPtr()[c + 1] && inner[k0 + 1] == r + 1) {
     val[k0] += R(0, 0), val[k0 + 1] += R(1, 0);
     touched_[k0] = touched_[k0 + 1] = 1;
   } else {
     if (k0 >= 0) val[k0] += R(0, 0), touched_[k0] = 1;
-    else pending_.emplace_back(r, c, R(0, 0));
-    addEntry(r + 1, c, R(1, 0));
+    else l.pending.emplace_back(r, c, R(0, 0));
+    addTo(r + 1, c, R(1, 0), l);
   }
   if (r == c) {
-    addEntry(r + 1, c + 1, R(1, 1));
+    addTo(r + 1, c + 1, R(1, 1), l);
     return;
   }
-  const int k1 = position(r, c + 1);
+  const int k1 = position(r, c + 1, l);
   if (k1 >= 0 && k1 + 1 < matrix_.outerIndexPtr()[c + 2] && inner[k1 + 1] == r + 1) {
     val[k1] += R(0, 1), val[k1 + 1] += R(1, 1);
     touched_[k1] = touched_[k1 + 1] = 1;
   } else {
     if (k1 >= 0) val[k1] += R(0, 1), touched_[k1] = 1;
-    else pending_.emplace_back(r, c + 1, R(0, 1));
-    addEntry(r + 1, c + 1, R(1, 1));
+    else l.pending.emplace_back(r, c + 1, R(0, 1));
+    addTo(r + 1, c + 1, R(1, 1), l);
   }
 }
 
-void HessianAssembler::addLocal(const Slot* slots, int slotCount, const double* g, const double* H, int n, bool spring) {
+void HessianAssembler::addLocal(const Slot* slots, int slotCount, const double* g, const double* H, int n, bool spring,
+                                int lane) {
+  Lane& L = lanes_[lane];
   // DOF groups: a free vertex (two DOFs, reached through its position slot via J and through its
   // normal slot via N) or a free scalar. Slots of one vertex are merged before scattering.
   struct Part {
     int offset;
-    const Eigen::Matrix<double, 3, 2>* M;
+    const Mat32* M;
+    bool position;
   };
   struct Group {
     int dof;
@@ -110,28 +143,32 @@ void HessianAssembler::addLocal(const Slot* slots, int slotCount, const double* 
     int parts;
     Part part[2];
     int scalarOffset;
+    int vertexId;
   } grp[6];
   int q = 0, offset = 0;
   for (int s = 0; s < slotCount; ++s) {
     const Slot& slot = slots[s];
     if (slot.kind == SlotKind::Scalar) {
       const int dof = layout_->scalarDof[slot.id];
-      if (dof >= 0) grp[q++] = {dof, false, 0, {}, offset};
+      if (dof >= 0) grp[q++] = {dof, false, 0, {}, offset, -1};
       offset += 1;
       continue;
     }
     const int dof = layout_->vertexDof[slot.id];
     if (dof >= 0) {
       const VertexFrame& f = (*frames_)[slot.id];
-      const Part part{offset, slot.kind == SlotKind::Position ? &f.J : &f.N};
+      const bool pos = slot.kind == SlotKind::Position;
+      const Part part{offset, pos ? &f.J : &f.N, pos};
       int k = 0;
       while (k < q && !(grp[k].vertex && grp[k].dof == dof)) ++k;
-      if (k == q) grp[q++] = {dof, true, 0, {}, 0};
+      if (k == q) grp[q++] = {dof, true, 0, {}, 0, slot.id};
       grp[k].part[grp[k].parts++] = part;
     }
     offset += 3;
   }
   if (q == 0) return;
+  // The surface's second derivatives, (dE/dx) . d2x/dp2, join the vertex's own 2 x 2 block.
+  const bool surface = !(spring && model_ == HessianModel::SpringsGaussNewton);
   const Eigen::Map<const Eigen::MatrixXd> Hl(H, n, n);
   for (int a = 0; a < q; ++a) {
     const Group& A = grp[a];
@@ -155,60 +192,132 @@ void HessianAssembler::addLocal(const Slot* slots, int slotCount, const double* 
         for (int i = 0; i < R.parts; ++i)
           for (int j = 0; j < C.parts; ++j)
             block += R.part[i].M->transpose() * Hl.block<3, 3>(R.part[i].offset, C.part[j].offset) * *C.part[j].M;
-        addBlock(R.dof, C.dof, block);
+        if (a == b && surface)
+          for (int i = 0; i < A.parts; ++i)
+            if (A.part[i].position)
+              block += surfaceTerm(Eigen::Map<const Eigen::Vector3d>(g + A.part[i].offset), (*frames_)[A.vertexId]);
+        addBlockTo(R.dof, C.dof, block, L);
       } else if (R.vertex) {
         Eigen::Vector2d v = Eigen::Vector2d::Zero();
         for (int i = 0; i < R.parts; ++i) v += R.part[i].M->transpose() * Hl.block<3, 1>(R.part[i].offset, C.scalarOffset);
-        addEntry(R.dof, C.dof, v(0));
-        addEntry(R.dof + 1, C.dof, v(1));
+        addTo(R.dof, C.dof, v(0), L);
+        addTo(R.dof + 1, C.dof, v(1), L);
       } else if (C.vertex) {
         Eigen::RowVector2d v = Eigen::RowVector2d::Zero();
         for (int j = 0; j < C.parts; ++j) v += Hl.block<1, 3>(R.scalarOffset, C.part[j].offset) * *C.part[j].M;
-        addEntry(R.dof, C.dof, v(0));
-        addEntry(R.dof, C.dof + 1, v(1));
+        addTo(R.dof, C.dof, v(0), L);
+        addTo(R.dof, C.dof + 1, v(1), L);
       } else {
-        addEntry(R.dof, C.dof, Hl(R.scalarOffset, C.scalarOffset));
+        addTo(R.dof, C.dof, Hl(R.scalarOffset, C.scalarOffset), L);
       }
     }
   }
-  // The surface's second derivatives: (dE/dx) . d2x/dp2 on the vertex's own 2x2 block.
-  if (spring && model_ == HessianModel::SpringsGaussNewton) return;
-  for (int s = 0, off = 0; s < slotCount; ++s) {
-    const Slot& slot = slots[s];
-    if (slot.kind != SlotKind::Position) {
-      off += slot.kind == SlotKind::Scalar ? 1 : 3;
-      continue;
-    }
-    const int dof = layout_->vertexDof[slot.id];
-    if (dof >= 0) {
-      const VertexFrame& f = (*frames_)[slot.id];
-      const Eigen::Vector3d gx = Eigen::Map<const Eigen::Vector3d>(g + off);
-      Eigen::Matrix2d S;
-      S << gx.dot(f.xuu), gx.dot(f.xuv), gx.dot(f.xuv), gx.dot(f.xvv);
-      addBlock(dof, dof, S);
-    }
-    off += 3;
+}
+
+void HessianAssembler::addBending(int a, int m, int b, const energy::Derivatives<9>& d, int lane) {
+  Lane& L = lanes_[lane];
+  const int da = layout_->vertexDof[a], dm = layout_->vertexDof[m], db = layout_->vertexDof[b];
+  if (da < 0 && dm < 0 && db < 0) return;
+  const VertexFrame &fa = (*frames_)[a], &fm = (*frames_)[m], &fb = (*frames_)[b];
+  using Mat92 = Eigen::Matrix<double, 9, 2>;
+  const auto& H = d.hessian;
+  const auto ge0 = d.gradient.segment<3>(0), ge1 = d.gradient.segment<3>(3), gn = d.gradient.segment<3>(6);
+  // y = Y p with Y = [-J_a J_m 0; 0 -J_m J_b; 0 N_m 0]: first T = H Y by vertex, then Y^T T.
+  Mat92 Ta, Tm, Tb;
+  if (da >= 0) Ta.noalias() = -(H.middleCols<3>(0) * fa.J);
+  if (dm >= 0) {
+    Tm.noalias() = (H.middleCols<3>(0) - H.middleCols<3>(3)) * fm.J;
+    Tm.noalias() += H.middleCols<3>(6) * fm.N;
+  }
+  if (db >= 0) Tb.noalias() = H.middleCols<3>(3) * fb.J;
+  auto rowA = [&](const Mat92& T) -> Eigen::Matrix2d { return -(fa.J.transpose() * T.topRows<3>()); };
+  auto rowM = [&](const Mat92& T) -> Eigen::Matrix2d {
+    return fm.J.transpose() * (T.topRows<3>() - T.middleRows<3>(3)) + fm.N.transpose() * T.bottomRows<3>();
+  };
+  auto rowB = [&](const Mat92& T) -> Eigen::Matrix2d { return fb.J.transpose() * T.middleRows<3>(3); };
+  if (da >= 0) {
+    const Eigen::Vector3d gx = -ge0;
+    const Eigen::Vector2d G = fa.J.transpose() * gx;
+    gradient_(da) += G(0), gradient_(da + 1) += G(1);
+    addBlockTo(da, da, rowA(Ta) + surfaceTerm(gx, fa), L);
+  }
+  if (dm >= 0) {
+    const Eigen::Vector3d gx = ge0 - ge1;
+    const Eigen::Vector2d G = fm.J.transpose() * gx + fm.N.transpose() * gn;
+    gradient_(dm) += G(0), gradient_(dm + 1) += G(1);
+    if (da >= 0) addPair(dm, da, rowM(Ta), L);
+    addBlockTo(dm, dm, rowM(Tm) + surfaceTerm(gx, fm), L);
+  }
+  if (db >= 0) {
+    const Eigen::Vector2d G = fb.J.transpose() * ge1;
+    gradient_(db) += G(0), gradient_(db + 1) += G(1);
+    if (da >= 0) addPair(db, da, rowB(Ta), L);
+    if (dm >= 0) addPair(db, dm, rowB(Tm), L);
+    addBlockTo(db, db, rowB(Tb) + surfaceTerm(ge1, fb), L);
   }
 }
 
 bool HessianAssembler::finish() {
   const long used = std::count(touched_.begin(), touched_.end(), char(1));
-  const long nnz = matrix_.nonZeros();
+  const int nnz = static_cast<int>(matrix_.nonZeros());
   // Rebuild when entries are missing, or when over half the pattern went unused (pairs that
   // separated), so factorisations do not carry dead fill.
   const bool shrink = nnz > 1000 && used < nnz / 2;
-  if (pending_.empty() && !shrink) return false;
-  cacheValid_ = false;
-  std::vector<Eigen::Triplet<double>> all;
-  all.reserve(used + pending_.size());
-  for (int c = 0; c < matrix_.outerSize(); ++c)
-    for (int k = matrix_.outerIndexPtr()[c]; k < matrix_.outerIndexPtr()[c + 1]; ++k)
-      if (touched_[k] || !shrink) all.emplace_back(matrix_.innerIndexPtr()[k], c, matrix_.valuePtr()[k]);
-  all.insert(all.end(), pending_.begin(), pending_.end());
-  matrix_.setFromTriplets(all.begin(), all.end());
-  matrix_.makeCompressed();
+  std::vector<Eigen::Triplet<double>> extra;
+  for (Lane& l : lanes_) {
+    extra.insert(extra.end(), l.pending.begin(), l.pending.end());
+    l.pending.clear();
+  }
+  if (extra.empty() && !shrink) return false;
+  // Merge the new entries (sorted, duplicates summed) into the columns; `moved` takes the
+  // recorded positions along.
+  std::sort(extra.begin(), extra.end(), [](const auto& x, const auto& y) {
+    return x.col() != y.col() ? x.col() < y.col() : x.row() < y.row();
+  });
+  const int n = static_cast<int>(matrix_.cols());
+  const int* outer = matrix_.outerIndexPtr();
+  const int* inner = matrix_.innerIndexPtr();
+  const double* value = matrix_.valuePtr();
+  std::vector<int> nextOuter(n + 1, 0), nextInner, moved(nnz, -1);
+  std::vector<double> nextValue;
+  nextInner.reserve(used + extra.size());
+  nextValue.reserve(used + extra.size());
+  std::size_t e = 0;
+  for (int c = 0; c < n; ++c) {
+    nextOuter[c] = static_cast<int>(nextInner.size());
+    int k = outer[c];
+    for (;;) {
+      const bool haveOld = k < outer[c + 1], haveNew = e < extra.size() && extra[e].col() == c;
+      if (!haveOld && !haveNew) break;
+      if (haveOld && (!haveNew || inner[k] <= extra[e].row())) {
+        if (!shrink || touched_[k]) {
+          moved[k] = static_cast<int>(nextInner.size());
+          nextInner.push_back(inner[k]);
+          nextValue.push_back(value[k]);
+        }
+        ++k;
+      } else if (!nextInner.empty() && static_cast<int>(nextInner.size()) > nextOuter[c] &&
+                 nextInner.back() == extra[e].row()) {
+        nextValue.back() += extra[e++].value();  // the same entry again
+      } else {
+        nextInner.push_back(extra[e].row());
+        nextValue.push_back(extra[e++].value());
+      }
+    }
+  }
+  nextOuter[n] = static_cast<int>(nextInner.size());
+  for (Lane& l : lanes_) {
+    if (!l.cacheValid) continue;
+    for (int& k : l.cache)
+      if ((k = moved[k]) < 0) l.cacheValid = false;
+  }
+  Eigen::SparseMatrix<double> next(matrix_.rows(), n);
+  next.resizeNonZeros(nextOuter[n]);
+  std::copy(nextOuter.begin(), nextOuter.end(), next.outerIndexPtr());
+  std::copy(nextInner.begin(), nextInner.end(), next.innerIndexPtr());
+  std::copy(nextValue.begin(), nextValue.end(), next.valuePtr());
+  matrix_ = std::move(next);
   touched_.assign(matrix_.nonZeros(), 1);
-  pending_.clear();
   return true;
 }
 

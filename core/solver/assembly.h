@@ -54,24 +54,37 @@ public:
   /** Starts an assembly: zero gradient and values. */
   void begin(const DofLayout& layout, const std::vector<VertexFrame>& frames, HessianModel model = HessianModel::Exact);
 
+  /** Lanes let several threads add terms at once: each lane has its own list of entries outside
+   *  the pattern and its own fixed-block record, and terms added concurrently on different
+   *  lanes must touch disjoint DOFs (no row or column in common). Lane 0 always exists; more
+   *  are kept (with their records) until the count changes. */
+  void setLanes(int count);
+  int lanes() const { return static_cast<int>(lanes_.size()); }
+
   /** Adds a local energy with `slotCount` slots whose variables (3 per Position or Normal slot,
    *  1 per Scalar) are in slot order; g has n entries and H is n x n, column-major. `spring`
    *  marks a spring term, whose surface second-derivative term the HessianModel may leave out. */
-  void addLocal(const Slot* slotList, int slotCount, const double* g, const double* H, int n, bool spring = false);
+  void addLocal(const Slot* slotList, int slotCount, const double* g, const double* H, int n, bool spring = false,
+                int lane = 0);
   template <int N>
-  void add(const Slot* slotList, int slotCount, const energy::Derivatives<N>& d, bool spring = false) {
-    addLocal(slotList, slotCount, d.gradient.data(), d.hessian.data(), N, spring);
+  void add(const Slot* slotList, int slotCount, const energy::Derivatives<N>& d, bool spring = false, int lane = 0) {
+    addLocal(slotList, slotCount, d.gradient.data(), d.hessian.data(), N, spring, lane);
   }
+  /** The bending term's shape, given in its own variables y = (e0, e1, n) with
+   *  e0 = x_m - x_a, e1 = x_b - x_m and n the normal at m (energy::bendingInEdges): the chain
+   *  rule to (p_a, p_m, p_b) in one pass, written out by hand because this term is a third of
+   *  an assembly and the general addLocal would first expand it to 12 variables. */
+  void addBending(int a, int m, int b, const energy::Derivatives<9>& d, int lane = 0);
   /** Adds v to the lower-triangle entry (row, col), row >= col. */
-  void addEntry(int row, int col, double v);
+  void addEntry(int row, int col, double v, int lane = 0);
   /** Adds the 2 x 2 block R at rows (r, r + 1), columns (c, c + 1), r > c + 1 or r == c (then
    *  only its lower triangle). A vertex's two DOFs are adjacent rows of a column. */
-  void addBlock(int r, int c, const Eigen::Matrix2d& R);
+  void addBlock(int r, int c, const Eigen::Matrix2d& R, int lane = 0);
   /** Brackets terms that come in the same order at every assembly (each curve's own energies):
-   *  their scatter positions are recorded once per pattern and then replayed instead of
-   *  searched. */
-  void beginFixedBlock();
-  void endFixedBlock();
+   *  their scatter positions are recorded once per lane and then replayed instead of searched
+   *  (also across pattern changes, which move the recorded positions along). */
+  void beginFixedBlock(int lane = 0);
+  void endFixedBlock(int lane = 0);
   /** Merges entries that fell outside the pattern; shrinks a pattern that has become mostly
    *  unused. Returns true when the pattern changed. */
   bool finish();
@@ -79,23 +92,36 @@ public:
   const Eigen::VectorXd& gradient() const { return gradient_; }
   /** The assembled Hessian, lower triangle. */
   const Eigen::SparseMatrix<double>& lower() const { return matrix_; }
+  /** Its values, for changes in place (held DOFs) after finish(). */
+  double* values() { return matrix_.valuePtr(); }
   HessianModel model() const { return model_; }
   /** Index of entry (row, col) in lower().valuePtr(), or -1. */
   int find(int row, int col) const;
 
 private:
-  int position(int row, int col);  // value index via the replay cache or a search; -1 if absent
+  enum class Mode { Search, Record, Replay };
+  struct Lane {
+    Mode mode = Mode::Search;
+    std::vector<int> cache;
+    std::size_t cursor = 0;
+    bool cacheValid = false, recordFailed = false;
+    std::vector<Eigen::Triplet<double>> pending;
+  };
+  int position(int row, int col, Lane& lane);  // value index via the replay cache or a search; -1 if absent
+  void addTo(int row, int col, double v, Lane& lane);
+  void addBlockTo(int r, int c, const Eigen::Matrix2d& R, Lane& lane);
+  // Adds block B (rows of DOF pair x, columns of pair y) where it belongs in the lower triangle.
+  void addPair(int x, int y, const Eigen::Matrix2d& B, Lane& lane) {
+    if (x >= y) addBlockTo(x, y, B, lane);
+    else addBlockTo(y, x, B.transpose(), lane);
+  }
   const DofLayout* layout_ = nullptr;
   const std::vector<VertexFrame>* frames_ = nullptr;
   HessianModel model_ = HessianModel::Exact;
   Eigen::VectorXd gradient_;
   Eigen::SparseMatrix<double> matrix_;
-  std::vector<Eigen::Triplet<double>> pending_;
   std::vector<char> touched_;
-  enum class Mode { Search, Record, Replay } mode_ = Mode::Search;
-  std::vector<int> cache_;
-  std::size_t cursor_ = 0;
-  bool cacheValid_ = false, recordFailed_ = false;
+  std::vector<Lane> lanes_ = std::vector<Lane>(1);
 };
 
 }  // namespace cw::core

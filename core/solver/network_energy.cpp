@@ -1,14 +1,20 @@
 #include "core/solver/network_energy.h"
 
 #include "core/solver/energies/segment_distance.h"
+#include "core/solver/work_pool.h"
 #include "core/util/input_error.h"
 
+#include <array>
 #include <cmath>
 
 namespace cw::core {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Chunks of the curves' own terms: up to kMaxChunks (more than two threads need, so that a
+// late thread leaves less to wait for), of at least kChunkVertices free vertices each.
+constexpr int kMaxChunks = 4;
+constexpr int kChunkVertices = 100;
 
 // Rest arc-length distance from t to edge e's interval, wrapping on closed curves.
 double arcDistanceToEdge(const RestShape& rest, int e, double t) {
@@ -58,6 +64,23 @@ NetworkEnergy::NetworkEnergy(const Network& network, const std::vector<int>& act
     if (cn.slideB && edges_.moving[cn.curveB]) layout_.scalarDof[tScalar(int(k), 1)] = dof++;
   }
   layout_.dofCount = dof;
+  // Chunks of about equal numbers of free vertices.
+  std::vector<int> weight(curveCount_);
+  long total = 0;
+  for (int c = 0; c < curveCount_; ++c) {
+    for (int v = vertexBase_[c]; v < vertexBase_[c + 1]; ++v) weight[c] += layout_.vertexDof[v] >= 0;
+    total += weight[c];
+  }
+  const int chunks = static_cast<int>(std::clamp<long>(total / kChunkVertices, 1, kMaxChunks));
+  chunkStart_.assign(1, 0);
+  long sum = 0;
+  for (int c = 0; c < curveCount_; ++c) {
+    sum += weight[c];
+    if (static_cast<int>(chunkStart_.size()) < chunks && sum * chunks >= total * static_cast<long>(chunkStart_.size()))
+      chunkStart_.push_back(c + 1);
+  }
+  chunkStart_.push_back(curveCount_);
+  if (chunkStart_.size() > 2 && chunkStart_[chunkStart_.size() - 2] == curveCount_) chunkStart_.pop_back();
 }
 
 NetworkState NetworkEnergy::stateOf(const Network& network) const {
@@ -118,19 +141,103 @@ PairExemptions NetworkEnergy::exemptions(const Network& network, const NetworkSt
   return ex;
 }
 
+bool NetworkEnergy::curveTerms(const Network& network, const NetworkState& state,
+                              const std::vector<VertexFrame>& frames, int c0, int c1, HessianAssembler* assembler,
+                              int lane, EnergyBreakdown& out) const {
+  const Stiffness& mu = network.parameters().stiffness;
+  auto x = [&](int v) -> const Eigen::Vector3d& { return frames[v].x; };
+  auto free = [&](int v) { return layout_.vertexDof[v] >= 0; };
+  const auto S = SlotKind::Scalar, X = SlotKind::Position;
+  if (assembler) assembler->beginFixedBlock(lane);
+  for (int c = c0; c < c1; ++c) {
+    const EmbeddedCurve& curve = network.curves()[c];
+    const RestShape& rest = curve.rest;
+    const int base = vertexBase_[c], n = rest.vertexCount();
+    const double s = state.scales[c];
+    const bool scaleFree = layout_.scalarDof[scaleScalar(c)] >= 0;
+    if (mu.bending > 0)
+      for (int i = rest.closed ? 0 : 1; i < (rest.closed ? n : n - 1); ++i) {
+        const int a = base + (i + n - 1) % n, m = base + i, b = base + (i + 1) % n;
+        if (!free(a) && !free(m) && !free(b)) continue;
+        energy::Derivatives<9> d;
+        const double v = energy::bendingInEdges(x(a), x(m), x(b), frames[m].n, rest.curvatures[i],
+                                                rest.voronoiLength(i), mu.bending, assembler ? &d : nullptr);
+        if (!std::isfinite(v)) {
+          out.bending = kInf;
+          if (assembler) assembler->endFixedBlock(lane);  // back to searching (the rest is not added)
+          return false;
+        }
+        out.bending += v;
+        if (assembler) assembler->addBending(a, m, b, d, lane);
+      }
+    if (mu.stretching > 0)
+      for (int e = 0; e < rest.edgeCount(); ++e) {
+        const int a = base + rest.edgeStart(e), b = base + rest.edgeEnd(e);
+        if (!free(a) && !free(b) && !scaleFree) continue;
+        const Slot slots[3] = {{X, a}, {X, b}, {S, scaleScalar(c)}};
+        energy::Derivatives<7> d;
+        const double v = energy::stretching(x(a), x(b), s, rest.edgeLengths[e], mu.stretching, assembler ? &d : nullptr);
+        if (!std::isfinite(v)) {
+          out.stretching = kInf;
+          if (assembler) assembler->endFixedBlock(lane);
+          return false;
+        }
+        out.stretching += v;
+        if (assembler) assembler->add(slots, 3, d, false, lane);
+      }
+    if (curve.targetScale && mu.scale > 0 && scaleFree) {
+      const Slot slots[1] = {{S, scaleScalar(c)}};
+      energy::Derivatives<1> d;
+      const double v = energy::scaleTarget(s, *curve.targetScale, mu.scale, assembler ? &d : nullptr);
+      if (!std::isfinite(v)) {
+        out.scale = kInf;
+      } else {
+        out.scale += v;
+        if (assembler) assembler->add(slots, 1, d, false, lane);
+      }
+    }
+  }
+  if (assembler) assembler->endFixedBlock(lane);
+  return true;
+}
+
 EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkState& state,
                                         const std::vector<VertexFrame>& frames, const std::vector<EdgePair>& pairs,
-                                        HessianAssembler* assembler) const {
+                                        HessianAssembler* assembler, WorkPool* pool) const {
   const NetworkParameters& P = network.parameters();
   const Stiffness& mu = P.stiffness;
-  EnergyBreakdown out;
   auto anyFree = [&](const Slot* s, int n) {
     for (int i = 0; i < n; ++i)
       if (layout_.isFree(s[i])) return true;
     return false;
   };
   auto x = [&](int v) -> const Eigen::Vector3d& { return frames[v].x; };
-  // Adds one term; false when it is infinite (the state is rejected as a whole).
+
+  // Each curve's own terms touch only its own DOFs: chunks of curves run on their own
+  // assembler lanes, in parallel with a pool, and their sums are added in chunk order.
+  const int chunks = chunkCount();
+  std::array<EnergyBreakdown, kMaxChunks> part;
+  std::array<char, kMaxChunks> complete{};
+  if (assembler) assembler->setLanes(chunks);
+  auto chunk = [&](int k) {
+    complete[k] = curveTerms(network, state, frames, chunkStart_[k], chunkStart_[k + 1], assembler, k, part[k]);
+  };
+  if (pool) {
+    pool->run(chunks, chunk);
+  } else {
+    for (int k = 0; k < chunks; ++k) chunk(k);
+  }
+  EnergyBreakdown out;
+  bool finite = true;
+  for (int k = 0; k < chunks; ++k) {
+    out.bending += part[k].bending;
+    out.stretching += part[k].stretching;
+    out.scale += part[k].scale;
+    finite = finite && complete[k];
+  }
+  if (!finite) return out;  // infinite: the state is rejected as a whole
+
+  // Adds one term; false when it is infinite.
   auto term = [&](double& bucket, double value, const Slot* slots, int n, const auto& d, bool spring = false) {
     if (!std::isfinite(value)) {
       bucket = kInf;
@@ -140,43 +247,7 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
     if (assembler) assembler->add(slots, n, d, spring);
     return true;
   };
-  const auto S = SlotKind::Scalar, X = SlotKind::Position, Nrm = SlotKind::Normal;
-
-  if (assembler) assembler->beginFixedBlock();
-  for (int c = 0; c < curveCount_; ++c) {
-    const EmbeddedCurve& curve = network.curves()[c];
-    const RestShape& rest = curve.rest;
-    const int base = vertexBase_[c], n = rest.vertexCount();
-    const double s = state.scales[c];
-    if (mu.bending > 0)
-      for (int i = rest.closed ? 0 : 1; i < (rest.closed ? n : n - 1); ++i) {
-        const int a = base + (i + n - 1) % n, m = base + i, b = base + (i + 1) % n;
-        const Slot slots[4] = {{X, a}, {X, m}, {X, b}, {Nrm, m}};
-        if (!anyFree(slots, 4)) continue;
-        energy::Derivatives<12> d;
-        const double v = energy::bending(x(a), x(m), x(b), frames[m].n, rest.curvatures[i], rest.voronoiLength(i),
-                                         mu.bending, assembler ? &d : nullptr);
-        if (!term(out.bending, v, slots, 4, d)) return out;
-      }
-    if (mu.stretching > 0)
-      for (int e = 0; e < rest.edgeCount(); ++e) {
-        const int a = base + rest.edgeStart(e), b = base + rest.edgeEnd(e);
-        const Slot slots[3] = {{X, a}, {X, b}, {S, scaleScalar(c)}};
-        if (!anyFree(slots, 3)) continue;
-        energy::Derivatives<7> d;
-        const double v = energy::stretching(x(a), x(b), s, rest.edgeLengths[e], mu.stretching, assembler ? &d : nullptr);
-        if (!term(out.stretching, v, slots, 3, d)) return out;
-      }
-    if (curve.targetScale && mu.scale > 0) {
-      const Slot slots[1] = {{S, scaleScalar(c)}};
-      if (anyFree(slots, 1)) {
-        energy::Derivatives<1> d;
-        const double v = energy::scaleTarget(s, *curve.targetScale, mu.scale, assembler ? &d : nullptr);
-        term(out.scale, v, slots, 1, d);
-      }
-    }
-  }
-  if (assembler) assembler->endFixedBlock();
+  const auto X = SlotKind::Position, S = SlotKind::Scalar;
 
   if (mu.pull > 0)
     for (const Pull& p : network.pulls()) {

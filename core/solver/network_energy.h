@@ -8,6 +8,8 @@
 
 namespace cw::core {
 
+class WorkPool;
+
 /** A configuration of a network: every curve vertex's surface point (curves one after the
  *  other), each curve's scale, and two curve parameters per connection (tA, tB). */
 struct NetworkState {
@@ -62,12 +64,22 @@ public:
 
   /** The energy at `state` with vertex frames `frames` (one per vertex, from the surface) and
    *  the candidate barrier pairs `pairs` (pairs beyond d_max contribute nothing). With an
-   *  assembler, also its gradient and Hessian in the DOFs (the assembler must have begun). */
+   *  assembler, also its gradient and Hessian in the DOFs (the assembler must have begun).
+   *  With a pool, each curve's own terms (bending, stretching, scale) are evaluated in
+   *  parallel, in chunks of whole curves fixed by the network, so the result is the same. */
   EnergyBreakdown evaluate(const Network& network, const NetworkState& state, const std::vector<VertexFrame>& frames,
-                           const std::vector<EdgePair>& pairs, HessianAssembler* assembler) const;
+                           const std::vector<EdgePair>& pairs, HessianAssembler* assembler,
+                           WorkPool* pool = nullptr) const;
+  /** Chunks of curves evaluate() splits the curves' own terms into. */
+  int chunkCount() const { return static_cast<int>(chunkStart_.size()) - 1; }
 
 private:
+  // The own terms of curves [c0, c1) into `out` on assembler lane `lane`; false at an infinite one.
+  bool curveTerms(const Network& network, const NetworkState& state, const std::vector<VertexFrame>& frames, int c0,
+                  int c1, HessianAssembler* assembler, int lane, EnergyBreakdown& out) const;
+
   int curveCount_ = 0;
+  std::vector<int> chunkStart_;  // first curve of each chunk, and curveCount_
   std::vector<int> vertexBase_, edgeBase_;
   EdgeSet edges_;
   DofLayout layout_;

@@ -7,6 +7,8 @@
 #include "core/solver/curve_placement.h"
 #include "core/solver/energies/segment_distance.h"
 #include "core/solver/network_energy.h"
+#include "core/solver/pack_sphere.h"
+#include "core/solver/work_pool.h"
 #include "tests/core/solver_test_support.h"
 #include "tests/test_paths.h"
 
@@ -378,4 +380,85 @@ TEST(SolverChainRule, ReassemblingOnTheSamePatternGivesTheSameMatrix) {
   const Eigen::MatrixXd a = Eigen::MatrixXd(reused.lower()), b = Eigen::MatrixXd(fresh.lower());
   EXPECT_LT((a - b).norm(), 1e-12 * b.norm());
   EXPECT_LT((reused.gradient() - fresh.gradient()).norm(), 1e-12 * fresh.gradient().norm());
+}
+
+TEST(SolverChainRule, BendingShortcutMatchesTheGeneralChainRule) {
+  // addBending (the chain rule from (e0, e1, n), written out) against addLocal on bending()'s
+  // derivatives in (x0, x1, x2, n), term by term, with one vertex of a term pinned too.
+  const Fixture f = loopSphereFixture();
+  for (bool pinned : {false, true}) {
+    Network net = f.network;
+    if (pinned) net.addPin({0, 2, net.curves()[0].points[2]});
+    const NetworkEnergy E(net, {0, 1});
+    const NetworkState s = E.stateOf(net);
+    std::vector<SurfaceEval> evals(s.points.size());
+    f.surface->evaluate(s.points, evals);
+    std::vector<VertexFrame> frames;
+    for (const SurfaceEval& e : evals) frames.push_back(makeVertexFrame(e));
+    const RestShape& rest = net.curves()[0].rest;
+    const int n = rest.vertexCount();
+    for (int i = 0; i < n; ++i) {
+      const int a = (i + n - 1) % n, m = i, b = (i + 1) % n;
+      HessianAssembler general, shortcut;
+      general.begin(E.layout(), frames);
+      shortcut.begin(E.layout(), frames);
+      energy::Derivatives<12> d12;
+      energy::Derivatives<9> d9;
+      const double v12 = energy::bending(frames[a].x, frames[m].x, frames[b].x, frames[m].n, rest.curvatures[i] + 0.3,
+                                         rest.voronoiLength(i), 5.0, &d12);
+      const double v9 = energy::bendingInEdges(frames[a].x, frames[m].x, frames[b].x, frames[m].n,
+                                               rest.curvatures[i] + 0.3, rest.voronoiLength(i), 5.0, &d9);
+      EXPECT_EQ(v12, v9);
+      const auto X = SlotKind::Position;
+      const Slot slots[4] = {{X, a}, {X, m}, {X, b}, {SlotKind::Normal, m}};
+      general.add(slots, 4, d12);
+      shortcut.addBending(a, m, b, d9);
+      general.finish();
+      shortcut.finish();
+      const Eigen::MatrixXd G = Eigen::MatrixXd(general.lower()), S = Eigen::MatrixXd(shortcut.lower());
+      EXPECT_LT((G - S).norm(), 1e-12 * G.norm()) << "vertex " << i << (pinned ? " (pinned)" : "");
+      EXPECT_LT((general.gradient() - shortcut.gradient()).norm(), 1e-12 * general.gradient().norm());
+    }
+  }
+}
+
+TEST(SolverChainRule, AssemblyInParallelChunksEqualsSerial) {
+  // The circles of pack-sphere grown until they touch (barrier terms): each chunk of curves on
+  // its own assembler lane, on two threads, against one thread; first assembly (positions
+  // searched and recorded) and second (replayed).
+  PackSphereOptions o;
+  o.curves = 13;
+  const PackSphereSetup set = makePackSphere(o);
+  std::vector<int> all(o.curves);
+  for (int i = 0; i < o.curves; ++i) all[i] = i;
+  SolverSettings serial;
+  serial.threads = 1;
+  NetworkSolver solver(*set.surface, set.network, all, serial);
+  solver.run(150);
+  const Network& net = solver.network();
+  const NetworkEnergy E(net, all);
+  EXPECT_GT(E.chunkCount(), 1);
+  const NetworkState s = E.stateOf(net);
+  std::vector<SurfaceEval> evals(s.points.size());
+  set.surface->evaluate(s.points, evals);
+  std::vector<VertexFrame> frames;
+  std::vector<Vector3d> x;
+  for (const SurfaceEval& e : evals) frames.push_back(makeVertexFrame(e)), x.push_back(e.x);
+  const std::vector<EdgePair> pairs =
+      findEdgePairs(E.edges(), x, x, 0.5 * net.parameters().dMax, {}, E.exemptions(net, s, x, {}));
+  WorkPool pool(true);
+  HessianAssembler one, two;
+  for (int pass = 0; pass < 2; ++pass) {
+    one.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
+    two.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
+    const EnergyBreakdown e1 = E.evaluate(net, s, frames, pairs, &one);
+    const EnergyBreakdown e2 = E.evaluate(net, s, frames, pairs, &two, &pool);
+    EXPECT_EQ(one.finish(), pass == 0);
+    EXPECT_EQ(two.finish(), pass == 0);
+    EXPECT_GT(e1.barrier, 0);
+    EXPECT_EQ(e1.total(), e2.total());
+    EXPECT_EQ(E.evaluate(net, s, frames, pairs, nullptr, &pool).total(), e1.total());
+    EXPECT_EQ(one.gradient(), two.gradient());
+    EXPECT_EQ(Eigen::MatrixXd(one.lower()), Eigen::MatrixXd(two.lower()));
+  }
 }

@@ -28,8 +28,8 @@ double projectedCurvature(const Vector3d& x0, const Vector3d& x1, const Vector3d
   return 2.0 * n.dot(e0.cross(e1)) / denom;
 }
 
-double bending(const Vector3d& x0, const Vector3d& x1, const Vector3d& x2, const Vector3d& n, double restKappa,
-               double restLength, double mu, Derivatives<12>* d) {
+double bendingInEdges(const Vector3d& x0, const Vector3d& x1, const Vector3d& x2, const Vector3d& n, double restKappa,
+                      double restLength, double mu, Derivatives<9>* d) {
   const Vector3d e0 = x1 - x0, e1 = x2 - x1;
   const double l0 = e0.norm(), l1 = e1.norm();
   const double D = l0 * l1 + e0.dot(e1);
@@ -46,34 +46,42 @@ double bending(const Vector3d& x0, const Vector3d& x1, const Vector3d& x2, const
   gN << 2.0 * e1.cross(n), 2.0 * n.cross(e0), 2.0 * cr;
   const Vector3d u0 = e0 / l0, u1 = e1 / l1;
   gD << l1 * u0 + e1, l0 * u1 + e0, Vector3d::Zero();
-  Mat9 HN = Mat9::Zero(), HD = Mat9::Zero();
-  // N = 2 det(e0, e1, n) is trilinear: only mixed blocks.
-  HN.block<3, 3>(0, 3) = -2.0 * skew(n);
-  HN.block<3, 3>(0, 6) = 2.0 * skew(e1);
-  HN.block<3, 3>(3, 6) = -2.0 * skew(e0);
-  HN.block<3, 3>(3, 0) = HN.block<3, 3>(0, 3).transpose();
-  HN.block<3, 3>(6, 0) = HN.block<3, 3>(0, 6).transpose();
-  HN.block<3, 3>(6, 3) = HN.block<3, 3>(3, 6).transpose();
-  const Matrix3d I = Matrix3d::Identity();
-  HD.block<3, 3>(0, 0) = (l1 / l0) * (I - u0 * u0.transpose());
-  HD.block<3, 3>(3, 3) = (l0 / l1) * (I - u1 * u1.transpose());
-  HD.block<3, 3>(0, 3) = u0 * u1.transpose() + I;
-  HD.block<3, 3>(3, 0) = HD.block<3, 3>(0, 3).transpose();
-  const Vec9 gk = gN / D - (N / (D * D)) * gD;
   // Hy = c (gk gk^T + r Hk) with Hk = HN / D - (gN gD^T + gD gN^T) / D^2 + 2 N gD gD^T / D^3
-  // - N HD / D^2, in one pass (Eigen would make a temporary of every outer product).
+  // - N HD / D^2. N = 2 det(e0, e1, n) is trilinear (HN has only mixed blocks, skew matrices)
+  // and D does not depend on n, so the blocks are written out one by one; Eigen would make a
+  // temporary of every outer product.
   const double c = 2.0 * mu / restLength;
   const double iD = 1.0 / D, iD2 = iD * iD, k2 = 2.0 * N * iD2 * iD, kD = N * iD2;
-  const Vec9 gy = c * r * gk;
-  Mat9 Hy;
+  const Vec9 gk = gN / D - (N / (D * D)) * gD;
+  d->gradient = c * r * gk;
+  Mat9& Hy = d->hessian;
+  const double cr_ = c * r;
   for (int j = 0; j < 9; ++j)
     for (int i = 0; i < 9; ++i)
-      Hy(i, j) = c * (gk(i) * gk(j) + r * (HN(i, j) * iD - (gN(i) * gD(j) + gD(i) * gN(j)) * iD2 +
-                                           k2 * gD(i) * gD(j) - kD * HD(i, j)));
+      Hy(i, j) = c * gk(i) * gk(j) + cr_ * (k2 * gD(i) * gD(j) - (gN(i) * gD(j) + gD(i) * gN(j)) * iD2);
+  const Matrix3d I = Matrix3d::Identity();
+  // Lower-triangle blocks: (e0, e0), (e1, e0), (e1, e1), (n, e0), (n, e1); HN (e0, e1) = -2 [n]x,
+  // (e0, n) = 2 [e1]x, (e1, n) = -2 [e0]x; HD (e0, e0), (e1, e1) and (e0, e1) = u0 u1^T + I.
+  Hy.block<3, 3>(0, 0) -= cr_ * kD * (l1 / l0) * (I - u0 * u0.transpose());
+  Hy.block<3, 3>(3, 3) -= cr_ * kD * (l0 / l1) * (I - u1 * u1.transpose());
+  Hy.block<3, 3>(3, 0) += cr_ * (iD * 2.0 * skew(n) - kD * (u1 * u0.transpose() + I));
+  Hy.block<3, 3>(6, 0) += cr_ * iD * -2.0 * skew(e1);
+  Hy.block<3, 3>(6, 3) += cr_ * iD * 2.0 * skew(e0);
+  // The blocks above the diagonal from those below.
+  for (int j = 0; j < 9; ++j)
+    for (int i = j + 1; i < 9; ++i) Hy(j, i) = Hy(i, j);
+  return value;
+}
 
+double bending(const Vector3d& x0, const Vector3d& x1, const Vector3d& x2, const Vector3d& n, double restKappa,
+               double restLength, double mu, Derivatives<12>* d) {
+  if (!d) return bendingInEdges(x0, x1, x2, n, restKappa, restLength, mu, nullptr);
+  Derivatives<9> dy;
+  const double value = bendingInEdges(x0, x1, x2, n, restKappa, restLength, mu, &dy);
+  if (!std::isfinite(value)) return value;
   // e0 = x1 - x0, e1 = x2 - x1, n: map to (x0, x1, x2, n).
   static constexpr double C[3][4] = {{-1, 1, 0, 0}, {0, -1, 1, 0}, {0, 0, 0, 1}};
-  pullBack<3, 4>(gy, Hy, C, d);
+  pullBack<3, 4>(dy.gradient, dy.hessian, C, d);
   return value;
 }
 

@@ -27,6 +27,11 @@ using Eigen::Vector3d;
 double bending(const Vector3d& x0, const Vector3d& x1, const Vector3d& x2, const Vector3d& n, double restKappa,
                double restLength, double mu, Derivatives<12>* d);
 
+/** bending() with derivatives in its own variables y = (e0, e1, n) (9), e0 = x1 - x0,
+ *  e1 = x2 - x1: what the assembly takes directly (HessianAssembler::addBending). */
+double bendingInEdges(const Vector3d& x0, const Vector3d& x1, const Vector3d& x2, const Vector3d& n, double restKappa,
+                      double restLength, double mu, Derivatives<9>* d);
+
 /** The discrete geodesic curvature kappa . n of eq. 3 (for tests and reports). */
 double projectedCurvature(const Vector3d& x0, const Vector3d& x1, const Vector3d& x2, const Vector3d& n);
 
