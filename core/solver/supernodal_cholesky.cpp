@@ -19,6 +19,11 @@ using ConstBlock = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 // Parts the parallel subtrees are dealt into: more than the two threads, so that a thread
 // delayed by the machine leaves less of the work to wait for.
 constexpr int kParts = 4;
+// Supernodes of the serial rest at least this wide and costly are worked on by both threads.
+constexpr int kSplitWidth = 16;
+constexpr double kSplitCost = 2e5;  // in w m^2
+// The split's estimate of the rest's time relative to its work (two threads on big supernodes).
+constexpr double kRestTime = 0.6;
 
 // Counting sort of (key, value) pairs into CSR-like arrays: start has keys + 1 entries.
 template <class KeyOf, class ValueOf>
@@ -43,30 +48,48 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
   }
   const int* cp = in->outerIndexPtr();
   const int* ri = in->innerIndexPtr();
+  // A pattern whose entries all lie in the factor's structure (most steps of a growing packing
+  // only add pairs next to ones already coupled) keeps the ordering and the structure: only
+  // where the values go changes. Not after the pattern lost a quarter of its entries, so that
+  // dead fill does not stay.
+  if (static_cast<int>(in->rows()) == n_ && !first_.empty() && cp[n_] >= 0.75 * analysedNonZeros_ &&
+      covers(cp, ri)) {
+    mapValues(cp, ri);
+    return;
+  }
+  ++analyses_;
+  analysedNonZeros_ = cp[in->rows()];
   n_ = static_cast<int>(in->rows());
   const int n = n_;
-  // Every stored entry as (row >= col, source): an entry above the diagonal stands for its mirror.
-  std::vector<int> entryCol(cp[n]), entryRow(cp[n]);
-  for (int c = 0; c < n; ++c)
-    for (int k = cp[c]; k < cp[c + 1]; ++k) {
-      entryCol[k] = std::min(ri[k], c);
-      entryRow[k] = std::max(ri[k], c);
-    }
   const int nnz = cp[n];
 
-  // 1. The structure by column (lower triangle), without duplicates.
-  std::vector<int> cs, cr, mark(n, -1);
-  bucket(n, nnz, [&](int k) { return entryCol[k]; }, [&](int k) { return entryRow[k]; }, cs, cr);
-  {
+  // 1. The structure by column (lower triangle), without duplicates: the input's own arrays
+  // when they are that already (the solver's are), otherwise sorted out here (an entry above
+  // the diagonal stands for its mirror).
+  std::vector<int> csCopy, crCopy, mark(n, -1);
+  bool plain = true;
+  for (int c = 0; c < n && plain; ++c)
+    for (int k = cp[c]; k < cp[c + 1]; ++k)
+      if (ri[k] < c || (k > cp[c] && ri[k] <= ri[k - 1])) {
+        plain = false;
+        break;
+      }
+  if (!plain) {
+    std::vector<int> entryCol(nnz), entryRow(nnz);
+    for (int c = 0; c < n; ++c)
+      for (int k = cp[c]; k < cp[c + 1]; ++k) entryCol[k] = std::min(ri[k], c), entryRow[k] = std::max(ri[k], c);
+    bucket(n, nnz, [&](int k) { return entryCol[k]; }, [&](int k) { return entryRow[k]; }, csCopy, crCopy);
     int out = 0;
     for (int c = 0; c < n; ++c) {
-      const int b = cs[c], e = cs[c + 1];
-      cs[c] = out;
+      const int b = csCopy[c], e = csCopy[c + 1];
+      csCopy[c] = out;
       for (int k = b; k < e; ++k)
-        if (mark[cr[k]] != c) mark[cr[k]] = c, cr[out++] = cr[k];
+        if (mark[crCopy[k]] != c) mark[crCopy[k]] = c, crCopy[out++] = crCopy[k];
     }
-    cs[n] = out;
+    csCopy[n] = out;
   }
+  const int* cs = plain ? cp : csCopy.data();
+  const int* cr = plain ? ri : crCopy.data();
   // 2. Supervariables: same[j] when columns j and j + 1 of the symmetric matrix have the same
   // structure (each in the other's): in every earlier column both rows or neither, column j
   // holding j + 1 and otherwise the rows of column j + 1.
@@ -179,14 +202,7 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
   for (int i = 0; i < M; ++i) colFirst[i + 1] = colFirst[i] + size[i];
   perm_.resize(n);
   for (int c = 0; c < n; ++c) perm_[c] = colFirst[fin[nodeOf[c]]] + (c - nodeFirst[nodeOf[c]]);
-  // 6. A in the final order, by column, and where each value comes from.
-  bucket(n, nnz, [&](int k) { return std::min(perm_[entryRow[k]], perm_[entryCol[k]]); }, [](int k) { return k; },
-         aStart_, aSource_);
-  aRow_.resize(nnz);
-  for (int t = 0; t < nnz; ++t) {
-    const int k = aSource_[t];
-    aRow_[t] = std::max(perm_[entryRow[k]], perm_[entryCol[k]]);
-  }
+  mapValues(cp, ri);
   // 7. Row i of L (in nodes) is the set of nodes reached from the graph's row i up the
   // elimination tree. First pass: column counts in rows; then supernodes; second pass: each
   // supernode's rows, which come out sorted because rows are visited in order.
@@ -277,9 +293,10 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
       restCost += cost[h];
       candidates -= cost[h];
       for (int c : children[h]) heap.push(c);
-      const double estimate = restCost + std::max(heap.empty() ? 0.0 : sub[heap.top()], 0.5 * candidates);
+      const double estimate =
+          kRestTime * restCost + std::max(heap.empty() ? 0.0 : sub[heap.top()], 0.5 * candidates);
       if (estimate < best) best = estimate, bestSteps = k + 1;
-      if (restCost >= best) break;
+      if (kRestTime * restCost >= best) break;
     }
     std::vector<int> left;
     while (!heap.empty()) left.push_back(heap.top()), heap.pop();
@@ -313,11 +330,50 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
   }
   for (int s = 0; s < S; ++s)
     if (partOf_[s] < 0) order_.push_back(s);
+  // Big supernodes of the serial rest are split in two (see factorizeSupernode): the columns
+  // where the work of the updates (column j's rows below j) is halved.
+  splitAt_.assign(S, 0);
+  for (int s = 0; s < S; ++s) {
+    const int w = first_[s + 1] - first_[s], m = rowStart_[s + 1] - rowStart_[s];
+    if (partOf_[s] >= 0 || w < kSplitWidth || cost[s] < kSplitCost) continue;
+    const double all = double(w) * m - 0.5 * double(w) * w;
+    double acc = 0;
+    int j = 0;
+    while (j < w && acc + (m - j) <= 0.5 * all) acc += m - j, ++j;
+    splitAt_[s] = std::clamp(j, 1, w - 1);
+  }
   head_.assign(S, -1);
   link_.assign(S, -1);
   pos_.assign(S, 0);
-  scratch_.resize(std::max(1, parallelParts()));
+  scratch_.resize(std::max(2, parallelParts()));
   for (Scratch& w : scratch_) w.relpos.assign(n, -1);
+}
+
+bool SupernodalCholesky::covers(const int* cp, const int* ri) const {
+  for (int c = 0; c < n_; ++c)
+    for (int k = cp[c]; k < cp[c + 1]; ++k) {
+      const int i = std::max(perm_[ri[k]], perm_[c]), j = std::min(perm_[ri[k]], perm_[c]);
+      const int s = superOf_[j];
+      if (i < first_[s + 1]) continue;  // in the supernode's diagonal block
+      const int* begin = rows_.data() + rowStart_[s] + (first_[s + 1] - first_[s]);
+      const int* end = rows_.data() + rowStart_[s + 1];
+      if (!std::binary_search(begin, end, i)) return false;
+    }
+  return true;
+}
+
+void SupernodalCholesky::mapValues(const int* cp, const int* ri) {
+  // A in the final order, by column, and where each value comes from.
+  const int nnz = cp[n_];
+  std::vector<int> row(nnz), col(nnz);
+  for (int c = 0; c < n_; ++c)
+    for (int k = cp[c]; k < cp[c + 1]; ++k) {
+      row[k] = std::max(perm_[ri[k]], perm_[c]);
+      col[k] = std::min(perm_[ri[k]], perm_[c]);
+    }
+  bucket(n_, nnz, [&](int k) { return col[k]; }, [](int k) { return k; }, aStart_, aSource_);
+  aRow_.resize(nnz);
+  for (int t = 0; t < nnz; ++t) aRow_[t] = row[aSource_[t]];
 }
 
 long SupernodalCholesky::factorNonZeros() const {
@@ -338,53 +394,114 @@ void SupernodalCholesky::linkTo(int d, int target, Scratch& w, bool deferOutside
   }
 }
 
-bool SupernodalCholesky::factorizeRange(const int* list, int count, const double* values, Scratch& sc,
-                                        bool deferOutside, const std::atomic<bool>* failed) {
+// C = rows [p, md) of Ld times rows [p, p2) transposed, scattered (lower triangle) into Ls at
+// the rows relpos gives; Eigen's GEMM costs more than the arithmetic for thin Ld.
+void SupernodalCholesky::update(int d, int p, int p2, int f, Block& Ls, const std::vector<int>& relpos,
+                                std::vector<double>& buffer) const {
+  const int* rd = rows_.data() + rowStart_[d];
+  const int md = rowStart_[d + 1] - rowStart_[d], wd = first_[d + 1] - first_[d];
+  const ConstBlock Ld(L_.data() + valStart_[d], md, wd, Eigen::OuterStride<>(md));
+  const int rowsD = md - p, colsD = p2 - p;
+  if (colsD == 0) return;
+  const std::size_t need = std::size_t(rowsD) * colsD;
+  if (buffer.size() < need) buffer.resize(need);
+  Eigen::Map<Eigen::MatrixXd> C(buffer.data(), rowsD, colsD);
+  if (wd <= 8)
+    C.noalias() = Ld.middleRows(p, rowsD).lazyProduct(Ld.middleRows(p, colsD).transpose());
+  else
+    C.noalias() = Ld.middleRows(p, rowsD) * Ld.middleRows(p, colsD).transpose();
+  for (int jj = 0; jj < colsD; ++jj) {
+    const int col = rd[p + jj] - f;
+    for (int ii = jj; ii < rowsD; ++ii) Ls(relpos[rd[p + ii]], col) -= C(ii, jj);
+  }
+}
+
+bool SupernodalCholesky::factorizeSupernode(int s, const double* values, Scratch& sc, bool deferOutside,
+                                            WorkPool* pool) {
   std::vector<int>& relpos = sc.relpos;
+  const int f = first_[s], l = first_[s + 1], w = l - f;
+  const int* rs = rows_.data() + rowStart_[s];
+  const int m = rowStart_[s + 1] - rowStart_[s];
+  Block Ls(L_.data() + valStart_[s], m, w, Eigen::OuterStride<>(m));
+  Ls.setZero();
+  for (int i = 0; i < m; ++i) relpos[rs[i]] = i;
+  for (int j = f; j < l; ++j)
+    for (int k = aStart_[j]; k < aStart_[j + 1]; ++k) Ls(relpos[aRow_[k]], j - f) += values[aSource_[k]];
+  // Updates from every earlier supernode with rows among this one's columns; each moves on to
+  // the supernode of its next row.
+  const int split = splitAt_[s];
+  sc.updates.clear();
+  for (int d = head_[s]; d != -1;) {
+    const int nextD = link_[d];
+    const int* rd = rows_.data() + rowStart_[d];
+    const int md = rowStart_[d + 1] - rowStart_[d];
+    const int p = pos_[d];
+    int p2 = p;
+    while (p2 < md && rd[p2] < l) ++p2;
+    if (split == 0) update(d, p, p2, f, Ls, relpos, sc.update);
+    else sc.updates.push_back({d, p, p2});
+    pos_[d] = p2;
+    if (p2 < md) linkTo(d, superOf_[rd[p2]], sc, deferOutside);
+    d = nextD;
+  }
+  Block top(Ls.data(), w, w, Eigen::OuterStride<>(m));
+  if (split > 0) {
+    // A big supernode of the serial rest: the updates of columns [0, split) and [split, w)
+    // on two threads, and the rows below the diagonal block in two halves. The split is fixed
+    // by the analysis, so one thread does the same operations.
+    Scratch& other = scratch_[1];
+    const int below = m - w, half = w + below / 2;
+    auto halfUpdates = [&](int h) {
+      for (const auto& [d, p, p2] : sc.updates) {
+        const int* rd = rows_.data() + rowStart_[d];
+        int pm = p;
+        while (pm < p2 && rd[pm] < f + split) ++pm;
+        if (h == 0) update(d, p, pm, f, Ls, relpos, sc.update);
+        else update(d, pm, p2, f, Ls, relpos, other.update);
+      }
+    };
+    if (pool) pool->run(2, halfUpdates);
+    else halfUpdates(0), halfUpdates(1);
+    if (!factorDiagonal(top)) return false;
+    auto halfSolve = [&](int h) {
+      const int r0 = h == 0 ? w : half, r1 = h == 0 ? half : m;
+      if (r1 > r0) {
+        Block rows(Ls.data() + r0, r1 - r0, w, Eigen::OuterStride<>(m));
+        top.transpose().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(rows);
+      }
+    };
+    if (pool) pool->run(2, halfSolve);
+    else halfSolve(0), halfSolve(1);
+  } else {
+    if (!factorDiagonal(top)) return false;
+    if (m > w) {
+      Block rows(Ls.data() + w, m - w, w, Eigen::OuterStride<>(m));
+      top.transpose().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(rows);
+    }
+  }
+  for (int i = 0; i < m; ++i) relpos[rs[i]] = -1;
+  if (m > w) {
+    pos_[s] = w;
+    linkTo(s, superOf_[rs[w]], sc, deferOutside);
+  }
+  return true;
+}
+
+bool SupernodalCholesky::factorDiagonal(Block& top) {
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(top);
+  if (llt.info() != Eigen::Success || !top.diagonal().allFinite()) return false;
+  for (int j = 0; j < top.cols(); ++j)
+    if (!(top(j, j) > 0)) return false;
+  return true;
+}
+
+bool SupernodalCholesky::factorizeRange(const int* list, int count, const double* values, Scratch& sc,
+                                        bool deferOutside, const std::atomic<bool>* failed, WorkPool* pool) {
   for (int idx = 0; idx < count; ++idx) {
     if (failed && failed->load(std::memory_order_relaxed)) return false;
-    const int s = list[idx];
-    const int f = first_[s], l = first_[s + 1], w = l - f;
-    const int* rs = rows_.data() + rowStart_[s];
-    const int m = rowStart_[s + 1] - rowStart_[s];
-    Block Ls(L_.data() + valStart_[s], m, w, Eigen::OuterStride<>(m));
-    Ls.setZero();
-    for (int i = 0; i < m; ++i) relpos[rs[i]] = i;
-    for (int j = f; j < l; ++j)
-      for (int k = aStart_[j]; k < aStart_[j + 1]; ++k) Ls(relpos[aRow_[k]], j - f) += values[aSource_[k]];
-    // Updates from every earlier supernode with rows among this one's columns.
-    for (int d = head_[s]; d != -1;) {
-      const int nextD = link_[d];
-      const int* rd = rows_.data() + rowStart_[d];
-      const int md = rowStart_[d + 1] - rowStart_[d], wd = first_[d + 1] - first_[d];
-      const ConstBlock Ld(L_.data() + valStart_[d], md, wd, Eigen::OuterStride<>(md));
-      const int p = pos_[d];
-      int p2 = p;
-      while (p2 < md && rd[p2] < l) ++p2;
-      const std::size_t need = std::size_t(md - p) * (p2 - p);
-      if (sc.update.size() < need) sc.update.resize(need);
-      Eigen::Map<Eigen::MatrixXd> C(sc.update.data(), md - p, p2 - p);
-      C.noalias() = Ld.middleRows(p, md - p) * Ld.middleRows(p, p2 - p).transpose();
-      for (int jj = 0; jj < p2 - p; ++jj) {
-        const int col = rd[p + jj] - f;
-        for (int ii = jj; ii < md - p; ++ii) Ls(relpos[rd[p + ii]], col) -= C(ii, jj);
-      }
-      pos_[d] = p2;
-      if (p2 < md) linkTo(d, superOf_[rd[p2]], sc, deferOutside);
-      d = nextD;
-    }
-    for (int i = 0; i < m; ++i) relpos[rs[i]] = -1;
-    // Dense Cholesky of the diagonal block, then the rows below it.
-    Block top(Ls.data(), w, w, Eigen::OuterStride<>(m));
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(top);
-    if (llt.info() != Eigen::Success || !top.diagonal().allFinite()) return false;
-    for (int j = 0; j < w; ++j)
-      if (!(top(j, j) > 0)) return false;
-    if (m > w) {
-      Block below(Ls.data() + w, m - w, w, Eigen::OuterStride<>(m));
-      top.transpose().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(below);
-      pos_[s] = w;
-      linkTo(s, superOf_[rs[w]], sc, deferOutside);
+    if (!factorizeSupernode(list[idx], values, sc, deferOutside, pool)) {
+      for (int i = rowStart_[list[idx]]; i < rowStart_[list[idx] + 1]; ++i) sc.relpos[rows_[i]] = -1;
+      return false;
     }
   }
   return true;
@@ -397,7 +514,8 @@ bool SupernodalCholesky::factorize(const double* values, WorkPool* pool) {
   auto part = [&](int p) {
     Scratch& sc = scratch_[p];
     sc.deferred.clear();
-    if (!factorizeRange(order_.data() + partStart_[p], partStart_[p + 1] - partStart_[p], values, sc, true, &failed))
+    if (!factorizeRange(order_.data() + partStart_[p], partStart_[p + 1] - partStart_[p], values, sc, true, &failed,
+                        nullptr))
       failed.store(true, std::memory_order_relaxed);
   };
   if (pool) {
@@ -411,8 +529,9 @@ bool SupernodalCholesky::factorize(const double* values, WorkPool* pool) {
     for (const auto& [target, d] : scratch_[p].deferred) link_[d] = head_[target], head_[target] = d;
   const int begin = partStart_.back();
   return factorizeRange(order_.data() + begin, static_cast<int>(order_.size()) - begin, values, scratch_[0], false,
-                        nullptr);
+                        nullptr, pool);
 }
+
 Eigen::VectorXd SupernodalCholesky::solve(const Eigen::VectorXd& b) const {
   const int S = static_cast<int>(first_.size()) - 1;
   Eigen::VectorXd x(n_);

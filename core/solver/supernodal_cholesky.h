@@ -1,6 +1,8 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <vector>
 
@@ -30,7 +32,8 @@ class WorkPool;
  *  the pattern had grown by under 2%, the extra fill cost more than reordering saved. */
 class SupernodalCholesky {
 public:
-  /** Ordering and symbolic factorisation for the pattern of `lower` (values ignored). */
+  /** Ordering and symbolic factorisation for the pattern of `lower` (values ignored). A
+   *  pattern that fits in the structure of the last analysis keeps it (see analyses()). */
   void analyze(const Eigen::SparseMatrix<double>& lower);
   /** Numeric factorisation of the matrix with the analysed pattern and these values, in the
    *  order of the lower triangle given to analyze. False at a pivot <= 0 or not finite. */
@@ -44,15 +47,32 @@ public:
    *  for the serial rest; for tests and benchmarks. */
   int parallelParts() const { return static_cast<int>(partStart_.size()) - 1; }
   double serialShare() const { return serialShare_; }
+  /** Big supernodes of the serial rest that both threads work on. */
+  int splitSupernodes() const {
+    return static_cast<int>(splitAt_.size() - std::count(splitAt_.begin(), splitAt_.end(), 0));
+  }
+  /** Orderings computed so far (analyze calls that did not keep the last structure). */
+  int analyses() const { return analyses_; }
 
 private:
-  // Factorises supernodes `list` (ascending) with scratch `w`; false at a bad pivot.
+  using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
   struct Scratch;
+  // Factorises supernodes `list` (ascending) with scratch `w`; false at a bad pivot. `pool`
+  // for the big supernodes of the serial rest.
   bool factorizeRange(const int* list, int count, const double* values, Scratch& w, bool deferOutside,
-                      const std::atomic<bool>* failed);
+                      const std::atomic<bool>* failed, WorkPool* pool);
+  bool factorizeSupernode(int s, const double* values, Scratch& w, bool deferOutside, WorkPool* pool);
+  void update(int d, int p, int p2, int f, Block& Ls, const std::vector<int>& relpos, std::vector<double>& buffer) const;
+  static bool factorDiagonal(Block& top);
   void linkTo(int d, int target, Scratch& w, bool deferOutside);
+  // Whether every entry of the pattern (cp, ri) lies in the factor's structure.
+  bool covers(const int* cp, const int* ri) const;
+  // aStart_, aRow_, aSource_ for the pattern (cp, ri) in the current order.
+  void mapValues(const int* cp, const int* ri);
 
   int n_ = 0;
+  int analyses_ = 0;
+  long analysedNonZeros_ = 0;  // of the pattern the ordering was computed for
   std::vector<int> perm_;       // perm_[old] = new
   // A in the new order, lower triangle by column, and where each value comes from.
   std::vector<int> aStart_, aRow_, aSource_;
@@ -65,6 +85,7 @@ private:
   // Parallel split: part p holds supernodes order_[partStart_[p] .. partStart_[p + 1]), whole
   // subtrees; the serial rest follows up to order_.end(). partOf_[s]: s's part, -1 for the rest.
   std::vector<int> order_, partStart_, partOf_;
+  std::vector<int> splitAt_;  // for big supernodes of the rest: the column where it is split, else 0
   double serialShare_ = 1.0;
   // Left-looking update lists: head_[s] the first supernode with rows in s's columns not yet
   // applied, link_[d] the next in the same list, pos_[d] where d's next rows start.
@@ -73,6 +94,7 @@ private:
     std::vector<int> relpos;
     std::vector<double> update;
     std::vector<std::pair<int, int>> deferred;  // (target, d) links into the serial rest
+    std::vector<std::array<int, 3>> updates;    // (d, first row, end of rows in the target's columns)
   };
   std::vector<Scratch> scratch_;
 };

@@ -90,14 +90,16 @@ TEST(SupernodalCholesky, SolvesMatricesWithoutBlockStructure) {
 }
 
 TEST(SupernodalCholesky, ParallelFactorisationEqualsSerial) {
-  // Loosely coupled rings, like the circles of pack-sphere: independent subtrees to split.
+  // Loosely coupled rings, like the circles of pack-sphere: independent subtrees to split;
+  // with many couplings (seed 5) also big supernodes at the top that both threads work on.
   WorkPool pool(true);
-  for (unsigned seed = 1; seed <= 4; ++seed) {
-    const Eigen::SparseMatrix<double> lower = ringMatrix(24, 39, 15 * seed, 0.1, seed);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Eigen::SparseMatrix<double> lower = ringMatrix(24, 39, seed < 5 ? 15 * seed : 800, 0.1, seed);
     SupernodalCholesky chol;
     chol.analyze(lower);
     EXPECT_GE(chol.parallelParts(), 2) << "seed " << seed;
-    EXPECT_LT(chol.serialShare(), 0.5) << "seed " << seed;
+    if (seed < 5) EXPECT_LT(chol.serialShare(), 0.5) << "seed " << seed;
+    if (seed == 5) EXPECT_GT(chol.splitSupernodes(), 0);
     Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(lower.rows(), -1.0, 2.0);
     ASSERT_TRUE(chol.factorize(lower.valuePtr()));
     const Eigen::VectorXd serial = chol.solve(b);
