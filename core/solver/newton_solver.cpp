@@ -7,17 +7,30 @@
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
+#include <span>
 
 namespace cw::core {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kVertexChunks = 4;  // vertex ranges of the parallel line-search trials
 
 struct RegEntry {
   int row, col;
   double value;
 };
+
+// A helper thread where there is a second core, unless the settings or, when they leave it
+// open, CURVEWORK_SOLVER_THREADS=1 (for measurements) say serial.
+bool useHelperThread(const SolverSettings& settings) {
+  int threads = settings.threads;
+  if (threads == 0)
+    if (const char* env = std::getenv("CURVEWORK_SOLVER_THREADS")) threads = std::atoi(env);
+  return threads != 1 && std::thread::hardware_concurrency() > 1;
+}
 
 }  // namespace
 
@@ -38,21 +51,35 @@ struct NetworkSolver::Internals {
 
   Internals(const Network& n, const std::vector<int>& active, const SolverSettings& settings)
       : energy(n, active), state(energy.stateOf(n)),
-        pool(settings.threads != 1 && std::thread::hardware_concurrency() > 1) {}
+        pool(useHelperThread(settings)) {}
 
-  // Frames and positions of every vertex of `s` (false if the surface gave non-finite values).
-  bool computeFrames(const EmbeddingSurface& surface, const NetworkState& s, std::vector<VertexFrame>& f,
-                     std::vector<Eigen::Vector3d>& x) const {
-    std::vector<SurfaceEval> evals(s.points.size());
-    surface.evaluate(s.points, evals);
-    f.resize(evals.size());
-    x.resize(evals.size());
-    for (std::size_t i = 0; i < evals.size(); ++i) {
-      f[i] = makeVertexFrame(evals[i]);
+  std::array<std::vector<SurfaceEval>, kVertexChunks> evals;  // per chunk, kept to save allocations
+
+  // Chunk k of the vertices [0, n) for parallel loops: ranges of at least 256 vertices.
+  static int vertexChunks(int n) { return std::clamp(n / 256, 1, kVertexChunks); }
+  static std::pair<int, int> vertexRange(int n, int k) {
+    const int chunks = vertexChunks(n);
+    return {int(long(n) * k / chunks), int(long(n) * (k + 1) / chunks)};
+  }
+
+  // Frames and positions of vertices [v0, v1) of `points` (false if the surface gave non-finite
+  // values); f and x have the size of points.
+  bool framesOf(const EmbeddingSurface& surface, const std::vector<SurfacePoint>& points, int v0, int v1,
+                std::vector<VertexFrame>& f, std::vector<Eigen::Vector3d>& x, std::vector<SurfaceEval>& buffer) const {
+    buffer.resize(v1 - v0);
+    surface.evaluate(std::span(points).subspan(v0, v1 - v0), buffer);
+    for (int i = v0; i < v1; ++i) {
+      f[i] = makeVertexFrame(buffer[i - v0]);
       x[i] = f[i].x;
       if (!f[i].x.allFinite() || !f[i].J.allFinite() || !f[i].N.allFinite()) return false;
     }
     return true;
+  }
+  bool computeFrames(const EmbeddingSurface& surface, const NetworkState& s, std::vector<VertexFrame>& f,
+                     std::vector<Eigen::Vector3d>& x) {
+    f.resize(s.points.size());
+    x.resize(s.points.size());
+    return framesOf(surface, s.points, 0, int(s.points.size()), f, x, evals[0]);
   }
 };
 
@@ -118,7 +145,7 @@ StepReport NetworkSolver::step() {
   for (const EdgePair& p : I.pairs)
     if (!exempt.contains(p.a, p.b)) pairs.push_back(p);
   I.assembler.begin(layout, I.frames, settings_.hessianModel);
-  const EnergyBreakdown e0 = E.evaluate(network_, I.state, I.frames, pairs, &I.assembler);
+  const EnergyBreakdown e0 = E.evaluate(network_, I.state, I.frames, pairs, &I.assembler, &I.pool);
   const double energy0 = e0.total();
 
   // The viscous regulariser on Euclidean displacement: J^T J per vertex; for a scale, the
@@ -175,7 +202,7 @@ StepReport NetworkSolver::step() {
   // A sliding parameter at the end of an open curve whose descent points past the end is held
   // for this step (projected Newton): its row and column become the identity, its gradient 0.
   Eigen::VectorXd g = I.assembler.gradient();
-  Eigen::SparseMatrix<double> H = I.assembler.lower();
+  const Eigen::SparseMatrix<double>& H = I.assembler.lower();  // held rows are changed in place
   std::vector<int> held;
   for (std::size_t k = 0; k < network_.connections().size(); ++k)
     for (int side = 0; side < 2; ++side) {
@@ -189,9 +216,10 @@ StepReport NetworkSolver::step() {
   if (!held.empty()) {
     std::vector<char> isHeld(layout.dofCount, 0);
     for (int d : held) isHeld[d] = 1, g(d) = 0;
+    double* values = I.assembler.values();
     for (int c = 0; c < H.outerSize(); ++c)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(H, c); it; ++it)
-        if (isHeld[it.row()] || isHeld[it.col()]) it.valueRef() = it.row() == it.col() ? 1.0 : 0.0;
+      for (int k = H.outerIndexPtr()[c]; k < H.outerIndexPtr()[c + 1]; ++k)
+        if (const int row = H.innerIndexPtr()[k]; isHeld[row] || isHeld[c]) values[k] = row == c ? 1.0 : 0.0;
   }
 
   // Newton direction: regularise while the factorisation shows an indefinite matrix.
@@ -272,13 +300,6 @@ StepReport NetworkSolver::step() {
   std::vector<Eigen::Vector3d> trialX;
   auto makeTrial = [&](double a) {
     trial = I.state;
-    for (int v = 0; v < E.vertexCount(); ++v) {
-      const int d = layout.vertexDof[v];
-      if (d < 0) continue;
-      const TraceResult t = surface_.trace(I.state.points[v], a * dir.segment<2>(d));
-      if (t.status == TraceStatus::Stalled) return false;
-      trial.points[v] = t.point;
-    }
     for (int c = 0; c < network_.curveCount(); ++c) {
       const int d = layout.scalarDof[E.scaleScalar(c)];
       if (d >= 0) trial.scales[c] += a * dir(d);
@@ -298,7 +319,23 @@ StepReport NetworkSolver::step() {
         }
         trial.t[2 * k + side] = t;
       }
-    return I.computeFrames(surface_, trial, trialFrames, trialX);
+    // Each vertex traced and evaluated on its own: in ranges, in parallel.
+    const int vertices = E.vertexCount();
+    trialFrames.resize(vertices);
+    trialX.resize(vertices);
+    std::array<char, kVertexChunks> ok{};
+    I.pool.run(I.vertexChunks(vertices), [&](int k) {
+      const auto [v0, v1] = I.vertexRange(vertices, k);
+      for (int v = v0; v < v1; ++v) {
+        const int d = layout.vertexDof[v];
+        if (d < 0) continue;
+        const TraceResult t = surface_.trace(I.state.points[v], a * dir.segment<2>(d));
+        if (t.status == TraceStatus::Stalled) return;
+        trial.points[v] = t.point;
+      }
+      ok[k] = I.framesOf(surface_, trial.points, v0, v1, trialFrames, trialX, I.evals[k]);
+    });
+    return std::all_of(ok.begin(), ok.begin() + I.vertexChunks(vertices), [](char c) { return c != 0; });
   };
 
   // Continuous crossing check along the step: linear motion of the vertices from the current to
@@ -350,7 +387,7 @@ StepReport NetworkSolver::step() {
   // checked part of the path, so the crossing check holds for them too.
   for (int b = 0;; ++b) {
     // The swept candidates hold every pair within d_max anywhere along the checked path.
-    const EnergyBreakdown et = E.evaluate(network_, trial, trialFrames, I.pairs, nullptr);
+    const EnergyBreakdown et = E.evaluate(network_, trial, trialFrames, I.pairs, nullptr, &I.pool);
     const double value = et.total();
     // Equal energies up to rounding count as no increase, so converged states are not rejected.
     if (std::isfinite(value) && value <= energy0 + settings_.armijo * alpha * slope + 1e-14 * std::abs(energy0)) {

@@ -31,7 +31,7 @@ struct SolverSettings {
   HessianModel hessianModel = HessianModel::SpringsGaussNewton;
   /** 1: everything on the calling thread. Otherwise, where the machine has a second core, a
    *  helper thread shares the work that splits (see WorkPool). The results do not depend on
-   *  it. */
+   *  it. 0 (the default) leaves it to the environment: CURVEWORK_SOLVER_THREADS=1 is serial. */
   int threads = 0;
 };
 

@@ -7,6 +7,7 @@
 #include "core/solver/curve_placement.h"
 #include "core/solver/energies/energies.h"
 #include "core/solver/newton_solver.h"
+#include "core/solver/pack_sphere.h"
 #include "core/project/project.h"
 #include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
@@ -436,4 +437,27 @@ TEST(SolverContact, AConnectionBetweenFarApartCurvesClosesWithoutTearingThem) {
   RecordProperty("gap_over_length", sci(gapOverLength(solver)));
   RecordProperty("worst_edge_strain", sci(worstStrain));
   RecordProperty("energy", sci(solver.energy().total()));
+}
+
+TEST(SolverRun, TakesTheSameStepsOnOneThreadAndOnTwo) {
+  // Everything the helper thread takes part in (assembly, factorisation, line search) is split
+  // the same way on one thread: the same steps, bit for bit.
+  PackSphereOptions o;
+  o.curves = 21;
+  const PackSphereSetup set = makePackSphere(o);
+  std::vector<int> all(o.curves);
+  for (int i = 0; i < o.curves; ++i) all[i] = i;
+  SolverSettings one, two;
+  one.threads = 1;
+  two.threads = 2;
+  NetworkSolver a(*set.surface, set.network, all, one), b(*set.surface, set.network, all, two);
+  for (int i = 0; i < 120; ++i) {
+    const StepReport ra = a.step(), rb = b.step();
+    ASSERT_EQ(ra.status, rb.status) << "step " << i;
+    ASSERT_EQ(ra.energy, rb.energy) << "step " << i;
+    ASSERT_EQ(ra.stepLength, rb.stepLength) << "step " << i;
+    ASSERT_EQ(ra.factorizations, rb.factorizations) << "step " << i;
+  }
+  EXPECT_EQ(a.minCurveDistance(), b.minCurveDistance());
+  for (int c = 0; c < o.curves; ++c) EXPECT_EQ(a.curvePositions(c), b.curvePositions(c)) << "curve " << c;
 }
