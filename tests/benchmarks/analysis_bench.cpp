@@ -11,11 +11,13 @@
 #include "core/project/project.h"
 #include "core/solver/pack_sphere.h"
 #include "core/solver/pack_surface.h"
+#include "core/surface/geodesic_distance.h"
 
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
 
 using namespace cw::core;
 
@@ -177,21 +179,61 @@ BENCHMARK(BM_Modes20_PackSphere83)->Unit(benchmark::kMillisecond);
  *  they touch, at the project's default size (100 mm bounding-box diagonal), contacts fused.
  *  The circles on the two ears and two more stay apart from the rest: five components, the
  *  largest (the one analysed) holds 90 curves. */
-const RodModel& packBunnyModel() {
-  static const RodModel m = [] {
-    const ControlMesh mesh = importMesh(std::string(CURVEWORK_RESOURCES_DIR) + "/samples/bunny.obj").mesh;
+struct PackedBunny {
+  ControlMesh mesh;
+  std::unique_ptr<LimitSurface> surface;
+  std::unique_ptr<LimitSurfaceEmbedding> embedding;
+  NetworkRods rods;
+  std::unique_ptr<RodModel> model;
+};
+
+const PackedBunny& packedBunny() {
+  static const PackedBunny b = [] {
+    PackedBunny out;
+    out.mesh = importMesh(std::string(CURVEWORK_RESOURCES_DIR) + "/samples/bunny.obj").mesh;
     PackSurfaceOptions o;
     o.curves = 100;
     o.iterations = kBunnyIterations;
-    const PackSurfaceResult r = packSurface(mesh, o);
-    const LimitSurface surface(mesh);
-    const LimitSurfaceEmbedding embedding(surface);
+    const PackSurfaceResult r = packSurface(out.mesh, o);
+    out.surface = std::make_unique<LimitSurface>(out.mesh);
+    out.embedding = std::make_unique<LimitSurfaceEmbedding>(*out.surface);
     NetworkRodOptions no;
-    no.millimetresPerUnit = ProjectParameters{}.modelSizeMm / surface.scale();
-    return RodModel::build(networkToRods(r.network, embedding, no).input);
+    no.millimetresPerUnit = ProjectParameters{}.modelSizeMm / out.surface->scale();
+    out.rods = networkToRods(r.network, *out.embedding, no);
+    out.model = std::make_unique<RodModel>(RodModel::build(out.rods.input));
+    return out;
   }();
-  return m;
+  return b;
 }
+
+const RodModel& packBunnyModel() { return *packedBunny().model; }
+
+/** Virtual edges of the packed bunny at the GUI's default search radius (5 mm, 5% of the
+ *  printed size) with heat-method geodesics on the level-2 limit tessellation, as the Analysis
+ *  dock runs them (the geodesic set-up included), on 1 and on 2 threads. */
+void BM_VirtualEdgesHeat_PackBunny100(benchmark::State& state) {
+  const PackedBunny& b = packedBunny();
+  VirtualEdgeOptions o;
+  o.radius = 5.0;
+  std::optional<std::vector<VirtualEdge>> edges;
+  int solves = 0;
+  for (auto _ : state) {
+    const GeodesicDistance heat(*b.surface, 2);
+    edges = findVirtualEdges(*b.model, o, surfaceGeodesics(b.rods, heat, static_cast<int>(state.range(0))));
+    solves = heat.solveCount();
+  }
+  state.counters["edges"] = static_cast<double>(edges->size());
+  state.counters["heat_solves"] = solves;
+  state.counters["nodes"] = static_cast<double>(b.model->nodes().size());
+}
+BENCHMARK(BM_VirtualEdgesHeat_PackBunny100)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Modes20_PackBunny100(benchmark::State& state) {
   const RodModel& m = packBunnyModel();
