@@ -259,10 +259,16 @@ void HessianAssembler::addBending(int a, int m, int b, const energy::Derivatives
 
 bool HessianAssembler::finish() {
   const long used = std::count(touched_.begin(), touched_.end(), char(1));
-  const int nnz = static_cast<int>(matrix_.nonZeros());
+  const long nnz = matrix_.nonZeros();
   // Rebuild when entries are missing, or when over half the pattern went unused (pairs that
   // separated), so factorisations do not carry dead fill.
-  const bool shrink = nnz > 1000 && used < nnz / 2;
+  return merge(nnz > 1000 && used < nnz / 2);
+}
+
+bool HessianAssembler::commitPattern() { return merge(false); }
+
+bool HessianAssembler::merge(bool shrink) {
+  const int nnz = static_cast<int>(matrix_.nonZeros());
   std::vector<Eigen::Triplet<double>> extra;
   for (Lane& l : lanes_) {
     extra.insert(extra.end(), l.pending.begin(), l.pending.end());
@@ -280,8 +286,10 @@ bool HessianAssembler::finish() {
   const double* value = matrix_.valuePtr();
   std::vector<int> nextOuter(n + 1, 0), nextInner, moved(nnz, -1);
   std::vector<double> nextValue;
-  nextInner.reserve(used + extra.size());
-  nextValue.reserve(used + extra.size());
+  std::vector<char> nextTouched;  // kept, so that an assembly merged halfway can still shrink
+  nextTouched.reserve(nnz + extra.size());
+  nextInner.reserve(nnz + extra.size());
+  nextValue.reserve(nnz + extra.size());
   std::size_t e = 0;
   for (int c = 0; c < n; ++c) {
     nextOuter[c] = static_cast<int>(nextInner.size());
@@ -294,14 +302,17 @@ bool HessianAssembler::finish() {
           moved[k] = static_cast<int>(nextInner.size());
           nextInner.push_back(inner[k]);
           nextValue.push_back(value[k]);
+          nextTouched.push_back(touched_[k]);
         }
         ++k;
       } else if (!nextInner.empty() && static_cast<int>(nextInner.size()) > nextOuter[c] &&
                  nextInner.back() == extra[e].row()) {
         nextValue.back() += extra[e++].value();  // the same entry again
+        nextTouched.back() = 1;
       } else {
         nextInner.push_back(extra[e].row());
         nextValue.push_back(extra[e++].value());
+        nextTouched.push_back(1);
       }
     }
   }
@@ -317,7 +328,7 @@ bool HessianAssembler::finish() {
   std::copy(nextInner.begin(), nextInner.end(), next.innerIndexPtr());
   std::copy(nextValue.begin(), nextValue.end(), next.valuePtr());
   matrix_ = std::move(next);
-  touched_.assign(matrix_.nonZeros(), 1);
+  touched_ = std::move(nextTouched);
   return true;
 }
 

@@ -88,6 +88,10 @@ public:
   /** Merges entries that fell outside the pattern; shrinks a pattern that has become mostly
    *  unused. Returns true when the pattern changed. */
   bool finish();
+  /** Merges the entries so far that fell outside the pattern (no shrinking), so that the
+   *  pattern can be analysed while terms whose entries are in it already are added. Returns
+   *  true when the pattern changed. */
+  bool commitPattern();
 
   const Eigen::VectorXd& gradient() const { return gradient_; }
   /** The assembled Hessian, lower triangle. */
@@ -110,6 +114,7 @@ private:
   int position(int row, int col, Lane& lane);  // value index via the replay cache or a search; -1 if absent
   void addTo(int row, int col, double v, Lane& lane);
   void addBlockTo(int r, int c, const Eigen::Matrix2d& R, Lane& lane);
+  bool merge(bool shrink);
   // Adds block B (rows of DOF pair x, columns of pair y) where it belongs in the lower triangle.
   void addPair(int x, int y, const Eigen::Matrix2d& B, Lane& lane) {
     if (x >= y) addBlockTo(x, y, B, lane);

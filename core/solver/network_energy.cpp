@@ -201,18 +201,9 @@ bool NetworkEnergy::curveTerms(const Network& network, const NetworkState& state
   return true;
 }
 
-EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkState& state,
-                                        const std::vector<VertexFrame>& frames, const std::vector<EdgePair>& pairs,
-                                        HessianAssembler* assembler, WorkPool* pool) const {
-  const NetworkParameters& P = network.parameters();
-  const Stiffness& mu = P.stiffness;
-  auto anyFree = [&](const Slot* s, int n) {
-    for (int i = 0; i < n; ++i)
-      if (layout_.isFree(s[i])) return true;
-    return false;
-  };
-  auto x = [&](int v) -> const Eigen::Vector3d& { return frames[v].x; };
-
+bool NetworkEnergy::curvesTerms(const Network& network, const NetworkState& state,
+                               const std::vector<VertexFrame>& frames, HessianAssembler* assembler, WorkPool* pool,
+                               EnergyBreakdown& out) const {
   // Each curve's own terms touch only its own DOFs: chunks of curves run on their own
   // assembler lanes, in parallel with a pool, and their sums are added in chunk order.
   const int chunks = chunkCount();
@@ -227,7 +218,6 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
   } else {
     for (int k = 0; k < chunks; ++k) chunk(k);
   }
-  EnergyBreakdown out;
   bool finite = true;
   for (int k = 0; k < chunks; ++k) {
     out.bending += part[k].bending;
@@ -235,7 +225,26 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
     out.scale += part[k].scale;
     finite = finite && complete[k];
   }
-  if (!finite) return out;  // infinite: the state is rejected as a whole
+  return finite;
+}
+
+EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkState& state,
+                                        const std::vector<VertexFrame>& frames, const std::vector<EdgePair>& pairs,
+                                        HessianAssembler* assembler, WorkPool* pool, Terms terms) const {
+  const NetworkParameters& P = network.parameters();
+  const Stiffness& mu = P.stiffness;
+  auto anyFree = [&](const Slot* s, int n) {
+    for (int i = 0; i < n; ++i)
+      if (layout_.isFree(s[i])) return true;
+    return false;
+  };
+  auto x = [&](int v) -> const Eigen::Vector3d& { return frames[v].x; };
+
+  EnergyBreakdown out;
+  if (terms != Terms::Coupling) {
+    const bool finite = curvesTerms(network, state, frames, assembler, pool, out);
+    if (!finite || terms == Terms::Curves) return out;  // infinite: the state is rejected as a whole
+  }
 
   // Adds one term; false when it is infinite.
   auto term = [&](double& bucket, double value, const Slot* slots, int n, const auto& d, bool spring = false) {

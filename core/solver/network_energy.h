@@ -66,14 +66,24 @@ public:
    *  the candidate barrier pairs `pairs` (pairs beyond d_max contribute nothing). With an
    *  assembler, also its gradient and Hessian in the DOFs (the assembler must have begun).
    *  With a pool, each curve's own terms (bending, stretching, scale) are evaluated in
-   *  parallel, in chunks of whole curves fixed by the network, so the result is the same. */
+   *  parallel, in chunks of whole curves fixed by the network, so the result is the same.
+   *  `terms` selects a part; the parts fill different buckets of the breakdown, so their sum
+   *  is the whole. */
+  enum class Terms {
+    All,
+    Curves,    ///< each curve's own: bending, stretching, scale
+    Coupling,  ///< pulls, connections, barrier pairs: the only ones that bring new Hessian entries
+  };
   EnergyBreakdown evaluate(const Network& network, const NetworkState& state, const std::vector<VertexFrame>& frames,
-                           const std::vector<EdgePair>& pairs, HessianAssembler* assembler,
-                           WorkPool* pool = nullptr) const;
+                           const std::vector<EdgePair>& pairs, HessianAssembler* assembler, WorkPool* pool = nullptr,
+                           Terms terms = Terms::All) const;
   /** Chunks of curves evaluate() splits the curves' own terms into. */
   int chunkCount() const { return static_cast<int>(chunkStart_.size()) - 1; }
 
 private:
+  // Every curve's own terms, in parallel chunks; false at an infinite one.
+  bool curvesTerms(const Network& network, const NetworkState& state, const std::vector<VertexFrame>& frames,
+                   HessianAssembler* assembler, WorkPool* pool, EnergyBreakdown& out) const;
   // The own terms of curves [c0, c1) into `out` on assembler lane `lane`; false at an infinite one.
   bool curveTerms(const Network& network, const NetworkState& state, const std::vector<VertexFrame>& frames, int c0,
                   int c1, HessianAssembler* assembler, int lane, EnergyBreakdown& out) const;

@@ -144,9 +144,11 @@ StepReport NetworkSolver::step() {
   std::vector<EdgePair> pairs;
   for (const EdgePair& p : I.pairs)
     if (!exempt.contains(p.a, p.b)) pairs.push_back(p);
+  // The coupling terms first: only they can bring new entries (pairs coming within d_max), so
+  // the pattern is then known and analysed on the helper thread while the curves' own terms
+  // are added.
   I.assembler.begin(layout, I.frames, settings_.hessianModel);
-  const EnergyBreakdown e0 = E.evaluate(network_, I.state, I.frames, pairs, &I.assembler, &I.pool);
-  const double energy0 = e0.total();
+  EnergyBreakdown e0 = E.evaluate(network_, I.state, I.frames, pairs, &I.assembler, nullptr, NetworkEnergy::Terms::Coupling);
 
   // The viscous regulariser on Euclidean displacement: J^T J per vertex; for a scale, the
   // displacement of the curve's vertices when it scales about its centroid; for a curve
@@ -184,10 +186,16 @@ StepReport NetworkSolver::step() {
       reg.push_back({d, d, e.squaredNorm() / (rest.edgeLengths[loc.edge] * rest.edgeLengths[loc.edge])});
     }
   for (const RegEntry& q : reg) I.assembler.addEntry(q.row, q.col, 0.0);
-  if (I.assembler.finish() || !I.analyzed) {
-    I.ldlt.analyze(I.assembler.lower());
-    I.analyzed = true;
-  }
+  auto analysis = [&] { I.ldlt.analyze(I.assembler.lower()); };  // reads only the pattern
+  const bool analyse = I.assembler.commitPattern() || !I.analyzed;
+  if (analyse) I.pool.startAsync(analysis);
+  const EnergyBreakdown own =
+      E.evaluate(network_, I.state, I.frames, pairs, &I.assembler, &I.pool, NetworkEnergy::Terms::Curves);
+  e0.bending = own.bending, e0.stretching = own.stretching, e0.scale = own.scale;
+  const double energy0 = e0.total();
+  if (analyse) I.pool.waitAsync();
+  if (I.assembler.finish()) analysis();  // the first assembly, or a pattern that shrank
+  I.analyzed = true;
   r.gradientNorm = I.assembler.gradient().lpNorm<Eigen::Infinity>();
   if (!std::isfinite(energy0) || !I.assembler.gradient().allFinite()) {
     r.status = StepReport::Status::Rejected;

@@ -10,8 +10,10 @@
 
 namespace cw::core {
 
-/** One helper thread for the network solver's data-parallel loops (it is tuned for two cores).
- *  run(count, task) calls task(i) for every i in [0, count) and returns when all have returned.
+/** One helper thread for the network solver's data-parallel loops (it is tuned for two cores),
+ *  and for one task at a time that overlaps them (startAsync: the pattern analysis during the
+ *  assembly). run(count, task) calls task(i) for every i in [0, count) and returns when all
+ *  have returned.
  *  The caller and the helper take indices from one shared counter, so a helper that the OS has
  *  not scheduled (a busy machine) costs nothing: the caller runs what is left. How the work is
  *  split into tasks is up to the caller and must not depend on which thread runs a task; the
@@ -39,6 +41,33 @@ public:
 
   bool parallel() const { return helper_.joinable(); }
 
+  /** Starts task() on the helper and returns at once; waitAsync() returns when it has run (on
+   *  the helper, or on the caller if the helper had not taken it yet). The task must live until
+   *  then. run() may be called meanwhile: the caller then does the helper's share. */
+  template <class F>
+  void startAsync(F& task) {
+    using Fn = std::remove_reference_t<F>;
+    if (!helper_.joinable()) {
+      task();
+      return;
+    }
+    asyncJob_ = {[](void* ctx, int) noexcept { (*static_cast<Fn*>(ctx))(); }, const_cast<void*>(static_cast<const void*>(&task))};
+    async_.store(kAsyncWaiting, std::memory_order_release);
+    ring();
+  }
+  void waitAsync() {
+    if (!helper_.joinable()) return;
+    int expected = kAsyncWaiting;
+    if (async_.compare_exchange_strong(expected, kAsyncRunning, std::memory_order_acq_rel)) {
+      asyncJob_.fn(asyncJob_.ctx, 0);  // not taken yet: run it here
+    } else {
+      for (int spins = 0; async_.load(std::memory_order_acquire) != kAsyncDone; ++spins)
+        if (spins < 4096) relax();
+        else std::this_thread::yield();
+    }
+    async_.store(kAsyncIdle, std::memory_order_relaxed);
+  }
+
   template <class F>
   void run(int count, F&& task) {
     using Fn = std::remove_reference_t<F>;
@@ -65,12 +94,20 @@ private:
 #endif
   }
 
+  enum : int { kAsyncIdle, kAsyncWaiting, kAsyncRunning, kAsyncDone };
+
+  // Wakes the helper if it sleeps; after the work it is to see has been published.
+  void ring() {
+    bell_.fetch_add(1);
+    bell_.notify_one();
+  }
+
   void publish(int count, Job job) {
     const std::uint32_t g = ++generation_;
     jobs_[g & 1] = job;  // read by the helper only after it has claimed a task of generation g
     done_.store(0, std::memory_order_relaxed);
     state_.store(std::uint64_t(g) << 32 | std::uint64_t(count) << 16, std::memory_order_release);
-    state_.notify_one();
+    ring();
   }
 
   // Claims the next task of generation g; false when none is left (or g is over).
@@ -103,23 +140,33 @@ private:
 
   void helperLoop() {
     std::uint32_t seen = 0;
+    auto work = [&] {
+      return generation(state_.load(std::memory_order_acquire)) != seen ||
+             async_.load(std::memory_order_acquire) == kAsyncWaiting;
+    };
     for (;;) {
-      std::uint64_t s = state_.load(std::memory_order_acquire);
-      if (generation(s) == seen) {
-        // Spin for the next loop of the same step, then sleep until one is published.
+      if (!work()) {
+        // Spin for the next loop of the same step, then sleep until the bell rings.
         const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
-        for (int spins = 0; generation(s) == seen; ++spins) {
+        for (int spins = 0; !work(); ++spins) {
           relax();
-          s = state_.load(std::memory_order_acquire);
           if ((spins & 63) == 63 && std::chrono::steady_clock::now() > until) break;
         }
-        while (generation(s) == seen) {
-          state_.wait(s, std::memory_order_acquire);
-          s = state_.load(std::memory_order_acquire);
+        for (;;) {
+          const std::uint32_t bell = bell_.load();
+          if (work()) break;
+          bell_.wait(bell);
         }
       }
-      seen = generation(s);
       if (stop_.load(std::memory_order_relaxed)) return;
+      int expected = kAsyncWaiting;
+      if (async_.compare_exchange_strong(expected, kAsyncRunning, std::memory_order_acq_rel)) {
+        asyncJob_.fn(asyncJob_.ctx, 0);
+        async_.store(kAsyncDone, std::memory_order_release);
+      }
+      const std::uint32_t g = generation(state_.load(std::memory_order_acquire));
+      if (g == seen) continue;
+      seen = g;
       int index;
       while (claim(seen, index)) {
         const Job job = jobs_[seen & 1];
@@ -129,6 +176,9 @@ private:
     }
   }
 
+  std::atomic<std::uint32_t> bell_{0};
+  std::atomic<int> async_{kAsyncIdle};
+  Job asyncJob_;
   std::atomic<std::uint64_t> state_{0};
   std::atomic<int> done_{0};
   std::atomic<bool> stop_{false};

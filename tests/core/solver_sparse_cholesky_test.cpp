@@ -157,6 +157,29 @@ TEST(WorkPool, RunsEveryTaskOnceAndWaitsForAll) {
   int ran = 0;
   serial.run(5, [&](int) { ++ran; });
   EXPECT_EQ(ran, 5);
+  auto once = [&] { ++ran; };
+  serial.startAsync(once);
+  serial.waitAsync();
+  EXPECT_EQ(ran, 6);
+}
+
+TEST(WorkPool, AnAsyncTaskRunsOnceWhileLoopsGoOn) {
+  // The analysis runs on the helper while the assembly's loops run: the caller then does them.
+  WorkPool pool(true);
+  for (int round = 0; round < 2000; ++round) {
+    std::atomic<int> async{0}, tasks{0};
+    auto task = [&] {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(round % 3 == 0 ? 20 : 0);
+      while (std::chrono::steady_clock::now() < until) {
+      }
+      async.fetch_add(1);
+    };
+    pool.startAsync(task);
+    for (int loop = 0; loop < round % 4; ++loop) pool.run(4, [&](int) { tasks.fetch_add(1); });
+    ASSERT_EQ(tasks.load(), 4 * (round % 4));
+    pool.waitAsync();
+    ASSERT_EQ(async.load(), 1) << "round " << round;
+  }
 }
 
 TEST(SupernodalCholesky, RefusesMatricesThatAreNotPositiveDefinite) {
