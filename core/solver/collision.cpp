@@ -1,6 +1,7 @@
 #include "core/solver/collision.h"
 
 #include "core/solver/energies/segment_distance.h"
+#include "core/solver/work_pool.h"
 
 #include <algorithm>
 #include <array>
@@ -8,6 +9,8 @@
 
 namespace cw::core {
 namespace {
+
+constexpr int kChunks = 4;  // of the broad phase's parallel loops
 
 std::uint64_t key(int a, int b) {
   if (a > b) std::swap(a, b);
@@ -35,28 +38,44 @@ bool PairExemptions::contains(int a, int b) const {
 
 std::vector<EdgePair> findEdgePairs(const EdgeSet& edges, std::span<const Eigen::Vector3d> x0,
                                     std::span<const Eigen::Vector3d> x1, double margin,
-                                    std::span<const double> edgeMargin, const PairExemptions& exempt) {
+                                    std::span<const double> edgeMargin, const PairExemptions& exempt,
+                                    WorkPool* pool) {
   const int n = static_cast<int>(edges.vertices.size());
   std::vector<EdgePair> pairs;
   if (n == 0) return pairs;
+  auto parallel = [&](int count, const auto& task) {
+    if (pool) pool->run(count, task);
+    else for (int k = 0; k < count; ++k) task(k);
+  };
+  // Chunks of the work: edges for the boxes, cells for the pairs (the same on any threads).
+  const int chunks = std::clamp(n / 512, 1, kChunks);
   std::vector<Eigen::Vector3d> lo(n), hi(n);
   std::vector<double> extent(n);
-  Eigen::Vector3d all0 = Eigen::Vector3d::Constant(1e300), all1 = Eigen::Vector3d::Constant(-1e300);
-  for (int e = 0; e < n; ++e) {
-    const auto [i, j] = edges.vertices[e];
-    const double m = margin + (edgeMargin.empty() ? 0.0 : edgeMargin[e]);
-    lo[e] = x0[i].cwiseMin(x0[j]).cwiseMin(x1[i]).cwiseMin(x1[j]).array() - m;
-    hi[e] = x0[i].cwiseMax(x0[j]).cwiseMax(x1[i]).cwiseMax(x1[j]).array() + m;
-    extent[e] = (hi[e] - lo[e]).maxCoeff();
-    all0 = all0.cwiseMin(lo[e]);
-    all1 = all1.cwiseMax(hi[e]);
-  }
-  auto report = [&](int a, int b) {
+  std::array<Eigen::Vector3d, kChunks> chunkLo, chunkHi;
+  parallel(chunks, [&](int k) {
+    Eigen::Vector3d l = Eigen::Vector3d::Constant(1e300), h = Eigen::Vector3d::Constant(-1e300);
+    for (int e = int(long(n) * k / chunks); e < int(long(n) * (k + 1) / chunks); ++e) {
+      const auto [i, j] = edges.vertices[e];
+      const double m = margin + (edgeMargin.empty() ? 0.0 : edgeMargin[e]);
+      lo[e] = x0[i].cwiseMin(x0[j]).cwiseMin(x1[i]).cwiseMin(x1[j]).array() - m;
+      hi[e] = x0[i].cwiseMax(x0[j]).cwiseMax(x1[i]).cwiseMax(x1[j]).array() + m;
+      extent[e] = (hi[e] - lo[e]).maxCoeff();
+      l = l.cwiseMin(lo[e]);
+      h = h.cwiseMax(hi[e]);
+    }
+    chunkLo[k] = l, chunkHi[k] = h;
+  });
+  Eigen::Vector3d all0 = chunkLo[0], all1 = chunkHi[0];
+  for (int k = 1; k < chunks; ++k) all0 = all0.cwiseMin(chunkLo[k]), all1 = all1.cwiseMax(chunkHi[k]);
+  auto overlap = [&](int a, int b) {
+    return !((lo[a].array() > hi[b].array()).any() || (lo[b].array() > hi[a].array()).any());
+  };
+  auto report = [&](int a, int b, std::vector<EdgePair>& out) {
     const int ca = edges.curve[a], cb = edges.curve[b];
     if (ca == cb || (!edges.moving[ca] && !edges.moving[cb])) return;
-    if ((lo[a].array() > hi[b].array()).any() || (lo[b].array() > hi[a].array()).any()) return;
+    if (!overlap(a, b)) return;
     if (exempt.contains(a, b)) return;
-    pairs.push_back({std::min(a, b), std::max(a, b)});
+    out.push_back({std::min(a, b), std::max(a, b)});
   };
 
   // Uniform grid with cells the size of a typical box; boxes spanning more than 4 cells in some
@@ -77,44 +96,35 @@ std::vector<EdgePair> findEdgePairs(const EdgeSet& edges, std::span<const Eigen:
   for (int e = 0; e < n; ++e) ((cellOf(hi[e]) - cellOf(lo[e])).maxCoeff() >= 4 ? big : small).push_back(e);
   const long cells = long(dims.x()) * dims.y() * dims.z();
   auto index = [&](int x, int y, int z) { return (long(z) * dims.y() + y) * dims.x() + x; };
+  // Boxes sorted by cell (counting sort).
   std::vector<int> start(cells + 1, 0);
-  for (int pass = 0; pass < 2; ++pass) {
-    static thread_local std::vector<int> fill;
-    if (pass == 1) {
-      for (long c = 0; c < cells; ++c) start[c + 1] += start[c];
-      fill.assign(start.begin(), start.end() - 1);
-    }
-    std::vector<int>& slots = fill;
-    static thread_local std::vector<int> entries;
-    if (pass == 1) entries.resize(start[cells]);
-    for (int e : small) {
-      const Eigen::Array3i c0 = cellOf(lo[e]), c1 = cellOf(hi[e]);
-      for (int z = c0.z(); z <= c1.z(); ++z)
-        for (int y = c0.y(); y <= c1.y(); ++y)
-          for (int x = c0.x(); x <= c1.x(); ++x) {
-            if (pass == 0)
-              ++start[index(x, y, z) + 1];
-            else
-              entries[slots[index(x, y, z)]++] = e;
-          }
-    }
-    if (pass == 1) {
-      for (long c = 0; c < cells; ++c)
-        for (int i = start[c]; i < start[c + 1]; ++i)
-          for (int j = i + 1; j < start[c + 1]; ++j) {
-            const int a = entries[i], b = entries[j];
-            if (edges.curve[a] == edges.curve[b]) continue;
-            if ((lo[a].array() > hi[b].array()).any() || (lo[b].array() > hi[a].array()).any()) continue;
-            // Report each pair once: in the cell holding the low corner of the boxes' overlap.
-            const Eigen::Array3i owner = cellOf(lo[a].cwiseMax(lo[b]));
-            if (index(owner.x(), owner.y(), owner.z()) != c) continue;
-            report(a, b);
-          }
-    }
-  }
+  auto forCells = [&](int e, const auto& visit) {
+    const Eigen::Array3i c0 = cellOf(lo[e]), c1 = cellOf(hi[e]);
+    for (int z = c0.z(); z <= c1.z(); ++z)
+      for (int y = c0.y(); y <= c1.y(); ++y)
+        for (int x = c0.x(); x <= c1.x(); ++x) visit(index(x, y, z));
+  };
+  for (int e : small) forCells(e, [&](long c) { ++start[c + 1]; });
+  for (long c = 0; c < cells; ++c) start[c + 1] += start[c];
+  std::vector<int> fill(start.begin(), start.end() - 1), entries(start[cells]);
+  for (int e : small) forCells(e, [&](long c) { entries[fill[c]++] = e; });
+  // Pairs in each cell, reported once: in the cell holding the low corner of the boxes' overlap.
+  std::array<std::vector<EdgePair>, kChunks> found;
+  parallel(chunks, [&](int k) {
+    for (long c = cells * k / chunks; c < cells * (k + 1) / chunks; ++c)
+      for (int i = start[c]; i < start[c + 1]; ++i)
+        for (int j = i + 1; j < start[c + 1]; ++j) {
+          const int a = entries[i], b = entries[j];
+          if (edges.curve[a] == edges.curve[b] || !overlap(a, b)) continue;
+          const Eigen::Array3i owner = cellOf(lo[a].cwiseMax(lo[b]));
+          if (index(owner.x(), owner.y(), owner.z()) != c) continue;
+          report(a, b, found[k]);
+        }
+  });
+  for (int k = 0; k < chunks; ++k) pairs.insert(pairs.end(), found[k].begin(), found[k].end());
   for (std::size_t i = 0; i < big.size(); ++i) {
-    for (int e : small) report(big[i], e);
-    for (std::size_t j = i + 1; j < big.size(); ++j) report(big[i], big[j]);
+    for (int e : small) report(big[i], e, pairs);
+    for (std::size_t j = i + 1; j < big.size(); ++j) report(big[i], big[j], pairs);
   }
   std::sort(pairs.begin(), pairs.end(), [](const EdgePair& l, const EdgePair& r) {
     return l.a != r.a ? l.a < r.a : l.b < r.b;

@@ -7,6 +7,8 @@
 
 namespace cw::core {
 
+class WorkPool;
+
 /** Two edges of different curves, as global edge indices (a < b). */
 struct EdgePair {
   int a = 0, b = 0;
@@ -40,10 +42,12 @@ private:
  *  them moving, whose bounding boxes over both configurations x0 and x1 (x1 may equal x0),
  *  each grown by `margin` plus the edge's own `edgeMargin` (optional), overlap. Exempt pairs
  *  are left out. The boxes of two segments at distance d overlap whenever the two margins sum
- *  to at least d. */
+ *  to at least d. With a pool, the boxes and the cells' pairs are found in parallel (the
+ *  result, sorted, is the same). */
 std::vector<EdgePair> findEdgePairs(const EdgeSet& edges, std::span<const Eigen::Vector3d> x0,
                                     std::span<const Eigen::Vector3d> x1, double margin,
-                                    std::span<const double> edgeMargin, const PairExemptions& exempt);
+                                    std::span<const double> edgeMargin, const PairExemptions& exempt,
+                                    WorkPool* pool = nullptr);
 
 /** Conservative advancement along the linear motion of two segments from (p0, p1, q0, q1) to
  *  (p0', p1', q0', q1'): the largest tau in [0, 1] such that the segment distance stays above

@@ -16,7 +16,7 @@ namespace cw::core {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kVertexChunks = 4;  // vertex ranges of the parallel line-search trials
+constexpr int kVertexChunks = 4;  // vertex (and pair) ranges of the parallel line-search work
 
 struct RegEntry {
   int row, col;
@@ -357,7 +357,7 @@ StepReport NetworkSolver::step() {
       I.lastRegularization = (I.lastRegularization ? *I.lastRegularization : 0) + 3;
       return r;
     }
-      std::vector<double> dev(E.vertexCount(), 0.0), edgeDev(E.edges().vertices.size(), 0.0);
+    std::vector<double> dev(E.vertexCount(), 0.0), edgeDev(E.edges().vertices.size(), 0.0);
     for (int v = 0; v < E.vertexCount(); ++v) {
       const int d = layout.vertexDof[v];
       if (d < 0) continue;
@@ -367,20 +367,28 @@ StepReport NetworkSolver::step() {
     }
     for (std::size_t e = 0; e < edgeDev.size(); ++e)
       edgeDev[e] = std::max(dev[E.edges().vertices[e][0]], dev[E.edges().vertices[e][1]]);
-    I.pairs = findEdgePairs(E.edges(), I.positions, trialX, 0.5 * P.dMax, edgeDev, exempt);
+    I.pairs = findEdgePairs(E.edges(), I.positions, trialX, 0.5 * P.dMax, edgeDev, exempt, &I.pool);
     const std::vector<EdgePair>& swept = I.pairs;
-      double toi = 1.0;
-    for (const EdgePair& pr : swept) {
-      const auto [p0, p1] = E.edges().vertices[pr.a];
-      const auto [q0, q1] = E.edges().vertices[pr.b];
-      const double d0 = std::sqrt(energy::segmentDistanceSquared(I.positions[p0], I.positions[p1], I.positions[q0],
-                                                                 I.positions[q1], nullptr));
-      const double target = dMin + (1 - settings_.approachFraction) * (std::min(d0, P.dMax) - dMin);
-      const double threshold = target + edgeDev[pr.a] + edgeDev[pr.b];
-      toi = std::min(toi, timeOfImpact(I.positions[p0], I.positions[p1], I.positions[q0], I.positions[q1], trialX[p0],
-                                       trialX[p1], trialX[q0], trialX[q1], threshold));
-      if (toi == 0) break;
-    }
+    // The earliest contact over all candidate pairs, in chunks of pairs (a minimum: the same on
+    // any threads).
+    const int pairChunks = std::clamp(int(swept.size() / 256), 1, kVertexChunks);
+    std::array<double, kVertexChunks> chunkToi;
+    I.pool.run(pairChunks, [&](int k) {
+      double t = 1.0;
+      for (std::size_t i = swept.size() * k / pairChunks; i < swept.size() * (k + 1) / pairChunks && t > 0; ++i) {
+        const EdgePair& pr = swept[i];
+        const auto [p0, p1] = E.edges().vertices[pr.a];
+        const auto [q0, q1] = E.edges().vertices[pr.b];
+        const double d0 = std::sqrt(energy::segmentDistanceSquared(I.positions[p0], I.positions[p1], I.positions[q0],
+                                                                   I.positions[q1], nullptr));
+        const double target = dMin + (1 - settings_.approachFraction) * (std::min(d0, P.dMax) - dMin);
+        const double threshold = target + edgeDev[pr.a] + edgeDev[pr.b];
+        t = std::min(t, timeOfImpact(I.positions[p0], I.positions[p1], I.positions[q0], I.positions[q1], trialX[p0],
+                                     trialX[p1], trialX[q0], trialX[q1], threshold));
+      }
+      chunkToi[k] = t;
+    });
+    const double toi = *std::min_element(chunkToi.begin(), chunkToi.begin() + pairChunks);
     if (toi >= 1.0) break;
     r.intersectionCut = true;
     // toi = 0: the chord's margin swallows the gap; a shorter step bends less.
@@ -399,7 +407,7 @@ StepReport NetworkSolver::step() {
     const double value = et.total();
     // Equal energies up to rounding count as no increase, so converged states are not rejected.
     if (std::isfinite(value) && value <= energy0 + settings_.armijo * alpha * slope + 1e-14 * std::abs(energy0)) {
-          I.state = std::move(trial);
+      I.state = std::move(trial);
       I.frames = std::move(trialFrames);
       I.positions = std::move(trialX);
       energy_ = et;
