@@ -250,7 +250,7 @@ StepReport NetworkSolver::step() {
     bool ok = I.ldlt.factorize(I.regularized.data(), &I.pool);
     ++r.factorizations;
     if (ok) {
-      dir = I.ldlt.solve(-g);
+      dir = I.ldlt.solve(-g, &I.pool);
       ok = dir.allFinite() && g.dot(dir) < 0;
     }
     if (ok) break;

@@ -330,6 +330,11 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
   }
   for (int s = 0; s < S; ++s)
     if (partOf_[s] < 0) order_.push_back(s);
+  restIndex_.assign(n, -1);
+  restColumns_.clear();
+  for (std::size_t k = partStart_.back(); k < order_.size(); ++k)
+    for (int c = first_[order_[k]]; c < first_[order_[k] + 1]; ++c)
+      restIndex_[c] = static_cast<int>(restColumns_.size()), restColumns_.push_back(c);
   // Big supernodes of the serial rest are split in two (see factorizeSupernode): the columns
   // where the work of the updates (column j's rows below j) is halved.
   splitAt_.assign(S, 0);
@@ -532,20 +537,40 @@ bool SupernodalCholesky::factorize(const double* values, WorkPool* pool) {
                         nullptr, pool);
 }
 
-Eigen::VectorXd SupernodalCholesky::solve(const Eigen::VectorXd& b) const {
-  const int S = static_cast<int>(first_.size()) - 1;
+Eigen::VectorXd SupernodalCholesky::solve(const Eigen::VectorXd& b, WorkPool* pool) const {
   Eigen::VectorXd x(n_);
   for (int i = 0; i < n_; ++i) x(perm_[i]) = b(i);
-  for (int s = 0; s < S; ++s) {  // L y = b
+  const int parts = parallelParts(), rest = static_cast<int>(restColumns_.size());
+  auto parallel = [&](const auto& task) {
+    if (pool) pool->run(parts, task);
+    else for (int p = 0; p < parts; ++p) task(p);
+  };
+  // L y = b: the parts in parallel, each keeping what it subtracts from rows of the serial
+  // rest apart (other parts' supernodes add to the same rows); then those, in part order;
+  // then the rest.
+  std::vector<double> toRest(std::size_t(parts) * rest, 0.0);
+  auto forward = [&](int s, double* restAcc) {
     const int f = first_[s], w = first_[s + 1] - f;
     const int* rs = rows_.data() + rowStart_[s];
     const int m = rowStart_[s + 1] - rowStart_[s];
     const ConstBlock Ls(L_.data() + valStart_[s], m, w, Eigen::OuterStride<>(m));
     auto xs = x.segment(f, w);
     Ls.topRows(w).triangularView<Eigen::Lower>().solveInPlace(xs);
-    for (int i = w; i < m; ++i) x(rs[i]) -= Ls.row(i).dot(xs);
-  }
-  for (int s = S - 1; s >= 0; --s) {  // L^T x = y
+    for (int i = w; i < m; ++i) {
+      const double v = Ls.row(i).dot(xs);
+      if (restAcc && restIndex_[rs[i]] >= 0) restAcc[restIndex_[rs[i]]] += v;
+      else x(rs[i]) -= v;
+    }
+  };
+  parallel([&](int p) {
+    for (int k = partStart_[p]; k < partStart_[p + 1]; ++k) forward(order_[k], toRest.data() + std::size_t(p) * rest);
+  });
+  for (int p = 0; p < parts; ++p)
+    for (int r = 0; r < rest; ++r) x(restColumns_[r]) -= toRest[std::size_t(p) * rest + r];
+  for (std::size_t k = partStart_.back(); k < order_.size(); ++k) forward(order_[k], nullptr);
+  // L^T x = y, from the top: the rest, then the parts in parallel (each reads only rows that
+  // are final: its own and the rest's).
+  auto backward = [&](int s) {
     const int f = first_[s], w = first_[s + 1] - f;
     const int* rs = rows_.data() + rowStart_[s];
     const int m = rowStart_[s + 1] - rowStart_[s];
@@ -553,7 +578,11 @@ Eigen::VectorXd SupernodalCholesky::solve(const Eigen::VectorXd& b) const {
     auto xs = x.segment(f, w);
     for (int i = w; i < m; ++i) xs -= Ls.row(i).transpose() * x(rs[i]);
     Ls.topRows(w).transpose().triangularView<Eigen::Upper>().solveInPlace(xs);
-  }
+  };
+  for (int k = static_cast<int>(order_.size()) - 1; k >= partStart_.back(); --k) backward(order_[k]);
+  parallel([&](int p) {
+    for (int k = partStart_[p + 1] - 1; k >= partStart_[p]; --k) backward(order_[k]);
+  });
   Eigen::VectorXd out(n_);
   for (int i = 0; i < n_; ++i) out(i) = x(perm_[i]);
   return out;

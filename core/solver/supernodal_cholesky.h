@@ -38,8 +38,9 @@ public:
   /** Numeric factorisation of the matrix with the analysed pattern and these values, in the
    *  order of the lower triangle given to analyze. False at a pivot <= 0 or not finite. */
   bool factorize(const double* values, WorkPool* pool = nullptr);
-  /** x with A x = b; only after a successful factorize. */
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  /** x with A x = b; only after a successful factorize. With a pool, the parts of the tree
+   *  in parallel (the same result). */
+  Eigen::VectorXd solve(const Eigen::VectorXd& b, WorkPool* pool = nullptr) const;
 
   int size() const { return n_; }
   long factorNonZeros() const;  ///< stored entries of L (supernode blocks, lower parts)
@@ -86,6 +87,7 @@ private:
   // subtrees; the serial rest follows up to order_.end(). partOf_[s]: s's part, -1 for the rest.
   std::vector<int> order_, partStart_, partOf_;
   std::vector<int> splitAt_;  // for big supernodes of the rest: the column where it is split, else 0
+  std::vector<int> restIndex_, restColumns_;  // the rest's columns, and each column's place among them (or -1)
   double serialShare_ = 1.0;
   // Left-looking update lists: head_[s] the first supernode with rows in s's columns not yet
   // applied, link_[d] the next in the same list, pos_[d] where d's next rows start.

@@ -105,7 +105,7 @@ TEST(SupernodalCholesky, ParallelFactorisationEqualsSerial) {
     const Eigen::VectorXd serial = chol.solve(b);
     for (int repeat = 0; repeat < 20; ++repeat) {
       ASSERT_TRUE(chol.factorize(lower.valuePtr(), &pool));
-      const Eigen::VectorXd parallel = chol.solve(b);
+      const Eigen::VectorXd parallel = chol.solve(b, &pool);
       // The split is fixed by the analysis, so the operations are the same: equal, not close.
       ASSERT_LE((parallel - serial).norm(), 1e-12 * serial.norm()) << "seed " << seed;
       ASSERT_EQ(parallel, serial) << "seed " << seed;
