@@ -48,17 +48,6 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
   }
   const int* cp = in->outerIndexPtr();
   const int* ri = in->innerIndexPtr();
-  // A pattern whose entries all lie in the factor's structure (most steps of a growing packing
-  // only add pairs next to ones already coupled) keeps the ordering and the structure: only
-  // where the values go changes. Not after the pattern lost a quarter of its entries, so that
-  // dead fill does not stay.
-  if (static_cast<int>(in->rows()) == n_ && !first_.empty() && cp[n_] >= 0.75 * analysedNonZeros_ &&
-      covers(cp, ri)) {
-    mapValues(cp, ri);
-    return;
-  }
-  ++analyses_;
-  analysedNonZeros_ = cp[in->rows()];
   n_ = static_cast<int>(in->rows());
   const int n = n_;
   const int nnz = cp[n];
@@ -352,19 +341,6 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
   pos_.assign(S, 0);
   scratch_.resize(std::max(2, parallelParts()));
   for (Scratch& w : scratch_) w.relpos.assign(n, -1);
-}
-
-bool SupernodalCholesky::covers(const int* cp, const int* ri) const {
-  for (int c = 0; c < n_; ++c)
-    for (int k = cp[c]; k < cp[c + 1]; ++k) {
-      const int i = std::max(perm_[ri[k]], perm_[c]), j = std::min(perm_[ri[k]], perm_[c]);
-      const int s = superOf_[j];
-      if (i < first_[s + 1]) continue;  // in the supernode's diagonal block
-      const int* begin = rows_.data() + rowStart_[s] + (first_[s + 1] - first_[s]);
-      const int* end = rows_.data() + rowStart_[s + 1];
-      if (!std::binary_search(begin, end, i)) return false;
-    }
-  return true;
 }
 
 void SupernodalCholesky::mapValues(const int* cp, const int* ri) {

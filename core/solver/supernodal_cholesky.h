@@ -32,8 +32,7 @@ class WorkPool;
  *  the pattern had grown by under 2%, the extra fill cost more than reordering saved. */
 class SupernodalCholesky {
 public:
-  /** Ordering and symbolic factorisation for the pattern of `lower` (values ignored). A
-   *  pattern that fits in the structure of the last analysis keeps it (see analyses()). */
+  /** Ordering and symbolic factorisation for the pattern of `lower` (values ignored). */
   void analyze(const Eigen::SparseMatrix<double>& lower);
   /** Numeric factorisation of the matrix with the analysed pattern and these values, in the
    *  order of the lower triangle given to analyze. False at a pivot <= 0 or not finite. */
@@ -52,8 +51,6 @@ public:
   int splitSupernodes() const {
     return static_cast<int>(splitAt_.size() - std::count(splitAt_.begin(), splitAt_.end(), 0));
   }
-  /** Orderings computed so far (analyze calls that did not keep the last structure). */
-  int analyses() const { return analyses_; }
 
 private:
   using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
@@ -66,14 +63,10 @@ private:
   void update(int d, int p, int p2, int f, Block& Ls, const std::vector<int>& relpos, std::vector<double>& buffer) const;
   static bool factorDiagonal(Block& top);
   void linkTo(int d, int target, Scratch& w, bool deferOutside);
-  // Whether every entry of the pattern (cp, ri) lies in the factor's structure.
-  bool covers(const int* cp, const int* ri) const;
   // aStart_, aRow_, aSource_ for the pattern (cp, ri) in the current order.
   void mapValues(const int* cp, const int* ri);
 
   int n_ = 0;
-  int analyses_ = 0;
-  long analysedNonZeros_ = 0;  // of the pattern the ordering was computed for
   std::vector<int> perm_;       // perm_[old] = new
   // A in the new order, lower triangle by column, and where each value comes from.
   std::vector<int> aStart_, aRow_, aSource_;
