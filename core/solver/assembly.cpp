@@ -1,6 +1,7 @@
 #include "core/solver/assembly.h"
 
 #include <algorithm>
+#include <numeric>
 
 namespace cw::core {
 namespace {
@@ -275,60 +276,72 @@ bool HessianAssembler::merge(bool shrink) {
     l.pending.clear();
   }
   if (extra.empty() && !shrink) return false;
-  // Merge the new entries (sorted, duplicates summed) into the columns; `moved` takes the
-  // recorded positions along.
+  // The new entries sorted, duplicates summed; then merged into the columns (a column without
+  // any copied whole). `moved` takes the recorded positions along.
   std::sort(extra.begin(), extra.end(), [](const auto& x, const auto& y) {
     return x.col() != y.col() ? x.col() < y.col() : x.row() < y.row();
   });
+  std::size_t distinct = 0;
+  for (std::size_t i = 0; i < extra.size(); ++i)
+    if (distinct > 0 && extra[distinct - 1].row() == extra[i].row() && extra[distinct - 1].col() == extra[i].col())
+      extra[distinct - 1] = {extra[i].row(), extra[i].col(), extra[distinct - 1].value() + extra[i].value()};
+    else
+      extra[distinct++] = extra[i];
+  extra.resize(distinct);
   const int n = static_cast<int>(matrix_.cols());
   const int* outer = matrix_.outerIndexPtr();
   const int* inner = matrix_.innerIndexPtr();
   const double* value = matrix_.valuePtr();
-  std::vector<int> nextOuter(n + 1, 0), nextInner, moved(nnz, -1);
-  std::vector<double> nextValue;
-  std::vector<char> nextTouched;  // kept, so that an assembly merged halfway can still shrink
-  nextTouched.reserve(nnz + extra.size());
-  nextInner.reserve(nnz + extra.size());
-  nextValue.reserve(nnz + extra.size());
+  const long kept = shrink ? std::count(touched_.begin(), touched_.end(), char(1)) : nnz;
+  Eigen::SparseMatrix<double> next(matrix_.rows(), n);
+  next.resizeNonZeros(static_cast<Eigen::Index>(kept + extra.size()));
+  int* nOuter = next.outerIndexPtr();
+  int* nInner = next.innerIndexPtr();
+  double* nValue = next.valuePtr();
+  std::vector<char> nTouched(kept + extra.size());  // kept, so that an assembly merged halfway can still shrink
+  std::vector<int> moved(nnz, -1);
+  int out = 0;
   std::size_t e = 0;
   for (int c = 0; c < n; ++c) {
-    nextOuter[c] = static_cast<int>(nextInner.size());
+    nOuter[c] = out;
     int k = outer[c];
-    for (;;) {
-      const bool haveOld = k < outer[c + 1], haveNew = e < extra.size() && extra[e].col() == c;
-      if (!haveOld && !haveNew) break;
-      if (haveOld && (!haveNew || inner[k] <= extra[e].row())) {
+    const int end = outer[c + 1];
+    if (!shrink && (e == extra.size() || extra[e].col() != c)) {
+      std::copy(inner + k, inner + end, nInner + out);
+      std::copy(value + k, value + end, nValue + out);
+      std::copy(touched_.begin() + k, touched_.begin() + end, nTouched.begin() + out);
+      std::iota(moved.begin() + k, moved.begin() + end, out);
+      out += end - k;
+      continue;
+    }
+    while (k < end || (e < extra.size() && extra[e].col() == c)) {
+      const bool takeOld = k < end && (e == extra.size() || extra[e].col() != c || inner[k] <= extra[e].row());
+      if (takeOld) {
         if (!shrink || touched_[k]) {
-          moved[k] = static_cast<int>(nextInner.size());
-          nextInner.push_back(inner[k]);
-          nextValue.push_back(value[k]);
-          nextTouched.push_back(touched_[k]);
+          moved[k] = out;
+          nInner[out] = inner[k], nValue[out] = value[k], nTouched[out] = touched_[k];
+          ++out;
         }
         ++k;
-      } else if (!nextInner.empty() && static_cast<int>(nextInner.size()) > nextOuter[c] &&
-                 nextInner.back() == extra[e].row()) {
-        nextValue.back() += extra[e++].value();  // the same entry again
-        nextTouched.back() = 1;
+      } else if (out > nOuter[c] && nInner[out - 1] == extra[e].row()) {
+        nValue[out - 1] += extra[e++].value();  // an entry that was there already
+        nTouched[out - 1] = 1;
       } else {
-        nextInner.push_back(extra[e].row());
-        nextValue.push_back(extra[e++].value());
-        nextTouched.push_back(1);
+        nInner[out] = extra[e].row(), nValue[out] = extra[e].value(), nTouched[out] = 1;
+        ++out, ++e;
       }
     }
   }
-  nextOuter[n] = static_cast<int>(nextInner.size());
+  nOuter[n] = out;
+  next.resizeNonZeros(out);
+  nTouched.resize(out);
   for (Lane& l : lanes_) {
     if (!l.cacheValid) continue;
     for (int& k : l.cache)
       if ((k = moved[k]) < 0) l.cacheValid = false;
   }
-  Eigen::SparseMatrix<double> next(matrix_.rows(), n);
-  next.resizeNonZeros(nextOuter[n]);
-  std::copy(nextOuter.begin(), nextOuter.end(), next.outerIndexPtr());
-  std::copy(nextInner.begin(), nextInner.end(), next.innerIndexPtr());
-  std::copy(nextValue.begin(), nextValue.end(), next.valuePtr());
   matrix_ = std::move(next);
-  touched_ = std::move(nextTouched);
+  touched_ = std::move(nTouched);
   return true;
 }
 
