@@ -92,14 +92,21 @@ std::vector<EdgePair> findEdgePairs(const EdgeSet& edges, std::span<const Eigen:
   auto cellOf = [&](const Eigen::Vector3d& p) {
     return ((p - all0).array() / h).floor().cast<int>().min(dims - 1).max(0).eval();
   };
+  // Each box's cells, once (cellOf is monotone in each coordinate, so the cell of the low corner
+  // of two boxes' overlap is the larger of their low cells).
+  std::vector<Eigen::Array3i> cell0(n), cell1(n);
+  parallel(chunks, [&](int k) {
+    for (int e = int(long(n) * k / chunks); e < int(long(n) * (k + 1) / chunks); ++e)
+      cell0[e] = cellOf(lo[e]), cell1[e] = cellOf(hi[e]);
+  });
   std::vector<int> big, small;
-  for (int e = 0; e < n; ++e) ((cellOf(hi[e]) - cellOf(lo[e])).maxCoeff() >= 4 ? big : small).push_back(e);
+  for (int e = 0; e < n; ++e) ((cell1[e] - cell0[e]).maxCoeff() >= 4 ? big : small).push_back(e);
   const long cells = long(dims.x()) * dims.y() * dims.z();
   auto index = [&](int x, int y, int z) { return (long(z) * dims.y() + y) * dims.x() + x; };
   // Boxes sorted by cell (counting sort).
   std::vector<int> start(cells + 1, 0);
   auto forCells = [&](int e, const auto& visit) {
-    const Eigen::Array3i c0 = cellOf(lo[e]), c1 = cellOf(hi[e]);
+    const Eigen::Array3i &c0 = cell0[e], &c1 = cell1[e];
     for (int z = c0.z(); z <= c1.z(); ++z)
       for (int y = c0.y(); y <= c1.y(); ++y)
         for (int x = c0.x(); x <= c1.x(); ++x) visit(index(x, y, z));
@@ -116,7 +123,7 @@ std::vector<EdgePair> findEdgePairs(const EdgeSet& edges, std::span<const Eigen:
         for (int j = i + 1; j < start[c + 1]; ++j) {
           const int a = entries[i], b = entries[j];
           if (edges.curve[a] == edges.curve[b] || !overlap(a, b)) continue;
-          const Eigen::Array3i owner = cellOf(lo[a].cwiseMax(lo[b]));
+          const Eigen::Array3i owner = cell0[a].max(cell0[b]);
           if (index(owner.x(), owner.y(), owner.z()) != c) continue;
           report(a, b, found[k]);
         }
