@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <span>
+#include <utility>
 
 namespace cw::core {
 namespace {
@@ -187,13 +188,21 @@ StepReport NetworkSolver::step() {
     }
   for (const RegEntry& q : reg) I.assembler.addEntry(q.row, q.col, 0.0);
   auto analysis = [&] { I.ldlt.analyze(I.assembler.lower()); };  // reads only the pattern
-  const bool analyse = I.assembler.commitPattern() || !I.analyzed;
-  if (analyse) I.pool.startAsync(analysis);
+  struct Waiting {  // for the analysis on the helper, also if the evaluation throws
+    WorkPool* pool;
+    ~Waiting() {
+      if (pool) pool->waitAsync();
+    }
+  } waiting{nullptr};
+  if (I.assembler.commitPattern() || !I.analyzed) {
+    I.pool.startAsync(analysis);
+    waiting.pool = &I.pool;
+  }
   const EnergyBreakdown own =
       E.evaluate(network_, I.state, I.frames, pairs, &I.assembler, &I.pool, NetworkEnergy::Terms::Curves);
   e0.bending = own.bending, e0.stretching = own.stretching, e0.scale = own.scale;
   const double energy0 = e0.total();
-  if (analyse) I.pool.waitAsync();
+  if (waiting.pool) std::exchange(waiting.pool, nullptr)->waitAsync();
   if (I.assembler.finish()) analysis();  // the first assembly, or a pattern that shrank
   I.analyzed = true;
   r.gradientNorm = I.assembler.gradient().lpNorm<Eigen::Infinity>();
