@@ -204,8 +204,8 @@ int runProbe(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
       "Load probing (seed paper, section 6.3): concentrated forces along the inward surface normal at LOADS "
-      "places spread over the network, each solved to its nonlinear static equilibrium with the lowest 5% of the "
-      "model (along UP) held as if it stood on a table; reports the peak relative displacement between nearby "
+      "places spread over the network, each solved to its nonlinear static equilibrium with the lowest 5% (or "
+      "--support-fraction) of the model along UP held as if it stood on a table; reports the peak relative displacement between nearby "
       "curves (eq. 13) per load, their mean (average_peak) and maximum (peak).");
   parser.addPositionalArgument("project", "A .cwk project with curves.");
   Common common;
@@ -219,19 +219,26 @@ int runProbe(const QStringList& args) {
               "report does not depend on it.")
           .arg(core::hardwareThreadCount()),
       "N");
-  parser.addOptions({loads, force, up, threads});
+  const QCommandLineOption supportFraction(
+      "support-fraction", "Held nodes: those in this lowest fraction of the model's height along UP (default 0.05).",
+      "F", "0.05");
+  parser.addOptions({loads, force, up, threads, supportFraction});
   if (int rc = parseOrExit(parser, "probe", args, 1, 1); rc >= 0) return rc;
   try {
     Prepared prep;
     core::ProbeOptions o;
     std::string error;
     if (!integer(parser, loads, o.loadCount, error) || !number(parser, force, o.force, error) ||
-        !integer(parser, threads, o.threads, error)) {
+        !integer(parser, threads, o.threads, error) || !number(parser, supportFraction, o.supportFraction, error)) {
       std::fprintf(stderr, "curvework-cli probe: %s\n", error.c_str());
       return 2;
     }
     if (o.threads < 1) {  // before the model is built: a typo should not cost the set-up
       std::fprintf(stderr, "curvework-cli probe: --threads must be at least 1, not %d\n", o.threads);
+      return 2;
+    }
+    if (!(o.supportFraction > 0.0 && o.supportFraction <= 1.0)) {
+      std::fprintf(stderr, "curvework-cli probe: --support-fraction must lie in (0, 1], not %g\n", o.supportFraction);
       return 2;
     }
     const QString axis = parser.value(up);

@@ -117,6 +117,24 @@ private slots:
     QVERIFY(r.out.isEmpty());
   }
 
+  void probeSupportFractionHoldsMoreOfTheModel() {
+    const QStringList args{"probe", project_, "--loads", "2", "--force", "0.01", "--geodesics", "euclidean"};
+    const Run low = cli(args);
+    const Run high = cli(args + QStringList{"--support-fraction", "0.5"});
+    QCOMPARE(low.exitCode, 0);
+    QCOMPARE(high.exitCode, 0);
+    const int lowCount = QJsonDocument::fromJson(low.out).object()["supports"].toInt();
+    const int highCount = QJsonDocument::fromJson(high.out).object()["supports"].toInt();
+    QVERIFY2(highCount > 2 * lowCount, qPrintable(QStringLiteral("%1 vs %2").arg(highCount).arg(lowCount)));
+    for (const QString bad : {"0", "1.5", "-0.1"}) {
+      const Run r = cli({"probe", project_, "--support-fraction", bad});
+      QCOMPARE(r.exitCode, 2);
+      QVERIFY2(QString::fromUtf8(r.err).startsWith("curvework-cli probe: --support-fraction must lie in (0, 1]"),
+               r.err.constData());
+      QVERIFY(r.out.isEmpty());
+    }
+  }
+
   void probeHelpNamesThreads() {
     const Run r = cli({"probe", "--help"});
     QCOMPARE(r.exitCode, 0);
