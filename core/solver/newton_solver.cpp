@@ -149,7 +149,8 @@ StepReport NetworkSolver::step() {
   // the pattern is then known and analysed on the helper thread while the curves' own terms
   // are added.
   I.assembler.begin(layout, I.frames, settings_.hessianModel);
-  EnergyBreakdown e0 = E.evaluate(network_, I.state, I.frames, pairs, &I.assembler, nullptr, NetworkEnergy::Terms::Coupling);
+  EnergyBreakdown e0 =
+      E.evaluate(network_, I.state, I.frames, pairs, &I.assembler, nullptr, NetworkEnergy::Terms::Coupling);
 
   // The viscous regulariser on Euclidean displacement: J^T J per vertex; for a scale, the
   // displacement of the curve's vertices when it scales about its centroid; for a curve

@@ -60,7 +60,8 @@ private:
   bool factorizeRange(const int* list, int count, const double* values, Scratch& w, bool deferOutside,
                       const std::atomic<bool>* failed, WorkPool* pool);
   bool factorizeSupernode(int s, const double* values, Scratch& w, bool deferOutside, WorkPool* pool);
-  void update(int d, int p, int p2, int f, Block& Ls, const std::vector<int>& relpos, std::vector<double>& buffer) const;
+  void update(int d, int p, int p2, int f, Block& Ls, const std::vector<int>& relpos,
+              std::vector<double>& buffer) const;
   static bool factorDiagonal(Block& top);
   void linkTo(int d, int target, Scratch& w, bool deferOutside);
   // aStart_, aRow_, aSource_ for the pattern (cp, ri) in the current order.

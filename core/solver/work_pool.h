@@ -51,7 +51,7 @@ public:
       task();
       return;
     }
-    asyncJob_ = {[](void* ctx, int) noexcept { (*static_cast<Fn*>(ctx))(); }, const_cast<void*>(static_cast<const void*>(&task))};
+    asyncJob_ = {[](void* ctx, int) noexcept { (*static_cast<Fn*>(ctx))(); }, context(task)};
     async_.store(kAsyncWaiting, std::memory_order_release);
     ring();
   }
@@ -75,7 +75,7 @@ public:
       for (int i = 0; i < count; ++i) task(i);
       return;
     }
-    runJob(count, {[](void* ctx, int i) noexcept { (*static_cast<Fn*>(ctx))(i); }, const_cast<void*>(static_cast<const void*>(&task))});
+    runJob(count, {[](void* ctx, int i) noexcept { (*static_cast<Fn*>(ctx))(i); }, context(task)});
   }
 
 private:
@@ -85,6 +85,10 @@ private:
   };
   // state_: generation (32 bits) | task count (16) | next unclaimed task (16).
   static std::uint32_t generation(std::uint64_t s) { return std::uint32_t(s >> 32); }
+  template <class F>
+  static void* context(F& task) {
+    return const_cast<void*>(static_cast<const void*>(&task));
+  }
 
   static void relax() {
 #if defined(__x86_64__) || defined(__i386__)
