@@ -211,14 +211,33 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
   for (int i = 0; i < M; ++i) reach(i, [&](int j) { below[j] += size[i]; });
   // Fundamental supernodes: node j joins j - 1's when it is j - 1's only parent-child link and
   // has j - 1's structure minus itself.
-  std::vector<int> superFirst, superOfNode(M);
+  std::vector<int> fundamental;
   for (int j = 0; j < M; ++j) {
     const bool joins = j > 0 && par[j - 1] == j && below[j - 1] == below[j] + size[j] && childCount[j] == 1;
-    if (!joins) superFirst.push_back(j);
-    superOfNode[j] = static_cast<int>(superFirst.size()) - 1;
+    if (!joins) fundamental.push_back(j);
+  }
+  fundamental.push_back(M);
+  // Relaxed supernodes: a supernode joins the next one when that is its parent, up to 4 columns
+  // (two vertices), whatever zeros that adds: such thin blocks cost more in per-update overhead
+  // than in arithmetic. (CHOLMOD's defaults, up to 16 columns at 80% zeros and beyond
+  // at 5 to 10%, made the factor 30% bigger and no faster here; 4 columns took 4 to 7% of the
+  // instructions off for 4% more entries.)
+  std::vector<int> superFirst;
+  {
+    const int F = static_cast<int>(fundamental.size()) - 1;
+    int groupFirst = 0;  // first node of the current group
+    for (int f = 0; f < F; ++f) {
+      const int last = fundamental[f + 1] - 1;
+      const bool parentNext = f + 1 < F && par[last] == fundamental[f + 1];
+      if (parentNext && colFirst[fundamental[f + 2]] - colFirst[groupFirst] <= 4) continue;
+      superFirst.push_back(groupFirst);
+      groupFirst = fundamental[f + 1];
+    }
   }
   const int S = static_cast<int>(superFirst.size());
   superFirst.push_back(M);
+  std::vector<int> superOfNode(M);
+  for (int s = 0; s < S; ++s) std::fill(superOfNode.begin() + superFirst[s], superOfNode.begin() + superFirst[s + 1], s);
   first_.resize(S + 1);
   for (int s = 0; s <= S; ++s) first_[s] = colFirst[superFirst[s]];
   superOf_.resize(n);
