@@ -19,6 +19,8 @@ using ConstBlock = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 // Parts the parallel subtrees are dealt into: more than the two threads, so that a thread
 // delayed by the machine leaves less of the work to wait for.
 constexpr int kParts = 4;
+// Diagonal blocks up to this wide are factorised and solved against by hand.
+constexpr int kSmall = 8;
 // Supernodes of the serial rest at least this wide and costly are worked on by both threads.
 constexpr int kSplitWidth = 16;
 constexpr double kSplitCost = 2e5;  // in w m^2
@@ -466,8 +468,7 @@ bool SupernodalCholesky::factorizeSupernode(int s, const double* values, Scratch
     auto halfSolve = [&](int h) {
       const int r0 = h == 0 ? w : half, r1 = h == 0 ? half : m;
       if (r1 > r0) {
-        Block rows(Ls.data() + r0, r1 - r0, w, Eigen::OuterStride<>(m));
-        top.transpose().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(rows);
+        solveBelow(top, Block(Ls.data() + r0, r1 - r0, w, Eigen::OuterStride<>(m)));
       }
     };
     if (pool) pool->run(2, halfSolve);
@@ -475,8 +476,7 @@ bool SupernodalCholesky::factorizeSupernode(int s, const double* values, Scratch
   } else {
     if (!factorDiagonal(top)) return false;
     if (m > w) {
-      Block rows(Ls.data() + w, m - w, w, Eigen::OuterStride<>(m));
-      top.transpose().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(rows);
+      solveBelow(top, Block(Ls.data() + w, m - w, w, Eigen::OuterStride<>(m)));
     }
   }
   for (int i = 0; i < m; ++i) relpos[rs[i]] = -1;
@@ -488,11 +488,43 @@ bool SupernodalCholesky::factorizeSupernode(int s, const double* values, Scratch
 }
 
 bool SupernodalCholesky::factorDiagonal(Block& top) {
+  const int w = static_cast<int>(top.cols());
+  if (w <= kSmall) {
+    // Most blocks are a vertex or two wide, where Eigen's LLT costs more in set-up than in
+    // arithmetic: column by column, by hand.
+    for (int j = 0; j < w; ++j) {
+      double d = top(j, j);
+      for (int k = 0; k < j; ++k) d -= top(j, k) * top(j, k);
+      if (!(d > 0) || !std::isfinite(d)) return false;
+      const double djj = std::sqrt(d), inv = 1.0 / djj;
+      top(j, j) = djj;
+      for (int i = j + 1; i < w; ++i) {
+        double v = top(i, j);
+        for (int k = 0; k < j; ++k) v -= top(i, k) * top(j, k);
+        top(i, j) = v * inv;
+      }
+    }
+    return true;
+  }
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(top);
   if (llt.info() != Eigen::Success || !top.diagonal().allFinite()) return false;
-  for (int j = 0; j < top.cols(); ++j)
+  for (int j = 0; j < w; ++j)
     if (!(top(j, j) > 0)) return false;
   return true;
+}
+
+void SupernodalCholesky::solveBelow(const Block& top, Block&& rows) {
+  const int w = static_cast<int>(top.cols());
+  if (w > kSmall) {
+    top.transpose().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(rows);
+    return;
+  }
+  // X L^T = B column by column, each an operation on a whole column (thin L: by hand, as above).
+  for (int j = 0; j < w; ++j) {
+    auto xj = rows.col(j);
+    for (int k = 0; k < j; ++k) xj -= top(j, k) * rows.col(k);
+    xj *= 1.0 / top(j, j);
+  }
 }
 
 bool SupernodalCholesky::factorizeRange(const int* list, int count, const double* values, Scratch& sc,

@@ -63,6 +63,7 @@ private:
   void update(int d, int p, int p2, int f, Block& Ls, const std::vector<int>& relpos,
               std::vector<double>& buffer) const;
   static bool factorDiagonal(Block& top);
+  static void solveBelow(const Block& top, Block&& rows);  // rows := rows top^-T
   void linkTo(int d, int target, Scratch& w, bool deferOutside);
   // aStart_, aRow_, aSource_ for the pattern (cp, ri) in the current order.
   void mapValues(const int* cp, const int* ri);
