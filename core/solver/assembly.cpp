@@ -258,6 +258,38 @@ void HessianAssembler::addBending(int a, int m, int b, const energy::Derivatives
   }
 }
 
+void HessianAssembler::addStretching(int a, int b, int scale, const energy::StretchingParts& d, int lane) {
+  Lane& L = lanes_[lane];
+  const int da = layout_->vertexDof[a], db = layout_->vertexDof[b], ds = layout_->scalarDof[scale];
+  const VertexFrame &fa = (*frames_)[a], &fb = (*frames_)[b];
+  // E(r, s) with r = |xb - xa|: dE/dxb = fr u = -dE/dxa, d2E/dxb2 = Hxx = (frr - fr / r) u u^T
+  // + (fr / r) I, the xa-xb block -Hxx; d2E/dxb ds = frs u.
+  const double k = d.frr - d.fr / d.r, c = d.fr / d.r;
+  const Eigen::Vector2d ua = fa.J.transpose() * d.u, ub = fb.J.transpose() * d.u;
+  const Eigen::Vector3d ga = -d.fr * d.u, gb = d.fr * d.u;
+  if (da >= 0) {
+    const Eigen::Vector2d G = -d.fr * ua;
+    gradient_(da) += G(0), gradient_(da + 1) += G(1);
+    addBlockTo(da, da, k * ua * ua.transpose() + c * fa.J.transpose() * fa.J + surfaceTerm(ga, fa), L);
+  }
+  if (db >= 0) {
+    const Eigen::Vector2d G = d.fr * ub;
+    gradient_(db) += G(0), gradient_(db + 1) += G(1);
+    if (da >= 0) addPair(db, da, -(k * ub * ua.transpose() + c * fb.J.transpose() * fa.J), L);
+    addBlockTo(db, db, k * ub * ub.transpose() + c * fb.J.transpose() * fb.J + surfaceTerm(gb, fb), L);
+  }
+  if (ds >= 0) {
+    gradient_(ds) += d.fs;
+    auto couple = [&](int dv, const Eigen::Vector2d& v) {  // the lower triangle: the larger DOF's row
+      if (ds > dv) addTo(ds, dv, v(0), L), addTo(ds, dv + 1, v(1), L);
+      else addTo(dv, ds, v(0), L), addTo(dv + 1, ds, v(1), L);
+    };
+    if (da >= 0) couple(da, -d.frs * ua);
+    if (db >= 0) couple(db, d.frs * ub);
+    addTo(ds, ds, d.fss, L);
+  }
+}
+
 bool HessianAssembler::finish() {
   const long used = std::count(touched_.begin(), touched_.end(), char(1));
   const long nnz = matrix_.nonZeros();

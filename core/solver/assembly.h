@@ -75,6 +75,10 @@ public:
    *  rule to (p_a, p_m, p_b) in one pass, written out by hand because this term is a third of
    *  an assembly and the general addLocal would first expand it to 12 variables. */
   void addBending(int a, int m, int b, const energy::Derivatives<9>& d, int lane = 0);
+  /** The stretching term of edge (a, b) with scale scalar `scale`, from the derivatives in r
+   *  and s (energy::stretchingParts): J^T Hxx J = (frr - fr / r) (J^T u)(J^T u)^T
+   *  + (fr / r) J^T J per block, by hand for the same reason. */
+  void addStretching(int a, int b, int scale, const energy::StretchingParts& d, int lane = 0);
   /** Adds v to the lower-triangle entry (row, col), row >= col. */
   void addEntry(int row, int col, double v, int lane = 0);
   /** Adds the 2 x 2 block R at rows (r, r + 1), columns (c, c + 1), r > c + 1 or r == c (then

@@ -147,7 +147,7 @@ bool NetworkEnergy::curveTerms(const Network& network, const NetworkState& state
   const Stiffness& mu = network.parameters().stiffness;
   auto x = [&](int v) -> const Eigen::Vector3d& { return frames[v].x; };
   auto free = [&](int v) { return layout_.vertexDof[v] >= 0; };
-  const auto S = SlotKind::Scalar, X = SlotKind::Position;
+  const auto S = SlotKind::Scalar;
   if (assembler) assembler->beginFixedBlock(lane);
   for (int c = c0; c < c1; ++c) {
     const EmbeddedCurve& curve = network.curves()[c];
@@ -174,16 +174,14 @@ bool NetworkEnergy::curveTerms(const Network& network, const NetworkState& state
       for (int e = 0; e < rest.edgeCount(); ++e) {
         const int a = base + rest.edgeStart(e), b = base + rest.edgeEnd(e);
         if (!free(a) && !free(b) && !scaleFree) continue;
-        const Slot slots[3] = {{X, a}, {X, b}, {S, scaleScalar(c)}};
-        energy::Derivatives<7> d;
-        const double v = energy::stretching(x(a), x(b), s, rest.edgeLengths[e], mu.stretching, assembler ? &d : nullptr);
-        if (!std::isfinite(v)) {
+        energy::StretchingParts d;
+        if (!energy::stretchingParts(x(a), x(b), s, rest.edgeLengths[e], mu.stretching, d)) {
           out.stretching = kInf;
           if (assembler) assembler->endFixedBlock(lane);
           return false;
         }
-        out.stretching += v;
-        if (assembler) assembler->add(slots, 3, d, false, lane);
+        out.stretching += d.value;
+        if (assembler) assembler->addStretching(a, b, scaleScalar(c), d, lane);
       }
     if (curve.targetScale && mu.scale > 0 && scaleFree) {
       const Slot slots[1] = {{S, scaleScalar(c)}};

@@ -422,6 +422,45 @@ TEST(SolverChainRule, BendingShortcutMatchesTheGeneralChainRule) {
   }
 }
 
+TEST(SolverChainRule, StretchingShortcutMatchesTheGeneralChainRule) {
+  // addStretching (from the derivatives in r and s) against addLocal on stretching()'s
+  // derivatives in (xa, xb, s), edge by edge, with a vertex pinned too.
+  const Fixture f = loopSphereFixture();
+  for (bool pinned : {false, true}) {
+    Network net = f.network;
+    if (pinned) net.addPin({1, 3, net.curves()[1].points[3]});
+    const NetworkEnergy E(net, {0, 1});
+    const NetworkState s = E.stateOf(net);
+    std::vector<SurfaceEval> evals(s.points.size());
+    f.surface->evaluate(s.points, evals);
+    std::vector<VertexFrame> frames;
+    for (const SurfaceEval& e : evals) frames.push_back(makeVertexFrame(e));
+    for (int c = 0; c < 2; ++c) {
+      const RestShape& rest = net.curves()[c].rest;
+      for (int e = 0; e < rest.edgeCount(); ++e) {
+        const int a = E.vertexBase(c) + rest.edgeStart(e), b = E.vertexBase(c) + rest.edgeEnd(e);
+        HessianAssembler general, shortcut;
+        general.begin(E.layout(), frames);
+        shortcut.begin(E.layout(), frames);
+        energy::Derivatives<7> d7;
+        energy::StretchingParts parts;
+        const double L = 0.8 * rest.edgeLengths[e], mu = 1e3;
+        const double v7 = energy::stretching(frames[a].x, frames[b].x, s.scales[c], L, mu, &d7);
+        ASSERT_TRUE(energy::stretchingParts(frames[a].x, frames[b].x, s.scales[c], L, mu, parts));
+        EXPECT_EQ(v7, parts.value);
+        const Slot slots[3] = {{SlotKind::Position, a}, {SlotKind::Position, b}, {SlotKind::Scalar, E.scaleScalar(c)}};
+        general.add(slots, 3, d7);
+        shortcut.addStretching(a, b, E.scaleScalar(c), parts);
+        general.finish();
+        shortcut.finish();
+        const Eigen::MatrixXd G = Eigen::MatrixXd(general.lower()), S = Eigen::MatrixXd(shortcut.lower());
+        EXPECT_LT((G - S).norm(), 1e-12 * G.norm()) << "curve " << c << " edge " << e;
+        EXPECT_LT((general.gradient() - shortcut.gradient()).norm(), 1e-12 * general.gradient().norm());
+      }
+    }
+  }
+}
+
 TEST(SolverChainRule, AssemblyInParallelChunksEqualsSerial) {
   // The circles of pack-sphere grown until they touch (barrier terms): each chunk of curves on
   // its own assembler lane, on two threads, against one thread; first assembly (positions

@@ -41,6 +41,18 @@ double projectedCurvature(const Vector3d& x0, const Vector3d& x1, const Vector3d
 double stretching(const Vector3d& xa, const Vector3d& xb, double s, double restLength, double mu,
                   Derivatives<7>* d);
 
+/** stretching() as functions of r = |xb - xa| and s, for the assembly's shortcut
+ *  (HessianAssembler::addStretching): f and its derivatives fr, fs, frr, frs, fss, and the unit
+ *  edge direction u. The derivatives in (xa, xb, s) follow from them: dr/dxb = u = -dr/dxa,
+ *  d2r/dxb2 = (I - u u^T) / r. */
+struct StretchingParts {
+  double value = 0, fr = 0, fs = 0, frr = 0, frs = 0, fss = 0, r = 0;
+  Vector3d u = Vector3d::Zero();
+};
+/** False (and `parts` untouched) where stretching() is infinite. */
+bool stretchingParts(const Vector3d& xa, const Vector3d& xb, double s, double restLength, double mu,
+                     StretchingParts& parts);
+
 /** Eq. 5, the truncated log barrier on x = (d - dMin) / (dMax - dMin):
  *  mu (-ln x - x^2 / 2 + 2 x - 3 / 2) for 0 < x < 1, 0 for x >= 1, +inf for x <= 0. It is C2
  *  at x = 1. Returns b(x), b'(x) and b''(x) with respect to d. */
