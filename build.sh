@@ -11,6 +11,7 @@ PACKAGES=(
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev libgl-dev
   libvtk9-dev libeigen3-dev libspectra-dev libosd-dev libopenmesh-dev libcgal-dev
   nlohmann-json3-dev libtinyxml2-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libopenvdb-dev libboost-iostreams-dev libtbb-dev lib3mf-dev prusa-slicer
   xvfb xauth libgl1-mesa-dri
 )
 BUILD_DIR=${CURVEWORK_BUILD_DIR:-build}

@@ -28,3 +28,18 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonTransforms FiltersCore FiltersSources FiltersGeneral
   RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType
   InteractionStyle IOImage)
+
+# Fabrication: OpenVDB 10 (libopenvdb-dev) for the tubes' signed distance field, oneTBB for its
+# threads, lib3mf 1.8 (lib3mf-dev, pkg-config only) for 3MF files.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED COMPONENTS openvdb)
+find_package(TBB REQUIRED COMPONENTS tbb)
+include(CGAL_TBB_support)  # CGAL::TBB_support: the parallel self-intersection test
+# lib3MF.pc asks for -lzip, whose development package lib3mf-dev does not pull in; the shared
+# library already links it, so import the library itself.
+find_path(LIB3MF_INCLUDE_DIR Model/COM/NMR_DLLInterfaces.h PATH_SUFFIXES lib3mf REQUIRED)
+find_library(LIB3MF_LIBRARY NAMES 3MF REQUIRED)
+add_library(lib3mf::lib3mf SHARED IMPORTED)
+set_target_properties(lib3mf::lib3mf PROPERTIES
+  IMPORTED_LOCATION ${LIB3MF_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${LIB3MF_INCLUDE_DIR})

@@ -50,6 +50,13 @@ add_library(curvework_core STATIC
   solver/network_json.cpp
   solver/pack_sphere.cpp
   solver/pack_surface.cpp
+  fabrication/space_curves.cpp
+  fabrication/capsule_union.cpp
+  fabrication/solid_check.cpp
+  fabrication/solid_io.cpp
+  fabrication/near_misses.cpp
+  fabrication/fabrication.cpp
+  fabrication/printability_json.cpp
   project/project.cpp
   project/info_report.cpp
   util/atomic_file.cpp
@@ -57,5 +64,6 @@ add_library(curvework_core STATIC
 target_include_directories(curvework_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curvework_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL CGAL::Eigen3_support OpenSubdiv::osdCPU Spectra::Spectra tinyxml2::tinyxml2)
+  PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL CGAL::Eigen3_support OpenSubdiv::osdCPU Spectra::Spectra tinyxml2::tinyxml2
+          OpenVDB::openvdb TBB::tbb CGAL::TBB_support lib3mf::lib3mf)
 target_compile_definitions(curvework_core PUBLIC _USE_MATH_DEFINES)

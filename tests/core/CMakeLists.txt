@@ -34,3 +34,7 @@ curvework_test(test_core_geodesic core LIBS curvework_core CGAL::CGAL GTest::gte
   geodesic_test.cpp)
 curvework_test(test_core_pack core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   solver_pack_surface_test.cpp)
+curvework_test(test_core_fabrication core LIBS curvework_core OpenMeshCore GTest::gtest_main SOURCES
+  fabrication_solid_test.cpp
+  fabrication_io_test.cpp
+  fabrication_report_test.cpp)

@@ -1,0 +1,20 @@
+#pragma once
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace cw::core {
+
+/** An indexed triangle mesh, counter-clockwise seen from outside. Millimetres when it is a
+ *  printable solid. */
+struct SolidMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+
+  std::size_t triangleCount() const { return triangles.size(); }
+  bool empty() const { return triangles.empty(); }
+};
+
+/** Signed volume by the divergence theorem (positive for a closed, outward oriented mesh). */
+double signedVolume(const SolidMesh& mesh);
+
+}  // namespace cw::core
