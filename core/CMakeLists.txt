@@ -51,6 +51,7 @@ add_library(curvework_core STATIC
   solver/pack_sphere.cpp
   solver/pack_surface.cpp
   fabrication/space_curves.cpp
+  fabrication/solid_mesh.cpp
   fabrication/capsule_union.cpp
   fabrication/solid_check.cpp
   fabrication/solid_io.cpp

@@ -14,5 +14,6 @@ int runPackSphere(const QStringList& args);
 int runPack(const QStringList& args);
 int runAnalyze(const QStringList& args);
 int runProbe(const QStringList& args);
+int runExport(const QStringList& args);
 
 }  // namespace cw::app::cli

@@ -37,4 +37,10 @@ inline int fail(const std::string& command, const std::string& reason) {
   return 1;
 }
 
+/** A usage error: one line, exit status 2. */
+inline int usageError(const std::string& command, const std::string& reason) {
+  std::fprintf(stderr, "curvework-cli %s: %s\n", command.c_str(), reason.c_str());
+  return 2;
+}
+
 }  // namespace cw::app::cli

@@ -5,7 +5,9 @@
 #include <QCoreApplication>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <map>
+#include <new>
 
 namespace {
 
@@ -25,6 +27,7 @@ const std::map<std::string, Subcommand>& subcommands() {
       {"pack-sphere", {cw::app::cli::runPackSphere, "the circle-packing experiment of Table 1, with statistics"}},
       {"analyze", {cw::app::cli::runAnalyze, "structural analysis: modes, virtual edges, weak spots (JSON)"}},
       {"probe", {cw::app::cli::runProbe, "load probing: peak relative displacements between curves (JSON)"}},
+      {"export", {cw::app::cli::runExport, "the network as one printable solid (STL, OBJ, PLY, 3MF) and its report"}},
   };
   return table;
 }
@@ -56,5 +59,13 @@ int main(int argc, char** argv) {
     printUsage(stderr);
     return 2;
   }
-  return it->second.run(args.mid(1));
+  // Commands catch bad input themselves; this keeps anything else from aborting the program.
+  try {
+    return it->second.run(args.mid(1));
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "curvework-cli %s: out of memory\n", qPrintable(args.first()));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "curvework-cli %s: %s\n", qPrintable(args.first()), e.what());
+  }
+  return 1;
 }

@@ -222,15 +222,34 @@ Nearest nearestSurface(const LeafIndex& index, const Vector3d& x) {
   return out;
 }
 
+/** Per vertex: whether another vertex lies in the same grid cell. The mesher puts two vertices
+ *  in a cell that two sheets of surface cross (a gap or a neck thinner than a voxel); projected
+ *  onto the same tube they would land on each other and their faces would cross. */
+std::vector<bool> sharesItsCell(const SolidMesh& m, const VoxelMeshOptions& o) {
+  std::vector<std::pair<std::uint64_t, std::size_t>> cells(m.vertices.size());
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    const Eigen::Vector3i c = (m.vertices[v] / o.voxelSize - o.gridOffset).array().floor().cast<int>();
+    cells[v] = {leafKey(c.x(), c.y(), c.z()), v};
+  }
+  std::sort(cells.begin(), cells.end());
+  std::vector<bool> shared(m.vertices.size(), false);
+  for (std::size_t i = 1; i < cells.size(); ++i)
+    if (cells[i].first == cells[i - 1].first) shared[cells[i].second] = shared[cells[i - 1].second] = true;
+  return shared;
+}
+
 /** Moves each vertex onto the exact union of capsules (a few Newton steps on its distance).
  *  The contour's vertices average the crossings of a cell's edges, which lies inside a convex
  *  surface: at r / 5 voxels a tube came out 0.75% thin (1.5% of the torus volume), after the
  *  projection the flat triangles' sag is what remains (under 0.5%). Vertices where tubes meet
  *  (creases) stay where the contour put them: moved onto one tube they could end up inside the
  *  other, and the surface would cross itself. So do vertices farther than a fraction of a voxel
- *  from the surface (a bridge across a gap finer than the grid). */
+ *  from the surface (a bridge across a gap finer than the grid), and vertices that share their
+ *  cell with another. */
 void projectOntoCapsules(SolidMesh& m, const LeafIndex& index, const VoxelMeshOptions& o) {
+  const std::vector<bool> shared = sharesItsCell(m, o);
   tbb::parallel_for(std::size_t{0}, m.vertices.size(), [&](std::size_t v) {
+    if (shared[v]) return;
     Vector3d x = m.vertices[v] / o.voxelSize - o.gridOffset;  // index space
     for (int step = 0; step < kProjectionSteps; ++step) {
       const Nearest n = nearestSurface(index, x);
@@ -275,13 +294,6 @@ void checkOptions(const std::vector<Capsule>& capsules, const VoxelMeshOptions& 
 }
 
 }  // namespace
-
-double signedVolume(const SolidMesh& mesh) {
-  double six = 0.0;
-  for (const Eigen::Vector3i& t : mesh.triangles)
-    six += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]]));
-  return six / 6.0;
-}
 
 MeshingEstimate estimateMeshing(const std::vector<Capsule>& capsules, double voxelSize) {
   MeshingEstimate e;

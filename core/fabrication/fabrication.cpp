@@ -240,24 +240,37 @@ PrintabilityReport report(const Network& network, const Resolved& res, const Fab
   return r;
 }
 
-/** Meshes and checks, once more on a lattice shifted by half a voxel if the check fails.
- *  Nothing when cancelled. */
-std::optional<std::pair<SolidMesh, SolidCheck>> meshAndCheck(const std::vector<Capsule>& caps, const Resolved& res,
-                                                             const FabricationOptions& o,
-                                                             const std::function<bool(double)>& progress, int& attempts) {
+struct Meshed {
+  SolidMesh solid;
+  SolidCheck check;
+  int attempts = 0, voidsFilled = 0;
+  double adaptivity = 0.0;
+};
+
+/** Meshes and checks; if the check fails, tries again on a lattice shifted by half a voxel
+ *  (and without adaptivity: OpenVDB's adaptive merging can make the surface cross itself where
+ *  tubes meet). Nothing when cancelled; InputError when every try fails. */
+std::optional<Meshed> meshAndCheck(const std::vector<Capsule>& caps, const Resolved& res, const FabricationOptions& o,
+                                   const std::function<bool(double)>& progress) {
   constexpr int kAttempts = 2;
   std::string problem;
-  for (attempts = 1; attempts <= kAttempts; ++attempts) {
+  Meshed m;
+  for (m.attempts = 1; m.attempts <= kAttempts; ++m.attempts) {
     VoxelMeshOptions vo;
     vo.voxelSize = res.voxel;
-    vo.adaptivity = o.adaptivity;
+    vo.adaptivity = m.attempts == 1 ? o.adaptivity : 0.0;
     vo.threads = o.threads;
-    vo.gridOffset = Vector3d::Constant(attempts == 1 ? 0.0 : 0.5);
+    vo.gridOffset = Vector3d::Constant(m.attempts == 1 ? 0.0 : 0.5);
     auto solid = meshCapsuleUnion(caps, vo, [&](double f) { return !progress || progress(kMeshShare * f); });
     if (!solid) return std::nullopt;
-    SolidCheck check = checkSolid(*solid, o.threads);
-    problem = check.problem();
-    if (problem.empty()) return std::make_pair(std::move(*solid), std::move(check));
+    m.voidsFilled = fillVoids(*solid);
+    m.check = checkSolid(*solid, o.threads);
+    problem = m.check.problem();
+    m.adaptivity = vo.adaptivity;
+    if (problem.empty()) {
+      m.solid = std::move(*solid);
+      return m;
+    }
   }
   throw InputError("the solid failed its check: " + problem + " (tried two voxel lattices); try another voxel size");
 }
@@ -291,14 +304,15 @@ std::optional<FabricationResult> fabricateSolid(const Network& network, const Em
   checkMemory(caps, res.voxel, options.memoryBudgetBytes > 0 ? options.memoryBudgetBytes : kMemoryShare * availableMemoryBytes());
   if (progress && !progress(0.0)) return std::nullopt;
 
-  int attempts = 0;
-  auto meshed = meshAndCheck(caps, res, options, progress, attempts);
+  auto meshed = meshAndCheck(caps, res, options, progress);
   if (!meshed || (progress && !progress(kCheckShare))) return std::nullopt;
   FabricationResult out;
-  out.solid = std::move(meshed->first);
-  out.check = std::move(meshed->second);
+  out.solid = std::move(meshed->solid);
+  out.check = std::move(meshed->check);
   out.report = report(network, res, options, curves, joints, out.solid, out.check);
-  out.report.attempts = attempts;
+  out.report.attempts = meshed->attempts;
+  out.report.voidsFilled = meshed->voidsFilled;
+  out.report.adaptivity = meshed->adaptivity;
   if (progress && !progress(1.0)) return std::nullopt;
   return out;
 }

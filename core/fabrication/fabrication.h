@@ -50,7 +50,10 @@ struct PrintabilityReport {
   std::vector<NearMiss> nearMisses;
   double minRodDiameter = 0.0, minFeature = 0.0, gap = 0.0;
   double voxel = 0.0, modelSize = 0.0, millimetresPerUnit = 1.0;
-  int curves = 0, connections = 0, attempts = 1;
+  int curves = 0, connections = 0;
+  int attempts = 1;     ///< meshing tries until the checks passed
+  int voidsFilled = 0;  ///< closed voids inside the solid, made solid
+  double adaptivity = 0.0;  ///< what the accepted mesh was made with
   std::vector<std::string> warnings;
 };
 

@@ -56,6 +56,8 @@ nlohmann::json printabilityJson(const PrintabilityReport& r, const SolidCheck& c
             {"positive_volume", c.volume > 0}}},
           {"voxel_mm", r.voxel},
           {"attempts", r.attempts},
+          {"voids_filled", r.voidsFilled},
+          {"adaptivity", r.adaptivity},
           {"model_size_mm", r.modelSize},
           {"millimetres_per_unit", r.millimetresPerUnit},
           {"curves", r.curves},

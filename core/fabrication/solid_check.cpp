@@ -1,16 +1,23 @@
-// The printability checks, all from CGAL's Polygon Mesh Processing.
+// The printability checks: topology here (linear, parallel), geometry from CGAL's Polygon Mesh
+// Processing (closed, self-intersections, volume, orientation, components).
 #include "core/fabrication/solid_check.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <array>
+#include <atomic>
+#include <numeric>
+#include <optional>
+#include <tuple>
 
 namespace cw::core {
 namespace {
@@ -19,28 +26,118 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 
-Mesh toSurfaceMesh(const SolidMesh& m) {
-  std::vector<Kernel::Point_3> points;
-  points.reserve(m.vertices.size());
-  for (const Eigen::Vector3d& v : m.vertices) points.emplace_back(v.x(), v.y(), v.z());
-  std::vector<std::array<std::size_t, 3>> faces;
-  faces.reserve(m.triangles.size());
-  for (const Eigen::Vector3i& t : m.triangles)
-    faces.push_back({static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2])});
+/** Slabs per thread of the self-intersection test: more than one, so an unlucky slab full of
+ *  faces does not leave the other threads idle. */
+constexpr int kSlabsPerThread = 8;
+
+/** Every edge on at most two faces, in opposite directions. CGAL's
+ *  is_polygon_soup_a_polygon_mesh answers this and singleFans' question together, but took 4.2
+ *  to 7.0 s on the 2.2 million triangles of the packed bunny's solid (it keeps a set per
+ *  vertex); the two sorts here take well under a second. */
+bool manifoldEdges(const SolidMesh& m) {
+  const int n = static_cast<int>(m.vertices.size());
+  struct Edge {
+    int lo, hi;
+    bool forward;
+  };
+  std::vector<Edge> edges(3 * m.triangles.size());
+  std::atomic<bool> valid{true};
+  tbb::parallel_for(std::size_t{0}, m.triangles.size(), [&](std::size_t f) {
+    const Eigen::Vector3i& t = m.triangles[f];
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (a < 0 || a >= n || b < 0 || b >= n || a == b) valid = false;
+      edges[3 * f + static_cast<std::size_t>(k)] = {std::min(a, b), std::max(a, b), a < b};
+    }
+  });
+  if (!valid) return false;
+  tbb::parallel_sort(edges.begin(), edges.end(),
+                     [](const Edge& x, const Edge& y) { return std::tie(x.lo, x.hi) < std::tie(y.lo, y.hi); });
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i + 1;
+    while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
+    if (j - i > 2 || (j - i == 2 && edges[i].forward == edges[i + 1].forward)) return false;
+    i = j;
+  }
+  return true;
+}
+
+/** Around each vertex the opposite edges of its faces (its link) form one path or loop; two or
+ *  more mean several sheets of surface touch at the vertex. */
+bool singleFans(const SolidMesh& m) {
+  std::vector<std::array<int, 3>> corners(3 * m.triangles.size());  // (vertex, next, previous)
+  tbb::parallel_for(std::size_t{0}, m.triangles.size(), [&](std::size_t f) {
+    const Eigen::Vector3i& t = m.triangles[f];
+    for (int k = 0; k < 3; ++k) corners[3 * f + static_cast<std::size_t>(k)] = {t[k], t[(k + 1) % 3], t[(k + 2) % 3]};
+  });
+  tbb::parallel_sort(corners.begin(), corners.end());
+  std::vector<std::size_t> starts;
+  for (std::size_t i = 0; i < corners.size(); ++i)
+    if (i == 0 || corners[i][0] != corners[i - 1][0]) starts.push_back(i);
+  starts.push_back(corners.size());
+  std::atomic<bool> single{true};
+  tbb::parallel_for(std::size_t{0}, starts.size() - 1, [&](std::size_t s) {
+    thread_local std::vector<int> ids, parent;
+    const std::size_t b = starts[s], e = starts[s + 1];
+    ids.resize(2 * (e - b));
+    parent.resize(ids.size());
+    int count = 0;
+    for (std::size_t c = b; c < e; ++c) ids[count++] = corners[c][1], ids[count++] = corners[c][2];
+    std::sort(ids.begin(), ids.begin() + count);
+    count = static_cast<int>(std::unique(ids.begin(), ids.begin() + count) - ids.begin());
+    std::iota(parent.begin(), parent.begin() + count, 0);
+    auto root = [&](int x) {
+      while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)];
+      return x;
+    };
+    auto id = [&](int v) { return static_cast<int>(std::lower_bound(ids.begin(), ids.begin() + count, v) - ids.begin()); };
+    int parts = count;
+    for (std::size_t c = b; c < e; ++c) {
+      const int x = root(id(corners[c][1])), y = root(id(corners[c][2]));
+      if (x != y) parent[static_cast<std::size_t>(x)] = y, --parts;
+    }
+    if (parts != 1) single = false;
+  });
+  return single;
+}
+
+/** The solid as a CGAL surface mesh with the same vertex and face order; nothing if a face
+ *  cannot be added (only a non-manifold input does that). */
+std::optional<Mesh> toSurfaceMesh(const SolidMesh& m) {
   Mesh mesh;
-  PMP::polygon_soup_to_polygon_mesh(points, faces, mesh);
+  mesh.reserve(static_cast<Mesh::size_type>(m.vertices.size()), static_cast<Mesh::size_type>(3 * m.triangles.size() / 2),
+               static_cast<Mesh::size_type>(m.triangles.size()));
+  for (const Eigen::Vector3d& v : m.vertices) mesh.add_vertex(Kernel::Point_3(v.x(), v.y(), v.z()));
+  auto vertex = [](int i) { return Mesh::Vertex_index(static_cast<Mesh::size_type>(i)); };
+  for (const Eigen::Vector3i& t : m.triangles)
+    if (mesh.add_face(vertex(t[0]), vertex(t[1]), vertex(t[2])) == Mesh::null_face()) return std::nullopt;
   return mesh;
 }
 
-bool isManifold(const SolidMesh& m) {
-  std::vector<std::array<std::size_t, 3>> faces;
-  faces.reserve(m.triangles.size());
-  for (const Eigen::Vector3i& t : m.triangles) {
-    for (int k = 0; k < 3; ++k)
-      if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= m.vertices.size()) return false;
-    faces.push_back({static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2])});
+/** CGAL's self-intersection test, run on slabs of the solid across its longest axis in
+ *  parallel: two faces that intersect overlap in that axis, so both lie in some slab. CGAL's own
+ *  parallel mode shuffles the faces and split its boxes in four; on the packed bunny's solid it
+ *  took 6.4 to 7.7 s against 4.8 to 6.2 s sequential (2 cores). */
+bool selfIntersects(const Mesh& mesh, const SolidMesh& m, int threads) {
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& v : m.vertices) box.extend(v);
+  int axis = 0;
+  box.diagonal().maxCoeff(&axis);
+  const int slabs = kSlabsPerThread * threads;
+  const double lo = box.min()[axis], width = std::max(box.diagonal()[axis], 1e-300) / slabs;
+  std::vector<std::vector<Mesh::Face_index>> faces(static_cast<std::size_t>(slabs));
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const Eigen::Vector3i& t = m.triangles[f];
+    const double a = m.vertices[t[0]][axis], b = m.vertices[t[1]][axis], c = m.vertices[t[2]][axis];
+    const int s0 = std::clamp(static_cast<int>((std::min({a, b, c}) - lo) / width), 0, slabs - 1);
+    const int s1 = std::clamp(static_cast<int>((std::max({a, b, c}) - lo) / width), 0, slabs - 1);
+    for (int s = s0; s <= s1; ++s) faces[static_cast<std::size_t>(s)].emplace_back(static_cast<Mesh::size_type>(f));
   }
-  return PMP::is_polygon_soup_a_polygon_mesh(faces);
+  std::atomic<bool> found{false};
+  tbb::parallel_for(0, slabs, [&](int s) {
+    if (!found && PMP::does_self_intersect<CGAL::Sequential_tag>(faces[static_cast<std::size_t>(s)], mesh)) found = true;
+  });
+  return found;
 }
 
 void componentsOf(const SolidMesh& solid, Mesh& mesh, SolidCheck& c) {
@@ -48,8 +145,7 @@ void componentsOf(const SolidMesh& solid, Mesh& mesh, SolidCheck& c) {
   c.components = static_cast<int>(PMP::connected_components(mesh, faceComponent));
   c.vertexComponent.assign(solid.vertices.size(), -1);
   c.componentVolume.assign(static_cast<std::size_t>(c.components), 0.0);
-  // polygon_soup_to_polygon_mesh keeps the soup's vertex and face order.
-  for (Mesh::Face_index f : mesh.faces()) {
+  for (Mesh::Face_index f : mesh.faces()) {  // the mesh keeps the solid's vertex and face order
     const int comp = static_cast<int>(faceComponent[f]);
     const Eigen::Vector3i& t = solid.triangles[f.idx()];
     for (int k = 0; k < 3; ++k) c.vertexComponent[static_cast<std::size_t>(t[k])] = comp;
@@ -72,15 +168,18 @@ std::string SolidCheck::problem() const {
 SolidCheck checkSolid(const SolidMesh& solid, int threads) {
   SolidCheck c;
   if (solid.empty()) return c;
-  c.manifold = isManifold(solid);
+  const int n = threads > 0 ? threads : tbb::info::default_concurrency();
+  tbb::task_arena arena(n);
+  arena.execute([&] { c.manifold = manifoldEdges(solid) && singleFans(solid); });
+  std::optional<Mesh> built = c.manifold ? toSurfaceMesh(solid) : std::nullopt;
+  c.manifold = built.has_value();
   if (!c.manifold) return c;
-  Mesh mesh = toSurfaceMesh(solid);
+  Mesh& mesh = *built;
   c.closed = CGAL::is_closed(mesh);
   c.area = PMP::area(mesh);
   componentsOf(solid, mesh, c);
   if (!c.closed) return c;
-  tbb::task_arena arena(threads > 0 ? threads : tbb::info::default_concurrency());
-  arena.execute([&] { c.selfIntersecting = PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(mesh); });
+  arena.execute([&] { c.selfIntersecting = selfIntersects(mesh, solid, n); });
   if (c.selfIntersecting) return c;
   c.volume = PMP::volume(mesh);
   // A closed, connected surface without self-intersections bounds one region: its signed

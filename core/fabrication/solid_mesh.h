@@ -17,4 +17,10 @@ struct SolidMesh {
 /** Signed volume by the divergence theorem (positive for a closed, outward oriented mesh). */
 double signedVolume(const SolidMesh& mesh);
 
+/** Removes every connected piece of surface that encloses a negative volume: in an outward
+ *  oriented solid these are the walls of closed voids inside it, which a printer cannot empty
+ *  (the union of tubes leaves sub-voxel ones where tubes merge). The voids become solid.
+ *  Unreferenced vertices are dropped. Returns the number of voids filled. */
+int fillVoids(SolidMesh& mesh);
+
 }  // namespace cw::core

@@ -38,3 +38,5 @@ curvework_test(test_core_fabrication core LIBS curvework_core OpenMeshCore GTest
   fabrication_solid_test.cpp
   fabrication_io_test.cpp
   fabrication_report_test.cpp)
+curvework_test(test_core_fabrication_networks core LIBS curvework_core GTest::gtest_main SOURCES
+  fabrication_network_test.cpp)
