@@ -28,11 +28,12 @@ struct ExportOptions {
   QCommandLineOption minFeature{"min-feature", "The printer's minimum feature size in mm (default 0.8).", "MM"};
   QCommandLineOption gap{"gap", "Unconnected tubes closer than their diameter plus this many mm are near misses "
                                 "(default 0.5).", "MM"};
+  QCommandLineOption mainPart{"main-part-only", "Write only the largest part: loose parts would fall out of the print."};
   QCommandLineOption threads{"threads", "Threads (default: all cores).", "N"};
   QCommandLineOption report{"report", "Write the printability report (JSON) here.", "FILE"};
 
   void add(QCommandLineParser& p) {
-    p.addOptions({out, size, radius, curveRadius, voxel, adaptivity, minFeature, gap, threads, report});
+    p.addOptions({out, size, radius, curveRadius, voxel, adaptivity, minFeature, gap, mainPart, threads, report});
   }
 };
 
@@ -57,6 +58,7 @@ std::string readOptions(const QCommandLineParser& p, const ExportOptions& e, cor
     if (!okIndex || !okRadius) return "--curve-radius takes INDEX:MM, got '" + v.toStdString() + "'";
     o.curveRadiusMm[index] = r;
   }
+  o.mainPartOnly = p.isSet(e.mainPart);
   if (p.isSet(e.threads)) {
     bool ok = false;
     o.threads = p.value(e.threads).toInt(&ok);

@@ -29,6 +29,8 @@ constexpr double kMemoryShare = 0.75;  // of the available memory, when no budge
 constexpr double kJointBallFactor = 1.0;  // joint ball radius over the rod radius
 /** Progress shares of the phases. */
 constexpr double kMeshShare = 0.7, kCheckShare = 0.95;
+/** More loose parts than this are warned about in one line. */
+constexpr std::size_t kLoosePartsNamedOneByOne = 5;
 
 std::string mm(double x) {
   std::ostringstream s;
@@ -197,14 +199,27 @@ std::string curveList(const std::vector<int>& curves) {
   return curves.empty() ? "no curve" : s.str();
 }
 
-void addWarnings(PrintabilityReport& r) {
+void addLoosePartWarnings(PrintabilityReport& r) {
+  const char* fate = r.looseDropped ? "was left out of the export" : "is not joined to the main part and falls out of the print";
+  const std::size_t loose = r.parts.size() - 1;
+  if (loose > kLoosePartsNamedOneByOne) {  // one line for many
+    std::vector<int> curves;
+    for (std::size_t i = 1; i < r.parts.size(); ++i) curves.insert(curves.end(), r.parts[i].curves.begin(), r.parts[i].curves.end());
+    std::sort(curves.begin(), curves.end());
+    r.warnings.push_back(std::to_string(loose) + " loose parts (" + curveList(curves) + ") " +
+                         (r.looseDropped ? "were left out of the export" : "are not joined to the main part and fall out of the print"));
+    return;
+  }
   for (std::size_t i = 1; i < r.parts.size(); ++i) {
     std::ostringstream s;
     s.precision(3);
-    s << "loose part (" << curveList(r.parts[i].curves) << ", " << r.parts[i].volume
-      << " mm^3) is not joined to the main part and falls out of the print";
+    s << "loose part (" << curveList(r.parts[i].curves) << ", " << r.parts[i].volume << " mm^3) " << fate;
     r.warnings.push_back(s.str());
   }
+}
+
+void addWarnings(PrintabilityReport& r) {
+  addLoosePartWarnings(r);
   if (r.minRodDiameter < r.minFeature)
     r.warnings.push_back("the rod diameter of " + mm(r.minRodDiameter) + " is below the printer's minimum feature size of " +
                          mm(r.minFeature));
@@ -236,8 +251,42 @@ PrintabilityReport report(const Network& network, const Resolved& res, const Fab
   r.millimetresPerUnit = res.mmPerUnit;
   r.curves = network.curveCount();
   r.connections = static_cast<int>(network.connections().size());
+  r.looseDropped = o.mainPartOnly && r.parts.size() > 1;
   addWarnings(r);
   return r;
+}
+
+/** Keeps only the largest part of the solid; the report's figures then describe what is kept
+ *  (its parts still list what was left out). */
+void keepMainPart(FabricationResult& f) {
+  SolidCheck& c = f.check;
+  const int main = static_cast<int>(std::max_element(c.componentVolume.begin(), c.componentVolume.end()) -
+                                    c.componentVolume.begin());
+  SolidMesh kept;
+  std::vector<int> index(f.solid.vertices.size(), -1);
+  for (std::size_t v = 0; v < f.solid.vertices.size(); ++v)
+    if (c.vertexComponent[v] == main) index[v] = static_cast<int>(kept.vertices.size()), kept.vertices.push_back(f.solid.vertices[v]);
+  double area = 0.0;
+  for (const Eigen::Vector3i& t : f.solid.triangles) {
+    if (index[static_cast<std::size_t>(t[0])] < 0) continue;
+    kept.triangles.emplace_back(index[t[0]], index[t[1]], index[t[2]]);
+    area += 0.5 * (f.solid.vertices[t[1]] - f.solid.vertices[t[0]]).cross(f.solid.vertices[t[2]] - f.solid.vertices[t[0]]).norm();
+  }
+  c.volume = c.componentVolume[static_cast<std::size_t>(main)];
+  c.componentVolume = {c.volume};
+  c.components = 1;
+  c.vertexComponent.assign(kept.vertices.size(), 0);
+  c.area = area;
+  f.solid = std::move(kept);
+  Eigen::AlignedBox3d box;
+  for (const Vector3d& v : f.solid.vertices) box.extend(v);
+  PrintabilityReport& r = f.report;
+  r.boxMin = box.min();
+  r.boxMax = box.max();
+  r.volume = c.volume;
+  r.area = c.area;
+  r.triangles = f.solid.triangles.size();
+  r.vertices = f.solid.vertices.size();
 }
 
 struct Meshed {
@@ -313,6 +362,7 @@ std::optional<FabricationResult> fabricateSolid(const Network& network, const Em
   out.report.attempts = meshed->attempts;
   out.report.voidsFilled = meshed->voidsFilled;
   out.report.adaptivity = meshed->adaptivity;
+  if (out.report.looseDropped) keepMainPart(out);
   if (progress && !progress(1.0)) return std::nullopt;
   return out;
 }

@@ -29,6 +29,9 @@ struct FabricationOptions {
   double minFeatureMm = kDefaultMinFeatureMm;
   double gapMm = kDefaultGapMm;
   int threads = 0;  ///< 0: all cores
+  /** Leave the loose parts out of the solid (they would fall out of the print anyway): only
+   *  the largest part is written. The report still lists them. */
+  bool mainPartOnly = false;
   /** Memory the export may use; 0: three quarters of what the machine has available now. */
   double memoryBudgetBytes = 0.0;
 };
@@ -54,6 +57,7 @@ struct PrintabilityReport {
   int attempts = 1;     ///< meshing tries until the checks passed
   int voidsFilled = 0;  ///< closed voids inside the solid, made solid
   double adaptivity = 0.0;  ///< what the accepted mesh was made with
+  bool looseDropped = false;  ///< the solid holds the main part only
   std::vector<std::string> warnings;
 };
 

@@ -42,6 +42,7 @@ nlohmann::json printabilityJson(const PrintabilityReport& r, const SolidCheck& c
           {"components", r.parts.size()},
           {"parts", parts},
           {"loose_parts", loose},
+          {"loose_parts_left_out", r.looseDropped},
           {"rod_diameter_mm", r.minRodDiameter},
           {"min_feature_mm", r.minFeature},
           {"below_min_feature", r.minRodDiameter < r.minFeature},

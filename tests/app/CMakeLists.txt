@@ -60,3 +60,5 @@ curvework_cli_test(test_app_analysis_cli analysis_cli_test.cpp 180)
 curvework_cli_test(test_app_pack_sphere_cli pack_sphere_cli_test.cpp 180)
 
 curvework_cli_test(test_app_pack_cli pack_cli_test.cpp 180)
+
+curvework_cli_test(test_app_export_cli export_cli_test.cpp 600)

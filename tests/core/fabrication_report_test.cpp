@@ -109,6 +109,26 @@ TEST_F(FlatNetwork, ALoosePartIsNamedAndTheMainPartComesFirst) {
   EXPECT_EQ(r.nearMisses.size(), 1u);  // the two touching circles, not connected
 }
 
+TEST_F(FlatNetwork, LoosePartsCanBeLeftOut) {
+  addCircle(-0.3, 0, 0.2);
+  addCircle(0.5, 0.5, 0.08);
+  const auto all = fabricateSolid(net_, plane_, params_, options());
+  FabricationOptions o = options();
+  o.mainPartOnly = true;
+  const auto main = fabricateSolid(net_, plane_, params_, o);
+  ASSERT_TRUE(all && main);
+  EXPECT_EQ(main->check.components, 1);
+  EXPECT_EQ(main->check.problem(), "");
+  EXPECT_NEAR(signedVolume(main->solid), all->report.parts[0].volume, 1e-9 * all->report.parts[0].volume);
+  EXPECT_NEAR(main->report.volume, all->report.parts[0].volume, 1e-9 * main->report.volume);
+  EXPECT_LT(main->report.triangles, all->report.triangles);
+  EXPECT_EQ(main->report.triangles, main->solid.triangleCount());
+  EXPECT_EQ(main->report.parts.size(), 2u);  // still listed
+  ASSERT_FALSE(main->report.warnings.empty());
+  EXPECT_NE(main->report.warnings[0].find("left out of the export"), std::string::npos);
+  for (const Eigen::Vector3d& v : main->solid.vertices) EXPECT_LT(v.x(), 0.1 * mmPerUnit());  // only the left circle
+}
+
 TEST_F(FlatNetwork, AConnectedNetworkIsOnePartWithNothingToReport) {
   addCircle(-0.3, 0, 0.2);
   addCircle(0.1, 0, 0.2);
