@@ -11,6 +11,9 @@ add_library(curvework_views STATIC
   plot_widget.cpp
   analysis_panel.cpp
   analysis_comparison.cpp
+  solid_preview.cpp
+  export_dialog.cpp
+  print_panel.cpp
 )
 set_target_properties(curvework_views PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_views

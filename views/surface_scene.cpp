@@ -1,6 +1,7 @@
 #include "views/surface_scene.h"
 
 #include "core/surface/limit_surface.h"
+#include "views/solid_preview_data.h"
 
 #include <vtkAppendPolyData.h>
 #include <vtkCamera.h>
@@ -84,6 +85,18 @@ SurfaceScene::SurfaceScene() {
   modeShape_->GetProperty()->SetLineWidth(4.0);
   modeShape_->GetProperty()->LightingOff();
   renderer_->AddActor(modeShape_);
+  // The solid in the colour of sintered PA12.
+  solid_->GetProperty()->SetColor(0.93, 0.92, 0.88);
+  solid_->GetProperty()->SetSpecular(0.3);
+  solid_->GetProperty()->SetSpecularPower(20);
+  solid_->PickableOff();
+  solid_->VisibilityOff();
+  renderer_->AddActor(solid_);
+  printMarkers_->GetProperty()->SetColor(0.95, 0.15, 0.10);
+  printMarkers_->GetProperty()->SetOpacity(0.6);
+  printMarkers_->PickableOff();
+  printMarkers_->VisibilityOff();
+  renderer_->AddActor(printMarkers_);
 }
 
 namespace {
@@ -168,6 +181,50 @@ void SurfaceScene::setNetwork(const NetworkDisplay& network) {
   big->SetRadius(network.radius * 3.0);
   showGlyphs(marker_, network.marker ? std::vector<Eigen::Vector3d>{*network.marker} : std::vector<Eigen::Vector3d>{},
              big);
+  glyphsHaveData_[0] = !network.connections.empty();
+  glyphsHaveData_[1] = !network.pins.empty();
+  glyphsHaveData_[2] = network.marker.has_value();
+  applyNetworkVisibility();
+}
+
+void SurfaceScene::applyNetworkVisibility() {
+  const bool network = !solidShown();
+  for (auto& a : curveActors_) a->SetVisibility(network);
+  vtkActor* glyphActors[3] = {connections_.Get(), pins_.Get(), marker_.Get()};
+  for (int i = 0; i < 3; ++i) glyphActors[i]->SetVisibility(network && glyphsHaveData_[i]);
+  solid_->SetVisibility(!network);
+  printMarkers_->SetVisibility(!network && printMarkersHaveData_);
+  // The print is the tubes alone: the surface they were laid on is not part of it.
+  surface_->SetVisibility(hasSurface_ && network);
+}
+
+void SurfaceScene::setSolid(std::shared_ptr<const SolidPreview> solid) {
+  solidPreview_ = std::move(solid);
+  if (solidPreview_) {
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputData(solidPreview_->data().poly);
+    solid_->SetMapper(mapper);
+  } else {
+    solid_->SetMapper(nullptr);
+  }
+  applyNetworkVisibility();
+}
+
+void SurfaceScene::setSolidShown(bool shown) {
+  solidShown_ = shown;
+  applyNetworkVisibility();
+}
+
+void SurfaceScene::setPrintMarkers(const std::vector<Eigen::Vector3d>& at, double radius) {
+  printMarkersHaveData_ = !at.empty() && radius > 0;
+  if (printMarkersHaveData_) {
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetRadius(radius);
+    sphere->SetThetaResolution(16);
+    sphere->SetPhiResolution(10);
+    showGlyphs(printMarkers_, at, sphere);
+  }
+  applyNetworkVisibility();
 }
 
 int SurfaceScene::curveOfActor(vtkProp* actor) const {
@@ -178,7 +235,7 @@ int SurfaceScene::curveOfActor(vtkProp* actor) const {
 
 void SurfaceScene::setSurface(const core::LimitSurface* surface, int level) {
   hasSurface_ = surface != nullptr;
-  surface_->SetVisibility(hasSurface_);
+  surface_->SetVisibility(hasSurface_ && !solidShown());
   if (!hasSurface_) {
     wireframe_->VisibilityOff();
     return;

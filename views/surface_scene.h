@@ -5,12 +5,14 @@
 #include "views/scored_segment.h"
 
 namespace cw::core { class LimitSurface; }
+namespace cw::views { class SolidPreview; }
 
 #include <vtkActor.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkSmartPointer.h>
+#include <memory>
 #include <vector>
 
 namespace cw::views {
@@ -50,7 +52,16 @@ public:
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   bool modeShapeVisible() const;
 
+  /** The printable solid to preview (null: none). Shown instead of the network's tubes while
+   *  setSolidShown(true), with red markers at `markers` (places to look at). */
+  void setSolid(std::shared_ptr<const SolidPreview> solid);
+  void setSolidShown(bool shown);
+  bool solidShown() const { return solidShown_ && solidPreview_ != nullptr; }
+  void setPrintMarkers(const std::vector<Eigen::Vector3d>& at, double radius);
+
 private:
+  void applyNetworkVisibility();
+
   vtkNew<vtkRenderer> renderer_;
   vtkNew<vtkActor> surface_;
   vtkNew<vtkActor> wireframe_;
@@ -62,6 +73,12 @@ private:
   vtkNew<vtkActor> virtualEdges_;
   vtkNew<vtkScalarBarActor> scalarBar_;
   vtkNew<vtkActor> modeShape_;
+  vtkNew<vtkActor> solid_;
+  vtkNew<vtkActor> printMarkers_;
+  std::shared_ptr<const SolidPreview> solidPreview_;
+  bool solidShown_ = false;
+  bool glyphsHaveData_[3] = {false, false, false};  ///< connections, pins, marker
+  bool printMarkersHaveData_ = false;
 };
 
 }  // namespace cw::views

@@ -234,6 +234,23 @@ void SurfaceView::setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& 
 
 bool SurfaceView::modeShapeVisible() const { return d_->scene.modeShapeVisible(); }
 
+void SurfaceView::setSolid(std::shared_ptr<const SolidPreview> solid) {
+  d_->scene.setSolid(std::move(solid));
+  update();
+}
+
+void SurfaceView::setSolidShown(bool shown) {
+  d_->scene.setSolidShown(shown);
+  update();
+}
+
+bool SurfaceView::solidShown() const { return d_->scene.solidShown(); }
+
+void SurfaceView::setPrintMarkers(const std::vector<Eigen::Vector3d>& at, double radius) {
+  d_->scene.setPrintMarkers(at, radius);
+  update();
+}
+
 void SurfaceView::focusOn(const Eigen::Vector3d& point, double radius) {
   if (!(radius > 0)) return;
   vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();

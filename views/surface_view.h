@@ -9,6 +9,7 @@
 #include <memory>
 
 namespace cw::core { class LimitSurface; }
+namespace cw::views { class SolidPreview; }
 
 namespace cw::views {
 
@@ -58,6 +59,12 @@ public:
   /** Draws polylines as the network's mode shape (empty removes them). */
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   bool modeShapeVisible() const;
+  /** The printable solid to preview (null: none), shown instead of the network's tubes while
+   *  setSolidShown(true); red markers at places the designer should look at. */
+  void setSolid(std::shared_ptr<const SolidPreview> solid);
+  void setSolidShown(bool shown);
+  bool solidShown() const;
+  void setPrintMarkers(const std::vector<Eigen::Vector3d>& at, double radius);
   /** Turns the camera to look at `point` from its current direction, close enough that a
    *  sphere of `radius` about it fills most of the view. */
   void focusOn(const Eigen::Vector3d& point, double radius);

@@ -166,7 +166,11 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
   refreshDefaults();
 }
 
-AnalysisWiring::~AnalysisWiring() { stopWorker(); }
+AnalysisWiring::~AnalysisWiring() {
+  // Only the thread: the panel may already be gone (the window deletes its children in order).
+  if (cancel_) *cancel_ = true;
+  if (worker_.joinable()) worker_.join();
+}
 
 void AnalysisWiring::refreshDefaults() {
   if (panel_.running()) return;

@@ -1,6 +1,7 @@
 #include "app/gui/main_window.h"
 
 #include "app/gui/analysis_wiring.h"
+#include "app/gui/export_wiring.h"
 #include "app/gui/library_wiring.h"
 
 #include "app/gui/network_wiring.h"
@@ -13,6 +14,7 @@
 #include "core/util/input_error.h"
 #include "views/curve_library_dock.h"
 #include "views/plot_widget.h"
+#include "views/print_panel.h"
 #include "views/properties_panel.h"
 #include "views/surface_view.h"
 
@@ -144,6 +146,11 @@ void MainWindow::buildActions() {
   file->addAction(tr("Save &As..."), QKeySequence::SaveAs, this, &MainWindow::onSaveAs);
   file->addSeparator();
   file->addAction(tr("&Import Mesh..."), QKeySequence(tr("Ctrl+I")), this, &MainWindow::onImportMesh);
+  QAction* exportSolid = file->addAction(tr("&Export for Printing..."), QKeySequence(tr("Ctrl+E")), this, [this] {
+    settleMode();  // the solver's last step is what gets printed
+    exportWiring_->openDialog();
+  });
+  exportSolid->setObjectName("exportForPrinting");
   file->addSeparator();
   file->addAction(tr("&Preferences..."), QKeySequence::Preferences, this, &MainWindow::onPreferences);
   file->addSeparator();
@@ -210,13 +217,22 @@ void MainWindow::buildDocks() {
             if (!addConnections(connections, text, &error)) showError(text, error);
           });
   QDockWidget* analysis = makeDock(this, tr("Analysis"), "analysisDock", analysisPanel, Qt::RightDockWidgetArea);
+  auto* printPanel = new views::PrintPanel(this);
+  exportWiring_ = new ExportWiring(*document_, *printPanel, *view_, this, this);
+  connect(exportWiring_, &ExportWiring::exportEnded, this,
+          [this](bool, const QString& message) { statusBar()->showMessage(message, 10000); });
+  QDockWidget* print = makeDock(this, tr("Print"), "printDock", printPanel, Qt::RightDockWidgetArea);
+  connect(exportWiring_, &ExportWiring::exportStarted, print, &QDockWidget::raise);
+  tabifyDockWidget(analysis, print);
+  analysis->raise();
   QDockWidget* history = makeDock(this, tr("Undo History"), "undoHistoryDock", undoView_, Qt::LeftDockWidgetArea);
   energyPlot_ = new views::PlotWidget(this);
   energyPlot_->setObjectName("energyPlot");
   QDockWidget* energy = makeDock(this, tr("Solver Energy"), "energyDock", energyPlot_, Qt::RightDockWidgetArea);
   modeDock_ = makeDock(this, tr("Mode"), "modeDock", new QLabel(tr("This mode has no settings.")), Qt::RightDockWidgetArea);
   tabifyDockWidget(props, modeDock_);
-  for (QDockWidget* d : {library, history, props, modeDock_, energy, analysis}) viewMenu_->addAction(d->toggleViewAction());
+  for (QDockWidget* d : {library, history, props, modeDock_, energy, analysis, print})
+    viewMenu_->addAction(d->toggleViewAction());
 }
 
 void MainWindow::buildModeToolbar() {

@@ -18,6 +18,7 @@ namespace cw::views { class PlotWidget; class PropertiesPanel; class SurfaceView
 
 namespace cw::app {
 
+class ExportWiring;
 class NetworkWiring;
 
 /** The workstation window: wiring only. Document signals go to views, view events go to the
@@ -34,6 +35,7 @@ public:
   commands::Autosave& autosave() { return *autosave_; }
   plugins::ModeRegistry& modes() { return modes_; }
   commands::LiveSolver& solver() { return *solver_; }
+  ExportWiring& exportWiring() { return *exportWiring_; }
   /** Activates a layout mode by id, as its toolbar button does. */
   bool activateMode(const QString& id);
   /** Lets the active mode finish background work before the document is undone or saved. */
@@ -90,6 +92,7 @@ private:
   QActionGroup* modeActions_ = nullptr;
   commands::LiveSolver* solver_ = nullptr;
   NetworkWiring* networkWiring_ = nullptr;
+  ExportWiring* exportWiring_ = nullptr;
   QDockWidget* modeDock_ = nullptr;
   views::PlotWidget* energyPlot_ = nullptr;
   QLabel* solverStatus_ = nullptr;

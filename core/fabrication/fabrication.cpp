@@ -61,7 +61,7 @@ Resolved resolve(const Network& network, const EmbeddingSurface& surface, const 
     throw InputError("the model size must be positive");
   if (!(surface.scale() > 0)) throw InputError("the surface has no extent");
   r.mmPerUnit = r.modelSize / surface.scale();
-  const double base = o.rodRadiusMm != 0 ? o.rodRadiusMm : network.parameters().rodRadius * r.mmPerUnit;
+  const double base = o.rodRadiusMm != 0 ? o.rodRadiusMm : p.rodRadius * r.mmPerUnit;
   checkedRadius(base, r.modelSize, "the rod radius");
   r.radius.assign(static_cast<std::size_t>(network.curveCount()), base);
   for (const auto& [curve, radius] : o.curveRadiusMm) {
