@@ -12,6 +12,7 @@ add_library(curvework_views STATIC
   analysis_panel.cpp
   analysis_comparison.cpp
   solid_preview.cpp
+  virtual_edge_paths.cpp
   export_dialog.cpp
   print_panel.cpp
 )

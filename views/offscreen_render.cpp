@@ -17,7 +17,7 @@ bool displayAvailable() {
 }
 
 void renderToPng(const core::LimitSurface& surface, const RenderOptions& options, const std::string& path,
-                 const NetworkDisplay& network) {
+                 const RenderContent& content) {
   if (!displayAvailable())
     throw core::InputError("rendering needs an X display (VTK renders through GLX); run under "
                            "'xvfb-run -a curvework-cli render ...'");
@@ -30,7 +30,12 @@ void renderToPng(const core::LimitSurface& surface, const RenderOptions& options
   SurfaceScene scene;
   scene.setSurface(&surface, options.subdivisionLevel);
   scene.setControlMeshVisible(options.showControlMesh);
-  scene.setNetwork(network);
+  scene.setNetwork(content.network);
+  if (!content.heatmap.empty()) scene.setVirtualEdges(content.heatmap, content.heatLo, content.heatHi);
+  if (content.solid) {
+    scene.setSolid(content.solid);
+    scene.setSolidShown(true);
+  }
   scene.resetCamera();
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);

@@ -9,6 +9,8 @@
 #include "core/surface/geodesic_distance.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
+#include "views/offscreen_render.h"
+#include "views/virtual_edge_paths.h"
 
 #include <cstdio>
 #include <memory>
@@ -120,6 +122,18 @@ nlohmann::json modelJson(const core::RodModel& m, const Prepared& prep) {
           {"components", comps}};
 }
 
+/** The network with its virtual edges coloured by score, as the GUI's heatmap shows it. */
+void renderHeatmap(const Prepared& prep, const core::StabilityReport& r, const std::string& path) {
+  views::RenderContent c;
+  const core::Network& net = prep.loaded.network;
+  c.network = views::makeNetworkDisplay(net, *prep.surface, {}, net.parameters().rodRadius);
+  c.heatmap = views::virtualEdgePaths(r, prep.rods.input.rodRadius, prep.rods.millimetresPerUnit);
+  c.heatHi = views::robustUpperScore(c.heatmap);
+  views::RenderOptions o;
+  o.subdivisionLevel = prep.loaded.parameters.displaySubdivisionLevel;
+  views::renderToPng(*prep.surface, o, path, c);
+}
+
 }  // namespace
 
 int runAnalyze(const QStringList& args) {
@@ -134,7 +148,9 @@ int runAnalyze(const QStringList& args) {
   common.add(parser);
   const QCommandLineOption modes("modes", "Number of deformation modes (default 20).", "N", "20");
   const QCommandLineOption spots("weak-spots", "Number of weak spots to list (default 10).", "N", "10");
-  parser.addOptions({modes, spots});
+  const QCommandLineOption heatmap("heatmap", "Also render the network with its virtual edges coloured by score (blue 0 "
+                                              "to red at the 99th percentile) to this PNG; needs an X display.", "FILE");
+  parser.addOptions({modes, spots, heatmap});
   if (int rc = parseOrExit(parser, "analyze", args, 1, 1); rc >= 0) return rc;
   try {
     Prepared prep;
@@ -144,6 +160,8 @@ int runAnalyze(const QStringList& args) {
       std::fprintf(stderr, "curvework-cli analyze: %s\n", error.c_str());
       return 2;
     }
+    if (parser.isSet(heatmap) && !views::displayAvailable())
+      throw core::InputError("--heatmap needs an X display; run under 'xvfb-run -a curvework-cli analyze ...'");
     if (const std::string e = prepare(parser, common, prep); !e.empty()) {
       std::fprintf(stderr, "curvework-cli analyze: %s\n", e.substr(7).c_str());
       return 2;
@@ -194,6 +212,7 @@ int runAnalyze(const QStringList& args) {
         {"weak_spots", weak},
     };
     writeReport(parser, common, j);
+    if (parser.isSet(heatmap)) renderHeatmap(prep, *r, parser.value(heatmap).toStdString());
     return 0;
   } catch (const core::InputError& e) {
     return fail("analyze", e.what());

@@ -9,6 +9,8 @@
 #include "core/surface/limit_surface.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
+#include "views/offscreen_render.h"
+#include "views/solid_preview.h"
 
 #include <chrono>
 #include <cstdio>
@@ -18,7 +20,8 @@ namespace cw::app::cli {
 namespace {
 
 struct ExportOptions {
-  QCommandLineOption out{"out", "The solid: .stl (binary), .obj, .ply or .3mf, in millimetres.", "FILE"};
+  QCommandLineOption out{"out", "The solid: .stl (binary), .obj, .ply or .3mf, in millimetres (repeatable: one "
+                              "solid, several files).", "FILE"};
   QCommandLineOption size{"size", "Printed size: the surface's bounding-box diagonal in mm (default: the project's "
                                   "model_size_mm).", "MM"};
   QCommandLineOption radius{"radius", "Rod radius in mm (default: the project's rod radius at the printed size).", "MM"};
@@ -31,9 +34,10 @@ struct ExportOptions {
   QCommandLineOption mainPart{"main-part-only", "Write only the largest part: loose parts would fall out of the print."};
   QCommandLineOption threads{"threads", "Threads (default: all cores).", "N"};
   QCommandLineOption report{"report", "Write the printability report (JSON) here.", "FILE"};
+  QCommandLineOption render{"render", "Also render the solid to this PNG (needs an X display).", "FILE"};
 
   void add(QCommandLineParser& p) {
-    p.addOptions({out, size, radius, curveRadius, voxel, adaptivity, minFeature, gap, mainPart, threads, report});
+    p.addOptions({out, size, radius, curveRadius, voxel, adaptivity, minFeature, gap, mainPart, threads, report, render});
   }
 };
 
@@ -88,11 +92,13 @@ void checkOutputPath(const std::string& path) {
   if (std::filesystem::is_directory(path)) throw core::InputError("cannot write '" + path + "': it is a folder");
 }
 
-void printHeadline(const std::string& path, const core::PrintabilityReport& r, double seconds) {
+void printHeadline(const std::vector<std::string>& paths, const core::PrintabilityReport& r, double seconds) {
   const Eigen::Vector3d size = r.boxMax - r.boxMin;
+  std::string files;
+  for (const std::string& p : paths) files += (files.empty() ? "" : ", ") + p;
   std::printf("wrote %s: %zu triangles, %.1f x %.1f x %.1f mm, %.1f mm^3, %zu part(s), %zu near miss(es), "
               "voxel %.3g mm (%.1f s)\n",
-              path.c_str(), r.triangles, size.x(), size.y(), size.z(), r.volume, r.parts.size(), r.nearMisses.size(),
+              files.c_str(), r.triangles, size.x(), size.y(), size.z(), r.volume, r.parts.size(), r.nearMisses.size(),
               r.voxel, seconds);
   for (const std::string& w : r.warnings) std::printf("warning: %s\n", w.c_str());
 }
@@ -112,26 +118,35 @@ int runExport(const QStringList& args) {
   core::FabricationOptions options;
   if (std::string error = readOptions(parser, e, options); !error.empty()) return usageError("export", error);
   if (!parser.isSet(e.out)) return usageError("export", "--out FILE is required");
-  const std::string out = parser.value(e.out).toStdString();
+  std::vector<std::string> outs;
+  for (const QString& o : parser.values(e.out)) outs.push_back(o.toStdString());
   try {
     const auto start = std::chrono::steady_clock::now();
     checkGivenValues(parser, e, options);
-    checkOutputPath(out);
+    for (const std::string& out : outs) checkOutputPath(out);
+    if (parser.isSet(e.render) && !views::displayAvailable())
+      throw core::InputError("--render needs an X display; run under 'xvfb-run -a curvework-cli export ...'");
     const LoadedSurface loaded = loadSurface(parser.positionalArguments().first().toStdString());
     core::validateParameters(loaded.parameters);
     const core::LimitSurface surface(loaded.mesh);
     const core::LimitSurfaceEmbedding embedding(surface);
     const auto result = core::fabricateSolid(loaded.network, embedding, loaded.parameters, options);
-    core::writeSolid(result->solid, out);
+    for (const std::string& out : outs) core::writeSolid(result->solid, out);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (parser.isSet(e.report)) {
       nlohmann::json j = core::printabilityJson(result->report, result->check);
-      j["file"] = out;
-      j["format"] = core::solidFormatName(*core::solidFormatFor(out));
+      j["file"] = outs.front();
+      j["files"] = outs;
+      j["format"] = core::solidFormatName(*core::solidFormatFor(outs.front()));
       j["seconds"] = seconds;
       core::writeFileAtomically(parser.value(e.report).toStdString(), j.dump(1) + "\n");
     }
-    printHeadline(out, result->report, seconds);
+    if (parser.isSet(e.render)) {
+      views::RenderContent content;
+      content.solid = views::SolidPreview::make(result->solid, 1.0 / result->report.millimetresPerUnit);
+      views::renderToPng(surface, {}, parser.value(e.render).toStdString(), content);
+    }
+    printHeadline(outs, result->report, seconds);
     return 0;
   } catch (const std::exception& ex) {
     return fail("export", ex.what());

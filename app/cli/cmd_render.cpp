@@ -30,10 +30,10 @@ int runRender(const QStringList& args) {
     o.subdivisionLevel = s.parameters.displaySubdivisionLevel;
     o.showControlMesh = parser.isSet(control);
     const core::LimitSurface surface(s.mesh);
-    views::NetworkDisplay network;
+    views::RenderContent content;
     if (s.network.curveCount() > 0)
-      network = views::makeNetworkDisplay(s.network, surface, {}, s.network.parameters().rodRadius);
-    views::renderToPng(surface, o, parser.value(out).toStdString(), network);
+      content.network = views::makeNetworkDisplay(s.network, surface, {}, s.network.parameters().rodRadius);
+    views::renderToPng(surface, o, parser.value(out).toStdString(), content);
     return 0;
   } catch (const core::InputError& e) {
     return fail("render", e.what());

@@ -12,6 +12,7 @@
 #include "views/analysis_comparison.h"
 #include "views/network_display.h"
 #include "views/surface_view.h"
+#include "views/virtual_edge_paths.h"
 
 #include <QMetaObject>
 #include <algorithm>
@@ -42,26 +43,6 @@ views::AnalysisResultRows rowsOf(const core::StabilityReport& r, double mmPerUni
     rows.weakSpots.push_back(row);
   }
   return rows;
-}
-
-/** A virtual edge as a path just above the surface: the chord between its nodes would cut
- *  through a convex surface and hide, so it is lifted along the interpolated normals by a rod
- *  radius plus the sag of an arc turning as much as the normals do. Model units. */
-std::vector<Eigen::Vector3d> overSurface(const core::RodNode& a, const core::RodNode& b, double rodRadiusMm,
-                                         double mmPerUnit) {
-  constexpr int kPieces = 6;
-  const double length = (b.rest - a.rest).norm();
-  const bool haveNormals = a.normal.norm() > 0.5 && b.normal.norm() > 0.5;
-  const double turn = haveNormals ? std::acos(std::clamp(a.normal.dot(b.normal), -1.0, 1.0)) : 0.0;
-  const double sag = 0.125 * length * turn;  // L^2 / 8R with R = L / turn
-  std::vector<Eigen::Vector3d> path;
-  for (int i = 0; i <= kPieces; ++i) {
-    const double t = static_cast<double>(i) / kPieces;
-    Eigen::Vector3d p = (1 - t) * a.rest + t * b.rest;
-    if (haveNormals) p += ((1 - t) * a.normal + t * b.normal).normalized() * (rodRadiusMm + 4 * t * (1 - t) * sag);
-    path.push_back(p / mmPerUnit);
-  }
-  return path;
 }
 
 }  // namespace
@@ -101,12 +82,7 @@ std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network
   out.network = std::make_shared<const core::Network>(network);
   out.millimetresPerUnit = rods.millimetresPerUnit;
   out.rows = rowsOf(*report, rods.millimetresPerUnit, settings.searchRadiusMm);
-  const auto& nodes = report->model->nodes();
-  for (std::size_t e = 0; e < report->virtualEdges.size(); ++e)
-    out.segments.push_back(
-        {overSurface(nodes[report->virtualEdges[e].a], nodes[report->virtualEdges[e].b], rods.input.rodRadius,
-                     out.millimetresPerUnit),
-         report->scores.edge[e]});
+  out.segments = views::virtualEdgePaths(*report, rods.input.rodRadius, out.millimetresPerUnit);
   for (const core::WeakSpot& w : report->weakSpots)
     out.suggestedConnections.push_back({w.a.curve, rods.restArcLength(w.a), w.b.curve, rods.restArcLength(w.b)});
   for (const core::Connection& c : core::contactsToConnections(rods, core::findContacts(rods.input)))

@@ -5,6 +5,8 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <QRegularExpression>
+#include <QFileInfo>
 #include <QTest>
 
 #include "tests/app/cli_runner.h"
@@ -111,14 +113,33 @@ private slots:
     QVERIFY(p.readAllStandardError().contains("xvfb-run"));
   }
 
-  void demoWritesInfoAndRender() {
+  void demoRunsTheWholeJob() {
     QTemporaryDir dir;
     const Run r = cli({"demo", "--out", dir.filePath("out")});
     QVERIFY2(r.exitCode == 0, r.err.constData());
     QFile info(dir.filePath("out/info.json"));
     QVERIFY(info.open(QIODevice::ReadOnly));
     QCOMPARE(QJsonDocument::fromJson(info.readAll()).object()["vertices"].toInt(), 1839);
-    QVERIFY(!QImage(dir.filePath("out/render.png")).isNull());
+    // Each step printed with its time.
+    for (const char* step : {"info", "pack", "render", "analyze", "export"})
+      QVERIFY2(QRegularExpression(QString("\\n  %1 +[0-9.]+ s").arg(step)).match(QString::fromUtf8(r.out)).hasMatch(),
+               r.out.constData());
+    for (const char* png : {"render.png", "heatmap.png", "solid.png"}) {
+      const QImage image(dir.filePath(QString("out/") + png));
+      QVERIFY2(!image.isNull(), png);
+      QVERIFY2(image.pixel(image.width() / 2, image.height() / 2) != image.pixel(2, 2), png);  // something drawn
+    }
+    QFile analysis(dir.filePath("out/analysis.json"));
+    QVERIFY(analysis.open(QIODevice::ReadOnly));
+    QVERIFY(!QJsonDocument::fromJson(analysis.readAll()).object()["weak_spots"].toArray().isEmpty());
+    QFile report(dir.filePath("out/print-report.json"));
+    QVERIFY(report.open(QIODevice::ReadOnly));
+    const QJsonObject j = QJsonDocument::fromJson(report.readAll()).object();
+    const QJsonObject checks = j["checks"].toObject();
+    QVERIFY(checks["closed"].toBool() && checks["manifold"].toBool() && !checks["self_intersecting"].toBool());
+    QCOMPARE(j["files"].toArray().size(), 2);
+    QVERIFY(QFileInfo(dir.filePath("out/bunny.stl")).size() == 84 + 50 * j["triangles"].toInteger());
+    QVERIFY(QFileInfo(dir.filePath("out/bunny.3mf")).size() > 1000);
   }
 };
 
