@@ -9,7 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
+#include <tbb/blocked_range.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -30,75 +30,75 @@ using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
  *  faces does not leave the other threads idle. */
 constexpr int kSlabsPerThread = 8;
 
-/** Every edge on at most two faces, in opposite directions. CGAL's
- *  is_polygon_soup_a_polygon_mesh answers this and singleFans' question together, but took 4.2
- *  to 7.0 s on the 2.2 million triangles of the packed bunny's solid (it keeps a set per
- *  vertex); the two sorts here take well under a second. */
-bool manifoldEdges(const SolidMesh& m) {
-  const int n = static_cast<int>(m.vertices.size());
-  struct Edge {
-    int lo, hi;
-    bool forward;
-  };
-  std::vector<Edge> edges(3 * m.triangles.size());
-  std::atomic<bool> valid{true};
-  tbb::parallel_for(std::size_t{0}, m.triangles.size(), [&](std::size_t f) {
-    const Eigen::Vector3i& t = m.triangles[f];
+/** The faces around each vertex, as (next, previous) vertex pairs grouped by vertex. */
+struct VertexLinks {
+  std::vector<std::size_t> offset;      ///< vertex v's pairs are [offset[v], offset[v + 1])
+  std::vector<std::pair<int, int>> link;
+};
+
+/** Nothing when a face names a vertex out of range or the same vertex twice. */
+std::optional<VertexLinks> vertexLinks(const SolidMesh& m) {
+  const std::size_t n = m.vertices.size();
+  VertexLinks l;
+  l.offset.assign(n + 1, 0);
+  for (const Eigen::Vector3i& t : m.triangles)
     for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      if (a < 0 || a >= n || b < 0 || b >= n || a == b) valid = false;
-      edges[3 * f + static_cast<std::size_t>(k)] = {std::min(a, b), std::max(a, b), a < b};
+      if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= n || t[k] == t[(k + 1) % 3]) return std::nullopt;
+      ++l.offset[static_cast<std::size_t>(t[k]) + 1];
     }
-  });
-  if (!valid) return false;
-  tbb::parallel_sort(edges.begin(), edges.end(),
-                     [](const Edge& x, const Edge& y) { return std::tie(x.lo, x.hi) < std::tie(y.lo, y.hi); });
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i + 1;
-    while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
-    if (j - i > 2 || (j - i == 2 && edges[i].forward == edges[i + 1].forward)) return false;
-    i = j;
-  }
-  return true;
+  std::partial_sum(l.offset.begin(), l.offset.end(), l.offset.begin());
+  l.link.resize(3 * m.triangles.size());
+  std::vector<std::size_t> fill(l.offset.begin(), l.offset.end() - 1);
+  for (const Eigen::Vector3i& t : m.triangles)
+    for (int k = 0; k < 3; ++k) l.link[fill[static_cast<std::size_t>(t[k])]++] = {t[(k + 1) % 3], t[(k + 2) % 3]};
+  return l;
 }
 
-/** Around each vertex the opposite edges of its faces (its link) form one path or loop; two or
- *  more mean several sheets of surface touch at the vertex. */
-bool singleFans(const SolidMesh& m) {
-  std::vector<std::array<int, 3>> corners(3 * m.triangles.size());  // (vertex, next, previous)
-  tbb::parallel_for(std::size_t{0}, m.triangles.size(), [&](std::size_t f) {
-    const Eigen::Vector3i& t = m.triangles[f];
-    for (int k = 0; k < 3; ++k) corners[3 * f + static_cast<std::size_t>(k)] = {t[k], t[(k + 1) % 3], t[(k + 2) % 3]};
+/** At one vertex: no edge leaves or enters it twice (so every edge lies on at most two faces,
+ *  in opposite directions), and the opposite edges of its faces form one path or loop (two or
+ *  more would mean several sheets of surface touch there). */
+bool manifoldAt(const std::pair<int, int>* first, const std::pair<int, int>* last) {
+  thread_local std::vector<int> out, in, ids, parent;
+  out.clear();
+  in.clear();
+  for (auto c = first; c != last; ++c) out.push_back(c->first), in.push_back(c->second);
+  std::sort(out.begin(), out.end());
+  std::sort(in.begin(), in.end());
+  if (std::adjacent_find(out.begin(), out.end()) != out.end() || std::adjacent_find(in.begin(), in.end()) != in.end())
+    return false;
+  ids.assign(out.begin(), out.end());
+  ids.insert(ids.end(), in.begin(), in.end());
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  parent.resize(ids.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)];
+    return x;
+  };
+  auto id = [&](int v) { return static_cast<int>(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin()); };
+  int parts = static_cast<int>(ids.size());
+  for (auto c = first; c != last; ++c) {
+    const int x = root(id(c->first)), y = root(id(c->second));
+    if (x != y) parent[static_cast<std::size_t>(x)] = y, --parts;
+  }
+  return parts == 1;
+}
+
+/** A 2-manifold (with or without border): manifoldAt every vertex. CGAL's
+ *  is_polygon_soup_a_polygon_mesh answers the same, but took 4.2 to 7.0 s on the 2.2 million
+ *  triangles of the packed bunny's solid (it keeps a set per vertex); grouping the faces by
+ *  vertex and checking the vertices in parallel takes a few tenths of a second. */
+bool isManifold(const SolidMesh& m) {
+  const std::optional<VertexLinks> l = vertexLinks(m);
+  if (!l) return false;
+  std::atomic<bool> ok{true};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.vertices.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t v = r.begin(); v < r.end() && ok; ++v)
+      if (l->offset[v] != l->offset[v + 1] && !manifoldAt(&l->link[l->offset[v]], &l->link[0] + l->offset[v + 1]))
+        ok = false;
   });
-  tbb::parallel_sort(corners.begin(), corners.end());
-  std::vector<std::size_t> starts;
-  for (std::size_t i = 0; i < corners.size(); ++i)
-    if (i == 0 || corners[i][0] != corners[i - 1][0]) starts.push_back(i);
-  starts.push_back(corners.size());
-  std::atomic<bool> single{true};
-  tbb::parallel_for(std::size_t{0}, starts.size() - 1, [&](std::size_t s) {
-    thread_local std::vector<int> ids, parent;
-    const std::size_t b = starts[s], e = starts[s + 1];
-    ids.resize(2 * (e - b));
-    parent.resize(ids.size());
-    int count = 0;
-    for (std::size_t c = b; c < e; ++c) ids[count++] = corners[c][1], ids[count++] = corners[c][2];
-    std::sort(ids.begin(), ids.begin() + count);
-    count = static_cast<int>(std::unique(ids.begin(), ids.begin() + count) - ids.begin());
-    std::iota(parent.begin(), parent.begin() + count, 0);
-    auto root = [&](int x) {
-      while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)];
-      return x;
-    };
-    auto id = [&](int v) { return static_cast<int>(std::lower_bound(ids.begin(), ids.begin() + count, v) - ids.begin()); };
-    int parts = count;
-    for (std::size_t c = b; c < e; ++c) {
-      const int x = root(id(corners[c][1])), y = root(id(corners[c][2]));
-      if (x != y) parent[static_cast<std::size_t>(x)] = y, --parts;
-    }
-    if (parts != 1) single = false;
-  });
-  return single;
+  return ok;
 }
 
 /** The solid as a CGAL surface mesh with the same vertex and face order; nothing if a face
@@ -170,7 +170,7 @@ SolidCheck checkSolid(const SolidMesh& solid, int threads) {
   if (solid.empty()) return c;
   const int n = threads > 0 ? threads : tbb::info::default_concurrency();
   tbb::task_arena arena(n);
-  arena.execute([&] { c.manifold = manifoldEdges(solid) && singleFans(solid); });
+  arena.execute([&] { c.manifold = isManifold(solid); });
   std::optional<Mesh> built = c.manifold ? toSurfaceMesh(solid) : std::nullopt;
   c.manifold = built.has_value();
   if (!c.manifold) return c;

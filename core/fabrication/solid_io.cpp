@@ -5,10 +5,13 @@
 
 #include <Model/COM/NMR_DLLInterfaces.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -17,41 +20,61 @@ namespace cw::core {
 namespace {
 
 template <class T>
-void append(std::string& out, const T& value) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));  // little endian on every platform we build for
-  out.append(bytes, sizeof(T));
+char* put(char* at, const T& value) {
+  std::memcpy(at, &value, sizeof(T));  // little endian on every platform we build for
+  return at + sizeof(T);
 }
 
-void appendPoint(std::string& out, const Eigen::Vector3d& p) {
-  for (int k = 0; k < 3; ++k) append(out, static_cast<float>(p[k]));
+char* putPoint(char* at, const Eigen::Vector3d& p) {
+  for (int k = 0; k < 3; ++k) at = put(at, static_cast<float>(p[k]));
+  return at;
 }
+
+// Binary records have fixed sizes, so every triangle is written at its own offset in parallel.
+constexpr std::size_t kStlHeader = 84, kStlRecord = 50, kPlyVertex = 12, kPlyFace = 13;
 
 std::string encodeStl(const SolidMesh& m, const std::string& name) {
-  std::string out;
-  out.reserve(84 + 50 * m.triangles.size());
+  std::string out(kStlHeader + kStlRecord * m.triangles.size(), '\0');
   std::string header = "binary STL, millimetres: " + name;
   header.resize(80, ' ');
-  out += header;
-  append(out, static_cast<std::uint32_t>(m.triangles.size()));
-  for (const Eigen::Vector3i& t : m.triangles) {
+  std::memcpy(out.data(), header.data(), 80);
+  put(out.data() + 80, static_cast<std::uint32_t>(m.triangles.size()));
+  tbb::parallel_for(std::size_t{0}, m.triangles.size(), [&](std::size_t i) {
+    const Eigen::Vector3i& t = m.triangles[i];
     const Eigen::Vector3d &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
-    appendPoint(out, (b - a).cross(c - a).normalized());
-    appendPoint(out, a);
-    appendPoint(out, b);
-    appendPoint(out, c);
-    append(out, std::uint16_t{0});
-  }
+    char* at = out.data() + kStlHeader + kStlRecord * i;
+    at = putPoint(at, (b - a).cross(c - a).normalized());
+    at = putPoint(putPoint(putPoint(at, a), b), c);
+    put(at, std::uint16_t{0});
+  });
+  return out;
+}
+
+/** Text lines made in parallel chunks, then joined in order. */
+template <class Line>
+std::string joinLines(std::size_t count, const Line& line) {
+  constexpr std::size_t kChunk = 1 << 16;
+  std::vector<std::string> chunks((count + kChunk - 1) / kChunk);
+  tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t c) {
+    char buffer[128];
+    for (std::size_t i = c * kChunk; i < std::min(count, (c + 1) * kChunk); ++i) chunks[c].append(buffer, line(i, buffer));
+  });
+  std::string out;
+  for (const std::string& c : chunks) out += c;
   return out;
 }
 
 std::string encodeObj(const SolidMesh& m, const std::string& name) {
-  std::ostringstream s;
-  s.precision(9);
-  s << "# " << name << " (millimetres)\no solid\n";
-  for (const Eigen::Vector3d& v : m.vertices) s << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-  for (const Eigen::Vector3i& t : m.triangles) s << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
-  return s.str();
+  std::string out = "# " + name + " (millimetres)\no solid\n";
+  out += joinLines(m.vertices.size(), [&](std::size_t i, char* b) {
+    const Eigen::Vector3d& v = m.vertices[i];
+    return static_cast<std::size_t>(std::snprintf(b, 128, "v %.9g %.9g %.9g\n", v.x(), v.y(), v.z()));
+  });
+  out += joinLines(m.triangles.size(), [&](std::size_t i, char* b) {
+    const Eigen::Vector3i& t = m.triangles[i];
+    return static_cast<std::size_t>(std::snprintf(b, 128, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1));
+  });
+  return out;
 }
 
 std::string encodePly(const SolidMesh& m, const std::string& name) {
@@ -59,13 +82,16 @@ std::string encodePly(const SolidMesh& m, const std::string& name) {
   h << "ply\nformat binary_little_endian 1.0\ncomment " << name << " (millimetres)\n"
     << "element vertex " << m.vertices.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
     << "element face " << m.triangles.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
-  std::string out = h.str();
-  out.reserve(out.size() + 12 * m.vertices.size() + 13 * m.triangles.size());
-  for (const Eigen::Vector3d& v : m.vertices) appendPoint(out, v);
-  for (const Eigen::Vector3i& t : m.triangles) {
-    append(out, std::uint8_t{3});
-    for (int k = 0; k < 3; ++k) append(out, static_cast<std::int32_t>(t[k]));
-  }
+  const std::string header = h.str();
+  std::string out(header.size() + kPlyVertex * m.vertices.size() + kPlyFace * m.triangles.size(), '\0');
+  std::memcpy(out.data(), header.data(), header.size());
+  char* vertices = out.data() + header.size();
+  char* faces = vertices + kPlyVertex * m.vertices.size();
+  tbb::parallel_for(std::size_t{0}, m.vertices.size(), [&](std::size_t i) { putPoint(vertices + kPlyVertex * i, m.vertices[i]); });
+  tbb::parallel_for(std::size_t{0}, m.triangles.size(), [&](std::size_t i) {
+    char* at = put(faces + kPlyFace * i, std::uint8_t{3});
+    for (int k = 0; k < 3; ++k) at = put(at, static_cast<std::int32_t>(m.triangles[i][k]));
+  });
   return out;
 }
 

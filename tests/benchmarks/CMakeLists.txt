@@ -11,3 +11,4 @@ curvework_benchmark(bench_limit_surface LIBS curvework_core OpenSubdiv::osdCPU S
 curvework_benchmark(bench_analysis LIBS curvework_core SOURCES analysis_bench.cpp)
 curvework_benchmark(bench_manual_drag LIBS curvework_core SOURCES manual_drag_bench.cpp)
 curvework_benchmark(bench_solver LIBS curvework_core SOURCES solver_bench.cpp)
+curvework_benchmark(bench_fabrication LIBS curvework_core SOURCES fabrication_bench.cpp)

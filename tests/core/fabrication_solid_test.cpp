@@ -224,6 +224,17 @@ TEST(SolidCheckTest, FindsHolesFlipsAndSelfIntersections) {
   for (const Vector3d& v : good.vertices) twice.vertices.push_back(v + Vector3d(0.3, 0, 0));
   for (const Eigen::Vector3i& t : good.triangles) twice.triangles.push_back(t + Eigen::Vector3i::Constant(n));
   EXPECT_TRUE(checkSolid(twice).selfIntersecting);
+  SolidMesh bowtie = good;  // a second ring touching the first at one vertex only
+  const int m = static_cast<int>(good.vertices.size());
+  const Eigen::Vector3d touch = good.vertices[static_cast<std::size_t>(good.triangles[0][0])];
+  for (const Vector3d& v : good.vertices) bowtie.vertices.push_back(2 * touch - v);  // point reflection
+  for (const Eigen::Vector3i& t : good.triangles) {
+    Eigen::Vector3i u = t + Eigen::Vector3i::Constant(m);
+    for (int k = 0; k < 3; ++k)
+      if (t[k] == good.triangles[0][0]) u[k] = t[k];  // the shared vertex
+    bowtie.triangles.push_back(u);
+  }
+  EXPECT_FALSE(checkSolid(bowtie).manifold);
   SolidMesh pinched = good;  // an edge on three faces
   pinched.triangles.push_back({good.triangles[0][0], good.triangles[0][1], good.triangles[5][2]});
   EXPECT_FALSE(checkSolid(pinched).manifold);
