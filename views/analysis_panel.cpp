@@ -1,6 +1,7 @@
 #include "views/analysis_panel.h"
 
 #include "views/plot_widget.h"
+#include "views/scrolling_content.h"
 
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -9,7 +10,6 @@
 #include <QListWidget>
 #include <QProgressBar>
 #include <QPushButton>
-#include <QScrollArea>
 #include <QSpinBox>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -32,16 +32,17 @@ QDoubleSpinBox* spin(QWidget* parent, const char* name, double lo, double hi, in
 }  // namespace
 
 AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
-  // Scrolls rather than asking the dock area for its full height (which would grow the window).
-  auto* outer = new QVBoxLayout(this);
-  outer->setContentsMargins(0, 0, 0, 0);
-  auto* scroll = new QScrollArea(this);
-  scroll->setWidgetResizable(true);
-  scroll->setFrameShape(QFrame::NoFrame);
-  outer->addWidget(scroll);
-  auto* content = new QWidget(scroll);
-  scroll->setWidget(content);
+  QWidget* content = scrollingContent(this);
   auto* layout = new QVBoxLayout(content);
+  buildSettings(layout);
+  buildRunControls(layout);
+  buildResultViews(layout);
+  buildWeakSpots(layout);
+  setSettings({});
+  setRunning(false);
+}
+
+void AnalysisPanel::buildSettings(QVBoxLayout* layout) {
   auto* form = new QFormLayout;
   radius_ = spin(this, "analysisSearchRadius", 1e-3, 1e4, 3, tr(" mm"),
                  tr("Virtual edges link nodes of different curves closer than this"));
@@ -58,7 +59,9 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Poisson ratio"), poisson_);
   form->addRow(tr("Rod radius"), rod_);
   layout->addLayout(form);
+}
 
+void AnalysisPanel::buildRunControls(QVBoxLayout* layout) {
   auto* buttons = new QHBoxLayout;
   run_ = new QPushButton(tr("Run"), this);
   run_->setObjectName("analysisRun");
@@ -86,7 +89,13 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
   status_->setObjectName("analysisStatus");
   status_->setWordWrap(true);
   layout->addWidget(status_);
+  connect(run_, &QPushButton::clicked, this, [this] { emit runRequested(settings()); });
+  connect(cancel_, &QPushButton::clicked, this, &AnalysisPanel::cancelRequested);
+  connect(keep_, &QPushButton::clicked, this, &AnalysisPanel::keepRequested);
+  connect(compare_, &QPushButton::clicked, this, &AnalysisPanel::compareRequested);
+}
 
+void AnalysisPanel::buildResultViews(QVBoxLayout* layout) {
   spectrum_ = new PlotWidget(this);
   spectrum_->setObjectName("analysisSpectrum");
   spectrum_->setTitle(tr("Eigenvalue spectrum"));
@@ -119,7 +128,9 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
   auto emitMode = [this] { emit modeViewChanged(shownMode(), modeAmplitudeMm()); };
   connect(shownMode_, &QSpinBox::valueChanged, this, emitMode);
   connect(amplitude_, &QDoubleSpinBox::valueChanged, this, emitMode);
+}
 
+void AnalysisPanel::buildWeakSpots(QVBoxLayout* layout) {
   layout->addWidget(new QLabel(tr("Weak spots (click to show):"), this));
   weakSpots_ = new QListWidget(this);
   weakSpots_->setObjectName("analysisWeakSpots");
@@ -134,11 +145,6 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
   edits->addWidget(connectSpot_);
   edits->addWidget(convertContacts_);
   layout->addLayout(edits);
-
-  connect(run_, &QPushButton::clicked, this, [this] { emit runRequested(settings()); });
-  connect(cancel_, &QPushButton::clicked, this, &AnalysisPanel::cancelRequested);
-  connect(keep_, &QPushButton::clicked, this, &AnalysisPanel::keepRequested);
-  connect(compare_, &QPushButton::clicked, this, &AnalysisPanel::compareRequested);
   connect(weakSpots_, &QListWidget::currentRowChanged, this, [this](int row) {
     setRunning(running_);  // Connect follows the selection
     if (row >= 0) emit weakSpotActivated(row);
@@ -147,8 +153,6 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     if (weakSpots_->currentRow() >= 0) emit connectWeakSpotRequested(weakSpots_->currentRow());
   });
   connect(convertContacts_, &QPushButton::clicked, this, &AnalysisPanel::convertContactsRequested);
-  setSettings({});
-  setRunning(false);
 }
 
 AnalysisSettings AnalysisPanel::settings() const {

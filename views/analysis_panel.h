@@ -10,6 +10,7 @@ class QListWidget;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
+class QVBoxLayout;
 
 namespace cw::views {
 
@@ -104,6 +105,11 @@ signals:
   void modeViewChanged(int mode, double amplitudeMm);
 
 private:
+  void buildSettings(QVBoxLayout* layout);
+  void buildRunControls(QVBoxLayout* layout);
+  void buildResultViews(QVBoxLayout* layout);
+  void buildWeakSpots(QVBoxLayout* layout);
+
   QDoubleSpinBox *radius_, *youngs_, *poisson_, *rod_, *colourLo_, *colourHi_;
   QSpinBox *modes_, *shownMode_;
   QDoubleSpinBox* amplitude_;

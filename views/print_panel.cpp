@@ -1,27 +1,20 @@
 #include "views/print_panel.h"
 
+#include "views/scrolling_content.h"
+
 #include <QCheckBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
 #include <QProgressBar>
 #include <QPushButton>
-#include <QScrollArea>
 #include <QVBoxLayout>
 
 namespace cw::views {
 
 PrintPanel::PrintPanel(QWidget* parent) : QWidget(parent) {
   setObjectName("printPanel");
-  // Scrolls rather than asking the dock area for its full height (which would grow the window).
-  auto* outer = new QVBoxLayout(this);
-  outer->setContentsMargins(0, 0, 0, 0);
-  auto* scroll = new QScrollArea(this);
-  scroll->setWidgetResizable(true);
-  scroll->setFrameShape(QFrame::NoFrame);
-  outer->addWidget(scroll);
-  auto* content = new QWidget(scroll);
-  scroll->setWidget(content);
+  QWidget* content = scrollingContent(this);
   auto* layout = new QVBoxLayout(content);
   auto* buttons = new QHBoxLayout;
   export_ = new QPushButton(tr("Export for Printing..."), content);

@@ -122,6 +122,52 @@ nlohmann::json modelJson(const core::RodModel& m, const Prepared& prep) {
           {"components", comps}};
 }
 
+/** The analysis report (the keys are listed in the README). */
+nlohmann::json analysisJson(const Prepared& prep, const core::StabilityReport& r) {
+  const core::RodModel& m = *r.model;
+  nlohmann::json edges = nlohmann::json::array();
+  for (std::size_t e = 0; e < r.virtualEdges.size(); ++e) {
+    const core::VirtualEdge& v = r.virtualEdges[e];
+    edges.push_back({{"a", site(m.nodes()[v.a].site)},
+                     {"b", site(m.nodes()[v.b].site)},
+                     {"length_mm", v.length},
+                     {"geodesic_mm", v.geodesic},
+                     {"score", r.scores.edge[e]},
+                     {"mode", r.scores.mode[e]}});
+  }
+  nlohmann::json weak = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.weakSpots.size(); ++k) {
+    const core::WeakSpot& w = r.weakSpots[k];
+    weak.push_back({{"rank", k + 1},
+                    {"score", w.score},
+                    {"mode", w.mode},
+                    {"location_mm", point(w.location)},
+                    {"a", site(w.a)},
+                    {"b", site(w.b)},
+                    {"connection", {{"curve_a", w.a.curve},
+                                    {"t_a", prep.rods.restArcLength(w.a)},
+                                    {"curve_b", w.b.curve},
+                                    {"t_b", prep.rods.restArcLength(w.b)}}}});
+  }
+  return {
+      {"model", modelJson(m, prep)},
+      {"eigenvalues", std::vector<double>(r.modal.eigenvalues.data(), r.modal.eigenvalues.data() + r.modal.eigenvalues.size())},
+      {"frequencies_hz", [&] {
+         const Eigen::VectorXd f = r.modal.frequencies();
+         return std::vector<double>(f.data(), f.data() + f.size());
+       }()},
+      {"rigid_modes_excluded", r.modal.rigidModesExcluded},
+      {"mechanisms", r.modal.mechanismCount},
+      {"components", modelJson(m, prep)["components"]},
+      {"search_radius_mm", prep.searchRadius},
+      {"score_scaling", "unit_energy"},
+      {"peak_score", r.scores.peak},
+      {"mean_score", r.scores.mean},
+      {"virtual_edges", edges},
+      {"weak_spots", weak},
+  };
+}
+
 /** The network with its virtual edges coloured by score, as the GUI's heatmap shows it. */
 void renderHeatmap(const Prepared& prep, const core::StabilityReport& r, const std::string& path) {
   views::RenderContent c;
@@ -169,48 +215,7 @@ int runAnalyze(const QStringList& args) {
     o.model = prep.modelOptions;
     o.virtualEdges.radius = prep.searchRadius;
     const auto r = core::analyzeStability(prep.rods.input, o, prep.geodesics);
-    const core::RodModel& m = *r->model;
-    nlohmann::json edges = nlohmann::json::array();
-    for (std::size_t e = 0; e < r->virtualEdges.size(); ++e) {
-      const core::VirtualEdge& v = r->virtualEdges[e];
-      edges.push_back({{"a", site(m.nodes()[v.a].site)},
-                       {"b", site(m.nodes()[v.b].site)},
-                       {"length_mm", v.length},
-                       {"geodesic_mm", v.geodesic},
-                       {"score", r->scores.edge[e]},
-                       {"mode", r->scores.mode[e]}});
-    }
-    nlohmann::json weak = nlohmann::json::array();
-    for (std::size_t k = 0; k < r->weakSpots.size(); ++k) {
-      const core::WeakSpot& w = r->weakSpots[k];
-      weak.push_back({{"rank", k + 1},
-                      {"score", w.score},
-                      {"mode", w.mode},
-                      {"location_mm", point(w.location)},
-                      {"a", site(w.a)},
-                      {"b", site(w.b)},
-                      {"connection", {{"curve_a", w.a.curve},
-                                      {"t_a", prep.rods.restArcLength(w.a)},
-                                      {"curve_b", w.b.curve},
-                                      {"t_b", prep.rods.restArcLength(w.b)}}}});
-    }
-    const nlohmann::json j = {
-        {"model", modelJson(m, prep)},
-        {"eigenvalues", std::vector<double>(r->modal.eigenvalues.data(), r->modal.eigenvalues.data() + r->modal.eigenvalues.size())},
-        {"frequencies_hz", [&] {
-           const Eigen::VectorXd f = r->modal.frequencies();
-           return std::vector<double>(f.data(), f.data() + f.size());
-         }()},
-        {"rigid_modes_excluded", r->modal.rigidModesExcluded},
-        {"mechanisms", r->modal.mechanismCount},
-        {"components", modelJson(m, prep)["components"]},
-        {"search_radius_mm", prep.searchRadius},
-        {"score_scaling", "unit_energy"},
-        {"peak_score", r->scores.peak},
-        {"mean_score", r->scores.mean},
-        {"virtual_edges", edges},
-        {"weak_spots", weak},
-    };
+    const nlohmann::json j = analysisJson(prep, *r);
     writeReport(parser, common, j);
     if (parser.isSet(heatmap)) renderHeatmap(prep, *r, parser.value(heatmap).toStdString());
     return 0;

@@ -35,7 +35,8 @@ TEST(NearMisses, APlantedGapIsFoundWithItsPlaceAndSize) {
   EXPECT_NEAR(m.gap, gap, 1e-3);
   EXPECT_FALSE(m.fused());
   EXPECT_LT((m.location() - Vector3d(3 + r + gap / 2, 0, 0)).norm(), 0.01);
-  EXPECT_NEAR(m.tA, 0.0, 0.05);  // ring 0 starts at its point nearest ring 1
+  const double length = 2 * M_PI * 3;  // ring 0 starts at its point nearest ring 1 (t = 0 = length)
+  EXPECT_LT(std::min(std::abs(m.tA), std::abs(length - m.tA)), 0.05);
   EXPECT_NEAR(m.tB, M_PI * 3, 0.05);
 }
 
