@@ -29,6 +29,8 @@ constexpr double kMemoryShare = 0.75;  // of the available memory, when no budge
 constexpr double kJointBallFactor = 1.0;  // joint ball radius over the rod radius
 /** Progress shares of the phases. */
 constexpr double kMeshShare = 0.7, kCheckShare = 0.95;
+/** The memory check looks for a voxel that fits in steps of this factor. */
+constexpr double kVoxelSearchStep = 1.1;
 /** More loose parts than this are warned about in one line. */
 constexpr std::size_t kLoosePartsNamedOneByOne = 5;
 
@@ -45,7 +47,7 @@ struct Resolved {
 };
 
 double checkedRadius(double r, double modelSize, const std::string& what) {
-  if (!(std::isfinite(r) && r > 0)) throw InputError(what + " must be positive (got " + std::to_string(r) + ")");
+  if (!(std::isfinite(r) && r > 0)) throw InputError(what + " must be positive (got " + mm(r) + ")");
   if (r > kMaxRadiusFraction * modelSize)
     throw InputError(what + " of " + mm(r) + " swallows the model (its size is " + mm(modelSize) + "): at most " +
                      mm(kMaxRadiusFraction * modelSize));
@@ -128,15 +130,17 @@ std::vector<Capsule> solidCapsules(const std::vector<SpaceCurve>& curves, const 
   return caps;
 }
 
-void checkMemory(const std::vector<Capsule>& caps, double voxel, double budget) {
+void checkMemory(const std::vector<Capsule>& caps, double voxel, double coarsest, double budget) {
   const MeshingEstimate e = estimateMeshing(caps, voxel);
   if (e.bytes <= budget) return;
   double coarser = voxel;  // the estimate falls as voxel^-2 to voxel^-3: find one that fits
-  while (estimateMeshing(caps, coarser).bytes > budget) coarser *= 1.1;
+  while (coarser <= coarsest && estimateMeshing(caps, coarser).bytes > budget) coarser *= kVoxelSearchStep;
   std::ostringstream s;
   s.precision(3);
   s << "a voxel of " << mm(voxel) << " would need about " << e.bytes / 1e9 << " GB of memory, but only "
-    << budget / 1e9 << " GB can be used: use a voxel of at least " << mm(coarser);
+    << budget / 1e9 << " GB can be used: ";
+  if (coarser <= coarsest) s << "use a voxel of at least " << mm(coarser);
+  else s << "even the coarsest voxel (" << mm(coarsest) << ") would not fit";
   throw InputError(s.str());
 }
 
@@ -350,7 +354,9 @@ std::optional<FabricationResult> fabricateSolid(const Network& network, const Em
   }
   const std::vector<CurveJoint> joints = connectionJoints(network, vertices);
   const std::vector<Capsule> caps = solidCapsules(curves, joints);
-  checkMemory(caps, res.voxel, options.memoryBudgetBytes > 0 ? options.memoryBudgetBytes : kMemoryShare * availableMemoryBytes());
+  const double thinnest = *std::min_element(res.radius.begin(), res.radius.end());
+  checkMemory(caps, res.voxel, kMaxVoxelFraction * thinnest,
+              options.memoryBudgetBytes > 0 ? options.memoryBudgetBytes : kMemoryShare * availableMemoryBytes());
   if (progress && !progress(0.0)) return std::nullopt;
 
   auto meshed = meshAndCheck(caps, res, options, progress);

@@ -196,6 +196,9 @@ TEST_F(FlatNetwork, BadRequestsAreRefusedWithTheReason) {
   o.voxelMm = 0.001;
   refuses(o, "GB of memory");
   o = options();
+  o.memoryBudgetBytes = 1000;  // nothing fits: said so, and no endless search
+  refuses(o, "even the coarsest voxel");
+  o = options();
   o.curveRadiusMm[3] = 0.5;
   refuses(o, "curve 3");
   o = options();
