@@ -91,6 +91,22 @@ void LiveSolver::publish(SolverSnapshot snapshot) {
 
 void LiveSolver::run(std::shared_ptr<const core::LimitSurface> surface, core::Network network, std::vector<int> active,
                      core::SolverSettings settings) {
+  QString why;
+  try {
+    runSteps(std::move(surface), std::move(network), std::move(active), settings);
+  } catch (const std::bad_alloc&) {
+    why = tr("the solver ran out of memory");
+  } catch (const std::exception& e) {
+    why = QString::fromUtf8(e.what());
+  } catch (...) {
+    why = tr("the solver failed");
+  }
+  running_ = false;
+  if (!why.isEmpty()) QMetaObject::invokeMethod(this, [this, why] { emit failed(why); }, Qt::QueuedConnection);
+}
+
+void LiveSolver::runSteps(std::shared_ptr<const core::LimitSurface> surface, core::Network network,
+                          std::vector<int> active, core::SolverSettings settings) {
   using Clock = std::chrono::steady_clock;
   core::LimitSurfaceEmbedding embedding(*surface);
   auto solver = std::make_unique<core::NetworkSolver>(embedding, network, active, settings);
@@ -161,7 +177,6 @@ void LiveSolver::run(std::shared_ptr<const core::LimitSurface> surface, core::Ne
     }
     publish(std::move(s));
   }
-  running_ = false;
 }
 
 }  // namespace cw::commands

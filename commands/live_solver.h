@@ -68,10 +68,16 @@ signals:
   void editFailed(const QString& reason);
   /** The worker stopped by itself (a rejected step it cannot get past). */
   void stalled(const QString& reason);
+  /** The worker failed (an exception in the solver) and stopped; the last snapshot stands. */
+  void failed(const QString& reason);
 
 private:
+  /** The worker's body: runSteps, with any exception reported as failed() instead of ending
+   *  the program. */
   void run(std::shared_ptr<const core::LimitSurface> surface, core::Network network, std::vector<int> active,
            core::SolverSettings settings);
+  void runSteps(std::shared_ptr<const core::LimitSurface> surface, core::Network network, std::vector<int> active,
+                core::SolverSettings settings);
   void publish(SolverSnapshot snapshot);
 
   std::thread worker_;

@@ -3,6 +3,7 @@ add_library(curvework_core STATIC
   mesh/mesh_validation.cpp
   mesh/mesh_topology.cpp
   mesh/mesh_import.cpp
+  mesh/mesh_precheck.cpp
   mesh/mesh_export.cpp
   mesh/loop_refine.cpp
   mesh/sample_meshes.cpp
@@ -61,6 +62,7 @@ add_library(curvework_core STATIC
   project/project.cpp
   project/info_report.cpp
   util/atomic_file.cpp
+  util/json_text.cpp
 )
 target_include_directories(curvework_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curvework_core

@@ -63,7 +63,15 @@ int main(int argc, char** argv) {
   try {
     return it->second.run(args.mid(1));
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "curvework-cli %s: out of memory\n", qPrintable(args.first()));
+    // Say what was being worked on: the command's first file argument.
+    QString file;
+    for (const QString& a : args.mid(1))
+      if (!a.startsWith('-')) {
+        file = a;
+        break;
+      }
+    std::fprintf(stderr, "curvework-cli %s: out of memory%s\n", qPrintable(args.first()),
+                 file.isEmpty() ? "" : qPrintable(" while working on " + file));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "curvework-cli %s: %s\n", qPrintable(args.first()), e.what());
   }

@@ -333,7 +333,7 @@ bool MainWindow::openPath(const QString& path, QString* error) {
       statusBar()->showMessage(tr("Opened %1").arg(document_->displayName()), 5000);
       return true;
     }
-  } catch (const core::InputError& e) {
+  } catch (const std::exception& e) {  // InputError, or anything else a reader let through
     if (error) *error = QString::fromUtf8(e.what());
     return false;
   }
@@ -351,7 +351,7 @@ bool MainWindow::importMeshPath(const QString& path, QString* error) {
     statusBar()->showMessage(msg, 10000);
     view_->resetCamera();
     return true;
-  } catch (const core::InputError& e) {
+  } catch (const std::exception& e) {
     if (error) *error = QString::fromUtf8(e.what());
     return false;
   }
@@ -365,7 +365,7 @@ bool MainWindow::savePath(const QString& path, QString* error) {
     rememberRecent(document_->filePath());
     statusBar()->showMessage(tr("Saved %1").arg(document_->displayName()), 5000);
     return true;
-  } catch (const core::InputError& e) {
+  } catch (const std::exception& e) {
     if (error) *error = QString::fromUtf8(e.what());
     return false;
   }

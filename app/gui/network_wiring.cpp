@@ -22,6 +22,13 @@ NetworkWiring::NetworkWiring(commands::Document& doc, commands::LiveSolver& solv
   connect(&doc_, &commands::Document::documentReset, this, &NetworkWiring::refresh);
   connect(&doc_, &commands::Document::parametersChanged, this, &NetworkWiring::refresh);
   connect(&solver_, &commands::LiveSolver::stepped, this, &NetworkWiring::onStepped);
+  // The solver's own refusals and failures: shown where its rate and energy are.
+  connect(&solver_, &commands::LiveSolver::stalled, this,
+          [this](const QString& why) { status_.setText(tr("solver stopped: %1").arg(why)); });
+  connect(&solver_, &commands::LiveSolver::editFailed, this,
+          [this](const QString& why) { status_.setText(tr("edit refused: %1").arg(why)); });
+  connect(&solver_, &commands::LiveSolver::failed, this,
+          [this](const QString& why) { status_.setText(tr("solver failed: %1").arg(why)); });
 }
 
 void NetworkWiring::setHighlight(const plugins::NetworkHighlight& highlight) {

@@ -2,6 +2,9 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
+#include "core/util/json_text.h"
+
+#include <cstdint>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -61,7 +64,7 @@ LibraryCurve curveFromJson(const json& j, const std::string& where) {
   }
   const json& count = field(j, "sample_count", at);
   if (!count.is_number_integer()) throw InputError(at + ".sample_count must be an integer");
-  c.sampleCount = count.get<int>();
+  c.sampleCount = jsonInt(count, at + ".sample_count");
   const json& pts = field(j, "control_points", at);
   if (!pts.is_array()) throw InputError(at + ".control_points must be an array");
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -101,23 +104,22 @@ std::string libraryFileToText(const CurveLibrary& library) {
   return j.dump(1) + "\n";
 }
 
-CurveLibrary libraryFileFromText(const std::string& text) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError("malformed library JSON at byte " + std::to_string(e.byte) + ": " + e.what());
-  }
+static CurveLibrary libraryFromDocument(const json& j) {
   if (!j.is_object()) throw InputError("a library file must hold a JSON object");
   const json& fmt = field(j, "format", "library");
   if (!fmt.is_string() || fmt.get<std::string>() != kLibraryFormatName)
     throw InputError("not a Curvework curve library (format is not '" + std::string(kLibraryFormatName) + "')");
   const json& ver = field(j, "version", "library");
-  if (!ver.is_number_integer() || ver.get<int>() < 1) throw InputError("library version must be a positive integer");
-  if (ver.get<int>() > kLibraryFormatVersion)
-    throw InputError("library version " + std::to_string(ver.get<int>()) + " is newer than this Curvework reads (" +
+  if (!ver.is_number_integer() || ver.get<std::int64_t>() < 1) throw InputError("library version must be a positive integer");
+  if (ver.get<std::int64_t>() > kLibraryFormatVersion)
+    throw InputError("library version " + std::to_string(ver.get<std::int64_t>()) + " is newer than this Curvework reads (" +
                      std::to_string(kLibraryFormatVersion) + "); update Curvework to open it");
   return libraryFromJson(j, "library");
+}
+
+CurveLibrary libraryFileFromText(const std::string& text) {
+  const json j = parseJsonText(text, "library");
+  return readJsonDocument("library", [&] { return libraryFromDocument(j); });
 }
 
 void saveLibrary(const CurveLibrary& library, const std::string& path) {

@@ -1,5 +1,6 @@
 #include "core/mesh/mesh_import.h"
 
+#include "core/mesh/mesh_precheck.h"
 #include "core/mesh/openmesh_traits.h"
 #include "core/util/input_error.h"
 
@@ -185,6 +186,7 @@ MeshImportResult importMesh(const std::string& path) {
   if (!stream) throw InputError(path + ": cannot be opened for reading (permissions?)");
   const std::string bytes((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
   if (bytes.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(file + ": the file is empty");
+  precheckMeshBytes(bytes, ext, file);
   if (!looksBinary(bytes, ext)) rejectNonFiniteTokens(bytes, file);
   if (ext == "obj") checkObjFaceLines(bytes, file);
 

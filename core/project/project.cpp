@@ -4,13 +4,19 @@
 #include "core/solver/network_json.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
+#include "core/util/json_text.h"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 namespace cw::core {
 namespace {
+
+/** Larger levels are refused before they are converted to int (validateParameters then checks
+ *  the real range). */
+constexpr double kMaxStoredSubdivisionLevel = 100;
 
 using nlohmann::json;
 
@@ -50,7 +56,7 @@ ControlMesh meshFromJson(const json& j) {
     if (!f.is_array() || f.size() != 3 || !f[0].is_number_integer() || !f[1].is_number_integer() ||
         !f[2].is_number_integer())
       throw InputError("mesh.faces[" + std::to_string(i) + "] must be three integer vertex indices");
-    for (int c = 0; c < 3; ++c) m.faces(static_cast<Eigen::Index>(i), c) = f[c].get<int>();
+    for (int c = 0; c < 3; ++c) m.faces(static_cast<Eigen::Index>(i), c) = jsonInt(f[c], "mesh.faces[" + std::to_string(i) + "]");
   }
   if (m.vertices.rows() == 0 && m.faces.rows() == 0) return m;  // a project with no mesh yet
   try {
@@ -59,6 +65,48 @@ ControlMesh meshFromJson(const json& j) {
     throw InputError(std::string("embedded mesh: ") + e.what());
   }
   return m;
+}
+
+Project projectFromDocument(const json& j) {
+  if (!j.is_object()) throw InputError("a project file must hold a JSON object");
+  const json& fmt = field(j, "format", "project");
+  if (!fmt.is_string() || fmt.get<std::string>() != kProjectFormatName)
+    throw InputError("not a Curvework project (format is not '" + std::string(kProjectFormatName) + "')");
+  const json& ver = field(j, "version", "project");
+  if (!ver.is_number_integer() || ver.get<std::int64_t>() < 1) throw InputError("project version must be a positive integer");
+  if (ver.get<std::int64_t>() > kProjectFormatVersion)
+    throw InputError("project version " + std::to_string(ver.get<std::int64_t>()) +
+                     " is newer than this Curvework reads (" + std::to_string(kProjectFormatVersion) +
+                     "); update Curvework to open it");
+
+  Project p;
+  const json& mesh = field(j, "mesh", "project");
+  p.mesh = meshFromJson(mesh);
+  if (mesh.contains("source") && mesh["source"].is_string()) p.meshSource = mesh["source"].get<std::string>();
+  const json& params = field(j, "parameters", "project");
+  if (!params.is_object()) throw InputError("project.parameters must be an object");
+  p.parameters.rodRadius = number(params, "rod_radius", "parameters");
+  p.parameters.modelSizeMm = number(params, "model_size_mm", "parameters");
+  const double level = number(params, "display_subdivision_level", "parameters");
+  if (!(level >= 0 && level <= kMaxStoredSubdivisionLevel))  // before the cast: a huge value is undefined there
+    throw InputError("parameters.display_subdivision_level must be between 0 and " +
+                     std::to_string(kMaxStoredSubdivisionLevel));
+  p.parameters.displaySubdivisionLevel = static_cast<int>(level);
+  validateParameters(p.parameters);
+  // Added within version 1: files written before the library existed simply have none.
+  if (auto lib = j.find("library"); lib != j.end()) p.library = libraryFromJson(*lib, "library");
+  p.network = Network(p.mesh.faceCount());
+  if (auto net = j.find("network"); net != j.end()) {
+    const auto curves = net->find("curves");
+    if (net->is_object() && curves != net->end() && curves->is_array() && curves->empty()) {
+      // No curve lives on any surface yet, so any face count fits; keep the stored one so a
+      // project reads back exactly as it was written (the Document adopts its mesh's).
+      p.network = networkFromJson(*net);
+    } else {
+      p.network = networkFromJson(*net, p.mesh.faceCount());
+    }
+  }
+  return p;
 }
 
 }  // namespace
@@ -94,49 +142,8 @@ std::string projectToJson(const Project& project) {
 }
 
 Project projectFromJson(const std::string& text) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(std::string("malformed project JSON at byte ") + std::to_string(e.byte) + ": " +
-                     e.what());
-  }
-  if (!j.is_object()) throw InputError("a project file must hold a JSON object");
-  const json& fmt = field(j, "format", "project");
-  if (!fmt.is_string() || fmt.get<std::string>() != kProjectFormatName)
-    throw InputError("not a Curvework project (format is not '" + std::string(kProjectFormatName) + "')");
-  const json& ver = field(j, "version", "project");
-  if (!ver.is_number_integer() || ver.get<int>() < 1) throw InputError("project version must be a positive integer");
-  if (ver.get<int>() > kProjectFormatVersion)
-    throw InputError("project version " + std::to_string(ver.get<int>()) +
-                     " is newer than this Curvework reads (" + std::to_string(kProjectFormatVersion) +
-                     "); update Curvework to open it");
-
-  Project p;
-  const json& mesh = field(j, "mesh", "project");
-  p.mesh = meshFromJson(mesh);
-  if (mesh.contains("source") && mesh["source"].is_string()) p.meshSource = mesh["source"].get<std::string>();
-  const json& params = field(j, "parameters", "project");
-  if (!params.is_object()) throw InputError("project.parameters must be an object");
-  p.parameters.rodRadius = number(params, "rod_radius", "parameters");
-  p.parameters.modelSizeMm = number(params, "model_size_mm", "parameters");
-  p.parameters.displaySubdivisionLevel =
-      static_cast<int>(number(params, "display_subdivision_level", "parameters"));
-  validateParameters(p.parameters);
-  // Added within version 1: files written before the library existed simply have none.
-  if (auto lib = j.find("library"); lib != j.end()) p.library = libraryFromJson(*lib, "library");
-  p.network = Network(p.mesh.faceCount());
-  if (auto net = j.find("network"); net != j.end()) {
-    const auto curves = net->find("curves");
-    if (net->is_object() && curves != net->end() && curves->is_array() && curves->empty()) {
-      // No curve lives on any surface yet, so any face count fits; keep the stored one so a
-      // project reads back exactly as it was written (the Document adopts its mesh's).
-      p.network = networkFromJson(*net);
-    } else {
-      p.network = networkFromJson(*net, p.mesh.faceCount());
-    }
-  }
-  return p;
+  const json j = parseJsonText(text, "project");
+  return readJsonDocument("project", [&] { return projectFromDocument(j); });
 }
 
 void saveProject(const Project& project, const std::string& path) {

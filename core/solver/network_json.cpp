@@ -1,6 +1,7 @@
 #include "core/solver/network_json.h"
 
 #include "core/util/input_error.h"
+#include "core/util/json_text.h"
 
 namespace cw::core {
 namespace {
@@ -21,9 +22,7 @@ double number(const json& obj, const char* name, const std::string& where) {
 }
 
 int integer(const json& obj, const char* name, const std::string& where) {
-  const json& v = field(obj, name, where);
-  if (!v.is_number_integer()) throw InputError(where + "." + name + " must be an integer");
-  return v.get<int>();
+  return jsonInt(field(obj, name, where), where + "." + name);
 }
 
 bool boolean(const json& obj, const char* name, const std::string& where) {
@@ -60,7 +59,7 @@ json point(const SurfacePoint& p) { return json::array({p.face, p.u, p.v}); }
 SurfacePoint point(const json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3 || !j[0].is_number_integer() || !j[1].is_number() || !j[2].is_number())
     throw InputError(where + " must be [face, u, v] with an integer face");
-  return {j[0].get<int>(), j[1].get<double>(), j[2].get<double>()};
+  return {jsonInt(j[0], where + " face"), j[1].get<double>(), j[2].get<double>()};
 }
 
 // Rethrows the network's own refusal with the element's name in front.

@@ -2,6 +2,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <exception>
+#include <mutex>
+#include <utility>
 #include <thread>
 #include <type_traits>
 #if defined(__x86_64__) || defined(__i386__)
@@ -24,7 +27,9 @@ namespace cw::core {
  *  (about 50 us) or a blocking wake-up on every loop would cost a good part of the gain. After
  *  a loop the helper spins for a short while for the next one, then sleeps.
  *
- *  Tasks must not throw. One run at a time (the pool belongs to one solver). */
+ *  A task that throws does not take the program down: the other tasks still run, and run()
+ *  (or waitAsync()) then rethrows the first exception on the caller's thread. One run at a time
+ *  (the pool belongs to one solver). */
 class WorkPool {
 public:
   explicit WorkPool(bool helper = std::thread::hardware_concurrency() > 1) {
@@ -51,7 +56,8 @@ public:
       task();
       return;
     }
-    asyncJob_ = {[](void* ctx, int) noexcept { (*static_cast<Fn*>(ctx))(); }, context(task)};
+    asyncJob_ = {[](void* ctx, int, WorkPool* pool) noexcept { pool->guard([&] { (*static_cast<Fn*>(ctx))(); }); },
+                 context(task)};
     async_.store(kAsyncWaiting, std::memory_order_release);
     ring();
   }
@@ -59,13 +65,14 @@ public:
     if (!helper_.joinable()) return;
     int expected = kAsyncWaiting;
     if (async_.compare_exchange_strong(expected, kAsyncRunning, std::memory_order_acq_rel)) {
-      asyncJob_.fn(asyncJob_.ctx, 0);  // not taken yet: run it here
+      asyncJob_.fn(asyncJob_.ctx, 0, this);  // not taken yet: run it here
     } else {
       for (int spins = 0; async_.load(std::memory_order_acquire) != kAsyncDone; ++spins)
         if (spins < 4096) relax();
         else std::this_thread::yield();
     }
     async_.store(kAsyncIdle, std::memory_order_relaxed);
+    rethrowKept();
   }
 
   template <class F>
@@ -75,14 +82,35 @@ public:
       for (int i = 0; i < count; ++i) task(i);
       return;
     }
-    runJob(count, {[](void* ctx, int i) noexcept { (*static_cast<Fn*>(ctx))(i); }, context(task)});
+    runJob(count, {[](void* ctx, int i, WorkPool* pool) noexcept { pool->guard([&] { (*static_cast<Fn*>(ctx))(i); }); },
+                   context(task)});
+    rethrowKept();
   }
 
 private:
   struct Job {
-    void (*fn)(void*, int) = nullptr;
+    void (*fn)(void*, int, WorkPool*) = nullptr;
     void* ctx = nullptr;
   };
+
+  /** Runs f, keeping the first exception any task throws for the caller. */
+  template <class F>
+  void guard(F&& f) noexcept {
+    try {
+      f();
+    } catch (...) {
+      std::lock_guard lock(errorMutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+  }
+  void rethrowKept() {
+    std::exception_ptr e;
+    {
+      std::lock_guard lock(errorMutex_);
+      e = std::exchange(error_, nullptr);
+    }
+    if (e) std::rethrow_exception(e);
+  }
   // state_: generation (32 bits) | task count (16) | next unclaimed task (16).
   static std::uint32_t generation(std::uint64_t s) { return std::uint32_t(s >> 32); }
   template <class F>
@@ -133,7 +161,7 @@ private:
     const std::uint32_t g = generation_;
     int index, mine = 0;
     while (claim(g, index)) {
-      job.fn(job.ctx, index);
+      job.fn(job.ctx, index, this);
       ++mine;
     }
     // The helper's tasks: it is running them now, so this wait is short.
@@ -165,7 +193,7 @@ private:
       if (stop_.load(std::memory_order_relaxed)) return;
       int expected = kAsyncWaiting;
       if (async_.compare_exchange_strong(expected, kAsyncRunning, std::memory_order_acq_rel)) {
-        asyncJob_.fn(asyncJob_.ctx, 0);
+        asyncJob_.fn(asyncJob_.ctx, 0, this);
         async_.store(kAsyncDone, std::memory_order_release);
       }
       const std::uint32_t g = generation(state_.load(std::memory_order_acquire));
@@ -174,7 +202,7 @@ private:
       int index;
       while (claim(seen, index)) {
         const Job job = jobs_[seen & 1];
-        job.fn(job.ctx, index);
+        job.fn(job.ctx, index, this);
         done_.fetch_add(1, std::memory_order_release);
       }
     }
@@ -188,6 +216,8 @@ private:
   std::atomic<bool> stop_{false};
   std::uint32_t generation_ = 0;  // the caller's copy of the current generation
   Job jobs_[2];
+  std::mutex errorMutex_;
+  std::exception_ptr error_;  ///< the first exception a task threw, for the caller
   std::thread helper_;
 };
 

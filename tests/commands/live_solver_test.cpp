@@ -133,6 +133,27 @@ TEST(LiveSolver, TwoHundredRapidEditsWhileSolvingKeepTheNetworkConsistent) {
   EXPECT_EQ(snap->network.curveCount(), 3);
 }
 
+TEST(LiveSolver, AFailureInTheWorkerIsReportedNotFatal) {
+  // Anything the solver throws in its thread (not only bad input) ends the solve and is
+  // reported; the program and the last published state stand.
+  Scene scene;
+  commands::LiveSolver solver;
+  QSignalSpy stepped(&solver, &commands::LiveSolver::stepped), failed(&solver, &commands::LiveSolver::failed);
+  solver.start(scene.surface, scene.network, scene.all());
+  ASSERT_TRUE(stepped.wait(10000));
+  solver.postEdit([](core::Network&) { throw std::runtime_error("the disk caught fire"); });
+  ASSERT_TRUE(failed.wait(10000));
+  EXPECT_EQ(failed.first().first().toString(), QString("the disk caught fire"));
+  EXPECT_FALSE(solver.isRunning());
+  const auto snap = solver.latestSnapshot();
+  ASSERT_TRUE(snap.has_value());
+  EXPECT_TRUE(scene.consistent(snap->network));
+  solver.stop();
+  solver.start(scene.surface, scene.network, scene.all());  // and it starts again
+  EXPECT_TRUE(solver.isRunning());
+  solver.stop();
+}
+
 TEST(LiveSolver, ABadStartThrowsAndRunsNothing) {
   Scene scene;
   commands::LiveSolver solver;

@@ -13,6 +13,7 @@
 
 using namespace cw::core;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace {
 
@@ -81,6 +82,10 @@ TEST(LibraryFile, BadFilesAreRefusedNamingCurveAndField) {
   EXPECT_THAT(with([](auto& k) { k["curves"][0]["name"] = ""; }), HasSubstr("needs a name"));
   EXPECT_THAT(libraryError("{\"format\": \"curvework-library\", \"version\": 1, \"curves\": [}"),
               HasSubstr("malformed library JSON at byte"));
+  EXPECT_THAT(libraryError("{\"format\": \"curvework-library\", \"version\": 1, \"curves\": [1e400]}"),
+              HasSubstr("number overflow"));
+  EXPECT_THAT(with([](auto& k) { k["curves"][0]["sample_count"] = 4294967336; }), HasSubstr("sample_count is out of range"));
+  EXPECT_THAT(with([](auto& k) { k["curves"] = "none"; }), Not(HasSubstr("(no error)")));
 }
 
 TEST(ProjectLibrary, ProjectEmbedsItsLibrary) {

@@ -34,6 +34,15 @@ std::string parseError(const std::string& text) {
   return "(no error)";
 }
 
+std::string loadError(const std::string& path) {
+  try {
+    loadProject(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
 }  // namespace
 
 TEST(Project, SaveThenLoadGivesAnIdenticalDocument) {
@@ -90,6 +99,23 @@ TEST(Project, OutOfRangeParametersAreRefused) {
   nlohmann::json j = nlohmann::json::parse(projectToJson(bunnyProject()));
   j["parameters"]["rod_radius"] = -1.0;
   EXPECT_THAT(parseError(j.dump()), HasSubstr("rod radius must be a positive"));
+}
+
+TEST(Project, NumbersThatDoNotFitAreRefusedNotAborted) {
+  // One mistyped key: a number too large for a double (the parser's own exception once
+  // escaped and aborted the program), and integers too large for an int.
+  EXPECT_THAT(parseError(R"({"format": "curvework-project", "version": 1, "x": 1e30812})"),
+              HasSubstr("malformed project JSON: [json.exception.out_of_range.406] number overflow"));
+  nlohmann::json j = nlohmann::json::parse(projectToJson(bunnyProject()));
+  j["mesh"]["faces"][2][1] = 4294967297;  // would wrap to 1 through an int cast
+  EXPECT_THAT(parseError(j.dump()), HasSubstr("mesh.faces[2] is out of range (4294967297)"));
+  j = nlohmann::json::parse(projectToJson(bunnyProject()));
+  j["parameters"]["display_subdivision_level"] = 1e300;
+  EXPECT_THAT(parseError(j.dump()), HasSubstr("display_subdivision_level must be between 0 and"));
+  j = nlohmann::json::parse(projectToJson(bunnyProject()));
+  j["version"] = 9223372036854775807;
+  EXPECT_THAT(parseError(j.dump()), HasSubstr("newer than this Curvework reads"));
+  EXPECT_THAT(loadError(cw::test::dataFile("regressions/number-overflow.cwk")), HasSubstr("number overflow"));
 }
 
 TEST(Project, LoadOfAMissingFileSaysSo) {

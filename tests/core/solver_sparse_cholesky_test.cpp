@@ -3,6 +3,7 @@
 // parallel factorisation against the serial one; the work pool it runs on.
 #include "core/solver/supernodal_cholesky.h"
 #include "core/solver/work_pool.h"
+#include "core/util/input_error.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
@@ -179,6 +180,36 @@ TEST(WorkPool, AnAsyncTaskRunsOnceWhileLoopsGoOn) {
     ASSERT_EQ(tasks.load(), 4 * (round % 4));
     pool.waitAsync();
     ASSERT_EQ(async.load(), 1) << "round " << round;
+  }
+}
+
+TEST(WorkPool, ATaskThatThrowsReachesTheCallerAndThePoolGoesOn) {
+  for (bool helper : {true, false}) {
+    WorkPool pool(helper);
+    for (int round = 0; round < 200; ++round) {
+      std::atomic<int> ran{0};
+      const int bad = round % 8;
+      try {
+        pool.run(8, [&](int i) {
+          ran.fetch_add(1);
+          if (i == bad) throw cw::core::InputError("task " + std::to_string(i) + " failed");
+        });
+        ADD_FAILURE() << "no exception in round " << round;
+      } catch (const cw::core::InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "task " + std::to_string(bad) + " failed");
+      }
+      if (helper) EXPECT_EQ(ran.load(), 8);  // the others still ran, and run() waited for them
+      std::atomic<int> again{0};
+      pool.run(4, [&](int) { again.fetch_add(1); });  // usable again, and no stale exception
+      EXPECT_EQ(again.load(), 4);
+      auto failing = [] { throw std::runtime_error("analysis failed"); };
+      if (helper) {
+        pool.startAsync(failing);
+        EXPECT_THROW(pool.waitAsync(), std::runtime_error);
+      } else {
+        EXPECT_THROW(pool.startAsync(failing), std::runtime_error);  // run at once, on the caller
+      }
+    }
   }
 }
 
