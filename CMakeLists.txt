@@ -10,6 +10,15 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+# ./build.sh fuzz: only the loaders, with clang's libFuzzer and sanitizers (tests/fuzz).
+option(CURVEWORK_FUZZ "Build only the loaders' fuzz targets (clang, libFuzzer)" OFF)
+if(CURVEWORK_FUZZ)
+  include(CurveworkIoDependencies)
+  add_subdirectory(core)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 include(CurveworkDependencies)
 
 enable_testing()

@@ -3,6 +3,7 @@
 #   ./build.sh run    start the workstation with the bundled bunny
 #   ./build.sh test   build and run the whole suite (GUI tests under xvfb-run)
 #   ./build.sh build  only install and build
+#   ./build.sh fuzz [SECONDS]  the loaders' libFuzzer targets (clang, sanitizers), SECONDS each (default 60)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -12,9 +13,12 @@ PACKAGES=(
   libvtk9-dev libeigen3-dev libspectra-dev libosd-dev libopenmesh-dev libcgal-dev
   nlohmann-json3-dev libtinyxml2-dev libgtest-dev libgmock-dev libbenchmark-dev
   libopenvdb-dev libboost-iostreams-dev libtbb-dev lib3mf-dev prusa-slicer
+  clang libclang-rt-14-dev
   xvfb xauth libgl1-mesa-dri
 )
 BUILD_DIR=${CURVEWORK_BUILD_DIR:-build}
+FUZZ_DIR=${CURVEWORK_FUZZ_DIR:-build-fuzz}
+CI_FUZZ_SECONDS=20  # each fuzz target's share of ./build.sh test
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@";
@@ -40,6 +44,14 @@ build() {
   cmake --build "$BUILD_DIR" -j "$(nproc)"
 }
 
+# Only the loaders, with clang's libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer.
+fuzz() {
+  install_missing
+  CC=clang CXX=clang++ cmake -S . -B "$FUZZ_DIR" -G Ninja -DCURVEWORK_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  cmake --build "$FUZZ_DIR" -j "$(nproc)"
+  tests/fuzz/run_fuzzers.sh "$FUZZ_DIR" "$1"
+}
+
 case "${1:-}" in
   run)
     build
@@ -58,7 +70,9 @@ MSG
     # The whole suite runs inside one virtual X server: the GUI and render tests need GLX.
     xvfb-run -a -s "-screen 0 1920x1200x24" \
       ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)"
+    fuzz "$CI_FUZZ_SECONDS"
     ;;
+  fuzz) fuzz "${2:-60}" ;;
   build) build ;;
-  *) echo "usage: ./build.sh run|test|build" >&2; exit 2 ;;
+  *) echo "usage: ./build.sh run|test|build|fuzz [SECONDS]" >&2; exit 2 ;;
 esac

@@ -1,15 +1,11 @@
 # All third-party packages, found once. Every one comes from Debian 12 (see build.sh).
-find_package(Eigen3 3.4 REQUIRED CONFIG)
+include(CurveworkIoDependencies)
 find_package(spectra REQUIRED CONFIG PATHS /usr/share/spectra/cmake)
-find_package(OpenMesh REQUIRED CONFIG)
 find_package(CGAL REQUIRED CONFIG)
 include(CGAL_Eigen3_support)  # CGAL::Eigen3_support, needed by the heat method
-find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(GTest REQUIRED CONFIG)
 find_package(benchmark REQUIRED CONFIG)
 find_package(Threads REQUIRED)
-# SVG import reads XML with tinyxml2 (libtinyxml2-dev); the path data is parsed by our own code.
-find_package(tinyxml2 REQUIRED CONFIG)
 
 # Debian's OpenSubdivConfig.cmake names static libraries it does not ship, so import the
 # shared CPU library by hand.

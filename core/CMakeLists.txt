@@ -1,9 +1,34 @@
 # curvework_core: geometry, solvers, analysis, file formats. No Qt, no VTK: it runs headless.
-add_library(curvework_core STATIC
+
+# The readers and file formats, which take bytes nobody here wrote: also built alone, with the
+# sanitizers, for the fuzz targets (CURVEWORK_FUZZ, see tests/fuzz).
+set(CURVEWORK_CORE_IO_SOURCES
   mesh/mesh_validation.cpp
-  mesh/mesh_topology.cpp
   mesh/mesh_import.cpp
   mesh/mesh_precheck.cpp
+  library/library_curve.cpp
+  library/curve_sampling.cpp
+  library/curve_library.cpp
+  library/svg_path.cpp
+  library/svg_io.cpp
+  solver/curve_model.cpp
+  solver/network.cpp
+  solver/network_json.cpp
+  project/project.cpp
+  util/atomic_file.cpp
+  util/json_text.cpp
+)
+list(TRANSFORM CURVEWORK_CORE_IO_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+set(CURVEWORK_CORE_IO_SOURCES ${CURVEWORK_CORE_IO_SOURCES} PARENT_SCOPE)
+set(CURVEWORK_CORE_IO_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json OpenMeshCore tinyxml2::tinyxml2)
+set(CURVEWORK_CORE_IO_LIBS ${CURVEWORK_CORE_IO_LIBS} PARENT_SCOPE)
+if(CURVEWORK_FUZZ)
+  return()
+endif()
+
+add_library(curvework_core STATIC
+  ${CURVEWORK_CORE_IO_SOURCES}
+  mesh/mesh_topology.cpp
   mesh/mesh_export.cpp
   mesh/loop_refine.cpp
   mesh/sample_meshes.cpp
@@ -14,12 +39,7 @@ add_library(curvework_core STATIC
   surface/limit_tessellation.cpp
   surface/closest_point.cpp
   surface/geodesic_distance.cpp
-  library/library_curve.cpp
-  library/curve_sampling.cpp
   library/presets.cpp
-  library/curve_library.cpp
-  library/svg_path.cpp
-  library/svg_io.cpp
   analysis/rod_input.cpp
   analysis/rod_contacts.cpp
   analysis/rod_model.cpp
@@ -30,8 +50,6 @@ add_library(curvework_core STATIC
   analysis/stability_analysis.cpp
   analysis/probe.cpp
   analysis/network_to_rods.cpp
-  solver/curve_model.cpp
-  solver/network.cpp
   solver/energies/bending.cpp
   solver/energies/stretching.cpp
   solver/energies/barrier.cpp
@@ -48,7 +66,6 @@ add_library(curvework_core STATIC
   solver/newton_solver.cpp
   solver/supernodal_cholesky.cpp
   solver/network_queries.cpp
-  solver/network_json.cpp
   solver/pack_sphere.cpp
   solver/pack_surface.cpp
   fabrication/space_curves.cpp
@@ -59,10 +76,7 @@ add_library(curvework_core STATIC
   fabrication/near_misses.cpp
   fabrication/fabrication.cpp
   fabrication/printability_json.cpp
-  project/project.cpp
   project/info_report.cpp
-  util/atomic_file.cpp
-  util/json_text.cpp
 )
 target_include_directories(curvework_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curvework_core

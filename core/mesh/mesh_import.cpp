@@ -81,6 +81,7 @@ std::string lowerExtension(const std::string& path) {
 
 bool looksBinary(const std::string& bytes, const std::string& ext) {
   if (ext == "ply") return bytes.find("format ascii") == std::string::npos;
+  if (ext == "off") return offIsBinary(bytes);
   if (ext == "stl") return bytes.compare(0, 5, "solid") != 0 || bytes.find("facet") == std::string::npos;
   return bytes.find('\0') != std::string::npos;
 }
@@ -165,6 +166,19 @@ void weldCoincidentVertices(PolygonSoup& soup, MeshBuildNotes& notes) {
   soup.vertices = std::move(welded);
 }
 
+/** Welds an STL soup, then validates and triangulates. */
+MeshImportResult finishImport(PolygonSoup soup, const std::string& ext, const std::string& file) {
+  MeshImportResult result;
+  result.format = ext;
+  if (ext == "stl") weldCoincidentVertices(soup, result.notes);
+  try {
+    result.mesh = controlMeshFromSoup(soup, &result.notes);
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + e.what());
+  }
+  return result;
+}
+
 }  // namespace
 
 const std::vector<std::string>& supportedMeshFormats() {
@@ -185,31 +199,34 @@ MeshImportResult importMesh(const std::string& path) {
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw InputError(path + ": cannot be opened for reading (permissions?)");
   const std::string bytes((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+  return importMeshBytes(bytes, ext, file);
+}
+
+MeshImportResult importMeshBytes(const std::string& bytes, const std::string& ext, const std::string& file) {
+  const auto& formats = supportedMeshFormats();
+  if (std::find(formats.begin(), formats.end(), ext) == formats.end())
+    throw InputError(file + ": unknown mesh format '." + ext + "' (supported: .obj, .off, .ply, .stl)");
   if (bytes.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(file + ": the file is empty");
   precheckMeshBytes(bytes, ext, file);
-  if (!looksBinary(bytes, ext)) rejectNonFiniteTokens(bytes, file);
+  const bool binary = looksBinary(bytes, ext);
+  if (!binary) rejectNonFiniteTokens(bytes, file);
   if (ext == "obj") checkObjFaceLines(bytes, file);
 
-  MeshImportResult result;
-  result.format = ext;
+  if (ext == "off") return finishImport(readOff(bytes, file), ext, file);  // ours: see mesh_precheck.cpp
   ReaderMesh readerMesh;
   RecordingImporter importer(readerMesh);
   bool ok = false;
   {
     QuietOpenMesh quiet;
     OpenMesh::IO::Options options;
-    ok = OpenMesh::IO::IOManager().read(path, importer, options);
+    if (binary && ext != "obj") options += OpenMesh::IO::Options::Binary;  // a stream cannot be sniffed
+    std::istringstream in(bytes, std::ios::binary);
+    ok = OpenMesh::IO::IOManager().read(in, ext, importer, options);
   }
   if (!ok && importer.soup.vertices.empty())
     throw InputError(file + ": not a readable ." + ext + " file (the reader found no mesh data)");
 
-  if (ext == "stl") weldCoincidentVertices(importer.soup, result.notes);
-  try {
-    result.mesh = controlMeshFromSoup(importer.soup, &result.notes);
-  } catch (const InputError& e) {
-    throw InputError(file + ": " + e.what());
-  }
-  return result;
+  return finishImport(std::move(importer.soup), ext, file);
 }
 
 }  // namespace cw::core

@@ -17,6 +17,10 @@ struct MeshImportResult {
  *  the file and, where it can, the line, vertex or face. */
 MeshImportResult importMesh(const std::string& path);
 
+/** The same from a file's bytes already in memory: `ext` names the format ("obj", "off",
+ *  "ply", "stl") and `name` the file in messages. */
+MeshImportResult importMeshBytes(const std::string& bytes, const std::string& ext, const std::string& name);
+
 /** The mesh formats importMesh accepts, as lower-case extensions. */
 const std::vector<std::string>& supportedMeshFormats();
 

@@ -2,7 +2,9 @@
 
 #include "core/util/input_error.h"
 
+#include <cctype>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <vector>
@@ -16,6 +18,7 @@ constexpr std::uint64_t kMaxElements = 1u << 30;
 /** The fewest bytes an ASCII OFF vertex ("0 0 0\n") and face ("3 0 1 2\n") can take. */
 constexpr std::uint64_t kMinOffVertexBytes = 6, kMinOffFaceBytes = 8;
 constexpr std::uint64_t kStlHeaderBytes = 84, kStlTriangleBytes = 50;
+constexpr std::uint64_t kBinaryOffVertexBytes = 12, kBinaryOffFaceBytes = 16;
 
 [[noreturn]] void refuse(const std::string& file, const std::string& what) { throw InputError(file + ": " + what); }
 
@@ -54,6 +57,21 @@ int plyTypeBytes(const std::string& t, const std::string& file) {
   refuse(file, "unknown PLY property type '" + t + "'");
 }
 
+/** A mesh needs its vertices and faces: OpenMesh's reader loops on a header that declares
+ *  neither, and reads garbage for a face element without a list of indices. */
+void checkPlyElements(const PlyHeader& h, const std::string& file) {
+  bool vertex = false, face = false;
+  for (const PlyElement& e : h.elements) {
+    if (e.name == "vertex") vertex = true;
+    if (e.name != "face") continue;
+    face = true;
+    bool indices = false;
+    for (const PlyProperty& p : e.properties) indices = indices || (p.list && (p.name == "vertex_indices" || p.name == "vertex_index"));
+    if (!indices) refuse(file, "the PLY face element has no vertex_indices list");
+  }
+  if (!vertex || !face) refuse(file, "a PLY mesh needs a vertex and a face element in its header");
+}
+
 PlyHeader readPlyHeader(const std::string& bytes, const std::string& file) {
   if (bytes.compare(0, 3, "ply") != 0) refuse(file, "not a readable .ply file (it does not start with 'ply')");
   PlyHeader h;
@@ -65,7 +83,13 @@ PlyHeader readPlyHeader(const std::string& bytes, const std::string& file) {
     pos = end + 1;
     std::string word;
     line >> word;
-    if (word == "format") line >> h.format;
+    if (word == "ply" && lineNo == 1) continue;
+    if (word == "comment" || word == "obj_info" || word.empty()) continue;
+    if (word == "format") {
+      std::string version;
+      line >> h.format >> version;
+      if (version != "1.0") refuse(file, "line " + std::to_string(lineNo) + ": PLY format version '" + version + "' (only 1.0 exists)");
+    }
     else if (word == "element") {
       PlyElement e;
       std::string count;
@@ -91,7 +115,10 @@ PlyHeader readPlyHeader(const std::string& bytes, const std::string& file) {
     } else if (word == "end_header") {
       h.bodyStart = pos;
       h.bodyLine = lineNo + 1;
+      checkPlyElements(h, file);
       return h;
+    } else {
+      refuse(file, "line " + std::to_string(lineNo) + ": unknown PLY header keyword '" + word + "'");
     }
   }
   refuse(file, "the PLY header has no end_header line");
@@ -178,29 +205,137 @@ void precheckPly(const std::string& bytes, const std::string& file) {
   else refuse(file, "unknown PLY format '" + h.format + "'");
 }
 
-void precheckOff(const std::string& bytes, const std::string& file) {
-  std::istringstream in(bytes);
-  std::string first;
-  in >> first;
-  const bool binary = bytes.find("BINARY") != std::string::npos && bytes.find("BINARY") < 64;
-  if (binary) in >> first;  // "BINARY"
-  std::vector<std::string> counts;
-  for (std::string t; counts.size() < 2 && in >> t;) {
-    if (t[0] == '#') {
-      std::string rest;
-      std::getline(in, rest);
-      continue;
-    }
-    counts.push_back(t);
+bool isOffKeyword(const std::string& w) {
+  // [ST][C][N][4][n]OFF in this order, as OpenMesh reads the prefixes (each one changes what a
+  // vertex or face line holds, so the walk below must read them the same way).
+  std::size_t at = 0;
+  for (const char* prefix : {"ST", "C", "N", "4", "n"})
+    if (w.compare(at, std::strlen(prefix), prefix) == 0) at += std::strlen(prefix);
+  return w.compare(at, std::string::npos, "OFF") == 0;
+}
+
+/** Walks text as OpenMesh's OFF reader does: tokens across lines, and the rest of a line. */
+class TextCursor {
+public:
+  explicit TextCursor(const std::string& text) : t_(text) {}
+  std::string token() {
+    while (pos_ < t_.size() && std::isspace(static_cast<unsigned char>(t_[pos_]))) line_ += t_[pos_++] == '\n';
+    const std::size_t start = pos_;
+    while (pos_ < t_.size() && !std::isspace(static_cast<unsigned char>(t_[pos_]))) ++pos_;
+    return t_.substr(start, pos_ - start);
   }
-  if (counts.size() < 2) refuse(file, "the OFF header has no vertex and face counts");
-  if (binary) return;  // OpenMesh reads binary counts itself; the size bound below is for text
-  const std::uint64_t nv = parseCount(counts[0], file, "the header's vertex count");
-  const std::uint64_t nf = parseCount(counts[1], file, "the header's face count");
+  void skipLine() {
+    while (pos_ < t_.size() && t_[pos_] != '\n') ++pos_;
+    if (pos_ < t_.size()) ++pos_, ++line_;
+  }
+  std::string where() const { return "line " + std::to_string(line_); }
+
+private:
+  const std::string& t_;
+  std::size_t pos_ = 0;
+  int line_ = 1;
+};
+
+/** Text OFF, read as OpenMesh's reader would (which we do not use for OFF: fuzzing found files it
+ *  read for minutes or for which it allocated gigabytes, because a coordinate or an overflowing
+ *  number was taken for a corner count): the header line, three counts, then each vertex's three coordinates (three more
+ *  with normals) and the rest of its line, then each face's corner count and corners.  Every
+ *  count and corner must be a plain count, every coordinate a whole number token. */
+PolygonSoup readAsciiOff(const std::string& bytes, const std::string& keyword, const std::string& file) {
+  PolygonSoup soup;
+  TextCursor in(bytes);
+  in.skipLine();
+  const std::uint64_t nv = parseCount(in.token(), file, "the header's vertex count");
+  const std::uint64_t nf = parseCount(in.token(), file, "the header's face count");
+  parseCount(in.token(), file, "the header's edge count");
   if (nv * kMinOffVertexBytes + nf * kMinOffFaceBytes > bytes.size())
     refuse(file, "the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                      " faces, more than the " + std::to_string(bytes.size()) + "-byte file can hold");
+  const int perVertex = keyword.find('N') != std::string::npos ? 6 : 3;  // the normal is not kept
+  for (std::uint64_t v = 0; v < nv; ++v) {
+    Eigen::Vector3d x;
+    for (int k = 0; k < perVertex; ++k) {
+      const std::string t = in.token();
+      if (t.empty()) refuse(file, "the file ends in vertex " + std::to_string(v) + " of " + std::to_string(nv));
+      char* end = nullptr;
+      const double value = std::strtod(t.c_str(), &end);
+      if (end != t.c_str() + t.size())
+        refuse(file, in.where() + ": vertex " + std::to_string(v) + "'s coordinate '" + t + "' is not a number");
+      if (k < 3) x[k] = value;
+    }
+    soup.vertices.push_back(x);
+    in.skipLine();  // colours, texture coordinates
+  }
+  for (std::uint64_t f = 0; f < nf; ++f) {
+    const std::string count = in.token();
+    if (count.empty()) refuse(file, "the file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
+    const std::uint64_t corners = parseCount(count, file, in.where() + ": face " + std::to_string(f) + "'s corner count");
+    if (corners > nv)
+      refuse(file, in.where() + ": face " + std::to_string(f) + " has " + count + " corners, more than the " +
+                       std::to_string(nv) + " vertices");
+    std::vector<int> polygon;
+    for (std::uint64_t k = 0; k < corners; ++k) {
+      const std::string t = in.token();
+      if (t.empty()) refuse(file, "the file ends in face " + std::to_string(f));
+      polygon.push_back(static_cast<int>(parseCount(t, file, in.where() + ": face " + std::to_string(f) + "'s corner")));
+    }
+    soup.polygons.push_back(std::move(polygon));
+    in.skipLine();  // face colours
+  }
+  return soup;
 }
+
+/** Binary OFF (plain "OFF BINARY"): little-endian 32-bit counts after the header line, as
+ *  OpenMesh reads them, vertices of three floats, faces of a count and that many indices. */
+PolygonSoup readBinaryOff(const std::string& bytes, const std::string& keyword, const std::string& file) {
+  PolygonSoup soup;
+  if (keyword != "OFF") refuse(file, "binary " + keyword + " (with colours, normals or texture coordinates) is not supported");
+  std::uint64_t pos = bytes.find('\n') + 1;
+  auto next = [&](const char* what) {
+    if (pos + 4 > bytes.size()) refuse(file, std::string("the binary OFF file ends in its ") + what);
+    const std::uint64_t v = readUnsigned(bytes.data() + pos, 4, false);
+    pos += 4;
+    return v;
+  };
+  const std::uint64_t nv = next("counts"), nf = next("counts");
+  next("counts");
+  if (nv > kMaxElements || nf > kMaxElements || nv * kBinaryOffVertexBytes + nf * kBinaryOffFaceBytes > bytes.size())
+    refuse(file, "the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                     " faces, more than the " + std::to_string(bytes.size()) + "-byte file can hold");
+  for (std::uint64_t v = 0; v < nv; ++v) {
+    Eigen::Vector3d x;
+    for (int k = 0; k < 3; ++k) {
+      float value = 0;
+      const std::uint32_t raw = static_cast<std::uint32_t>(next("vertices"));
+      std::memcpy(&value, &raw, sizeof value);
+      x[k] = value;
+    }
+    soup.vertices.push_back(x);
+  }
+  for (std::uint64_t f = 0; f < nf; ++f) {
+    const std::uint64_t corners = next("faces");
+    if (corners > nv) refuse(file, "binary face " + std::to_string(f) + " has " + std::to_string(corners) + " corners");
+    std::vector<int> polygon;
+    for (std::uint64_t k = 0; k < corners; ++k) {
+      const std::uint64_t index = next("faces");
+      polygon.push_back(index > kMaxElements ? -1 : static_cast<int>(index));
+    }
+    soup.polygons.push_back(std::move(polygon));
+  }
+  return soup;
+}
+
+}  // namespace
+
+PolygonSoup readOff(const std::string& bytes, const std::string& file) {
+  std::istringstream in(bytes.substr(0, bytes.find('\n')));
+  std::string keyword;
+  in >> keyword;
+  if (!isOffKeyword(keyword)) refuse(file, "not an OFF file (it does not start with OFF)");
+  return offIsBinary(bytes) ? readBinaryOff(bytes, keyword, file) : readAsciiOff(bytes, keyword, file);
+}
+
+namespace {
 
 void precheckBinaryStl(const std::string& bytes, const std::string& file) {
   if (bytes.size() < kStlHeaderBytes) refuse(file, "too short for a binary STL (no triangle count)");
@@ -212,9 +347,13 @@ void precheckBinaryStl(const std::string& bytes, const std::string& file) {
 
 }  // namespace
 
+bool offIsBinary(const std::string& bytes) {
+  const std::string firstLine = bytes.substr(0, bytes.find('\n'));
+  return firstLine.find("BINARY") != std::string::npos;
+}
+
 void precheckMeshBytes(const std::string& bytes, const std::string& ext, const std::string& file) {
   if (ext == "ply") precheckPly(bytes, file);
-  else if (ext == "off") precheckOff(bytes, file);
   else if (ext == "stl" && (bytes.compare(0, 5, "solid") != 0 || bytes.find("facet") == std::string::npos))
     precheckBinaryStl(bytes, file);
 }

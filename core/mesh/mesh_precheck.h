@@ -1,4 +1,6 @@
 #pragma once
+#include "core/mesh/polygon_soup.h"
+
 #include <string>
 
 namespace cw::core {
@@ -10,5 +12,12 @@ namespace cw::core {
  *  and a vertex coordinate read as a face's corner count can make it run for minutes).
  *  Throws InputError naming the file, the line or element and what the header said. */
 void precheckMeshBytes(const std::string& bytes, const std::string& ext, const std::string& file);
+
+/** Our own OFF reader (text, and plain binary OFF), strict about its structure: see the .cpp for
+ *  why it is not OpenMesh's. Indices are left unchecked for validation to name. */
+PolygonSoup readOff(const std::string& bytes, const std::string& file);
+
+/** Whether an OFF file says BINARY on its first line (its zero bytes alone do not make it so). */
+bool offIsBinary(const std::string& bytes);
 
 }  // namespace cw::core

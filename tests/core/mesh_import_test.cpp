@@ -100,6 +100,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"huge_count_binary.ply", "declares 500000000 vertex elements, more than the 226-byte file"},
         BadCase{"truncated_face_list.ply", "the file ends inside its face elements"},
         BadCase{"../regressions/ply-out-of-step.ply", "line 827 (vertex 817) has 2 values"},
+        // Found by the fuzz targets (tests/fuzz): a 5 GB allocation, and a reader that never returned.
+        BadCase{"../regressions/fuzz-off-zero-bytes.off", "not an OFF file"},
+        BadCase{"../regressions/fuzz-ply-no-elements.ply", "PLY format version 'exs'"},
+        BadCase{"../regressions/fuzz-off-counts-after-header.off", "the header's vertex count '' is not a count"},
+        BadCase{"../regressions/fuzz-off-signed-corner.off", "corner '3-3' is not a count"},
+        BadCase{"../regressions/fuzz-off-prefix-out-of-order.off", "not an OFF file"},
         BadCase{"no_vertices.obj", "no vertices"},
         BadCase{"no_faces.obj", "no faces"},
         BadCase{"nan_coordinate.obj", "line 2: non-finite number 'nan'"},

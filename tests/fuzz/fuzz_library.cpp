@@ -1,0 +1,14 @@
+// Any bytes as a curve library (.cwlib): loaded, or refused with InputError.
+#include "core/library/curve_library.h"
+#include "core/util/input_error.h"
+
+#include <cstdint>
+#include <string>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    cw::core::libraryFileFromText(std::string(reinterpret_cast<const char*>(data), size));
+  } catch (const cw::core::InputError&) {
+  }
+  return 0;
+}

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Runs every loader's fuzz target for SECONDS each, two at a time, on a corpus kept in
+# BUILD/corpus (seeded from the test data and the samples on the first run). Prints each
+# target's executions; exits 1 when any target found an input that crashes, hangs, leaks
+# an exception other than core::InputError or trips a sanitizer (saved under BUILD/findings).
+#   tests/fuzz/run_fuzzers.sh BUILD SECONDS
+set -uo pipefail
+build=$1
+seconds=${2:-60}
+src=$(cd "$(dirname "$0")/../.." && pwd)
+bin="$build/tests/fuzz"
+mkdir -p "$build/findings"
+
+seed() {  # seed TARGET FILES...
+  local dir="$build/corpus/$1"; shift
+  [ -d "$dir" ] && return
+  mkdir -p "$dir"
+  for f in "$@"; do [ -f "$f" ] && cp "$f" "$dir/"; done
+}
+for ext in obj off ply stl; do
+  seed "mesh_$ext" "$src"/tests/data/good_meshes/*."$ext" "$src"/tests/data/bad_meshes/*."$ext" \
+    "$src"/tests/data/regressions/*."$ext" "$src"/resources/samples/*."$ext"
+done
+seed project "$src"/tests/fuzz/seeds/*.cwk "$src"/tests/data/regressions/*.cwk
+seed library "$src"/tests/fuzz/seeds/*.cwlib
+seed svg "$src"/tests/data/svg/*.svg
+
+run() {  # run TARGET: one target, its figures into BUILD/fuzz-TARGET.log
+  "$bin/fuzz_$1" "$build/corpus/$1" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -artifact_prefix="$build/findings/$1-" -print_final_stats=1 >"$build/fuzz-$1.log" 2>&1
+}
+targets=(mesh_obj mesh_off mesh_ply mesh_stl project library svg)
+for ((i = 0; i < ${#targets[@]}; i += 2)); do
+  run "${targets[i]}" &
+  [ $((i + 1)) -lt ${#targets[@]} ] && run "${targets[i + 1]}" &
+  wait
+done
+
+status=0
+for t in "${targets[@]}"; do
+  runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$build/fuzz-$t.log" | grep -o '[0-9]*$')
+  found=$(ls "$build/findings" | grep -c "^$t-")
+  printf '%-10s %10s executions in %s s, %s finding(s)\n' "$t" "${runs:-?}" "$seconds" "$found"
+  if [ "$found" -gt 0 ]; then
+    status=1
+    grep -m3 -E 'ERROR|SUMMARY' "$build/fuzz-$t.log" | sed 's/^/    /'
+  fi
+done
+exit $status
