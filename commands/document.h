@@ -62,9 +62,9 @@ public:
   void setCurveClosed(int curve, bool closed);
   void setCurveSplineType(int curve, core::SplineType type);
   void setCurveSampleCount(int curve, int count);
-  /** Imports every path of an SVG file as curves, all or nothing, as one undo step. Returns the
-   *  new curves' names. */
-  QStringList importSvgCurves(const QString& path);
+  /** Imports every path of an SVG file as curves, as one undo step (a path with malformed data
+   *  keeps what comes before the error, named in `warnings`). Returns the new curves' names. */
+  QStringList importSvgCurves(const QString& path, QStringList* warnings = nullptr);
   /** Appends the curves of a .cwlib file, as one undo step. Returns their names. */
   QStringList importLibraryFile(const QString& path);
   /** Writes the library as a .cwlib file (atomically); not an edit. */

@@ -136,8 +136,13 @@ void Document::setCurveSampleCount(int curve, int count) {
                                          tr("Sample %1 with %2 points").arg(qs(before.name)).arg(count)));
 }
 
-QStringList Document::importSvgCurves(const QString& path) {
-  std::vector<core::LibraryCurve> curves = core::importSvg(path.toStdString());  // throws: nothing changed
+QStringList Document::importSvgCurves(const QString& path, QStringList* warnings) {
+  std::vector<std::string> notes;
+  core::SvgImportOptions options;
+  options.warnings = &notes;
+  std::vector<core::LibraryCurve> curves = core::importSvg(path.toStdString(), options);  // throws: nothing changed
+  if (warnings)
+    for (const std::string& n : notes) *warnings << qs(n);
   core::CurveLibrary names = project_.library;  // unique against the library and each other
   QStringList added;
   for (auto& c : curves) {

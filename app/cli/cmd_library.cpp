@@ -35,11 +35,19 @@ int importSvg(const QStringList& args) {
       "normalised to unit size) and writes them as a .cwlib file.");
   parser.addPositionalArgument("file", "SVG file.");
   const QCommandLineOption out("out", "Library file to write.", "LIB.cwlib");
-  parser.addOption(out);
+  const QCommandLineOption strict("strict", "Refuse the whole file when a path's data is malformed (by default a "
+                                            "path keeps what comes before the error, as browsers draw it, with a warning).");
+  parser.addOptions({out, strict});
   if (int rc = parseOrExit(parser, "library import-svg", args, 1, 1); rc >= 0) return rc;
   if (!parser.isSet(out)) return fail("library import-svg", "--out LIB.cwlib is required");
   core::CurveLibrary lib;
-  for (auto& c : core::importSvg(parser.positionalArguments().first().toStdString())) {
+  std::vector<std::string> warnings;
+  core::SvgImportOptions options;
+  options.strict = parser.isSet(strict);
+  options.warnings = &warnings;
+  const auto curves = core::importSvg(parser.positionalArguments().first().toStdString(), options);
+  for (const std::string& w : warnings) std::fprintf(stderr, "curvework-cli library import-svg: warning: %s\n", w.c_str());
+  for (auto c : curves) {
     c.name = lib.uniqueName(c.name);
     lib.curves.push_back(std::move(c));
   }

@@ -78,9 +78,14 @@ void connectLibraryDock(views::CurveLibraryDock* dock, commands::Document* doc,
   QObject::connect(dock, &CurveLibraryDock::importSvgRequested, dock, [=](const QString& path) {
     guard(QObject::tr("Import SVG"), [&] {
       const int first = doc->library().size();
-      const QStringList names = doc->importSvgCurves(path);
+      QStringList warnings;
+      const QStringList names = doc->importSvgCurves(path, &warnings);
       select(first);
-      status(QObject::tr("Imported %1 curve(s) from %2").arg(names.size()).arg(QFileInfo(path).fileName()));
+      QString message = QObject::tr("Imported %1 curve(s) from %2").arg(names.size()).arg(QFileInfo(path).fileName());
+      if (!warnings.isEmpty())
+        message += QObject::tr("; %n path(s) kept only up to an error: %1", nullptr, static_cast<int>(warnings.size()))
+                       .arg(warnings.join("; "));
+      status(message);
     });
   });
   QObject::connect(dock, &CurveLibraryDock::importLibraryRequested, dock, [=](const QString& path) {

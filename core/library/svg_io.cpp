@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iomanip>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <tinyxml2.h>
@@ -63,6 +64,7 @@ double length(const XMLElement* e, const char* attr, double fallback) {
 
 struct Walker {
   std::string source;
+  SvgImportOptions options;
   std::vector<LibraryCurve> curves;
   std::set<std::string> names;
   int unnamed = 0;
@@ -107,6 +109,15 @@ struct Walker {
     }
   }
 
+  std::vector<PathPoints> parseKeepingWhatCameBefore(const XMLElement* e, const std::string& d) {
+    std::optional<PathDataError> stopped;
+    std::vector<PathPoints> points = parsePathData(d, &stopped);
+    if (stopped && options.warnings)
+      options.warnings->push_back(describe(e) + ": d: " + stopped->what() +
+                                  (points.empty() ? "; nothing before it to keep" : "; kept what comes before it"));
+    return points;
+  }
+
   static std::string num(double v) {
     std::ostringstream s;
     s << std::setprecision(17) << v;
@@ -117,7 +128,7 @@ struct Walker {
     if (tag == "path") {
       const char* d = e->Attribute("d");
       if (!d) throw InputError(describe(e) + ": missing the d attribute");
-      add(e, m, parse(e, "d", d));
+      add(e, m, options.strict ? parse(e, "d", d) : parseKeepingWhatCameBefore(e, d));
     } else if (tag == "polygon" || tag == "polyline") {
       const char* pts = e->Attribute("points");
       if (!pts) throw InputError(describe(e) + ": missing the points attribute");
@@ -199,7 +210,9 @@ struct Walker {
 
 }  // namespace
 
-std::vector<LibraryCurve> importSvgText(const std::string& text, const std::string& sourceName) {
+std::vector<LibraryCurve> importSvgText(const std::string& text, const std::string& sourceName,
+                                        const SvgImportOptions& options) {
+  std::vector<std::string> warnings;
   tinyxml2::XMLDocument doc;
   if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
     throw InputError("malformed SVG (XML) at line " + std::to_string(doc.ErrorLineNum()) + ": " +
@@ -209,6 +222,8 @@ std::vector<LibraryCurve> importSvgText(const std::string& text, const std::stri
     throw InputError("not an SVG document (the root element is <" + std::string(root ? root->Name() : "") + ">)");
   Walker w;
   w.source = sourceName.empty() ? "curve" : sourceName;
+  w.options = options;
+  w.options.warnings = &warnings;
   Matrix3d m = Matrix3d::Identity();
   if (const char* t = root->Attribute("transform")) {
     try {
@@ -218,15 +233,17 @@ std::vector<LibraryCurve> importSvgText(const std::string& text, const std::stri
     }
   }
   w.walk(root, m);
-  if (w.curves.empty()) throw InputError("the SVG holds no paths or shapes to import");
+  if (w.curves.empty())
+    throw InputError("the SVG holds no paths or shapes to import" + (warnings.empty() ? "" : " (" + warnings.front() + ")"));
+  if (options.warnings) options.warnings->insert(options.warnings->end(), warnings.begin(), warnings.end());
   return std::move(w.curves);
 }
 
-std::vector<LibraryCurve> importSvg(const std::string& path) {
+std::vector<LibraryCurve> importSvg(const std::string& path, const SvgImportOptions& options) {
   const std::string text = readWholeFile(path);
   const std::filesystem::path p(path);
   try {
-    return importSvgText(text, p.stem().string());
+    return importSvgText(text, p.stem().string(), options);
   } catch (const InputError& e) {
     throw InputError(p.filename().string() + ": " + e.what());
   }

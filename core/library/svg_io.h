@@ -19,12 +19,19 @@ namespace cw::core {
  *  the element's inkscape:label (or id), else "<sourceName> <k>". Corners become rounded:
  *  library curves are smooth.
  *
- *  Throws InputError naming the element (tag, id, line) and, for path data and transforms, the
- *  character position: malformed XML, a bad `d`, `points` or `transform`, or no shapes at all.
- *  Nothing is returned on error, so a caller never half-imports a file. */
-std::vector<LibraryCurve> importSvgText(const std::string& text, const std::string& sourceName);
+ *  A path whose `d` is malformed keeps its segments before the error, as browsers draw it
+ *  (SVG 1.1, F.2); the element is named in a warning. Throws InputError naming the element
+ *  (tag, id, line) and, for path data and transforms, the character position: malformed XML, a
+ *  bad `points` or `transform`, a bad `d` when strict, or no shapes at all. Nothing is returned
+ *  on error, so a caller never half-imports a file. */
+struct SvgImportOptions {
+  bool strict = false;                          ///< a malformed `d` refuses the whole file
+  std::vector<std::string>* warnings = nullptr;  ///< where the kept-in-part paths are named
+};
+std::vector<LibraryCurve> importSvgText(const std::string& text, const std::string& sourceName,
+                                        const SvgImportOptions& options = {});
 /** importSvgText on a file; sourceName is the file's stem and errors start with its name. */
-std::vector<LibraryCurve> importSvg(const std::string& path);
+std::vector<LibraryCurve> importSvg(const std::string& path, const SvgImportOptions& options = {});
 
 /** A standalone SVG document drawing the curve as one path of exact cubic Beziers (each spline
  *  segment converted without approximation), y flipped back to SVG's y-down, 100 user units

@@ -164,101 +164,126 @@ void finishSubpath(std::vector<PathPoints>& out, PathPoints sub) {
   out.push_back(std::move(sub));
 }
 
-}  // namespace
 
-std::vector<PathPoints> parsePathData(const std::string& d) {
-  Scanner sc(d);
+/** The path data parser's state: what is built so far stays valid when a command fails, so a
+ *  lenient caller can keep it (each segment is added only once all its numbers are read). */
+struct PathParser {
+  explicit PathParser(const std::string& d) : sc(d) {}
+  Scanner sc;
   std::vector<PathPoints> out;
-  if (sc.atEnd()) return out;
   PathPoints sub;
-  Vector2d cur(0, 0), start(0, 0), lastCubic(0, 0), lastQuad(0, 0);
+  Vector2d cur{0, 0}, start{0, 0}, lastCubic{0, 0}, lastQuad{0, 0};
   char prevCmd = 0;
-  bool first = true;
-  while (!sc.atEnd()) {
-    const char c = sc.peek();
-    const int cmdPos = sc.position();
-    if (!std::isalpha(static_cast<unsigned char>(c))) {
-      sc.failHere(prevCmd ? "expected a command letter" : "path data must begin with a moveto (M or m)");
+
+  void run() {
+    bool first = true;
+    while (!sc.atEnd()) {
+      const char c = sc.peek();
+      const int cmdPos = sc.position();
+      if (!std::isalpha(static_cast<unsigned char>(c)))
+        sc.failHere(prevCmd ? "expected a command letter" : "path data must begin with a moveto (M or m)");
+      sc.take();
+      if (first && c != 'M' && c != 'm')
+        sc.fail(static_cast<std::size_t>(cmdPos - 1), "path data must begin with a moveto (M or m)");
+      first = false;
+      const char up = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      if (std::string("MLHVCSQTAZ").find(up) == std::string::npos)
+        sc.fail(static_cast<std::size_t>(cmdPos - 1), std::string("unknown path command '") + c + "'");
+      if (up == 'Z') closePath();
+      else command(up, c != up);
     }
-    sc.take();
-    if (first && c != 'M' && c != 'm') sc.fail(static_cast<std::size_t>(cmdPos - 1), "path data must begin with a moveto (M or m)");
-    first = false;
-    const char up = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    const bool rel = c != up;
-    if (std::string("MLHVCSQTAZ").find(up) == std::string::npos)
-      sc.fail(static_cast<std::size_t>(cmdPos - 1), std::string("unknown path command '") + c + "'");
-    if (up == 'Z') {
-      sub.closed = true;
-      finishSubpath(out, std::move(sub));
-      sub = PathPoints{};
-      cur = start;
-      prevCmd = 'Z';
-      // After Z a drawing command starts a new subpath at the same point (SVG 1.1, 8.3.3).
-      sub.points.push_back(start);
-      continue;
-    }
+    finishSubpath(out, std::move(sub));
+  }
+
+  void closePath() {
+    sub.closed = true;
+    finishSubpath(out, std::move(sub));
+    sub = PathPoints{};
+    cur = start;
+    prevCmd = 'Z';
+    // After Z a drawing command starts a new subpath at the same point (SVG 1.1, 8.3.3).
+    sub.points.push_back(start);
+  }
+
+  /** One command letter and its implicit repeats. */
+  void command(char cmd, bool rel) {
     bool once = true;
-    char cmd = up;
     while (once || sc.numberAhead()) {
       once = false;
       const Vector2d base = rel ? cur : Vector2d(0, 0);
-      switch (cmd) {
-        case 'M': {
-          const Vector2d p = base + sc.pair("moveto coordinates");
-          finishSubpath(out, std::move(sub));
-          sub = PathPoints{};
-          sub.points.push_back(p);
-          cur = start = p;
-          cmd = 'L';  // further pairs are implicit linetos (relative after 'm')
-          prevCmd = 'M';
-          continue;
-        }
-        case 'L': cur = base + sc.pair("lineto coordinates"); sub.points.push_back(cur); break;
-        case 'H': cur.x() = (rel ? cur.x() : 0) + sc.number("horizontal lineto x"); sub.points.push_back(cur); break;
-        case 'V': cur.y() = (rel ? cur.y() : 0) + sc.number("vertical lineto y"); sub.points.push_back(cur); break;
-        case 'C':
-        case 'S': {
-          Vector2d c1;
-          if (cmd == 'C') c1 = base + sc.pair("curveto control point");
-          else c1 = (prevCmd == 'C' || prevCmd == 'S') ? Vector2d(2 * cur - lastCubic) : cur;
-          const Vector2d c2 = base + sc.pair("curveto control point");
-          const Vector2d p = base + sc.pair("curveto end point");
-          sub.points.push_back(cubicAt(cur, c1, c2, p, 1.0 / 3));
-          sub.points.push_back(cubicAt(cur, c1, c2, p, 2.0 / 3));
-          sub.points.push_back(p);
-          lastCubic = c2;
-          cur = p;
-          break;
-        }
-        case 'Q':
-        case 'T': {
-          Vector2d q;
-          if (cmd == 'Q') q = base + sc.pair("quadratic control point");
-          else q = (prevCmd == 'Q' || prevCmd == 'T') ? Vector2d(2 * cur - lastQuad) : cur;
-          const Vector2d p = base + sc.pair("quadratic end point");
-          for (double t : {1.0 / 3, 2.0 / 3}) sub.points.push_back((1 - t) * (1 - t) * cur + 2 * (1 - t) * t * q + t * t * p);
-          sub.points.push_back(p);
-          lastQuad = q;
-          cur = p;
-          break;
-        }
-        case 'A': {
-          const double rx = sc.number("arc x radius");
-          const double ry = sc.number("arc y radius");
-          const double rot = sc.number("arc rotation");
-          const bool large = sc.flag("large-arc flag");
-          const bool sweep = sc.flag("sweep flag");
-          const Vector2d p = base + sc.pair("arc end point");
-          appendArc(sub.points, cur, rx, ry, rot, large, sweep, p);
-          cur = p;
-          break;
-        }
+      if (cmd == 'M') {
+        const Vector2d p = base + sc.pair("moveto coordinates");
+        finishSubpath(out, std::move(sub));
+        sub = PathPoints{};
+        sub.points.push_back(p);
+        cur = start = p;
+        cmd = 'L';  // further pairs are implicit linetos (relative after 'm')
+        prevCmd = 'M';
+        continue;
       }
+      segment(cmd, rel, base);
       prevCmd = cmd;
     }
   }
-  finishSubpath(out, std::move(sub));
-  return out;
+
+  void segment(char cmd, bool rel, const Vector2d& base) {
+    switch (cmd) {
+      case 'L': cur = base + sc.pair("lineto coordinates"); sub.points.push_back(cur); break;
+      case 'H': cur.x() = (rel ? cur.x() : 0) + sc.number("horizontal lineto x"); sub.points.push_back(cur); break;
+      case 'V': cur.y() = (rel ? cur.y() : 0) + sc.number("vertical lineto y"); sub.points.push_back(cur); break;
+      case 'C':
+      case 'S': {
+        Vector2d c1;
+        if (cmd == 'C') c1 = base + sc.pair("curveto control point");
+        else c1 = (prevCmd == 'C' || prevCmd == 'S') ? Vector2d(2 * cur - lastCubic) : cur;
+        const Vector2d c2 = base + sc.pair("curveto control point");
+        const Vector2d p = base + sc.pair("curveto end point");
+        sub.points.push_back(cubicAt(cur, c1, c2, p, 1.0 / 3));
+        sub.points.push_back(cubicAt(cur, c1, c2, p, 2.0 / 3));
+        sub.points.push_back(p);
+        lastCubic = c2;
+        cur = p;
+        break;
+      }
+      case 'Q':
+      case 'T': {
+        Vector2d q;
+        if (cmd == 'Q') q = base + sc.pair("quadratic control point");
+        else q = (prevCmd == 'Q' || prevCmd == 'T') ? Vector2d(2 * cur - lastQuad) : cur;
+        const Vector2d p = base + sc.pair("quadratic end point");
+        for (double t : {1.0 / 3, 2.0 / 3}) sub.points.push_back((1 - t) * (1 - t) * cur + 2 * (1 - t) * t * q + t * t * p);
+        sub.points.push_back(p);
+        lastQuad = q;
+        cur = p;
+        break;
+      }
+      case 'A': {
+        const double rx = sc.number("arc x radius");
+        const double ry = sc.number("arc y radius");
+        const double rot = sc.number("arc rotation");
+        const bool large = sc.flag("large-arc flag");
+        const bool sweep = sc.flag("sweep flag");
+        const Vector2d p = base + sc.pair("arc end point");
+        appendArc(sub.points, cur, rx, ry, rot, large, sweep, p);
+        cur = p;
+        break;
+      }
+    }
+  }
+};
+
+}  // namespace
+
+std::vector<PathPoints> parsePathData(const std::string& d, std::optional<PathDataError>* stoppedAt) {
+  PathParser parser(d);
+  try {
+    parser.run();
+  } catch (const PathDataError& e) {
+    if (!stoppedAt) throw;
+    *stoppedAt = e;
+    finishSubpath(parser.out, std::move(parser.sub));  // what came before the bad command
+  }
+  return std::move(parser.out);
 }
 
 Eigen::Matrix3d parseTransform(const std::string& text) {

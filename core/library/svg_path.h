@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Core>
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,8 +34,10 @@ struct PathPoints {
  *
  *  Written here because no Debian library turns path data into control points: XML parsers
  *  stop at the attribute string, and renderers (librsvg, cairo) flatten to pixels.
- *  Throws PathDataError at the first malformed character; nothing is returned then. */
-std::vector<PathPoints> parsePathData(const std::string& d);
+ *  At the first malformed character: throws PathDataError, or, with `stoppedAt`, keeps the
+ *  subpaths and segments before the failing command (as SVG renderers do, SVG 1.1 F.2) and
+ *  stores the error there. */
+std::vector<PathPoints> parsePathData(const std::string& d, std::optional<PathDataError>* stoppedAt = nullptr);
 
 /** Parses a `transform` attribute (matrix, translate, scale, rotate with optional centre,
  *  skewX, skewY; a list composes left to right) into a 3 x 3 affine matrix. Throws

@@ -75,9 +75,18 @@ private slots:
     QCOMPARE(curves[0].toObject()["closed"].toBool(), false);
   }
 
+  void aBadPathIsKeptInPartWithAWarningUnlessStrict() {
+    const QString out = dir_.filePath("partial.cwlib");
+    const Run r = cli({"library", "import-svg", svg("bad_number.svg"), "--out", out});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY2(r.err.contains("warning: <path id=\"broken\"> (line 4): d: expected a number"), r.err.constData());
+    const Run listed = cli({"library", "list", out});
+    QVERIFY(listed.out.contains("\"good\""));
+  }
+
   void badInputFailsWithOneLineAndWritesNothing() {
     const QString out = dir_.filePath("bad.cwlib");
-    const Run r = cli({"library", "import-svg", svg("bad_number.svg"), "--out", out});
+    const Run r = cli({"library", "import-svg", svg("bad_number.svg"), "--strict", "--out", out});
     QCOMPARE(r.exitCode, 1);
     QVERIFY(r.err.contains("<path id=\"broken\"> (line 4)"));
     QVERIFY(r.err.contains("at character 14"));

@@ -61,9 +61,11 @@ void expectPoints(const LibraryCurve& c, const std::vector<Vector2d>& want) {
                                                           << want[i].transpose();
 }
 
-std::string importError(const std::string& file) {
+std::string importError(const std::string& file, bool strict = true) {
   try {
-    importSvg(cw::test::dataFile("svg/" + file));
+    SvgImportOptions o;
+    o.strict = strict;
+    importSvg(cw::test::dataFile("svg/" + file), o);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -193,11 +195,39 @@ TEST(SvgImport, MalformedDocumentsAndTransformsAreNamed) {
   EXPECT_THAT(importError("missing.svg"), HasSubstr("no such file"));
 }
 
-TEST(SvgImport, AFileWithOneBadPathImportsNothing) {
-  // bad_number.svg has a good path before the broken one: the import is all or nothing.
+TEST(SvgImport, StrictlyAFileWithOneBadPathImportsNothing) {
+  // bad_number.svg has a good path before the broken one: strict import is all or nothing.
   std::vector<LibraryCurve> got{LibraryCurve{}};
-  EXPECT_THROW(got = importSvg(cw::test::dataFile("svg/bad_number.svg")), InputError);
+  SvgImportOptions strict;
+  strict.strict = true;
+  EXPECT_THROW(got = importSvg(cw::test::dataFile("svg/bad_number.svg"), strict), InputError);
   EXPECT_EQ(got.size(), 1u);
+}
+
+TEST(SvgImport, ABadPathKeepsWhatComesBeforeTheErrorAndIsNamedInAWarning) {
+  // As a browser draws it: the segments before the failing command, here a truncated path.
+  std::vector<std::string> warnings;
+  SvgImportOptions o;
+  o.warnings = &warnings;
+  const auto curves = importSvgText(R"(<svg xmlns="http://www.w3.org/2000/svg">
+  <path id="cut" d="M 0 0 L 10 0 L 10 10 L 0 10 L 0 5 C 3"/>
+</svg>)", "t", o);
+  ASSERT_EQ(curves.size(), 1u);
+  EXPECT_EQ(curves[0].name, "cut");
+  EXPECT_EQ(curves[0].controlPoints.size(), 5u);  // the corners before the broken curveto
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], HasSubstr("<path id=\"cut\"> (line 2): d: expected a number"));
+  EXPECT_THAT(warnings[0], HasSubstr("kept what comes before it"));
+  // bad_number.svg: the good path stays, the broken one had too little before its error.
+  warnings.clear();
+  const auto kept = importSvg(cw::test::dataFile("svg/bad_number.svg"), o);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].name, "good");
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], HasSubstr("<path id=\"broken\"> (line 4)"));
+  EXPECT_THAT(warnings[0], HasSubstr("nothing before it to keep"));
+  // Nothing left at all: refused, with the reason.
+  EXPECT_THAT(importError("no_moveto.svg", false), HasSubstr("holds no paths or shapes to import (<path"));
 }
 
 TEST(SvgImport, PathGrammarCornerCases) {
