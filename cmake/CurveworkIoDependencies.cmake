@@ -5,3 +5,4 @@ find_package(OpenMesh REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 # SVG import reads XML with tinyxml2 (libtinyxml2-dev); the path data is parsed by our own code.
 find_package(tinyxml2 REQUIRED CONFIG)
+find_package(CGAL REQUIRED CONFIG)  # mesh repair

@@ -18,8 +18,16 @@ QString Document::displayName() const {
   return filePath_.isEmpty() ? QStringLiteral("Untitled") : QFileInfo(filePath_).fileName();
 }
 
-QStringList Document::importMesh(const QString& path) {
-  core::MeshImportResult r = core::importMesh(path.toStdString());  // throws: nothing changed
+QStringList Document::importMesh(const QString& path) { return importMeshWith(path, {}); }
+
+QStringList Document::importMeshRepaired(const QString& path) {
+  core::MeshImportOptions options;
+  options.repair = true;
+  return importMeshWith(path, options);
+}
+
+QStringList Document::importMeshWith(const QString& path, const core::MeshImportOptions& options) {
+  core::MeshImportResult r = core::importMesh(path.toStdString(), options);  // throws: nothing changed
   SurfaceState before{project_.mesh, project_.meshSource, project_.network, project_.parameters};
   SurfaceState after{std::move(r.mesh), QFileInfo(path).fileName().toStdString(), core::Network(0), project_.parameters};
   // A new surface gets a rod radius in proportion to its size (a designer adjusts it later).
@@ -27,8 +35,10 @@ QStringList Document::importMesh(const QString& path) {
   after.parameters.rodRadius = defaultRodRadius(diagonal);
   after.network = core::Network(after.mesh.faceCount());
   after.network.setParameters(networkParametersFor(after.parameters.rodRadius, project_.network.parameters()));
-  undo_.push(new ImportMeshCommand(*this, std::move(before), std::move(after)));
+  const QString repaired = options.repair ? QString::fromStdString(r.repair.summary()) : QString();
+  undo_.push(new ImportMeshCommand(*this, std::move(before), std::move(after), repaired));
   QStringList notes;
+  if (options.repair) notes << tr("repaired: %1").arg(repaired);
   for (const auto& m : r.notes.messages) notes << QString::fromStdString(m);
   return notes;
 }

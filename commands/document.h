@@ -1,4 +1,5 @@
 #pragma once
+#include "core/mesh/mesh_import.h"
 #include "core/project/project.h"
 
 #include <QObject>
@@ -37,6 +38,10 @@ public:
   /** Reads a mesh file and replaces the control mesh, as one undo step. Returns the notes
    *  (triangulation, welding) for the status bar. */
   QStringList importMesh(const QString& path);
+  /** Imports a mesh after repairing it (core::repairSoup), as one undo step whose name says
+   *  what was repaired; returns the notes with the repair's summary first. Throws InputError
+   *  when even the repaired mesh is not valid; nothing changes then. */
+  QStringList importMeshRepaired(const QString& path);
   void setParameters(const core::ProjectParameters& parameters);
 
   // Curve library edits (document_library.cpp). Curve and point indices are checked; a bad one,
@@ -122,6 +127,7 @@ signals:
   void modifiedChanged(bool modified);
 
 private:
+  QStringList importMeshWith(const QString& path, const core::MeshImportOptions& options);
   void setFilePath(const QString& path);
   const core::LibraryCurve& checkedCurve(int index) const;
   void resetTo(core::Project project, const QString& path, bool dirty);

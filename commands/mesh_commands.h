@@ -21,7 +21,8 @@ struct SurfaceState {
 /** Replaces the control mesh; keeps both states so undo never re-reads a file. */
 class ImportMeshCommand : public QUndoCommand {
 public:
-  ImportMeshCommand(Document& doc, SurfaceState before, SurfaceState after);
+  /** `repaired`: what a repair on import changed, for the undo entry's name (empty: none). */
+  ImportMeshCommand(Document& doc, SurfaceState before, SurfaceState after, const QString& repaired = {});
   void redo() override;
   void undo() override;
 

@@ -4,6 +4,7 @@
 # sanitizers, for the fuzz targets (CURVEWORK_FUZZ, see tests/fuzz).
 set(CURVEWORK_CORE_IO_SOURCES
   mesh/mesh_validation.cpp
+  mesh/mesh_repair.cpp
   mesh/mesh_import.cpp
   mesh/mesh_precheck.cpp
   library/library_curve.cpp
@@ -20,7 +21,7 @@ set(CURVEWORK_CORE_IO_SOURCES
 )
 list(TRANSFORM CURVEWORK_CORE_IO_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(CURVEWORK_CORE_IO_SOURCES ${CURVEWORK_CORE_IO_SOURCES} PARENT_SCOPE)
-set(CURVEWORK_CORE_IO_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json OpenMeshCore tinyxml2::tinyxml2)
+set(CURVEWORK_CORE_IO_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json OpenMeshCore tinyxml2::tinyxml2 CGAL::CGAL)
 set(CURVEWORK_CORE_IO_LIBS ${CURVEWORK_CORE_IO_LIBS} PARENT_SCOPE)
 if(CURVEWORK_FUZZ)
   return()

@@ -15,5 +15,6 @@ int runPack(const QStringList& args);
 int runAnalyze(const QStringList& args);
 int runProbe(const QStringList& args);
 int runExport(const QStringList& args);
+int runRepair(const QStringList& args);
 
 }  // namespace cw::app::cli

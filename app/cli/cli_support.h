@@ -37,6 +37,12 @@ inline int fail(const std::string& command, const std::string& reason) {
   return 1;
 }
 
+/** --repair, for every command that reads a mesh file. */
+inline QCommandLineOption repairOption() {
+  return {"repair", "Repair a mesh file on import (merge duplicate vertices; remove degenerate and duplicate faces; "
+                    "split vertices and edges where sheets meet; orient consistently) instead of refusing it."};
+}
+
 /** A usage error: one line, exit status 2. */
 inline int usageError(const std::string& command, const std::string& reason) {
   std::fprintf(stderr, "curvework-cli %s: %s\n", command.c_str(), reason.c_str());

@@ -47,8 +47,9 @@ struct Common {
                                "KIND", "heat"};
   QCommandLineOption level{"geodesic-level", "Tessellation level of the heat method (default 2).", "L", "2"};
   QCommandLineOption out{"out", "Write the JSON report here instead of printing it.", "FILE"};
+  QCommandLineOption repair = repairOption();
 
-  void add(QCommandLineParser& p) { p.addOptions({radius, youngs, poisson, rod, segment, noFuse, geodesics, level, out}); }
+  void add(QCommandLineParser& p) { p.addOptions({radius, youngs, poisson, rod, segment, noFuse, geodesics, level, out, repair}); }
 };
 
 /** The project's network as a rod model and its virtual edges, with everything they refer to. */
@@ -77,7 +78,7 @@ std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out)
   const QString kind = p.value(c.geodesics);
   if (kind != "heat" && kind != "euclidean") return "usage: --geodesics must be 'heat' or 'euclidean'";
 
-  out.loaded = loadSurface(p.positionalArguments().first().toStdString());
+  out.loaded = loadSurface(p.positionalArguments().first().toStdString(), p.isSet(c.repair));
   if (out.loaded.network.curveCount() == 0) throw core::InputError("the project has no curves to analyse");
   out.surface = std::make_unique<core::LimitSurface>(out.loaded.mesh);
   out.embedding = std::make_unique<core::LimitSurfaceEmbedding>(*out.surface);

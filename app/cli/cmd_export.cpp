@@ -35,9 +35,10 @@ struct ExportOptions {
   QCommandLineOption threads{"threads", "Threads (default: all cores).", "N"};
   QCommandLineOption report{"report", "Write the printability report (JSON) here.", "FILE"};
   QCommandLineOption render{"render", "Also render the solid to this PNG (needs an X display).", "FILE"};
+  QCommandLineOption repair = repairOption();
 
   void add(QCommandLineParser& p) {
-    p.addOptions({out, size, radius, curveRadius, voxel, adaptivity, minFeature, gap, mainPart, threads, report, render});
+    p.addOptions({out, size, radius, curveRadius, voxel, adaptivity, minFeature, gap, mainPart, threads, report, render, repair});
   }
 };
 
@@ -126,7 +127,7 @@ int runExport(const QStringList& args) {
     for (const std::string& out : outs) checkOutputPath(out);
     if (parser.isSet(e.render) && !views::displayAvailable())
       throw core::InputError("--render needs an X display; run under 'xvfb-run -a curvework-cli export ...'");
-    const LoadedSurface loaded = loadSurface(parser.positionalArguments().first().toStdString());
+    const LoadedSurface loaded = loadSurface(parser.positionalArguments().first().toStdString(), parser.isSet(e.repair));
     core::validateParameters(loaded.parameters);
     const core::LimitSurface surface(loaded.mesh);
     const core::LimitSurfaceEmbedding embedding(surface);

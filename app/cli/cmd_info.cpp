@@ -14,9 +14,13 @@ int runInfo(const QStringList& args) {
       "Prints JSON facts about a mesh (.obj .off .ply .stl) or a project (.cwk): counts, boundary "
       "loops, components, Euler characteristic, genus, valences, bounding box, findings.");
   parser.addPositionalArgument("file", "Mesh or project file.");
+  const QCommandLineOption repair = repairOption();
+  parser.addOption(repair);
   if (int rc = parseOrExit(parser, "info", args, 1, 1); rc >= 0) return rc;
   try {
-    std::cout << core::fileInfoJson(parser.positionalArguments().first().toStdString()).dump(2) << "\n";
+    core::MeshImportOptions options;
+    options.repair = parser.isSet(repair);
+    std::cout << core::fileInfoJson(parser.positionalArguments().first().toStdString(), options).dump(2) << "\n";
     return 0;
   } catch (const core::InputError& e) {
     return fail("info", e.what());

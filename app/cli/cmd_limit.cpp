@@ -67,7 +67,8 @@ int runLimit(const QStringList& args) {
   const QCommandLineOption at("at", "A surface point \"k u v\". Repeat for more points.", "k u v");
   const QCommandLineOption pointsFile("points", "File with one \"k u v\" per line ('#' comments; - for stdin).",
                                       "FILE");
-  parser.addOptions({at, pointsFile});
+  const QCommandLineOption repair = repairOption();
+  parser.addOptions({at, pointsFile, repair});
   if (int rc = parseOrExit(parser, "limit", args, 1, 1); rc >= 0) return rc;
   if (parser.isSet(at) == parser.isSet(pointsFile)) {
     std::fprintf(stderr, "curvework-cli limit: give either --at \"k u v\" (repeatable) or --points FILE\n");
@@ -83,7 +84,7 @@ int runLimit(const QStringList& args) {
       points = readPoints(parser.value(pointsFile));
     }
     const std::string meshPath = parser.positionalArguments().first().toStdString();
-    const core::LimitSurface surface(loadSurface(meshPath).mesh);
+    const core::LimitSurface surface(loadSurface(meshPath, parser.isSet(repair)).mesh);
     std::vector<core::SurfaceEval> evals(points.size());
     surface.evaluate(points, evals);
     nlohmann::ordered_json out = {{"mesh", meshPath}, {"faces", surface.faceCount()}, {"points", nlohmann::ordered_json::array()}};

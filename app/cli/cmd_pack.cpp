@@ -38,7 +38,8 @@ int runPack(const QStringList& args) {
       "d-max", QString("Barrier range over the bounding-box diagonal (default %1).").arg(defaults.dMax, 0, 'g', 4), "F");
   const QCommandLineOption out("out", "Project file to write (.cwk).", "result.cwk");
   const QCommandLineOption stats("stats", "Statistics file to write (JSON).", "stats.json");
-  parser.addOptions({curves, iterations, coverage, vertices, rod, dmax, out, stats});
+  const QCommandLineOption repair = repairOption();
+  parser.addOptions({curves, iterations, coverage, vertices, rod, dmax, out, stats, repair});
   if (int rc = parseOrExit(parser, "pack", args, 1, 1); rc >= 0) return rc;
   if (!parser.isSet(curves)) {
     std::fprintf(stderr, "curvework-cli pack: --curves N is required (see --help)\n");
@@ -62,7 +63,9 @@ int runPack(const QStringList& args) {
     if (std::filesystem::path(input).extension() == ".cwk") {
       project = core::loadProject(input);
     } else {
-      project.mesh = core::importMesh(input).mesh;
+      core::MeshImportOptions options;
+      options.repair = parser.isSet(repair);
+      project.mesh = core::importMesh(input, options).mesh;
       project.meshSource = std::filesystem::path(input).filename().string();
     }
     const core::PackSurfaceResult r = core::packSurface(project.mesh, o);

@@ -17,13 +17,14 @@ int runRender(const QStringList& args) {
   const QCommandLineOption out("out", "PNG file to write.", "view.png");
   const QCommandLineOption size("size", "Image size WIDTHxHEIGHT (default 1280x960).", "WxH", "1280x960");
   const QCommandLineOption control("control-mesh", "Also draw the control mesh as a wireframe.");
-  parser.addOptions({out, size, control});
+  const QCommandLineOption repair = repairOption();
+  parser.addOptions({out, size, control, repair});
   if (int rc = parseOrExit(parser, "render", args, 1, 1); rc >= 0) return rc;
   if (!parser.isSet(out)) return fail("render", "--out FILE.png is required");
   const auto m = QRegularExpression("^(\\d+)x(\\d+)$").match(parser.value(size));
   if (!m.hasMatch()) return fail("render", "--size must look like 1280x960");
   try {
-    const LoadedSurface s = loadSurface(parser.positionalArguments().first().toStdString());
+    const LoadedSurface s = loadSurface(parser.positionalArguments().first().toStdString(), parser.isSet(repair));
     views::RenderOptions o;
     o.width = m.captured(1).toInt();
     o.height = m.captured(2).toInt();

@@ -13,12 +13,15 @@ struct LoadedSurface {
   core::Network network{0};  ///< empty for a mesh file
 };
 
-inline LoadedSurface loadSurface(const std::string& path) {
+/** `repair`: a mesh file is repaired on import (see core::repairSoup). */
+inline LoadedSurface loadSurface(const std::string& path, bool repair = false) {
   if (std::filesystem::path(path).extension() == ".cwk") {
     core::Project p = core::loadProject(path);
     return {std::move(p.mesh), p.parameters, std::move(p.network)};
   }
-  core::ControlMesh mesh = core::importMesh(path).mesh;
+  core::MeshImportOptions options;
+  options.repair = repair;
+  core::ControlMesh mesh = core::importMesh(path, options).mesh;
   const int faces = mesh.faceCount();
   return {std::move(mesh), {}, core::Network(faces)};
 }

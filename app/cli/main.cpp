@@ -27,6 +27,7 @@ const std::map<std::string, Subcommand>& subcommands() {
       {"pack-sphere", {cw::app::cli::runPackSphere, "the circle-packing experiment of Table 1, with statistics"}},
       {"analyze", {cw::app::cli::runAnalyze, "structural analysis: modes, virtual edges, weak spots (JSON)"}},
       {"probe", {cw::app::cli::runProbe, "load probing: peak relative displacements between curves (JSON)"}},
+      {"repair", {cw::app::cli::runRepair, "a mesh's repairable defects fixed, written as OBJ"}},
       {"export", {cw::app::cli::runExport, "the network as one printable solid (STL, OBJ, PLY, 3MF) and its report"}},
   };
   return table;

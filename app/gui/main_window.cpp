@@ -437,6 +437,10 @@ void MainWindow::onOpen() {
   const QString path = QFileDialog::getOpenFileName(this, tr("Open"), QString(),
                                                     tr("Curvework projects (*.cwk);;") + meshFilter());
   if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().compare("cwk", Qt::CaseInsensitive) != 0) {
+    if (importMeshInteractively(path)) rememberRecent(QFileInfo(path).absoluteFilePath());
+    return;
+  }
   QString error;
   if (!openPath(path, &error)) showError(tr("Open failed"), error);
 }
@@ -463,8 +467,42 @@ bool MainWindow::onSaveAs() {
 void MainWindow::onImportMesh() {
   const QString path = QFileDialog::getOpenFileName(this, tr("Import Mesh"), QString(), meshFilter());
   if (path.isEmpty()) return;
+  importMeshInteractively(path);
+}
+
+bool MainWindow::importMeshInteractively(const QString& path) {
   QString error;
-  if (!importMeshPath(path, &error)) showError(tr("Import failed"), error);
+  if (importMeshPath(path, &error)) return true;
+  // Would a repair fix it? A dry run says what it would change before the designer agrees.
+  core::MeshImportOptions options;
+  options.repair = true;
+  QString repairWould, stillWrong;
+  try {
+    const core::MeshImportResult trial = core::importMesh(path.toStdString(), options);
+    for (const std::string& c : trial.repair.changes()) repairWould += QStringLiteral("\n  - ") + QString::fromStdString(c);
+  } catch (const std::exception& e) {
+    stillWrong = QString::fromUtf8(e.what());
+  }
+  if (repairWould.isEmpty()) {
+    showError(tr("Import failed"), stillWrong.isEmpty() || stillWrong == error ? error : error + tr("\n(A repair would not fix it: %1)").arg(stillWrong));
+    return false;
+  }
+  QMessageBox box(QMessageBox::Warning, tr("Import failed"), error, QMessageBox::Cancel, this);
+  box.setObjectName("repairOffer");
+  box.setInformativeText(tr("Curvework can repair the mesh and import it; the repair will change:%1").arg(repairWould));
+  QPushButton* repair = box.addButton(tr("Repair and Import"), QMessageBox::AcceptRole);
+  repair->setObjectName("repairAndImport");
+  box.exec();
+  if (box.clickedButton() != repair) return false;
+  try {
+    const QStringList notes = document_->importMeshRepaired(path);
+    statusBar()->showMessage(tr("Imported %1, %2").arg(QFileInfo(path).fileName(), notes.join(QStringLiteral("; "))), 15000);
+    view_->resetCamera();
+    return true;
+  } catch (const std::exception& e) {
+    showError(tr("Import failed"), QString::fromUtf8(e.what()));
+    return false;
+  }
 }
 
 void MainWindow::onScreenshot() {

@@ -49,6 +49,9 @@ public:
    *  document unchanged) on failure; the interactive paths show the error in a dialog. */
   bool openPath(const QString& path, QString* error);
   bool importMeshPath(const QString& path, QString* error);
+  /** Imports a mesh; if it is refused for defects a repair can fix, asks (listing what will
+   *  change) and imports it repaired. The interactive path of File > Import Mesh and Open. */
+  bool importMeshInteractively(const QString& path);
   bool savePath(const QString& path, QString* error);
   bool saveScreenshot(const QString& path, QString* error);
 

@@ -108,12 +108,14 @@ void rejectNonFiniteTokens(const std::string& bytes, const std::string& file) {
 
 /** OpenMesh's OBJ reader silently drops faces that repeat a vertex and offers no line numbers,
  *  so check face lines first: every index in range (negative ones count back from the end of
- *  the vertices read so far), none repeated. The mesh itself is still read by OpenMesh. */
-void checkObjFaceLines(const std::string& bytes, const std::string& file) {
+ *  the vertices read so far), none repeated unless repairing (then the faces that do, which the
+ *  reader drops, are counted). The mesh itself is still read by OpenMesh. */
+int checkObjFaceLines(const std::string& bytes, const std::string& file, bool allowRepeats) {
   std::istringstream in(bytes);
   std::string line;
   long vertices = 0;
   std::vector<std::pair<int, std::vector<long>>> faces;  // line number, resolved 1-based indices
+  int repeating = 0;
   for (int lineNo = 1; std::getline(in, line); ++lineNo) {
     std::istringstream tokens(line);
     std::string tag;
@@ -140,9 +142,12 @@ void checkObjFaceLines(const std::string& bytes, const std::string& file) {
                          std::to_string(i) + ", but the file has " + std::to_string(vertices) + " vertices");
     std::vector<long> sorted = idx;
     std::sort(sorted.begin(), sorted.end());
-    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+    if (std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) continue;
+    if (!allowRepeats)
       throw InputError(file + ": line " + std::to_string(lineNo) + ": face uses the same vertex more than once");
+    ++repeating;
   }
+  return repeating;
 }
 
 /** STL stores every triangle with its own corners: merge exactly coincident corners so the
@@ -166,15 +171,17 @@ void weldCoincidentVertices(PolygonSoup& soup, MeshBuildNotes& notes) {
   soup.vertices = std::move(welded);
 }
 
-/** Welds an STL soup, then validates and triangulates. */
-MeshImportResult finishImport(PolygonSoup soup, const std::string& ext, const std::string& file) {
+/** Welds an STL soup, repairs it if asked, then validates and triangulates. */
+MeshImportResult finishImport(PolygonSoup soup, const std::string& ext, const std::string& file,
+                              const MeshImportOptions& options) {
   MeshImportResult result;
   result.format = ext;
   if (ext == "stl") weldCoincidentVertices(soup, result.notes);
   try {
+    if (options.repair) soup = repairSoup(soup, options.repairOptions, &result.repair);
     result.mesh = controlMeshFromSoup(soup, &result.notes);
   } catch (const InputError& e) {
-    throw InputError(file + ": " + e.what());
+    throw InputError(file + ": " + e.what() + (options.repair ? " (still, after the repair)" : ""));
   }
   return result;
 }
@@ -186,7 +193,7 @@ const std::vector<std::string>& supportedMeshFormats() {
   return formats;
 }
 
-MeshImportResult importMesh(const std::string& path) {
+MeshImportResult importMesh(const std::string& path, const MeshImportOptions& options) {
   const std::string file = std::filesystem::path(path).filename().string();
   const std::string ext = lowerExtension(path);
   const auto& formats = supportedMeshFormats();
@@ -199,10 +206,11 @@ MeshImportResult importMesh(const std::string& path) {
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw InputError(path + ": cannot be opened for reading (permissions?)");
   const std::string bytes((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
-  return importMeshBytes(bytes, ext, file);
+  return importMeshBytes(bytes, ext, file, options);
 }
 
-MeshImportResult importMeshBytes(const std::string& bytes, const std::string& ext, const std::string& file) {
+MeshImportResult importMeshBytes(const std::string& bytes, const std::string& ext, const std::string& file,
+                                 const MeshImportOptions& options) {
   const auto& formats = supportedMeshFormats();
   if (std::find(formats.begin(), formats.end(), ext) == formats.end())
     throw InputError(file + ": unknown mesh format '." + ext + "' (supported: .obj, .off, .ply, .stl)");
@@ -210,9 +218,9 @@ MeshImportResult importMeshBytes(const std::string& bytes, const std::string& ex
   precheckMeshBytes(bytes, ext, file);
   const bool binary = looksBinary(bytes, ext);
   if (!binary) rejectNonFiniteTokens(bytes, file);
-  if (ext == "obj") checkObjFaceLines(bytes, file);
+  const int droppedByReader = ext == "obj" ? checkObjFaceLines(bytes, file, options.repair) : 0;
 
-  if (ext == "off") return finishImport(readOff(bytes, file), ext, file);  // ours: see mesh_precheck.cpp
+  if (ext == "off") return finishImport(readOff(bytes, file), ext, file, options);  // ours: see mesh_precheck.cpp
   ReaderMesh readerMesh;
   RecordingImporter importer(readerMesh);
   bool ok = false;
@@ -226,7 +234,9 @@ MeshImportResult importMeshBytes(const std::string& bytes, const std::string& ex
   if (!ok && importer.soup.vertices.empty())
     throw InputError(file + ": not a readable ." + ext + " file (the reader found no mesh data)");
 
-  return finishImport(std::move(importer.soup), ext, file);
+  MeshImportResult result = finishImport(std::move(importer.soup), ext, file, options);
+  result.repair.degenerateFaces += droppedByReader;
+  return result;
 }
 
 }  // namespace cw::core

@@ -38,7 +38,7 @@ nlohmann::json meshInfoJson(const ControlMesh& mesh, const MeshBuildNotes& notes
   };
 }
 
-nlohmann::json fileInfoJson(const std::string& path) {
+nlohmann::json fileInfoJson(const std::string& path, const MeshImportOptions& options) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".cwk") {
     const Project p = loadProject(path);
@@ -47,12 +47,13 @@ nlohmann::json fileInfoJson(const std::string& path) {
     j["file"] = std::filesystem::path(path).filename().string();
     j["mesh_source"] = p.meshSource;
     j["library_curves"] = p.library.size();
-    j["network_curves"] = 0;
-    j["connections"] = 0;
+    j["network_curves"] = p.network.curveCount();
+    j["connections"] = p.network.connections().size();
     return j;
   }
-  const MeshImportResult r = importMesh(path);
+  const MeshImportResult r = importMesh(path, options);
   nlohmann::json j = meshInfoJson(r.mesh, r.notes);
+  if (options.repair) j["repaired"] = r.repair.summary();
   j["kind"] = "mesh";
   j["file"] = std::filesystem::path(path).filename().string();
   j["format"] = r.format;

@@ -1,5 +1,6 @@
 #pragma once
 #include "core/mesh/control_mesh.h"
+#include "core/mesh/mesh_import.h"
 #include "core/mesh/mesh_validation.h"
 
 #include <nlohmann/json_fwd.hpp>
@@ -12,6 +13,6 @@ namespace cw::core {
 nlohmann::json meshInfoJson(const ControlMesh& mesh, const MeshBuildNotes& notes);
 
 /** Info of a mesh or project file, chosen by extension (.cwk is a project). Throws InputError. */
-nlohmann::json fileInfoJson(const std::string& path);
+nlohmann::json fileInfoJson(const std::string& path, const MeshImportOptions& options = {});
 
 }  // namespace cw::core

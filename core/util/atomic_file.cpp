@@ -47,6 +47,11 @@ void writeFileAtomically(const std::string& path, const std::string& contents) {
     ::unlink(tmpl.c_str());
     throw InputError("cannot save " + path + ": " + why);
   }
+  // The rename itself must reach the disk too, or a power cut could bring the old name back.
+  if (const int dirFd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY); dirFd >= 0) {
+    ::fsync(dirFd);
+    ::close(dirFd);
+  }
 }
 
 std::string readWholeFile(const std::string& path) {

@@ -9,6 +9,7 @@
 #include <QFileInfo>
 #include <QTest>
 
+#include "core/project/project.h"
 #include "tests/app/cli_runner.h"
 
 namespace {
@@ -111,6 +112,44 @@ private slots:
     QCOMPARE(p.exitStatus(), QProcess::NormalExit);
     QCOMPARE(p.exitCode(), 2);
     QVERIFY(p.readAllStandardError().contains("xvfb-run"));
+  }
+
+  void repairFixesWhatItCanAndSaysWhat() {
+    QTemporaryDir dir;
+    const QString fixed = dir.filePath("fixed.obj"), report = dir.filePath("r.json");
+    const Run r = cli({"repair", QString(CURVEWORK_TEST_DATA_DIR) + "/bad_meshes/nonmanifold_edge.obj", "--out", fixed,
+                       "--report", report});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY(r.out.contains("vertices split where surface sheets met"));
+    QCOMPARE(cli({"info", fixed}).exitCode, 0);  // the repaired file passes strict import
+    QFile f(report);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QJsonObject j = QJsonDocument::fromJson(f.readAll()).object();
+    QVERIFY(j["split_vertices"].toInt() > 0);
+    QCOMPARE(j["faces"].toInt(), 3);
+    // Not repairable: one line, nothing written.
+    const QString none = dir.filePath("none.obj");
+    const Run bad = cli({"repair", QString(CURVEWORK_TEST_DATA_DIR) + "/bad_meshes/out_of_range_index.obj", "--out", none});
+    QCOMPARE(bad.exitCode, 1);
+    QCOMPARE(bad.err.count('\n'), 1);
+    QVERIFY(!QFileInfo::exists(none));
+    // --repair on a command that reads a mesh.
+    const QString zero = QString(CURVEWORK_TEST_DATA_DIR) + "/bad_meshes/zero_area_face.obj";
+    QCOMPARE(cli({"info", zero}).exitCode, 1);
+    const Run info = cli({"info", zero, "--repair"});
+    QCOMPARE(info.exitCode, 0);
+    QVERIFY(info.out.contains("\"repaired\": \"1 degenerate faces removed"));
+  }
+
+  void infoCountsAProjectsCurvesAndConnections() {
+    const QString path = QString(CURVEWORK_TEST_DATA_DIR) + "/solver/stuck_connection.cwk";
+    const cw::core::Project p = cw::core::loadProject(path.toStdString());
+    QVERIFY(p.network.curveCount() > 0 && !p.network.connections().empty());
+    const Run r = cli({"info", path});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject j = QJsonDocument::fromJson(r.out).object();
+    QCOMPARE(j["network_curves"].toInt(), p.network.curveCount());
+    QCOMPARE(j["connections"].toInt(), static_cast<int>(p.network.connections().size()));
   }
 
   void demoRunsTheWholeJob() {

@@ -16,6 +16,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
+#include <QUndoStack>
 
 namespace {
 
@@ -160,6 +161,35 @@ private slots:
     QCOMPARE(w.document().mesh().vertexCount(), 1839);
     QCOMPARE(w.document().undoStack()->count(), 1);
     w.document().newDocument();
+  }
+
+  void aDefectiveMeshIsOfferedARepairThatSaysWhatItChanged() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    const QString bad = QStringLiteral(CURVEWORK_TEST_DATA_DIR "/bad_meshes/nonmanifold_vertex.obj");
+    // Declined: nothing changes.
+    QString offered;
+    QTimer::singleShot(200, [&offered] {
+      if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+        offered = box->informativeText();
+        box->reject();
+      }
+    });
+    QVERIFY(!w.importMeshInteractively(bad));
+    QVERIFY2(offered.contains("1 vertices split where surface sheets met"), qPrintable(offered));
+    QCOMPARE(w.document().undoStack()->count(), 0);
+    // Accepted: imported repaired, and the undo entry and the status bar say how.
+    answerNextMessageBox("Repair and Import");
+    QVERIFY(w.importMeshInteractively(bad));
+    QCOMPARE(w.document().mesh().vertexCount(), 6);
+    QCOMPARE(w.document().undoStack()->text(0),
+             QString("Import Mesh nonmanifold_vertex.obj (repaired: 1 vertices split where surface sheets met)"));
+    QVERIFY(w.statusBar()->currentMessage().contains("repaired: 1 vertices split"));
+    // What no repair can fix is only refused.
+    answerNextMessageBox("OK");
+    QVERIFY(!w.importMeshInteractively(QStringLiteral(CURVEWORK_TEST_DATA_DIR "/bad_meshes/out_of_range_index.obj")));
+    QCOMPARE(w.document().undoStack()->count(), 1);
   }
 
   void closingWithUnsavedChangesAsksFirst() {
