@@ -121,10 +121,28 @@ TEST(LibraryCommands, BadRequestsChangeNothing) {
   EXPECT_THROW(doc.renameLibraryCurve(0, "  "), cw::core::InputError);
   EXPECT_THROW(doc.addPresetCurve("Spirograph"), cw::core::InputError);
   EXPECT_THROW(doc.deleteLibraryCurve(-1), cw::core::InputError);
-  EXPECT_THROW(doc.importSvgCurves(QString::fromStdString(cw::test::dataFile("svg/bad_number.svg"))),
+  EXPECT_THROW(doc.importSvgCurves(QString::fromStdString(cw::test::dataFile("svg/no_shapes.svg"))),
+               cw::core::InputError);
+  EXPECT_THROW(doc.importSvgCurves(QString::fromStdString(cw::test::dataFile("svg/not_svg.svg"))),
                cw::core::InputError);
   EXPECT_TRUE(doc.library() == before);
   EXPECT_EQ(doc.undoStack()->count(), steps);
+}
+
+TEST(LibraryCommands, SvgWithABrokenPathImportsWhatCameBeforeInOneStep) {
+  Document doc;
+  withPresets(doc);
+  const int before = doc.library().size();
+  const int steps = doc.undoStack()->count();
+  QStringList warnings;
+  const QStringList added =
+      doc.importSvgCurves(QString::fromStdString(cw::test::dataFile("svg/bad_number.svg")), &warnings);
+  EXPECT_EQ(added, QStringList{"good"});
+  ASSERT_FALSE(warnings.isEmpty());
+  EXPECT_TRUE(warnings.front().contains("broken")) << warnings.front().toStdString();
+  EXPECT_EQ(doc.undoStack()->count(), steps + 1);
+  doc.undoStack()->undo();
+  EXPECT_EQ(doc.library().size(), before);
 }
 
 TEST(LibraryCommands, SvgImportIsOneStepWithUniqueNames) {
