@@ -20,6 +20,10 @@ if(CURVEWORK_FUZZ)
   return()
 endif()
 include(CurveworkDependencies)
+include(CurveworkSanitizers)
+
+# Our code builds warning-free with these; third-party headers come in as system headers.
+add_compile_options(-Wall -Wextra)
 
 enable_testing()
 set(CURVEWORK_RESOURCES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources)

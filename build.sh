@@ -4,6 +4,8 @@
 #   ./build.sh test   build and run the whole suite (GUI tests under xvfb-run)
 #   ./build.sh build  only install and build
 #   ./build.sh fuzz [SECONDS]  the loaders' libFuzzer targets (clang, sanitizers), SECONDS each (default 60)
+#   ./build.sh asan   the core and commands suites under AddressSanitizer + UBSan (build-asan/)
+#   ./build.sh tsan   the threaded suites under ThreadSanitizer (build-tsan/)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -19,6 +21,8 @@ PACKAGES=(
 BUILD_DIR=${CURVEWORK_BUILD_DIR:-build}
 FUZZ_DIR=${CURVEWORK_FUZZ_DIR:-build-fuzz}
 CI_FUZZ_SECONDS=20  # each fuzz target's share of ./build.sh test
+# The programs whose tests run our own threads (WorkPool, the live solver); ctest label "threads".
+THREADED_TESTS='test_core_solver|test_core_analysis|test_core_pack|test_commands'
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@";
@@ -52,6 +56,18 @@ fuzz() {
   tests/fuzz/run_fuzzers.sh "$FUZZ_DIR" "$1"
 }
 
+# The headless suites, instrumented. $1: address|thread, $2: build directory, $3: ctest labels,
+# $4: the test programs to build (a regular expression over target names).
+sanitized() {
+  install_missing
+  cmake -S . -B "$2" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCURVEWORK_SANITIZE="$1"
+  # Only these programs and what they link: the GUI and the benchmarks are not instrumented.
+  local targets
+  targets=$(cmake --build "$2" --target help | sed -n 's/^\([a-z_]*\): .*/\1/p' | grep -E "^($4)\$" | sort -u)
+  cmake --build "$2" -j "$(nproc)" --target $targets
+  ctest --test-dir "$2" --output-on-failure -j "$(nproc)" -L "$3"
+}
+
 case "${1:-}" in
   run)
     build
@@ -73,6 +89,15 @@ MSG
     fuzz "$CI_FUZZ_SECONDS"
     ;;
   fuzz) fuzz "${2:-60}" ;;
+  asan)
+    # Any UBSan finding aborts the test (see cmake/CurveworkSanitizers.cmake); leaks are reported too.
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      sanitized address "${CURVEWORK_ASAN_DIR:-build-asan}" 'core|commands' 'test_core_.*|test_commands.*|crash_helper'
+    ;;
+  tsan)
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+      sanitized thread "${CURVEWORK_TSAN_DIR:-build-tsan}" threads "$THREADED_TESTS"
+    ;;
   build) build ;;
-  *) echo "usage: ./build.sh run|test|build|fuzz [SECONDS]" >&2; exit 2 ;;
+  *) echo "usage: ./build.sh run|test|build|fuzz [SECONDS]|asan|tsan" >&2; exit 2 ;;
 esac

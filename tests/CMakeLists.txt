@@ -4,7 +4,8 @@ include(GoogleTest)
 
 set(CURVEWORK_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# curvework_test(NAME LABEL LIBS... SOURCES ...): a GoogleTest executable.
+# curvework_test(NAME LABELS LIBS... SOURCES ...): a GoogleTest executable; LABELS is one
+# label or a quoted list ("core;threads": its tests run our own threads, see ./build.sh tsan).
 function(curvework_test name label)
   cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -12,7 +13,7 @@ function(curvework_test name label)
   target_compile_definitions(${name} PRIVATE
     CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}"
     CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${label}")
 endfunction()
 
 add_subdirectory(core)

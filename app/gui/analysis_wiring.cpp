@@ -289,6 +289,8 @@ void AnalysisWiring::start(const views::AnalysisSettings& settings) {
       });
     } catch (const std::exception& e) {
       error = QString::fromUtf8(e.what());
+    } catch (...) {  // nothing may leave a worker thread: that would end the program
+      error = tr("an unexpected error in the worker");
     }
     auto shared = std::make_shared<std::optional<AnalysisOutcome>>(std::move(result));
     QMetaObject::invokeMethod(this, [this, run, shared, error] {

@@ -204,6 +204,8 @@ bool ExportWiring::start(const views::ExportSettings& settings) {
       }
     } catch (const std::exception& e) {
       error = QString::fromUtf8(e.what());
+    } catch (...) {  // nothing may leave a worker thread: that would end the program
+      error = tr("an unexpected error in the worker");
     }
     auto shared = std::make_shared<std::optional<Finished>>(std::move(done));
     QMetaObject::invokeMethod(this, [this, run, shared, error] {

@@ -15,7 +15,7 @@ struct ProbeOptions {
   int loadCount = 1000;  ///< number of load cases (capped at the number of loadable nodes)
   double force = 0.1;    ///< N, pressing along the inward surface normal
   /** Supported nodes; empty picks defaultSupports(model, up, supportFraction). */
-  std::vector<int> supports;
+  std::vector<int> supports{};
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   double supportFraction = 0.05;
   /** Residual forces below 1e-6 of the load are far below anything that changes a peak strain. */
@@ -42,7 +42,7 @@ struct ProbeResult {
   double peak = 0.0;         ///< largest per-case peak
   int peakSample = -1;
   int unconverged = 0;       ///< load cases whose equilibrium solve did not converge (still counted)
-  std::vector<int> supports;
+  std::vector<int> supports{};
 };
 
 /** Loads each of up to loadCount nodes in turn (free, unsupported nodes spread evenly over the

@@ -29,9 +29,10 @@ std::string localName(const XMLElement* e) {
 
 /** How errors name an element: <path id="leaf"> (line 12). */
 std::string describe(const XMLElement* e) {
-  std::string s = "<" + localName(e);
-  if (const char* id = e->Attribute("id")) s += " id=\"" + std::string(id) + "\"";
-  return s + "> (line " + std::to_string(e->GetLineNum()) + ")";
+  std::string s = "<";  // appended piecewise: "<" + string trips GCC 12's -Wrestrict (a false positive)
+  s += localName(e);
+  if (const char* id = e->Attribute("id")) s.append(" id=\"").append(id).append("\"");
+  return s.append("> (line ").append(std::to_string(e->GetLineNum())).append(")");
 }
 
 bool hidden(const XMLElement* e) {

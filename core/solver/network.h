@@ -42,7 +42,7 @@ struct Connection {
   double tA = 0.0;
   int curveB = -1;
   double tB = 0.0;
-  std::optional<double> angle;  ///< radians in [0, pi]
+  std::optional<double> angle{};  ///< radians in [0, pi]
   bool slideA = false;
   bool slideB = false;
   bool operator==(const Connection&) const = default;

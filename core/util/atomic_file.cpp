@@ -16,7 +16,9 @@ void writeFileAtomically(const std::string& path, const std::string& contents) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string tmpl = (dir / ("." + target.filename().string() + ".saving-XXXXXX")).string();
+  std::string name = ".";  // appended piecewise: "." + string trips GCC 12's -Wrestrict (a false positive)
+  name.append(target.filename().string()).append(".saving-XXXXXX");
+  std::string tmpl = (dir / name).string();
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) throw InputError("cannot save " + path + ": " + std::strerror(errno));
   const char* data = contents.data();

@@ -1,8 +1,8 @@
 // Undo is exact: 10,000 random sequences of document edits (library edits, placing, moving,
 // connecting, pinning, locking and deleting curves, parameters, mesh imports), interleaved with
-// undo, redo, save and reopen. Undoing everything gives the starting project field for field,
-// redoing everything the final one, a refused edit changes nothing, and reopening a saved
-// project gives its saved bytes back.
+// undo, redo, save and reopen. Undoing everything gives the starting document and redoing
+// everything the final one, both compared as saved bytes; a refused edit changes nothing, and
+// reopening a saved project gives its saved bytes back.
 #include "commands/document.h"
 #include "core/library/presets.h"
 #include "core/project/project.h"
@@ -169,12 +169,12 @@ TEST(UndoProperty, UndoingEverythingGivesTheStartAndRedoingItTheEnd) {
     const core::Project end = s.doc.project();
     const int endIndex = s.doc.undoStack()->index();
     while (s.doc.undoStack()->canUndo()) s.doc.undoStack()->undo();
-    ASSERT_TRUE(s.doc.project() == start) << "sequence " << seq;
+    ASSERT_EQ(bytes(s.doc), bytes(start)) << "sequence " << seq;
     while (s.doc.undoStack()->index() < endIndex) s.doc.undoStack()->redo();
-    ASSERT_TRUE(s.doc.project() == end) << "sequence " << seq;
+    ASSERT_EQ(bytes(s.doc), bytes(end)) << "sequence " << seq;
     while (s.doc.undoStack()->canRedo()) s.doc.undoStack()->redo();  // and back, from the top
     while (s.doc.undoStack()->index() > endIndex) s.doc.undoStack()->undo();
-    ASSERT_TRUE(s.doc.project() == end) << "sequence " << seq;
+    ASSERT_EQ(bytes(s.doc), bytes(end)) << "sequence " << seq;
   }
   RecordProperty("steps", steps);
   RecordProperty("reopened", reopened);

@@ -235,11 +235,15 @@ TEST(Probe, CancellingStopsEveryThread) {
 TEST(Probe, ThreadCountMustBePositive) {
   const Hemispheres h = twoHemispheres();
   const Probed p = prepare(h.input, h.radius);
-  EXPECT_GE(ProbeOptions{}.threads, 1);
-  EXPECT_EQ(ProbeOptions{}.threads, hardwareThreadCount());
+  const ProbeOptions defaults;  // named, not a temporary: GCC 12 misreads a temporary's vector as uninitialised
+  EXPECT_GE(defaults.threads, 1);
+  EXPECT_EQ(defaults.threads, hardwareThreadCount());
   for (int threads : {0, -2}) {
     try {
-      probeNetwork(*p.model, p.edges, ProbeOptions{.loadCount = 2, .threads = threads});
+      ProbeOptions options;
+      options.loadCount = 2;
+      options.threads = threads;
+      probeNetwork(*p.model, p.edges, options);
       ADD_FAILURE() << "no InputError for " << threads << " threads";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("thread"), std::string::npos) << e.what();

@@ -145,7 +145,7 @@ TEST_F(RodEnergyTest, LoadsEnterThePotential) {
   const RodState s = restState(model);
   const int freeNode = model.curves()[0].nodes[5];
   const int anchored = model.bodies()[2].nodes[0];
-  std::vector<NodalLoad> loads{{freeNode, {0.1, 0.2, -0.3}, {}}, {anchored, {0.0, 0.5, 0.0}, {1.0, 0.0, 2.0}}};
+  std::vector<NodalLoad> loads{{freeNode, {0.1, 0.2, -0.3}, Eigen::Vector3d::Zero()}, {anchored, {0.0, 0.5, 0.0}, {1.0, 0.0, 2.0}}};
   Eigen::VectorXd g;
   rodPotential(model, s, {}, loads, &g);
   const RodNode& nf = model.nodes()[freeNode];
@@ -154,7 +154,7 @@ TEST_F(RodEnergyTest, LoadsEnterThePotential) {
   EXPECT_TRUE(g.segment<3>(b.dof).isApprox(-loads[1].force));
   const Eigen::Vector3d arm = model.nodes()[anchored].offset;
   EXPECT_TRUE(g.segment<3>(b.dof + 3).isApprox(-(loads[1].moment + arm.cross(loads[1].force)), 1e-12));
-  std::vector<NodalLoad> bad{{freeNode, {}, {1, 0, 0}}};
+  std::vector<NodalLoad> bad{{freeNode, Eigen::Vector3d::Zero(), {1, 0, 0}}};
   EXPECT_THROW(rodPotential(model, s, {}, bad), InputError);
 }
 

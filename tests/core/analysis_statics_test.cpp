@@ -72,7 +72,7 @@ TEST(RodStatics, CantileverTipDeflectionMatchesBeamTheoryAt40Segments) {
   const double p = 1e-4;  // N: tip deflection 0.4 mm, well inside the linear range
   const double expected = p * std::pow(kLength, 3) / (3.0 * ei);
   for (const Eigen::Vector3d& dir : {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, 1, 0)}) {
-    const std::vector<NodalLoad> loads{{c.tip, p * dir, {}}};
+    const std::vector<NodalLoad> loads{{c.tip, p * dir, Eigen::Vector3d::Zero()}};
     const auto sol = solver.solve(loads);
     ASSERT_TRUE(sol && sol->converged);
     const double deflection = (sol->state.positions[c.tip] - c.model.nodes()[c.tip].rest).dot(dir);
@@ -88,7 +88,7 @@ TEST(RodStatics, LargeDeflectionFollowsTheElastica) {
   const double ei = c.model.bendingStiffness();
   const double p = 2.0 * ei / (kLength * kLength);  // P L^2 / EI = 2: tip drops by about 0.49 L
   const StaticSolver solver(c.model, {c.root});
-  const std::vector<NodalLoad> loads{{c.tip, {0, 0, -p}, {}}};
+  const std::vector<NodalLoad> loads{{c.tip, {0, 0, -p}, Eigen::Vector3d::Zero()}};
   const auto sol = solver.solve(loads);
   ASSERT_TRUE(sol && sol->converged);
   EXPECT_GT(sol->iterations, 2);  // genuinely nonlinear
@@ -109,7 +109,7 @@ TEST(RodStatics, TwistStiffnessIsGJOverL) {
   const StaticSolver solver(c.model, {c.root});
   const int tipBody = c.model.nodes()[c.tip].body;
   for (const double torque : {1e-3, 0.4}) {  // small and about 0.67 rad
-    const std::vector<NodalLoad> loads{{c.tip, {}, {torque, 0, 0}}};
+    const std::vector<NodalLoad> loads{{c.tip, Eigen::Vector3d::Zero(), {torque, 0, 0}}};
     const auto sol = solver.solve(loads);
     ASSERT_TRUE(sol && sol->converged);
     const Eigen::Matrix3d& r = sol->state.rotations[tipBody];
@@ -143,7 +143,7 @@ TEST(RodStatics, SupportsMustHoldTheNetwork) {
   EXPECT_THROW(StaticSolver(c.model, {c.tip, mid}), InputError);  // can still spin about the axis
   EXPECT_THROW(StaticSolver(c.model, {999}), InputError);
   const StaticSolver ok(c.model, {c.root});
-  const std::vector<NodalLoad> onSupport{{c.root, {0, 0, 1}, {}}};
+  const std::vector<NodalLoad> onSupport{{c.root, {0, 0, 1}, Eigen::Vector3d::Zero()}};
   EXPECT_THROW(ok.solve(onSupport), InputError);
 }
 
@@ -151,7 +151,7 @@ TEST(RodStatics, CancellingStopsTheSolve) {
   const Cantilever c;
   const StaticSolver solver(c.model, {c.root});
   const double p = 2.0 * c.model.bendingStiffness() / (kLength * kLength);
-  const std::vector<NodalLoad> loads{{c.tip, {0, 0, -p}, {}}};
+  const std::vector<NodalLoad> loads{{c.tip, {0, 0, -p}, Eigen::Vector3d::Zero()}};
   int calls = 0;
   const auto sol = solver.solve(loads, {}, [&](double) { return ++calls < 2; });
   EXPECT_FALSE(sol.has_value());

@@ -91,7 +91,7 @@ TEST(Sampling, EdgesAreEqualOnEveryPresetInBothSplineTypes) {
         const SplineShape s(c);
         for (int i = 0; i < n; ++i) {
           EXPECT_LT((s.point(r.parameters[i]) - r.points[i]).norm(), 1e-12) << c.name;
-          if (i > 0) EXPECT_GT(r.parameters[i], r.parameters[i - 1]) << c.name;
+          if (i > 0) { EXPECT_GT(r.parameters[i], r.parameters[i - 1]) << c.name; }
         }
       }
     }

@@ -279,7 +279,7 @@ TEST_P(SolverChainRuleTerm, GradientAndHessianMatchFiniteDifferences) {
   EXPECT_GT(e.gradientNorm, 0);
   EXPECT_LT(e.gradient, 1e-6);
   EXPECT_LT(e.hessian, 1e-6);
-  if (std::string(term.name) != "bending") EXPECT_LT(e.hessianWithRealNormal, 1e-6);
+  if (std::string(term.name) != "bending") { EXPECT_LT(e.hessianWithRealNormal, 1e-6); }
   RecordProperty("gradient_error", sci(e.gradient));
   RecordProperty("hessian_error", sci(e.hessian));
   RecordProperty("hessian_error_with_true_normal", sci(e.hessianWithRealNormal));
@@ -343,7 +343,7 @@ TEST(SolverChainRule, GaussNewtonSpringsDropOnlyTheSpringsSurfaceTermAndArePosit
     } else {
       EXPECT_GT((exact - gn).norm(), 1e-6 * exact.norm()) << t.name;  // the term is really there...
       EXPECT_GT(minGn, -1e-9 * gn.norm()) << t.name;                 // ...and without it: no negative curvature
-      if (std::string(t.name) == "contact") EXPECT_LT(minExact, -1e-6 * exact.norm());
+      if (std::string(t.name) == "contact") { EXPECT_LT(minExact, -1e-6 * exact.norm()); }
     }
     RecordProperty(std::string(t.name) + "_min_eigenvalue_exact", sci(minExact));
     RecordProperty(std::string(t.name) + "_min_eigenvalue_gauss_newton", sci(minGn));

@@ -63,7 +63,7 @@ void jiggle(EmbeddedCurve& c, const EmbeddingSurface& s, double amount, unsigned
 std::vector<StepReport> solveToConvergence(NetworkSolver& solver, int maxSteps = 300) {
   auto reports = solver.run(maxSteps);
   EXPECT_FALSE(reports.empty());
-  if (!reports.empty()) EXPECT_EQ(reports.back().status, StepReport::Status::Converged) << reports.back().reason;
+  if (!reports.empty()) { EXPECT_EQ(reports.back().status, StepReport::Status::Converged) << reports.back().reason; }
   return reports;
 }
 

@@ -99,8 +99,8 @@ TEST(SupernodalCholesky, ParallelFactorisationEqualsSerial) {
     SupernodalCholesky chol;
     chol.analyze(lower);
     EXPECT_GE(chol.parallelParts(), 2) << "seed " << seed;
-    if (seed < 5) EXPECT_LT(chol.serialShare(), 0.5) << "seed " << seed;
-    if (seed == 5) EXPECT_GT(chol.splitSupernodes(), 0);
+    if (seed < 5) { EXPECT_LT(chol.serialShare(), 0.5) << "seed " << seed; }
+    if (seed == 5) { EXPECT_GT(chol.splitSupernodes(), 0); }
     Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(lower.rows(), -1.0, 2.0);
     ASSERT_TRUE(chol.factorize(lower.valuePtr()));
     const Eigen::VectorXd serial = chol.solve(b);
@@ -152,7 +152,7 @@ TEST(WorkPool, RunsEveryTaskOnceAndWaitsForAll) {
       if (std::this_thread::get_id() != caller) onHelper.fetch_add(1);
     });
   EXPECT_EQ(longRan.load(), 16000);
-  if (std::thread::hardware_concurrency() > 1) EXPECT_GT(onHelper.load(), 0);
+  if (std::thread::hardware_concurrency() > 1) { EXPECT_GT(onHelper.load(), 0); }
   RecordProperty("tasks_on_helper", onHelper.load());
   WorkPool serial(false);
   int ran = 0;
@@ -198,7 +198,7 @@ TEST(WorkPool, ATaskThatThrowsReachesTheCallerAndThePoolGoesOn) {
       } catch (const cw::core::InputError& e) {
         EXPECT_EQ(std::string(e.what()), "task " + std::to_string(bad) + " failed");
       }
-      if (helper) EXPECT_EQ(ran.load(), 8);  // the others still ran, and run() waited for them
+      if (helper) { EXPECT_EQ(ran.load(), 8); }  // the others still ran, and run() waited for them
       std::atomic<int> again{0};
       pool.run(4, [&](int) { again.fetch_add(1); });  // usable again, and no stale exception
       EXPECT_EQ(again.load(), 4);
