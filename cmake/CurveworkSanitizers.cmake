@@ -13,7 +13,9 @@ elseif(NOT CURVEWORK_SANITIZE STREQUAL "")
 endif()
 
 if(_cw_sanitize)
-  # -g1: line tables for the reports, without the full debug info's compile time.
-  add_compile_options(${_cw_sanitize} -fno-omit-frame-pointer -g1)
+  # -O1 -g1: the reports' line tables without full debug info, and an instrumented CGAL/OpenVDB
+  # build in a fraction of -O3's compile time. GCC's -Wmaybe-uninitialized misfires on
+  # instrumented code (in OpenMesh's headers), so that one warning is off here only.
+  add_compile_options(${_cw_sanitize} -fno-omit-frame-pointer -O1 -g1 -Wno-maybe-uninitialized)
   add_link_options(${_cw_sanitize})
 endif()

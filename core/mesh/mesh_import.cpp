@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <utility>
 
 namespace cw::core {
 namespace {
@@ -150,6 +151,30 @@ int checkObjFaceLines(const std::string& bytes, const std::string& file, bool al
   return repeating;
 }
 
+/** OBJ lets a line go on after a backslash at its end (Rhino writes long faces so); OpenMesh's
+ *  reader does not, so join such lines, moving each swallowed line break to the end of the joined
+ *  line: later lines keep their numbers in messages. */
+std::string joinObjContinuations(const std::string& bytes) {
+  std::string out;
+  out.reserve(bytes.size());
+  int swallowed = 0;
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    if (bytes[i] == '\\') {
+      std::size_t j = i + 1;
+      if (j < bytes.size() && bytes[j] == '\r') ++j;
+      if (j < bytes.size() && bytes[j] == '\n') {
+        out += ' ';
+        ++swallowed;
+        i = j;
+        continue;
+      }
+    }
+    out += bytes[i];
+    if (bytes[i] == '\n') out.append(static_cast<std::size_t>(std::exchange(swallowed, 0)), '\n');
+  }
+  return out;
+}
+
 /** STL stores every triangle with its own corners: merge exactly coincident corners so the
  *  surface is connected. */
 void weldCoincidentVertices(PolygonSoup& soup, MeshBuildNotes& notes) {
@@ -177,8 +202,16 @@ MeshImportResult finishImport(PolygonSoup soup, const std::string& ext, const st
   MeshImportResult result;
   result.format = ext;
   if (ext == "stl") weldCoincidentVertices(soup, result.notes);
+  const bool hadFaces = !soup.polygons.empty();
   try {
     if (options.repair) soup = repairSoup(soup, options.repairOptions, &result.repair);
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + e.what());
+  }
+  if (options.repair && hadFaces && soup.polygons.empty())
+    throw InputError(file + ": nothing is left after the repair (" + result.repair.summary() +
+                     "): every face was degenerate or a duplicate");
+  try {
     result.mesh = controlMeshFromSoup(soup, &result.notes);
   } catch (const InputError& e) {
     throw InputError(file + ": " + e.what() + (options.repair ? " (still, after the repair)" : ""));
@@ -209,8 +242,12 @@ MeshImportResult importMesh(const std::string& path, const MeshImportOptions& op
   return importMeshBytes(bytes, ext, file, options);
 }
 
-MeshImportResult importMeshBytes(const std::string& bytes, const std::string& ext, const std::string& file,
+MeshImportResult importMeshBytes(const std::string& raw, const std::string& ext, const std::string& file,
                                  const MeshImportOptions& options) {
+  const bool continued =
+      ext == "obj" && (raw.find("\\\n") != std::string::npos || raw.find("\\\r\n") != std::string::npos);
+  const std::string joined = continued ? joinObjContinuations(raw) : std::string();
+  const std::string& bytes = continued ? joined : raw;
   const auto& formats = supportedMeshFormats();
   if (std::find(formats.begin(), formats.end(), ext) == formats.end())
     throw InputError(file + ": unknown mesh format '." + ext + "' (supported: .obj, .off, .ply, .stl)");

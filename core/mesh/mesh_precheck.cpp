@@ -2,6 +2,7 @@
 
 #include "core/util/input_error.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <cstdlib>
@@ -214,12 +215,18 @@ bool isOffKeyword(const std::string& w) {
   return w.compare(at, std::string::npos, "OFF") == 0;
 }
 
-/** Walks text as OpenMesh's OFF reader does: tokens across lines, and the rest of a line. */
+/** Walks OFF text: tokens across lines, and the rest of a line. A '#' starts a comment that runs
+ *  to the end of its line (files from CGAL, Geomview and trimesh put them in the header, between
+ *  vertices and after coordinates). */
 class TextCursor {
 public:
   explicit TextCursor(const std::string& text) : t_(text) {}
   std::string token() {
-    while (pos_ < t_.size() && std::isspace(static_cast<unsigned char>(t_[pos_]))) line_ += t_[pos_++] == '\n';
+    for (;;) {
+      while (pos_ < t_.size() && std::isspace(static_cast<unsigned char>(t_[pos_]))) line_ += t_[pos_++] == '\n';
+      if (pos_ >= t_.size() || t_[pos_] != '#') break;
+      while (pos_ < t_.size() && t_[pos_] != '\n') ++pos_;
+    }
     const std::size_t start = pos_;
     while (pos_ < t_.size() && !std::isspace(static_cast<unsigned char>(t_[pos_]))) ++pos_;
     return t_.substr(start, pos_ - start);
@@ -229,6 +236,12 @@ public:
     if (pos_ < t_.size()) ++pos_, ++line_;
   }
   std::string where() const { return "line " + std::to_string(line_); }
+  /** The rest of the current line, comment excluded; the cursor stays. */
+  std::string restOfLine() const {
+    const std::size_t end = std::min(t_.find('\n', pos_), t_.find('#', pos_));
+    return t_.substr(pos_, end == std::string::npos ? std::string::npos : end - pos_);
+  }
+  std::size_t position() const { return pos_; }
 
 private:
   const std::string& t_;
@@ -241,13 +254,12 @@ private:
  *  number was taken for a corner count): the header line, three counts, then each vertex's three coordinates (three more
  *  with normals) and the rest of its line, then each face's corner count and corners.  Every
  *  count and corner must be a plain count, every coordinate a whole number token. */
-PolygonSoup readAsciiOff(const std::string& bytes, const std::string& keyword, const std::string& file) {
+PolygonSoup readAsciiOff(TextCursor& in, const std::string& bytes, const std::string& keyword, const std::string& file) {
   PolygonSoup soup;
-  TextCursor in(bytes);
-  in.skipLine();
   const std::uint64_t nv = parseCount(in.token(), file, "the header's vertex count");
   const std::uint64_t nf = parseCount(in.token(), file, "the header's face count");
   parseCount(in.token(), file, "the header's edge count");
+  in.skipLine();
   if (nv * kMinOffVertexBytes + nf * kMinOffFaceBytes > bytes.size())
     refuse(file, "the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                      " faces, more than the " + std::to_string(bytes.size()) + "-byte file can hold");
@@ -287,10 +299,9 @@ PolygonSoup readAsciiOff(const std::string& bytes, const std::string& keyword, c
 
 /** Binary OFF (plain "OFF BINARY"): little-endian 32-bit counts after the header line, as
  *  OpenMesh reads them, vertices of three floats, faces of a count and that many indices. */
-PolygonSoup readBinaryOff(const std::string& bytes, const std::string& keyword, const std::string& file) {
+PolygonSoup readBinaryOff(std::uint64_t pos, const std::string& bytes, const std::string& keyword, const std::string& file) {
   PolygonSoup soup;
   if (keyword != "OFF") refuse(file, "binary " + keyword + " (with colours, normals or texture coordinates) is not supported");
-  std::uint64_t pos = bytes.find('\n') + 1;
   auto next = [&](const char* what) {
     if (pos + 4 > bytes.size()) refuse(file, std::string("the binary OFF file ends in its ") + what);
     const std::uint64_t v = readUnsigned(bytes.data() + pos, 4, false);
@@ -328,11 +339,16 @@ PolygonSoup readBinaryOff(const std::string& bytes, const std::string& keyword, 
 }  // namespace
 
 PolygonSoup readOff(const std::string& bytes, const std::string& file) {
-  std::istringstream in(bytes.substr(0, bytes.find('\n')));
-  std::string keyword;
-  in >> keyword;
-  if (!isOffKeyword(keyword)) refuse(file, "not an OFF file (it does not start with OFF)");
-  return offIsBinary(bytes) ? readBinaryOff(bytes, keyword, file) : readAsciiOff(bytes, keyword, file);
+  TextCursor in(bytes);
+  const std::string keyword = in.token();  // after any comment lines
+  if (!isOffKeyword(keyword)) refuse(file, "not an OFF file (its first word is '" + keyword.substr(0, 20) + "', not OFF)");
+  if (keyword.find_first_of("4n") != std::string::npos)
+    refuse(file, keyword + " holds points of more than three dimensions, not a surface in space");
+  if (in.restOfLine().find("BINARY") != std::string::npos) {
+    in.skipLine();
+    return readBinaryOff(in.position(), bytes, keyword, file);
+  }
+  return readAsciiOff(in, bytes, keyword, file);  // the counts may follow on the keyword's line
 }
 
 namespace {
@@ -348,8 +364,9 @@ void precheckBinaryStl(const std::string& bytes, const std::string& file) {
 }  // namespace
 
 bool offIsBinary(const std::string& bytes) {
-  const std::string firstLine = bytes.substr(0, bytes.find('\n'));
-  return firstLine.find("BINARY") != std::string::npos;
+  TextCursor in(bytes);
+  in.token();
+  return in.restOfLine().find("BINARY") != std::string::npos;
 }
 
 void precheckMeshBytes(const std::string& bytes, const std::string& ext, const std::string& file) {

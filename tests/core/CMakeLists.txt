@@ -2,6 +2,7 @@ curvework_test(test_core_mesh core LIBS curvework_core GTest::gtest_main SOURCES
   mesh_import_test.cpp
   mesh_topology_test.cpp
   mesh_repair_test.cpp
+  mesh_realworld_test.cpp
   sample_meshes_test.cpp)
 curvework_test(test_core_library core LIBS curvework_core GTest::gtest_main SOURCES
   library_sampling_test.cpp

@@ -103,7 +103,7 @@ INSTANTIATE_TEST_SUITE_P(
         // Found by the fuzz targets (tests/fuzz): a 5 GB allocation, and a reader that never returned.
         BadCase{"../regressions/fuzz-off-zero-bytes.off", "not an OFF file"},
         BadCase{"../regressions/fuzz-ply-no-elements.ply", "PLY format version 'exs'"},
-        BadCase{"../regressions/fuzz-off-counts-after-header.off", "the header's vertex count '' is not a count"},
+        BadCase{"../regressions/fuzz-off-counts-after-header.off", "the file ends in vertex 0 of 2"},
         BadCase{"../regressions/fuzz-off-signed-corner.off", "corner '3-3' is not a count"},
         BadCase{"../regressions/fuzz-off-prefix-out-of-order.off", "not an OFF file"},
         BadCase{"no_vertices.obj", "no vertices"},
@@ -130,4 +130,74 @@ TEST(MeshImport, FolderInsteadOfFileIsRejected) {
   std::filesystem::create_directories(dir);
   EXPECT_THAT(importError(dir.string()), HasSubstr("is a folder"));
   std::filesystem::remove(dir);
+}
+
+namespace {
+
+/** A closed tetrahedron's faces, outward, as "3 a b c" lines. */
+const char* kTetraFaces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+cw::core::MeshImportResult fromText(const std::string& text, const std::string& ext) {
+  return cw::core::importMeshBytes(text, ext, "sample." + ext);
+}
+
+}  // namespace
+
+// Written as CGAL's tools, Geomview and trimesh's samples write OFF: comment lines before the
+// keyword and in the header, a comment after a coordinate, the counts on the keyword's line.
+TEST(MeshImport, OffCommentsAndCountsOnTheKeywordLineAreRead) {
+  const std::string vertices = "0 0 0\n1 0 0 # a note\n0 1 0\n# between vertices\n0 0 1\n";
+  for (const std::string& text :
+       {"# Output of a CGAL tool\nOFF\n#\n#  a tetrahedron\n#\n\n4 4 6\n" + vertices + kTetraFaces,
+        "OFF 4 4 6\n" + vertices + kTetraFaces, "NOFF\n4 4 0\n0 0 0 0 0 -1\n1 0 0 1 0 0\n0 1 0 0 1 0\n0 0 1 0 0 1\n" +
+                                                   std::string(kTetraFaces)}) {
+    SCOPED_TRACE(text);
+    const auto r = fromText(text, "off");
+    EXPECT_EQ(r.mesh.vertexCount(), 4);
+    EXPECT_EQ(r.mesh.faceCount(), 4);
+    EXPECT_EQ(r.mesh.vertices(3, 2), 1.0);  // the fourth vertex is (0, 0, 1): nothing read out of step
+  }
+}
+
+TEST(MeshImport, OffOfMoreThanThreeDimensionsIsRefusedByName) {
+  for (const char* keyword : {"4OFF", "nOFF"}) {
+    try {
+      fromText(std::string(keyword) + "\n4 4 6\n0 0 0 1\n1 0 0 1\n0 1 0 1\n0 0 1 1\n" + kTetraFaces, "off");
+      ADD_FAILURE() << keyword << " was read";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("more than three dimensions")) << e.what();
+    }
+  }
+  try {
+    fromText("# only a comment\nPLY\n", "off");
+    ADD_FAILURE() << "not an OFF file, but read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("its first word is 'PLY'")) << e.what();
+  }
+}
+
+// Rhino breaks long face lines with a backslash (here with CRLF line ends, as it writes them).
+TEST(MeshImport, ObjLinesContinuedWithABackslashAreJoinedAndLaterLinesKeepTheirNumbers) {
+  const std::string v = "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nv 0 0 1\r\n";
+  const auto r = fromText(v + "f 1 3 \\\r\n 2\r\nf 1 2 4\r\nf 1 4 \\\n3\nf 2 3 4\n", "obj");
+  EXPECT_EQ(r.mesh.faceCount(), 4);
+  EXPECT_EQ(r.mesh.vertexCount(), 4);
+  try {  // line 7 (physical) refers to a missing vertex; lines 5 and 6 were joined before it
+    fromText(v + "f 1 3 \\\n 2\nf 1 2 9\n", "obj");
+    ADD_FAILURE() << "a face on a missing vertex was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("line 7:")) << e.what();
+  }
+}
+
+TEST(MeshImport, ARepairThatLeavesNothingSaysSo) {
+  cw::core::MeshImportOptions repair;
+  repair.repair = true;
+  try {  // CGAL's degtri_edge case: one triangle on three collinear points
+    cw::core::importMeshBytes("OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n", "off", "line.off", repair);
+    ADD_FAILURE() << "an empty repair result was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("nothing is left after the repair")) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr("degenerate")) << e.what();
+  }
 }
