@@ -182,10 +182,14 @@ void walkBinaryPly(const std::string& bytes, const PlyHeader& h, const std::stri
   for (const PlyElement& e : h.elements) {
     std::uint64_t fixed = 0;  // bytes of each instance before any list items
     for (const PlyProperty& p : e.properties) fixed += p.list ? p.countBytes : p.itemBytes;
+    // An instance of no bytes cannot be counted against the file's size (fuzzing found a billion
+    // of them, walked one by one for seconds; the reader would then allocate them).
+    if (e.count > 0 && fixed == 0)
+      refuse(file, "the header declares " + std::to_string(e.count) + " " + e.name + " elements without properties");
     if (e.count * fixed > bytes.size() - std::min<std::uint64_t>(pos, bytes.size()))
       refuse(file, "the header declares " + std::to_string(e.count) + " " + e.name + " elements, more than the " +
                        std::to_string(bytes.size()) + "-byte file can hold");
-    for (std::uint64_t i = 0; i < e.count; ++i)
+    for (std::uint64_t i = 0; i < e.count && pos <= bytes.size(); ++i)
       for (const PlyProperty& p : e.properties) {
         if (!p.list) {
           pos += static_cast<std::uint64_t>(p.itemBytes);

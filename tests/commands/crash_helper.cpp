@@ -17,8 +17,17 @@ using namespace cw;
 
 namespace {
 
+constexpr int kLibraryCopies = 1200;
+
 int saveLoop(const std::string& dir) {
   core::Project p = core::loadProject(CURVEWORK_TEST_DATA_DIR "/solver/stuck_connection.cwk");
+  // A large project (about a megabyte, more than a packed bunny), so that kills land inside saves.
+  const std::vector<core::LibraryCurve> library = p.library.curves;
+  for (int copy = 0; copy < kLibraryCopies; ++copy)
+    for (core::LibraryCurve c : library) {
+      c.name.append(" ").append(std::to_string(copy));
+      p.library.curves.push_back(c);
+    }
   core::Project other = p;
   other.parameters.modelSizeMm += 1.0;
   const std::string a = core::projectToJson(p), b = core::projectToJson(other);

@@ -4,9 +4,15 @@
 # target's executions; exits 1 when any target found an input that crashes, hangs, leaks
 # an exception other than core::InputError or trips a sanitizer (saved under BUILD/findings).
 #   tests/fuzz/run_fuzzers.sh BUILD SECONDS
+# FUZZ_RUNS=N runs each target for N executions instead (no time limit), FUZZ_PARALLEL how many
+# targets run at once (default 2), FUZZ_MAX_LEN the longest input tried (default 8192 bytes:
+# longer ones find nothing new in these readers and slow every execution down).
 set -uo pipefail
 build=$1
 seconds=${2:-60}
+parallel=${FUZZ_PARALLEL:-2}
+limit=(-max_total_time="$seconds")
+[ -n "${FUZZ_RUNS:-}" ] && limit=(-runs="$FUZZ_RUNS")
 src=$(cd "$(dirname "$0")/../.." && pwd)
 bin="$build/tests/fuzz"
 mkdir -p "$build/findings"
@@ -26,13 +32,12 @@ seed library "$src"/tests/fuzz/seeds/*.cwlib
 seed svg "$src"/tests/data/svg/*.svg
 
 run() {  # run TARGET: one target, its figures into BUILD/fuzz-TARGET.log
-  "$bin/fuzz_$1" "$build/corpus/$1" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  "$bin/fuzz_$1" "$build/corpus/$1" "${limit[@]}" -max_len="${FUZZ_MAX_LEN:-8192}" -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="$build/findings/$1-" -print_final_stats=1 >"$build/fuzz-$1.log" 2>&1
 }
 targets=(mesh_obj mesh_off mesh_ply mesh_stl project library svg)
-for ((i = 0; i < ${#targets[@]}; i += 2)); do
-  run "${targets[i]}" &
-  [ $((i + 1)) -lt ${#targets[@]} ] && run "${targets[i + 1]}" &
+for ((i = 0; i < ${#targets[@]}; i += parallel)); do
+  for ((j = i; j < i + parallel && j < ${#targets[@]}; ++j)); do run "${targets[j]}" & done
   wait
 done
 
@@ -40,7 +45,8 @@ status=0
 for t in "${targets[@]}"; do
   runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$build/fuzz-$t.log" | grep -o '[0-9]*$')
   found=$(ls "$build/findings" | grep -c "^$t-")
-  printf '%-10s %10s executions in %s s, %s finding(s)\n' "$t" "${runs:-?}" "$seconds" "$found"
+  took=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$build/fuzz-$t.log" | grep -o '[0-9]* second' | grep -o '[0-9]*')
+  printf '%-10s %10s executions in %s s, %s finding(s)\n' "$t" "${runs:-?}" "${took:-$seconds}" "$found"
   if [ "$found" -gt 0 ]; then
     status=1
     grep -m3 -E 'ERROR|SUMMARY' "$build/fuzz-$t.log" | sed 's/^/    /'
