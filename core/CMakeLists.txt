@@ -27,6 +27,13 @@ if(CURVEWORK_FUZZ)
   return()
 endif()
 
+# Under UBSan, CGAL's polygon triangulation (in the repair) trips the alignment check inside
+# CGAL's own headers (tagged container pointers; CGAL issues 5855, 9140): that check is off for
+# this one file, as in tests/fuzz.
+if(CURVEWORK_SANITIZE STREQUAL "address")
+  set_source_files_properties(mesh/mesh_repair.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment)
+endif()
+
 add_library(curvework_core STATIC
   ${CURVEWORK_CORE_IO_SOURCES}
   mesh/mesh_topology.cpp

@@ -15,6 +15,7 @@
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/helpers.h>
 
 #include <algorithm>
 #include <cmath>
@@ -109,12 +110,39 @@ PolygonSoup toSoup(Mesh& mesh) {
   return out;
 }
 
+/** CGAL's steps assume a valid halfedge structure and can leave a broken one on inputs they do
+ *  not expect (fuzzing found faces whose halfedge cycle never closed, so reading them back never
+ *  returned): check after each step that changes connectivity. */
+void requireClosedFaces(const Mesh& mesh, const char* after) {
+  const std::size_t most = mesh.number_of_halfedges();
+  for (Mesh::Face_index f : mesh.faces()) {
+    std::size_t steps = 0;
+    const Mesh::Halfedge_index start = mesh.halfedge(f);
+    Mesh::Halfedge_index h = start;
+    do {
+      h = mesh.next(h);
+      if (++steps > most || mesh.face(h) != f)
+        throw InputError(std::string("the repair could not make a surface of it (") + after +
+                         " left faces that do not close)");
+    } while (h != start);
+  }
+}
+
+/** At the end, all of CGAL's own checks (isolated vertices are gone by then). */
+void requireValid(const Mesh& mesh) {
+  requireClosedFaces(mesh, "the repair");
+  if (!CGAL::is_valid_polygon_mesh(mesh))
+    throw InputError("the repair could not make a surface of it (its halfedge structure is not valid)");
+}
+
 /** The mesh steps: zero-area faces, outward orientation, isolated vertices, small holes. */
 void repairMesh(Mesh& mesh, const MeshRepairOptions& options, MeshRepairReport& r) {
   PMP::triangulate_faces(mesh);
+  requireClosedFaces(mesh, "triangulating its polygons");
   const auto faces = static_cast<int>(mesh.number_of_faces());
   PMP::remove_degenerate_faces(mesh);
   mesh.collect_garbage();
+  requireClosedFaces(mesh, "removing degenerate faces");
   r.degenerateFaces += faces - static_cast<int>(mesh.number_of_faces());
   if (CGAL::is_closed(mesh) && mesh.number_of_faces() > 0 && !PMP::is_outward_oriented(mesh)) {
     PMP::reverse_face_orientations(mesh);
@@ -122,6 +150,7 @@ void repairMesh(Mesh& mesh, const MeshRepairOptions& options, MeshRepairReport& 
   }
   r.isolatedVertices += static_cast<int>(PMP::remove_isolated_vertices(mesh));
   if (options.fillHolesUpTo > 0) r.filledHoles = fillSmallHoles(mesh, options.fillHolesUpTo);
+  requireValid(mesh);
 }
 
 }  // namespace
@@ -168,8 +197,11 @@ PolygonSoup repairSoup(const PolygonSoup& soup, const MeshRepairOptions& options
   r.splitVertices = static_cast<int>(points.size() - isolatedBefore);
   for (std::size_t f = 0; f < polygons.size() && f < polygonsBefore.size(); ++f)
     r.flippedFaces += reversed(pointsBefore, polygonsBefore[f], points, polygons[f]);
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
+    throw InputError("the repair could not make one surface of it (its faces still meet as no surface can)");
   Mesh mesh;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  requireClosedFaces(mesh, "building the surface");
   repairMesh(mesh, options, r);
   if (report) *report = r;
   return toSoup(mesh);

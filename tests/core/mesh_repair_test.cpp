@@ -124,3 +124,22 @@ TEST(MeshRepair, WhatCannotBeRepairedIsStillRefused) {
     EXPECT_THAT(e.what(), HasSubstr("(still, after the repair)"));
   }
 }
+
+// Found by the fuzz targets: CGAL's steps left faces whose halfedge cycle never closed, and
+// reading the result back never returned. Now each is refused, naming the step.
+TEST(MeshRepair, ARepairThatBreaksTheSurfaceIsRefusedNotLooped) {
+  for (const auto& [file, step] :
+       {std::pair{"fuzz-repair-unclosed-faces.obj", "triangulating its polygons"},
+        std::pair{"fuzz-repair-unclosed-triangulation.off", "triangulating its polygons"}}) {
+    try {
+      repaired(cw::test::dataFile(std::string("regressions/") + file));
+      ADD_FAILURE() << file << " was repaired";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("the repair could not make a surface of it")) << e.what();
+      EXPECT_THAT(e.what(), HasSubstr(step)) << e.what();
+    }
+  }
+  // CGAL's polygon triangulation on it tripped the sanitizers' alignment check (in CGAL's own
+  // code, see tests/fuzz/CMakeLists.txt); the import refuses the zero-area face it keeps.
+  EXPECT_THROW(repaired(cw::test::dataFile("regressions/fuzz-repair-cgal-triangulation.ply")), InputError);
+}

@@ -35,7 +35,7 @@ run() {  # run TARGET: one target, its figures into BUILD/fuzz-TARGET.log
   "$bin/fuzz_$1" "$build/corpus/$1" "${limit[@]}" -max_len="${FUZZ_MAX_LEN:-8192}" -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="$build/findings/$1-" -print_final_stats=1 >"$build/fuzz-$1.log" 2>&1
 }
-targets=(mesh_obj mesh_off mesh_ply mesh_stl project library svg)
+targets=(mesh_obj mesh_ply mesh_off mesh_stl project library svg)  # the slowest first
 for ((i = 0; i < ${#targets[@]}; i += parallel)); do
   for ((j = i; j < i + parallel && j < ${#targets[@]}; ++j)); do run "${targets[j]}" & done
   wait
