@@ -2,6 +2,7 @@
 // that no halfedge mesh can), then the mesh steps.
 #include "core/mesh/mesh_repair.h"
 
+#include "core/mesh/mesh_validation.h"
 #include "core/util/input_error.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -12,7 +13,6 @@
 #include <CGAL/Polygon_mesh_processing/repair.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
-#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
@@ -110,6 +110,27 @@ PolygonSoup toSoup(Mesh& mesh) {
   return out;
 }
 
+/** Polygons become fans of triangles, as strict validation triangulates them, and the fans'
+ *  triangles that validation would call zero-area are dropped (counted as degenerate). CGAL's
+ *  triangulate_faces (a constrained triangulation per face) would handle concave faces better,
+ *  but crashed on a fuzzed file (tests/data/regressions/fuzz-repair-cgal-null-reference.off). */
+int triangulateAsFans(const std::vector<Point>& points, std::vector<Polygon>& polygons) {
+  const auto at = [&](std::size_t i) { return Eigen::Vector3d(points[i].x(), points[i].y(), points[i].z()); };
+  std::vector<Polygon> out;
+  out.reserve(polygons.size());
+  int dropped = 0;
+  for (const Polygon& p : polygons)
+    for (std::size_t j = 1; j + 1 < p.size(); ++j) {
+      if (p.size() > 3 && hasZeroArea(at(p[0]), at(p[j]), at(p[j + 1]))) {
+        ++dropped;
+        continue;
+      }
+      out.push_back({p[0], p[j], p[j + 1]});
+    }
+  polygons = std::move(out);
+  return dropped;
+}
+
 /** CGAL's steps assume a valid halfedge structure and can leave a broken one on inputs they do
  *  not expect (fuzzing found faces whose halfedge cycle never closed, so reading them back never
  *  returned): check after each step that changes connectivity. */
@@ -137,8 +158,6 @@ void requireValid(const Mesh& mesh) {
 
 /** The mesh steps: zero-area faces, outward orientation, isolated vertices, small holes. */
 void repairMesh(Mesh& mesh, const MeshRepairOptions& options, MeshRepairReport& r) {
-  PMP::triangulate_faces(mesh);
-  requireClosedFaces(mesh, "triangulating its polygons");
   const auto faces = static_cast<int>(mesh.number_of_faces());
   PMP::remove_degenerate_faces(mesh);
   mesh.collect_garbage();
@@ -190,6 +209,7 @@ PolygonSoup repairSoup(const PolygonSoup& soup, const MeshRepairOptions& options
   r.mergedVertices = static_cast<int>(PMP::merge_duplicate_points_in_polygon_soup(points, polygons));
   r.degenerateFaces = removeRepeatingFaces(polygons);
   r.duplicateFaces = static_cast<int>(PMP::merge_duplicate_polygons_in_polygon_soup(points, polygons));
+  r.degenerateFaces += triangulateAsFans(points, polygons);
   const std::size_t isolatedBefore = points.size();
   const std::vector<Point> pointsBefore = points;
   const std::vector<Polygon> polygonsBefore = polygons;

@@ -47,13 +47,6 @@ void checkPolygon(const std::vector<int>& poly, std::size_t face, std::size_t ve
   }
 }
 
-/** Twice the area is compared with the longest edge squared, so the test is scale free. */
-bool hasZeroArea(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const double longest =
-      std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-  return longest == 0.0 || (b - a).cross(c - a).norm() <= 1e-12 * longest;
-}
-
 std::uint64_t key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
          static_cast<std::uint32_t>(b);
@@ -200,6 +193,13 @@ void validateControlMesh(const ControlMesh& mesh) {
   controlMeshFromSoup(soup, &notes);
   if (notes.unreferencedVerticesRemoved > 0)
     throw InputError(std::to_string(notes.unreferencedVerticesRemoved) + " vertices are used by no face");
+}
+
+// Twice the area is compared with the longest edge squared, so the test is scale free.
+bool hasZeroArea(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const double longest =
+      std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return longest == 0.0 || (b - a).cross(c - a).norm() <= 1e-12 * longest;
 }
 
 }  // namespace cw::core

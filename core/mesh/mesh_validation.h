@@ -21,6 +21,9 @@ struct MeshBuildNotes {
  *  orientation. Nothing is returned half-built. */
 ControlMesh controlMeshFromSoup(const PolygonSoup& soup, MeshBuildNotes* notes = nullptr);
 
+/** The triangle's area is zero for validation: scale free, against its longest edge squared. */
+bool hasZeroArea(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
 /** The same checks on an existing triangle mesh (e.g. one read from a project file). */
 void validateControlMesh(const ControlMesh& mesh);
 

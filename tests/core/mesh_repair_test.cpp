@@ -125,21 +125,17 @@ TEST(MeshRepair, WhatCannotBeRepairedIsStillRefused) {
   }
 }
 
-// Found by the fuzz targets: CGAL's steps left faces whose halfedge cycle never closed, and
-// reading the result back never returned. Now each is refused, naming the step.
-TEST(MeshRepair, ARepairThatBreaksTheSurfaceIsRefusedNotLooped) {
-  for (const auto& [file, step] :
-       {std::pair{"fuzz-repair-unclosed-faces.obj", "triangulating its polygons"},
-        std::pair{"fuzz-repair-unclosed-triangulation.off", "triangulating its polygons"}}) {
-    try {
-      repaired(cw::test::dataFile(std::string("regressions/") + file));
-      ADD_FAILURE() << file << " was repaired";
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr("the repair could not make a surface of it")) << e.what();
-      EXPECT_THAT(e.what(), HasSubstr(step)) << e.what();
-    }
+// Found by the fuzz targets: CGAL's triangulation of these polygons left faces whose halfedge
+// cycle never closed (reading them back never returned), or crashed. Polygons are now fans, the
+// result checked after each CGAL step: each file is repaired into a surface that validates again.
+TEST(MeshRepair, FuzzedPolygonsAreRepairedWithoutHangingOrCrashing) {
+  for (const char* file : {"fuzz-repair-unclosed-faces.obj", "fuzz-repair-unclosed-triangulation.off",
+                           "fuzz-repair-cgal-null-reference.off"}) {
+    SCOPED_TRACE(file);
+    const MeshImportResult r = repaired(cw::test::dataFile(std::string("regressions/") + file));
+    EXPECT_GT(r.mesh.faceCount(), 0);
+    EXPECT_TRUE(importMeshBytes(meshToObj(r.mesh), "obj", "again.obj").mesh == r.mesh);
   }
-  // CGAL's polygon triangulation on it tripped the sanitizers' alignment check (in CGAL's own
-  // code, see tests/fuzz/CMakeLists.txt); the import refuses the zero-area face it keeps.
+  // UBSan's alignment check fired in CGAL's triangulation on it; its zero-area faces remain.
   EXPECT_THROW(repaired(cw::test::dataFile("regressions/fuzz-repair-cgal-triangulation.ply")), InputError);
 }

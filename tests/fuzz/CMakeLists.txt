@@ -29,7 +29,7 @@ curvework_fuzzer(fuzz_library fuzz_library.cpp)
 curvework_fuzzer(fuzz_svg fuzz_svg.cpp)
 
 # CGAL's polygon triangulation (used by the repair) upcasts its containers' tagged pointers,
-# which UBSan's alignment check reports inside CGAL's own headers (CGAL issues 5855, 9140);
-# the check stays on everywhere else.
+# which UBSan's alignment and null-reference checks report inside CGAL's own headers (CGAL
+# issues 5855, 9140); the checks stay on everywhere else.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/core/mesh/mesh_repair.cpp PROPERTIES
-  COMPILE_OPTIONS -fno-sanitize=alignment)
+  COMPILE_OPTIONS -fno-sanitize=alignment,null)
