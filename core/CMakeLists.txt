@@ -27,13 +27,6 @@ if(CURVEWORK_FUZZ)
   return()
 endif()
 
-# Under UBSan, CGAL's polygon triangulation (in the repair) trips the alignment and null-reference
-# checks inside CGAL's own headers (tagged container pointers; CGAL issues 5855, 9140): they are
-# off for this one file, as in tests/fuzz.
-if(CURVEWORK_SANITIZE STREQUAL "address")
-  set_source_files_properties(mesh/mesh_repair.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment,null)
-endif()
-
 add_library(curvework_core STATIC
   ${CURVEWORK_CORE_IO_SOURCES}
   mesh/mesh_topology.cpp

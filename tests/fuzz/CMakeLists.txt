@@ -27,9 +27,3 @@ endforeach()
 curvework_fuzzer(fuzz_project fuzz_project.cpp)
 curvework_fuzzer(fuzz_library fuzz_library.cpp)
 curvework_fuzzer(fuzz_svg fuzz_svg.cpp)
-
-# CGAL's polygon triangulation (used by the repair) upcasts its containers' tagged pointers,
-# which UBSan's alignment and null-reference checks report inside CGAL's own headers (CGAL
-# issues 5855, 9140); the checks stay on everywhere else.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/core/mesh/mesh_repair.cpp PROPERTIES
-  COMPILE_OPTIONS -fno-sanitize=alignment,null)
