@@ -3,7 +3,10 @@
 #include "views/plot_widget.h"
 #include "views/surface_view.h"
 
+#include <QDialogButtonBox>
 #include <QHBoxLayout>
+#include <QKeySequence>
+#include <QShortcut>
 #include <QLabel>
 #include <QVBoxLayout>
 
@@ -53,8 +56,17 @@ AnalysisComparison::AnalysisComparison(QWidget* parent) : QWidget(parent) {
   histogram_->setObjectName("comparisonHistogram");
   histogram_->setTitle(tr("Virtual edges by score"));
   histogram_->setAxisLabels(tr("score"), tr("edges"));
+  // Most edges score near zero: a linear count axis would show one bar and hide the tail.
+  histogram_->setLogY(true);
   bottom->addWidget(histogram_, 1);
   layout->addLayout(bottom, 1);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);
+  buttons->setObjectName("comparisonButtons");
+  connect(buttons, &QDialogButtonBox::rejected, this, &QWidget::close);
+  layout->addWidget(buttons);
+  auto* escape = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+  escape->setContext(Qt::WidgetWithChildrenShortcut);
+  connect(escape, &QShortcut::activated, this, &QWidget::close);
   resize(1200, 800);
 }
 
@@ -82,13 +94,15 @@ void AnalysisComparison::setSides(const ComparisonSide& a, const ComparisonSide&
                         .arg(b.meanPeak, 0, 'g', 4)
                         .arg(change(a.meanPeak, b.meanPeak)));
   std::vector<PlotWidget::Series> series;
-  const QColor colours[2] = {QColor(120, 120, 130), QColor(40, 110, 200)};
+  // A as translucent bars behind, B as a line over them: both stay readable where they overlap.
+  const QColor colours[2] = {QColor(120, 120, 130, 140), QColor(40, 110, 200)};
+  const PlotWidget::Style styles[2] = {PlotWidget::Style::Bars, PlotWidget::Style::Line};
   const ComparisonSide* sides[2] = {&a, &b};
   for (int s = 0; s < 2; ++s) {
     PlotWidget::Series h;
     h.name = s == 0 ? tr("A") : tr("B");
     h.color = colours[s];
-    h.style = PlotWidget::Style::Line;  // two bar sets would hide each other
+    h.style = styles[s];
     const std::size_t n = sides[s]->histogram.size();
     for (std::size_t i = 0; i < n; ++i) {
       h.x.push_back((static_cast<double>(i) + 0.5) * histogramUpper / static_cast<double>(n));

@@ -3,6 +3,9 @@
 #include "core/surface/limit_surface.h"
 #include "views/solid_preview_data.h"
 
+#include <algorithm>
+#include <cstdio>
+
 #include <vtkAppendPolyData.h>
 #include <vtkCamera.h>
 #include <vtkCubeSource.h>
@@ -40,6 +43,15 @@ vtkSmartPointer<vtkPolyData> toPolyData(const core::ControlMesh& m) {
   return poly;
 }
 
+constexpr int kScalarBarTitlePoints = 15;
+constexpr int kScalarBarLabelPoints = 13;
+
+std::string formatScore(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
 }  // namespace
 
 SurfaceScene::SurfaceScene() {
@@ -74,9 +86,14 @@ SurfaceScene::SurfaceScene() {
   scalarBar_->SetTitle("score");
   scalarBar_->SetNumberOfLabels(5);
   scalarBar_->SetMaximumWidthInPixels(90);
-  scalarBar_->SetPosition(0.88, 0.1);
+  scalarBar_->SetPosition(0.86, 0.1);
   scalarBar_->SetWidth(0.1);
   scalarBar_->SetHeight(0.8);
+  // Fixed text sizes: fitted ones shrink the title when it gains its second line ("max ...").
+  scalarBar_->UnconstrainedFontSizeOn();
+  scalarBar_->GetTitleTextProperty()->SetFontSize(kScalarBarTitlePoints);
+  scalarBar_->GetLabelTextProperty()->SetFontSize(kScalarBarLabelPoints);
+  scalarBar_->GetAnnotationTextProperty()->SetFontSize(kScalarBarLabelPoints);
   scalarBar_->VisibilityOff();
   renderer_->AddActor2D(scalarBar_);
   modeShape_->PickableOff();
@@ -297,6 +314,16 @@ void SurfaceScene::setVirtualEdges(const std::vector<ScoredSegment>& edges, doub
   table->SetHueRange(0.667, 0.0);  // blue (sound) to red (weak)
   table->SetTableRange(lo, hi);
   table->Build();
+  // Scores above the range are saturated in a darker red, and the bar says how high they go:
+  // the interval usually stops short of the few highest scores so the rest are not all blue.
+  double highest = lo;
+  for (const ScoredSegment& e : edges) highest = std::max(highest, e.score);
+  const bool above = highest > hi;
+  table->SetUseAboveRangeColor(above);
+  table->SetAboveRangeColor(0.55, 0.0, 0.0, 1.0);
+  scalarBar_->SetDrawAboveRangeSwatch(above);
+  scalarBarTitle_ = above ? "score\nmax " + formatScore(highest) : std::string("score");
+  scalarBar_->SetTitle(scalarBarTitle_.c_str());
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputData(poly);
   mapper->SetLookupTable(table);
@@ -306,6 +333,8 @@ void SurfaceScene::setVirtualEdges(const std::vector<ScoredSegment>& edges, doub
   virtualEdges_->SetMapper(mapper);
   scalarBar_->SetLookupTable(table);
 }
+
+std::string SurfaceScene::scalarBarTitle() const { return scalarBarTitle_; }
 
 bool SurfaceScene::virtualEdgesVisible() const { return virtualEdges_->GetVisibility() != 0; }
 

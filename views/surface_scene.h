@@ -13,6 +13,7 @@ namespace cw::views { class SolidPreview; }
 #include <vtkScalarBarActor.h>
 #include <vtkSmartPointer.h>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace cw::views {
@@ -47,6 +48,8 @@ public:
    *  the surface and network as they are. */
   void setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi);
   bool virtualEdgesVisible() const;
+  /** The scalar bar's title: "score", with the highest score when it lies above the range. */
+  std::string scalarBarTitle() const;
   /** Replaces the drawn mode shape (the network displaced along a mode): green lines over the
    *  network. Empty hides it. */
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
@@ -72,6 +75,7 @@ private:
   vtkNew<vtkActor> marker_;
   vtkNew<vtkActor> virtualEdges_;
   vtkNew<vtkScalarBarActor> scalarBar_;
+  std::string scalarBarTitle_ = "score";
   vtkNew<vtkActor> modeShape_;
   vtkNew<vtkActor> solid_;
   vtkNew<vtkActor> printMarkers_;

@@ -2,6 +2,10 @@
 
 #include "views/surface_scene.h"
 
+#include "core/surface/limit_surface.h"
+
+#include <Eigen/Geometry>
+
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOpenGLContext>
@@ -36,6 +40,12 @@ struct SurfaceView::Internals {
 };
 
 namespace {
+
+// focusOn frames a sphere this many times the given radius about the spot, and never less than
+// this share of the surface's size: a weak spot's search radius alone filled the view with a
+// few millimetres of rod and nothing to say where on the shape they were.
+constexpr double kFocusContext = 3.0;
+constexpr double kFocusMinimumShare = 0.12;
 
 // VTK asks its host window to make the context current and whether it is; Qt owns the context.
 void onWindowEvent(vtkObject*, unsigned long eventId, void* clientData, void* callData) {
@@ -220,6 +230,8 @@ void SurfaceView::rotateCamera(double azimuthDegrees, double elevationDegrees) {
   emit cameraChanged();
 }
 
+QString SurfaceView::scalarBarTitle() const { return QString::fromStdString(d_->scene.scalarBarTitle()); }
+
 void SurfaceView::setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi) {
   d_->scene.setVirtualEdges(edges, lo, hi);
   update();
@@ -252,17 +264,34 @@ void SurfaceView::setPrintMarkers(const std::vector<Eigen::Vector3d>& at, double
 }
 
 void SurfaceView::focusOn(const Eigen::Vector3d& point, double radius) {
-  if (!(radius > 0)) return;
+  if (!(radius > 0) || !point.allFinite()) return;
   vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
   double pos[3], focal[3];
   cam->GetPosition(pos);
   cam->GetFocalPoint(focal);
   Eigen::Vector3d dir(pos[0] - focal[0], pos[1] - focal[1], pos[2] - focal[2]);
   if (dir.norm() == 0) dir = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d target = point;
+  double frame = kFocusContext * radius;
+  if (d_->surface) {
+    // A spot off the surface (a virtual edge's midpoint cuts under a convex surface) would be
+    // hidden behind it: look at the nearest surface point from outside, with some of the
+    // surroundings in view so the designer sees where on the shape it is.
+    const core::ClosestPoint cp = d_->surface->closestPoint(point);
+    target = cp.position;
+    const Eigen::Vector3d normal = d_->surface->evaluate(cp.point).normal;
+    if (normal.allFinite() && normal.norm() > 0) dir = normal;
+    frame = std::max(frame, kFocusMinimumShare * d_->surface->scale());
+  }
   const double halfAngle = 0.5 * cam->GetViewAngle() * M_PI / 180.0;
-  const Eigen::Vector3d eye = point + dir.normalized() * (1.2 * radius / std::sin(halfAngle));
-  cam->SetFocalPoint(point.data());
+  const Eigen::Vector3d eye = target + dir.normalized() * (frame / std::sin(halfAngle));
+  cam->SetFocalPoint(target.data());
   cam->SetPosition(eye.data());
+  double up[3];
+  cam->GetViewUp(up);
+  if (std::abs(Eigen::Vector3d(up[0], up[1], up[2]).normalized().dot(dir.normalized())) > 0.99)
+    cam->SetViewUp(dir.unitOrthogonal().data());  // an up along the view direction is no up
+  cam->OrthogonalizeViewUp();
   d_->scene.renderer()->ResetCameraClippingRange();
   update();
   emit cameraChanged();

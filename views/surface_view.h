@@ -56,6 +56,8 @@ public:
    *  empty removes them. The surface and network stay as they are. */
   void setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi);
   bool virtualEdgesVisible() const;
+  /** The heatmap scalar bar's title (names the highest score when it is above the range). */
+  QString scalarBarTitle() const;
   /** Draws polylines as the network's mode shape (empty removes them). */
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   bool modeShapeVisible() const;
@@ -65,8 +67,9 @@ public:
   void setSolidShown(bool shown);
   bool solidShown() const;
   void setPrintMarkers(const std::vector<Eigen::Vector3d>& at, double radius);
-  /** Turns the camera to look at `point` from its current direction, close enough that a
-   *  sphere of `radius` about it fills most of the view. */
+  /** Turns the camera to look at `point` (with a surface: at the surface point nearest to it,
+   *  from outside along the normal), framing a few times `radius` and at least a part of the
+   *  shape, so the spot is in view and the designer sees where it is. */
   void focusOn(const Eigen::Vector3d& point, double radius);
   /** The camera's focal point, for tests. */
   Eigen::Vector3d focalPoint() const;

@@ -205,9 +205,10 @@ void AnalysisWiring::showComparison() {
     comparison_->setWindowFlag(Qt::Window);  // its own window: two 3D views need room
   }
   comparison_->setSurface(doc_.surface(), doc_.project().parameters.displaySubdivisionLevel);
-  // One scale for both: the larger peak, so equal colours mean equal scores.
-  const double upper = std::max(snapshotA_->rows.peakScore, outcome_->rows.peakScore);
-  constexpr int kBins = 20;
+  // One scale for both, so equal colours mean equal scores: robust, as the main heatmap's. The
+  // histogram covers the same range, its last bin also counting the scores above.
+  const double upper = std::max(views::robustUpperScore(snapshotA_->segments), views::robustUpperScore(outcome_->segments));
+  constexpr int kBins = 30;
   const auto surface = doc_.surface();
   auto side = [&](const AnalysisOutcome& o, const QString& name) {
     const core::StabilitySummary s = core::summarize(o.report->scores, kBins, upper);
@@ -225,8 +226,7 @@ void AnalysisWiring::showComparison() {
     out.histogram = s.histogram;
     return out;
   };
-  comparison_->setSides(side(*snapshotA_, tr("A (before)")), side(*outcome_, tr("B (after)")), upper > 0 ? upper : 1.0,
-                        upper > 0 ? upper : 1.0);
+  comparison_->setSides(side(*snapshotA_, tr("A (before)")), side(*outcome_, tr("B (after)")), upper, upper);
   comparison_->show();
   comparison_->raise();
 }
@@ -306,7 +306,9 @@ void AnalysisWiring::start(const views::AnalysisSettings& settings) {
         outcome_ = std::make_unique<AnalysisOutcome>(std::move(**shared));
         panel_.setProgress(1.0);
         panel_.setResult(outcome_->rows);
-        panel_.setColourRange(0.0, outcome_->rows.peakScore);  // the whole range until the designer narrows it
+        // Up to the 99th percentile, the few above saturated: over [0, peak] one outlier would
+        // leave the whole web one blue. The scalar bar still names the peak.
+        panel_.setColourRange(0.0, views::robustUpperScore(outcome_->segments));
         drawHeatmap();
         if (comparison_ && comparison_->isVisible()) showComparison();  // B is the new result
       }

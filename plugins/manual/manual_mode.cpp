@@ -29,9 +29,13 @@ struct ManualMode::Gesture {
   std::vector<Eigen::Vector3d> startPositions;
   Eigen::Vector3d centre{0, 0, 0}, normal{0, 0, 1};
   double startScale = 1.0;
+  bool moving = false;            ///< Select: the pointer has left the press point
 };
 
 namespace {
+
+// A press that moves less than this (pixels) selects without moving: the hand shakes a little.
+constexpr int kDragThresholdPixels = 4;
 
 /** The library curve's rest polyline, centred on its bounding box and of unit size, so a
  *  curve's scale is its size in model units. */
@@ -293,10 +297,9 @@ bool ManualMode::press(const ViewEvent& e) {
       if (!onCurve) { gesture_.reset(); status(tr("Extrude: press on a curve")); return true; }
       return true;
     case Tool::Select:
+      // Selecting is not an edit: the move (its undo step and the solver) starts with the drag.
       select(onCurve ? std::optional<int>(e.curve) : std::nullopt);
       if (!onCurve) { gesture_.reset(); return true; }
-      beginAction(tr("Move Curve"));
-      restartSolver({g.curve});
       return true;
     case Tool::Rotate:
     case Tool::Scale: {
@@ -374,6 +377,12 @@ bool ManualMode::drag(const ViewEvent& e) {
   auto* solver = context_->solver;
   switch (g.tool) {
     case Tool::Select:
+      if (!g.moving && (e.screenPos - g.pressScreen).manhattanLength() < kDragThresholdPixels) break;
+      if (!g.moving) {
+        g.moving = true;
+        beginAction(tr("Move Curve"));
+        restartSolver({g.curve});
+      }
       if (e.hit && solver) solver->setPulls({core::Pull{g.curve, g.t, e.position}});
       break;
     case Tool::Rotate: {
@@ -418,6 +427,8 @@ bool ManualMode::release(const ViewEvent& e) {
       placeCurve(e, t == Tool::Extrude);
       break;
     case Tool::Select:
+      if (!gesture_->moving) break;  // a click: selected, nothing to commit
+      [[fallthrough]];
     case Tool::Rotate:
       // The curve stays where it was let go (section 4.2: edited curves lock again). Relaxing
       // on without the pull would let it drift back toward where the residual bending energy

@@ -165,9 +165,15 @@ void ManualPanel::refreshLibrary() {
   if (auto* doc = mode_.document()) {
     for (const auto& c : doc->library().curves) libraryCurve_->addItem(QString::fromStdString(c.name));
     libraryCurve_->setCurrentIndex(std::min(mode_.libraryCurve(), libraryCurve_->count() - 1));
+    libraryCurve_->setPlaceholderText(tr("(empty: add a curve in the Curve Library)"));
     if (!connectedToLibrary_) {
       connect(doc, &commands::Document::libraryReset, this, &ManualPanel::refreshLibrary);
       connect(doc, &commands::Document::libraryChanged, this, &ManualPanel::refreshLibrary);
+      // A new or opened project: nothing of the previous one may stay on show.
+      connect(doc, &commands::Document::documentReset, this, [this] {
+        refreshLibrary();
+        solver_->setText(tr("Solver idle"));
+      });
       connectedToLibrary_ = true;
     }
   }

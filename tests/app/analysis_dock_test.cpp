@@ -17,6 +17,7 @@
 #include "tests/app/gui_test_support.h"
 
 #include <QApplication>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QLabel>
 #include <QListWidget>
@@ -29,6 +30,7 @@
 #include <QUndoStack>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 using namespace cw;
@@ -129,10 +131,18 @@ private slots:
     }
     QVERIFY(s.panel->weakSpotList()->item(0)->text().contains(QString::number(spots[0].score, 'g', 4)));
 
-    // The heatmap: virtual edges drawn over [0, peak], and redrawn when the interval narrows.
+    // The heatmap: virtual edges drawn over [0, 99th percentile] (one outlier must not leave
+    // the web one blue), the peak named on the scalar bar, redrawn when the interval narrows.
     QVERIFY(w.view().virtualEdgesVisible());
     QCOMPARE(s.panel->colourMin(), 0.0);
-    QVERIFY(std::abs(s.panel->colourMax() - direct->scores.peak) < 1e-4);
+    std::vector<double> sorted = direct->scores.edge;
+    std::sort(sorted.begin(), sorted.end());
+    const double p99 = sorted[static_cast<std::size_t>(0.99 * static_cast<double>(sorted.size() - 1))];
+    QVERIFY2(std::abs(s.panel->colourMax() - p99) <= 1e-4 * p99,
+             qPrintable(QStringLiteral("%1 vs %2").arg(s.panel->colourMax()).arg(p99)));
+    QVERIFY(p99 < direct->scores.peak);
+    QVERIFY2(w.view().scalarBarTitle().contains(QString::number(direct->scores.peak, 'g', 4)),
+             qPrintable(w.view().scalarBarTitle()));
     QTest::qWait(50);
     const QImage heatmap = w.view().grabView();
     heatmap.save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_heatmap.png"));
@@ -144,10 +154,20 @@ private slots:
     narrowed.save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_heatmap_narrow.png"));
     QVERIFY(differingPixels(heatmap, narrowed) > 100);
 
-    // Clicking a weak spot frames it.
+    // Clicking a weak spot frames it: from outside, at the surface point nearest to it, with
+    // enough around it to see where it is, and in view (the surface pick there finds it).
+    w.view().rotateCamera(180, 0);  // the spot may now be behind the shape
     s.panel->weakSpotList()->setCurrentRow(0);
-    QVERIFY((w.view().focalPoint() - spots[0].location).norm() < 1e-9);
+    const Eigen::Vector3d spot = surface->closestPoint(spots[0].location).position;
+    QVERIFY((w.view().focalPoint() - spot).norm() < 1e-9);
+    const double distance = (w.view().camera().position - spot).norm();
+    QVERIFY2(distance > 0.2 * surface->scale(), qPrintable(QString::number(distance / surface->scale())));
     QTest::qWait(50);
+    const QPoint at = w.view().project(spot);
+    QVERIFY(w.view().rect().adjusted(20, 20, -20, -20).contains(at));
+    Eigen::Vector3d picked;
+    QVERIFY(w.view().pickSurface(at, &picked));
+    QVERIFY2((picked - spot).norm() < 0.02 * surface->scale(), qPrintable(QString::number((picked - spot).norm())));
     w.view().grabView().save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/analysis_weak_spot_focus.png"));
 
     // The mode viewer animates the network along the core's mode, scaled to the amplitude.
@@ -266,8 +286,22 @@ private slots:
     QVERIFY((cmp->viewA()->camera().position - cmp->viewB()->camera().position).norm() < 1e-9);
     QVERIFY((cmp->viewA()->camera().viewUp - cmp->viewB()->camera().viewUp).norm() < 1e-9);
     cmp->viewB()->focusOn(spot.location, spot.radius * 2);
-    QVERIFY((cmp->viewA()->focalPoint() - spot.location).norm() < 1e-9);
+    QVERIFY((cmp->viewA()->focalPoint() - cmp->viewB()->focalPoint()).norm() < 1e-9);
+    QVERIFY((cmp->viewA()->focalPoint() - surface->closestPoint(spot.location).position).norm() < 1e-9);
+    // Counts over a log axis: the few high-scoring edges show beside the many low ones.
+    QVERIFY(cmp->histogramPlot()->logY());
+    cmp->viewA()->resetCamera();
     saveShot(*cmp, "analysis_before_after.png");
+    // Closed from inside: Esc, or the Close button.
+    cmp->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(cmp));
+    QTest::keyClick(cmp->viewA(), Qt::Key_Escape);
+    QVERIFY(!cmp->isVisible());
+    QTest::mouseClick(s.panel->compareButton(), Qt::LeftButton);
+    QVERIFY(cmp->isVisible());
+    auto* close = cmp->findChild<QDialogButtonBox*>("comparisonButtons")->button(QDialogButtonBox::Close);
+    QTest::mouseClick(close, Qt::LeftButton);
+    QVERIFY(!cmp->isVisible());
 
     // One undo step takes the suggested connection (and the relaxation after it) back.
     w.settleMode();

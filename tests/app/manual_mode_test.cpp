@@ -7,11 +7,14 @@
 #include "core/solver/network_queries.h"
 #include "core/surface/limit_surface.h"
 #include "plugins/manual/manual_mode.h"
+#include "plugins/manual/manual_panel.h"
 #include "views/surface_view.h"
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QLabel>
 #include <QMouseEvent>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -126,8 +129,22 @@ private slots:
       QVERIFY2((a - b).norm() < 1e-2 * surface->scale(), qPrintable(QString::number((a - b).norm())));
     }
 
-    // Drag circle 2 with the Select tool: its point follows the pointer.
+    // A click selects without an edit: no undo step, nothing moves, and neither the window nor
+    // the 3D view changes size under the pointer.
     mode->setTool(ManualMode::Tool::Select);
+    const QSize windowSize = w.size(), viewSize = view->size();
+    const int stepsNow = w.document().undoStack()->index();
+    const cw::core::Network unmoved = w.document().network();
+    QTest::mouseClick(view, Qt::LeftButton, {}, onCurve(w, 1, 5));
+    QCOMPARE(mode->selected().value_or(-1), 1);
+    QTest::qWait(200);
+    QVERIFY(!mode->solving());
+    QCOMPARE(w.document().undoStack()->index(), stepsNow);
+    QVERIFY(w.document().network() == unmoved);
+    QCOMPARE(w.size(), windowSize);
+    QCOMPARE(view->size(), viewSize);
+
+    // Drag circle 2 with the Select tool: its point follows the pointer.
     const QPoint grab = onCurve(w, 2, 10);
     const auto before = w.document().network().curve(2).points;
     auto surface = w.document().surface();
@@ -166,6 +183,55 @@ private slots:
     QVERIFY(reloaded.project() == w.document().project());
     QVERIFY(!w.isWindowModified());
     w.document().newDocument();
+  }
+
+  void openShowsOnlyTheNewProject() {
+    // Project B: one Teardrop in its library, nothing placed.
+    QTemporaryDir dir;
+    {
+      cw::commands::Document b;
+      b.importMesh(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/icosphere.obj"));
+      b.addPresetCurve("Teardrop");
+      b.save(dir.filePath("b.cwk"));
+    }
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QString error;
+    QVERIFY(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/icosphere.obj"), &error));
+    w.document().addPresetCurve("Circle");
+    w.document().addPresetCurve("Heart");
+    QVERIFY(w.activateMode("manual"));
+    auto* mode = dynamic_cast<ManualMode*>(w.modes().active());
+    QWidget* view = &w.view();
+    auto* box = w.findChild<QComboBox*>("libraryCurve");
+    auto* panel = w.findChild<cw::plugins::ManualPanel*>();
+    QVERIFY(panel);
+    auto* solver = panel->findChild<QLabel*>("solverStatus");
+    QVERIFY(box && solver);
+    QCOMPARE(box->count(), 2);
+    mode->setTool(ManualMode::Tool::Place);
+    QTest::qWait(50);
+    const QPoint c = view->rect().center();
+    dragOnView(view, c, c + QPoint(45, 0));
+    QCOMPARE(w.document().network().curveCount(), 1);
+    QTRY_VERIFY_WITH_TIMEOUT(solver->text() != QStringLiteral("Solver idle"), 10000);  // the solver reported
+    settle(w, *mode);
+
+    // Opening B leaves nothing of A on show, and Place places B's curve.
+    QVERIFY2(w.openPath(dir.filePath("b.cwk"), &error), qPrintable(error));
+    QCOMPARE(box->count(), 1);
+    QCOMPARE(box->itemText(0), QStringLiteral("Teardrop"));
+    QCOMPARE(solver->text(), QStringLiteral("Solver idle"));
+    QTest::qWait(50);
+    dragOnView(view, c, c + QPoint(45, 0));
+    settle(w, *mode);
+    QCOMPARE(w.document().network().curveCount(), 1);
+    QVERIFY(w.document().undoStack()->undoText().contains("Teardrop"));
+
+    // An empty library says so in the box.
+    w.document().newDocument();
+    QCOMPARE(box->count(), 0);
+    QVERIFY(box->placeholderText().contains("empty"));
   }
 
   void extrudePinRotateLockDeleteAndUndoThemAll() {
