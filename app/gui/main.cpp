@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   QApplication::setApplicationVersion(CURVEWORK_VERSION);
 
   cw::app::MainWindow window;
+  window.restoreSession();  // where the designer left the window and its docks, if anywhere
   window.show();
   const QStringList args = QApplication::arguments().mid(1);
   QTimer::singleShot(0, &window, [&window, args] {

@@ -1,5 +1,7 @@
 #include "app/gui/main_window.h"
 
+#include "app/gui/window_layout.h"
+
 #include "app/gui/analysis_wiring.h"
 #include "app/gui/export_wiring.h"
 #include "app/gui/library_wiring.h"
@@ -31,6 +33,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
@@ -46,11 +49,18 @@ QString meshFilter() {
   return QObject::tr("Meshes (*.obj *.off *.ply *.stl *.OBJ *.OFF *.PLY *.STL)");
 }
 
+// No dock narrower than this (pixels): the panels' forms need it to stay readable.
+constexpr int kDockMinimumWidth = 220;
+
+/** A dock holding `content`; unless the content scrolls by itself (`scrolls`), it is put in a
+ *  scroll area, so a growing panel scrolls instead of growing the window or drawing over its
+ *  neighbours. */
 QDockWidget* makeDock(QMainWindow* w, const QString& title, const QString& name, QWidget* content,
-                      Qt::DockWidgetArea area) {
+                      Qt::DockWidgetArea area, bool scrolls = false) {
   auto* dock = new QDockWidget(title, w);
   dock->setObjectName(name);
-  dock->setWidget(content);
+  dock->setWidget(scrolls ? content : scrollingDockContent(content));
+  dock->setMinimumWidth(kDockMinimumWidth);
   w->addDockWidget(area, dock);
   return dock;
 }
@@ -86,6 +96,8 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
   refreshMesh();
   refreshTitle();
   resize(1400, 900);
+  applyDefaultDockSizes(*this);
+  defaultLayout_ = saveState();
   view_->setFocus();  // the keyboard starts with the 3D view, not a dock's text field
   statusBar()->showMessage(tr("Ready"));
 }
@@ -94,6 +106,14 @@ MainWindow::~MainWindow() {
   if (modes_.active()) modes_.active()->deactivate();
   solver_->stop();
 }
+
+void MainWindow::resetLayout() {
+  restoreState(defaultLayout_);
+  for (QDockWidget* d : findChildren<QDockWidget*>()) d->show();
+  applyDefaultDockSizes(*this);
+}
+
+bool MainWindow::restoreSession() { return restoreWindowSession(*this); }
 
 void MainWindow::settleMode() {
   if (modes_.active()) modes_.active()->settle();
@@ -129,9 +149,15 @@ bool MainWindow::activateMode(const QString& id) {
   for (QAction* a : modeActions_->actions())
     if (a->data().toString() == id) a->setChecked(true);
   QWidget* panel = modes_.active()->panel();
-  if (modeDock_->widget() != panel) {
-    if (QWidget* old = modeDock_->widget()) old->setParent(nullptr);  // the mode owns its panel
-    modeDock_->setWidget(panel ? panel : new QLabel(tr("This mode has no settings.")));
+  if (modeScroll_->widget() != panel || !panel) {
+    QWidget* old = modeScroll_->takeWidget();
+    if (old && old->property("modePlaceholder").toBool()) delete old;
+    else if (old) old->setParent(nullptr);  // the mode owns its panel
+    if (!panel) {
+      panel = new QLabel(tr("This mode has no settings."));
+      panel->setProperty("modePlaceholder", true);
+    }
+    modeScroll_->setWidget(panel);
   }
   modeDock_->setWindowTitle(modes_.active()->name());
   return true;
@@ -166,6 +192,7 @@ void MainWindow::buildActions() {
   connect(showControlMesh_, &QAction::toggled, view_, &views::SurfaceView::setControlMeshVisible);
   viewMenu_->addAction(tr("&Reset Camera"), QKeySequence(tr("Ctrl+R")), view_, &views::SurfaceView::resetCamera);
   viewMenu_->addAction(tr("Save &Screenshot..."), QKeySequence(tr("Ctrl+Shift+P")), this, &MainWindow::onScreenshot);
+  viewMenu_->addAction(tr("Reset &Layout"), this, &MainWindow::resetLayout)->setObjectName("resetLayout");
   viewMenu_->addSeparator();
 }
 
@@ -206,7 +233,8 @@ void MainWindow::buildDocks() {
   connectLibraryDock(
       libraryDock, document_.get(), [this](const QString& title, const QString& message) { showError(title, message); },
       [this](const QString& message) { statusBar()->showMessage(message, 8000); });
-  QDockWidget* library = makeDock(this, tr("Curve Library"), "curveLibraryDock", libraryDock, Qt::LeftDockWidgetArea);
+  QDockWidget* library =
+      makeDock(this, tr("Curve Library"), "curveLibraryDock", libraryDock, Qt::LeftDockWidgetArea, true);
   QDockWidget* props = makeDock(this, tr("Properties"), "propertiesDock", properties_, Qt::RightDockWidgetArea);
   auto* analysisPanel = new views::AnalysisPanel(this);
   analysisPanel->setObjectName("analysisPanel");
@@ -216,20 +244,21 @@ void MainWindow::buildDocks() {
             QString error;
             if (!addConnections(connections, text, &error)) showError(text, error);
           });
-  QDockWidget* analysis = makeDock(this, tr("Analysis"), "analysisDock", analysisPanel, Qt::RightDockWidgetArea);
+  QDockWidget* analysis = makeDock(this, tr("Analysis"), "analysisDock", analysisPanel, Qt::RightDockWidgetArea, true);
   auto* printPanel = new views::PrintPanel(this);
   exportWiring_ = new ExportWiring(*document_, *printPanel, *view_, this, this);
   connect(exportWiring_, &ExportWiring::exportEnded, this,
           [this](bool, const QString& message) { statusBar()->showMessage(message, 10000); });
-  QDockWidget* print = makeDock(this, tr("Print"), "printDock", printPanel, Qt::RightDockWidgetArea);
+  QDockWidget* print = makeDock(this, tr("Print"), "printDock", printPanel, Qt::RightDockWidgetArea, true);
   connect(exportWiring_, &ExportWiring::exportStarted, print, &QDockWidget::raise);
   tabifyDockWidget(analysis, print);
   analysis->raise();
-  QDockWidget* history = makeDock(this, tr("Undo History"), "undoHistoryDock", undoView_, Qt::LeftDockWidgetArea);
+  QDockWidget* history = makeDock(this, tr("Undo History"), "undoHistoryDock", undoView_, Qt::LeftDockWidgetArea, true);
   energyPlot_ = new views::PlotWidget(this);
   energyPlot_->setObjectName("energyPlot");
-  QDockWidget* energy = makeDock(this, tr("Solver Energy"), "energyDock", energyPlot_, Qt::RightDockWidgetArea);
-  modeDock_ = makeDock(this, tr("Mode"), "modeDock", new QLabel(tr("This mode has no settings.")), Qt::RightDockWidgetArea);
+  QDockWidget* energy = makeDock(this, tr("Solver Energy"), "energyDock", energyPlot_, Qt::RightDockWidgetArea, true);
+  modeScroll_ = scrollingDockContent(nullptr);
+  modeDock_ = makeDock(this, tr("Mode"), "modeDock", modeScroll_, Qt::RightDockWidgetArea, true);
   tabifyDockWidget(props, modeDock_);
   for (QDockWidget* d : {library, history, props, modeDock_, energy, analysis, print})
     viewMenu_->addAction(d->toggleViewAction());
@@ -424,6 +453,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     return;
   }
   autosave_->discard();  // a clean exit: nothing to recover next time
+  saveWindowSession(*this);
   event->accept();
 }
 

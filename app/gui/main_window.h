@@ -10,6 +10,7 @@ class QDockWidget;
 class QActionGroup;
 class QLabel;
 class QMenu;
+class QScrollArea;
 class QUndoView;
 
 namespace cw::commands { class Autosave; class Document; class LiveSolver; }
@@ -55,6 +56,11 @@ public:
   bool savePath(const QString& path, QString* error);
   bool saveScreenshot(const QString& path, QString* error);
 
+  /** View > Reset Layout: every dock back where it starts, at its default size. */
+  void resetLayout();
+  /** The window geometry and dock layout of the last session, if there is one (true). */
+  bool restoreSession();
+
   /** After a crash: asks whether to restore the recovery file, and does. */
   void offerRecovery();
   /** Asks to save unsaved changes; false when the user cancels. */
@@ -97,6 +103,8 @@ private:
   NetworkWiring* networkWiring_ = nullptr;
   ExportWiring* exportWiring_ = nullptr;
   QDockWidget* modeDock_ = nullptr;
+  QScrollArea* modeScroll_ = nullptr;  ///< the mode dock's content: holds the active mode's panel
+  QByteArray defaultLayout_;           ///< the dock layout as built, for Reset Layout
   views::PlotWidget* energyPlot_ = nullptr;
   QLabel* solverStatus_ = nullptr;
   plugins::ModeRegistry modes_;

@@ -3,6 +3,8 @@
 #include "app/gui/main_window.h"
 #include "commands/autosave.h"
 #include "commands/document.h"
+#include "core/library/presets.h"
+#include "plugins/layout_mode.h"
 #include "plugins/inspect/inspect_mode.h"
 #include "views/surface_view.h"
 
@@ -10,6 +12,7 @@
 #include <QApplication>
 #include <QStandardPaths>
 #include <QDir>
+#include <QDockWidget>
 #include <QMessageBox>
 #include <QStatusBar>
 #include <QSurfaceFormat>
@@ -109,6 +112,77 @@ private slots:
 
     w.document().undoStack()->clear();  // nothing to ask about on close
     w.document().newDocument();
+  }
+
+  void layoutHoldsThroughModesPanelsAndResets() {
+    // A 1280 x 800 screen's window: nothing the designer does resizes it, no dock draws over
+    // another, and the 3D view is the largest area.
+    cw::app::MainWindow w(recovery_.path());
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QString error;
+    QVERIFY2(w.openPath(sample("bunny.obj"), &error), qPrintable(error));
+    const QSize size = w.size();
+    auto check = [&](const char* after) {
+      QTest::qWait(50);
+      QVERIFY2(w.size() == size, qPrintable(QStringLiteral("%1: %2 x %3").arg(after).arg(w.width()).arg(w.height())));
+      QList<QDockWidget*> shown;
+      for (QDockWidget* d : w.findChildren<QDockWidget*>())
+        if (d->isVisible() && !d->visibleRegion().isEmpty()) shown << d;
+      const int viewArea = w.view().width() * w.view().height();
+      for (int i = 0; i < shown.size(); ++i) {
+        const QRect a = shown[i]->geometry();
+        QVERIFY2(a.width() * a.height() < viewArea, qPrintable(shown[i]->objectName() + " is larger than the view"));
+        // A dock's content fits inside its dock: it scrolls rather than draws past the edge.
+        const QWidget* content = shown[i]->widget();
+        QVERIFY2(shown[i]->rect().contains(content->geometry()), qPrintable(shown[i]->objectName() + " overflows"));
+        for (int j = i + 1; j < shown.size(); ++j)
+          QVERIFY2(!a.intersects(shown[j]->geometry()),
+                   qPrintable(QStringLiteral("%1 overlaps %2 %3").arg(shown[i]->objectName(), shown[j]->objectName(), after)));
+      }
+    };
+    check("opening");
+    for (const auto& mode : w.modes().modes()) {
+      QVERIFY(w.activateMode(mode->id()));
+      check(qPrintable(mode->id()));
+    }
+    for (const std::string& name : cw::core::presetNames()) w.document().addPresetCurve(QString::fromStdString(name));
+    check("a full library");
+    QVERIFY(w.activateMode("manual"));
+    check("manual with a full library");
+    auto* analysis = w.findChild<QDockWidget*>("analysisDock");
+    QVERIFY2(analysis->height() > 250, qPrintable(QString::number(analysis->height())));
+    saveShot(w.grab().toImage(), "main_window_1280x800.png");
+
+    // View > Reset Layout brings a closed and a floated dock back where they started.
+    auto* library = w.findChild<QDockWidget*>("curveLibraryDock");
+    const QRect libraryAt = library->geometry();
+    library->close();
+    analysis->setFloating(true);
+    QAction* reset = w.findChild<QAction*>("resetLayout");
+    QVERIFY(reset);
+    reset->trigger();
+    QTest::qWait(50);
+    QVERIFY(library->isVisible() && !analysis->isFloating());
+    QCOMPARE(w.dockWidgetArea(library), Qt::LeftDockWidgetArea);
+    QVERIFY2(std::abs(library->width() - libraryAt.width()) < 30, qPrintable(QString::number(library->width())));
+    check("reset layout");
+
+    // The next session's window opens as this one closed: here with the energy dock hidden.
+    w.findChild<QDockWidget*>("energyDock")->hide();
+    w.document().undoStack()->clear();
+    w.document().newDocument();
+    QVERIFY(w.close());
+    cw::app::MainWindow next(recovery_.path());
+    QVERIFY(next.restoreSession());
+    next.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&next));
+    QCOMPARE(next.size(), size);
+    QVERIFY(next.findChild<QDockWidget*>("energyDock")->isHidden());
+    QVERIFY(next.findChild<QDockWidget*>("curveLibraryDock")->isVisible());
+    next.resetLayout();
+    QVERIFY(next.findChild<QDockWidget*>("energyDock")->isVisible());
   }
 
   void screenshotActionWritesAPng() {
