@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Curvework's one entry point: installs what is missing (Debian 12), builds (Release), then runs or tests.
-#   ./build.sh run    start the workstation with the bundled bunny
+#   ./build.sh run    start the workstation on the bundled sample project (circles packed on the bunny)
 #   ./build.sh test   build and run the whole suite (GUI tests under xvfb-run)
 #   ./build.sh build  only install and build
 #   ./build.sh fuzz [SECONDS]  the loaders' libFuzzer targets (clang, sanitizers), SECONDS each (default 60)
@@ -74,12 +74,12 @@ case "${1:-}" in
     if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ]; then
       cat >&2 <<MSG
 build.sh: no display found (DISPLAY is not set), so the workstation window cannot open.
-  - on a headless machine:  xvfb-run -a $BUILD_DIR/app/curvework resources/samples/bunny.obj
+  - on a headless machine:  xvfb-run -a $BUILD_DIR/app/curvework resources/samples/bunny-network.cwk
   - or use the batch CLI:   $BUILD_DIR/app/curvework-cli --help
 MSG
       exit 2
     fi
-    exec "$BUILD_DIR/app/curvework" resources/samples/bunny.obj
+    exec "$BUILD_DIR/app/curvework" resources/samples/bunny-network.cwk
     ;;
   test)
     build

@@ -49,7 +49,7 @@ void Document::setParameters(const core::ProjectParameters& parameters) {
   undo_.push(new SetParametersCommand(*this, project_.parameters, parameters));
 }
 
-void Document::newDocument() { resetTo(core::Project{}, QString(), false); }
+void Document::newDocument(core::Project start) { resetTo(std::move(start), QString(), false); }
 
 void Document::open(const QString& path) {
   core::Project p = core::loadProject(path.toStdString());  // throws: nothing changed

@@ -91,7 +91,8 @@ public:
   bool amendLastNetworkEdit();
 
   // File operations: not undoable; they reset or mark the undo stack's clean state.
-  void newDocument();
+  /** Replaces the document with `start` (by default an empty project), nothing to undo. */
+  void newDocument(core::Project start = {});
   void open(const QString& path);
   void save(const QString& path);
   /** Loads a recovery file's content as an unsaved change of `originalPath` (may be empty). */

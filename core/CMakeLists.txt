@@ -15,7 +15,7 @@ set(CURVEWORK_CORE_IO_SOURCES
   solver/curve_model.cpp
   solver/network.cpp
   solver/network_json.cpp
-  project/project.cpp
+  project/project.cpp project/starting_project.cpp
   util/atomic_file.cpp
   util/json_text.cpp
 )

@@ -2,8 +2,9 @@
 #include "app/cli/cli_commands.h"
 #include "app/cli/cli_support.h"
 #include "app/cli/pack_support.h"
+#include "core/library/presets.h"
 #include "core/mesh/mesh_import.h"
-#include "core/project/project.h"
+#include "core/project/starting_project.h"
 #include "core/solver/pack_surface.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
@@ -12,6 +13,25 @@
 #include <filesystem>
 
 namespace cw::app::cli {
+
+namespace {
+
+/** The packed circles go into the project's library (as the Circle preset sampled with the
+ *  packing's vertex count), so the designer who opens the project can place more like them;
+ *  not twice when a packed project is packed again. */
+void addPackedCurveToLibrary(core::CurveLibrary& library, int vertices) {
+  core::LibraryCurve circle = core::makePreset("Circle");
+  circle.sampleCount = vertices;
+  for (const core::LibraryCurve& c : library.curves)
+    if (c.closed == circle.closed && c.spline == circle.spline && c.controlPoints == circle.controlPoints &&
+        c.sampleCount == circle.sampleCount)
+      return;
+  circle.name = library.uniqueName(circle.name);
+  core::validateCurve(circle);  // the vertex count was checked by the packing: this cannot throw
+  library.curves.push_back(std::move(circle));
+}
+
+}  // namespace
 
 int runPack(const QStringList& args) {
   QCommandLineParser parser;
@@ -59,7 +79,7 @@ int runPack(const QStringList& args) {
   o.vertices = int(v);
   try {
     const std::string input = parser.positionalArguments().first().toStdString();
-    core::Project project;
+    core::Project project = core::startingProject();  // a mesh starts a new project, with the presets
     if (std::filesystem::path(input).extension() == ".cwk") {
       project = core::loadProject(input);
     } else {
@@ -72,6 +92,7 @@ int runPack(const QStringList& args) {
 
     project.network = r.network;
     project.parameters.rodRadius = r.network.parameters().rodRadius;
+    addPackedCurveToLibrary(project.library, o.vertices);
     if (parser.isSet(out)) core::saveProject(project, parser.value(out).toStdString());
     nlohmann::json j = packStatistics(r, o.curves);
     j["rejected_steps"] = r.rejectedSteps;

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   window.show();
   const QStringList args = QApplication::arguments().mid(1);
   QTimer::singleShot(0, &window, [&window, args] {
+    window.startNewProject();
     window.offerRecovery();
     if (!args.isEmpty()) {
       QString error;

@@ -1,6 +1,7 @@
 #include "app/gui/main_window.h"
 
 #include "app/gui/window_layout.h"
+#include "core/project/starting_project.h"
 
 #include "app/gui/analysis_wiring.h"
 #include "app/gui/export_wiring.h"
@@ -329,7 +330,7 @@ void MainWindow::refreshMesh() {
   const core::ControlMesh& mesh = document_->mesh();
   view_->setSurface(document_->surface(), document_->project().parameters.displaySubdivisionLevel);
   if (mesh.empty()) {
-    meshStatus_->setText(tr("No mesh"));
+    meshStatus_->setText(tr("No mesh: File > Import Mesh (Ctrl+I)"));
     properties_->setMeshSummary(tr("No mesh loaded. Use File > Import Mesh."));
     return;
   }
@@ -459,7 +460,13 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 
 void MainWindow::onNew() {
   if (!maybeSave()) return;
-  document_->newDocument();
+  startNewProject();
+}
+
+void MainWindow::startNewProject() {
+  document_->newDocument(core::startingProject());
+  statusBar()->showMessage(tr("New project: import a mesh (Ctrl+I) or open a project (Ctrl+O), then place curves "
+                              "from the Curve Library in Manual Layout"));
 }
 
 void MainWindow::onOpen() {

@@ -56,6 +56,8 @@ public:
   bool savePath(const QString& path, QString* error);
   bool saveScreenshot(const QString& path, QString* error);
 
+  /** File > New, and the first start: a project with the built-in curves in its library. */
+  void startNewProject();
   /** View > Reset Layout: every dock back where it starts, at its default size. */
   void resetLayout();
   /** The window geometry and dock layout of the last session, if there is one (true). */

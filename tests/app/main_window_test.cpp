@@ -4,6 +4,7 @@
 #include "commands/autosave.h"
 #include "commands/document.h"
 #include "core/library/presets.h"
+#include "core/surface/limit_surface.h"
 #include "plugins/layout_mode.h"
 #include "plugins/inspect/inspect_mode.h"
 #include "views/surface_view.h"
@@ -183,6 +184,34 @@ private slots:
     QVERIFY(next.findChild<QDockWidget*>("curveLibraryDock")->isVisible());
     next.resetLayout();
     QVERIFY(next.findChild<QDockWidget*>("energyDock")->isVisible());
+  }
+
+  void firstStartHasThePresetsAndTheSampleProjectShowsANetwork() {
+    cw::app::MainWindow w(recovery_.path());
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.startNewProject();  // what the application does on start
+    QCOMPARE(w.document().library().curves, cw::core::allPresets());
+    QVERIFY(!w.isWindowModified());
+    QVERIFY(w.statusBar()->currentMessage().contains("import a mesh"));
+    // The sample project `./build.sh run` opens: packed circles on the bunny, presets at hand.
+    QString error;
+    QVERIFY2(w.openPath(sample("bunny-network.cwk"), &error), qPrintable(error));
+    QVERIFY(w.document().network().curveCount() >= 20);
+    QCOMPARE(w.document().library().curves, cw::core::allPresets());
+    QTest::qWait(100);
+    const QImage shot = w.grab().toImage();
+    saveShot(shot, "main_window_sample_project.png");
+    // The tubes are drawn: a curve point of the network picks its curve.
+    const auto surface = w.document().surface();
+    int picked = 0;
+    for (int c = 0; c < w.document().network().curveCount(); ++c) {
+      const auto e = surface->evaluate(w.document().network().curve(c).points[0]);
+      const QPoint at = w.view().project(e.x + 0.5 * w.document().network().parameters().rodRadius * e.normal);
+      if (w.view().rect().contains(at) && w.view().pickCurve(at, nullptr) == c) ++picked;
+    }
+    QVERIFY2(picked >= 5, qPrintable(QString::number(picked)));
   }
 
   void screenshotActionWritesAPng() {

@@ -1,5 +1,6 @@
 // curvework-cli pack: deformable packing on a mesh or a project; its statistics keys, files and
 // exit codes are a public interface, and its projects must open in render and analyze.
+#include "core/library/presets.h"
 #include "core/project/project.h"
 
 #include <QFile>
@@ -68,6 +69,11 @@ private slots:
     QCOMPARE(p.parameters.rodRadius, p.network.parameters().rodRadius);
     QCOMPARE(p.network.curveCount(), 8);
     QCOMPARE(p.network.faceCount(), p.mesh.faceCount());
+    // A new project's library holds the presets, the packed curve among them: the Circle,
+    // sampled as the packed circles are.
+    QCOMPARE(p.library.curves, cw::core::allPresets());
+    QCOMPARE(p.library.curves[0].name, std::string("Circle"));
+    QCOMPARE(p.library.curves[0].sampleCount, 39);
     for (const auto& c : p.network.curves()) {
       QCOMPARE(int(c.points.size()), 39);
       QVERIFY(c.rest.closed);
@@ -110,6 +116,14 @@ private slots:
     const cw::core::Project p = cw::core::loadProject(again.toStdString());
     QCOMPARE(p.network.curveCount(), 3);
     QCOMPARE(p.meshSource, std::string("bunny.obj"));
+    QCOMPARE(p.library.curves, cw::core::allPresets());  // the same circle again: not added twice
+    // Circles of another vertex count are another library curve.
+    const QString coarse = dir_.filePath("coarse.cwk");
+    QCOMPARE(cli({"pack", project_, "--curves", "3", "--iterations", "2", "--vertices", "24", "--out", coarse}).exitCode, 0);
+    const cw::core::Project q = cw::core::loadProject(coarse.toStdString());
+    QCOMPARE(q.library.size(), static_cast<int>(cw::core::allPresets().size()) + 1);
+    QCOMPARE(q.library.curves.back().name, std::string("Circle 2"));
+    QCOMPARE(q.library.curves.back().sampleCount, 24);
   }
 
   void refusesBadInputAndWritesNothing() {
