@@ -1,5 +1,6 @@
 #include "app/gui/main_window.h"
 
+#include "app/gui/help_dialogs.h"
 #include "app/gui/window_layout.h"
 #include "core/project/starting_project.h"
 
@@ -34,6 +35,9 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QCoreApplication>
+#include <QDialog>
+#include <QMenu>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
@@ -90,6 +94,7 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
   buildActions();
   buildDocks();
   networkWiring_ = new NetworkWiring(*document_, *solver_, *view_, *energyPlot_, *solverStatus_, this);
+  menuBar()->addMenu(helpMenu_);
   buildModeToolbar();
   wireDocument();
   statusBar()->addPermanentWidget(solverStatus_);
@@ -195,6 +200,15 @@ void MainWindow::buildActions() {
   viewMenu_->addAction(tr("Save &Screenshot..."), QKeySequence(tr("Ctrl+Shift+P")), this, &MainWindow::onScreenshot);
   viewMenu_->addAction(tr("Reset &Layout"), this, &MainWindow::resetLayout)->setObjectName("resetLayout");
   viewMenu_->addSeparator();
+  // Added to the menu bar after the View menu fills (buildDocks), so Help stays last.
+  helpMenu_ = new QMenu(tr("&Help"), this);
+  helpMenu_->addAction(tr("&Quick Start"), QKeySequence::HelpContents, this, [this] {
+    if (!quickStart_) quickStart_ = makeQuickStartDialog(this);
+    quickStart_->show();
+    quickStart_->raise();
+  })->setObjectName("quickStart");
+  helpMenu_->addAction(tr("&About Curvework"), this,
+                       [this] { showAboutDialog(this, QCoreApplication::applicationVersion()); });
 }
 
 void MainWindow::buildEditActions(QMenu* edit) {

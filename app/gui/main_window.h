@@ -6,6 +6,7 @@
 #include <vector>
 
 class QAction;
+class QDialog;
 class QDockWidget;
 class QActionGroup;
 class QLabel;
@@ -99,6 +100,8 @@ private:
   QLabel* meshStatus_ = nullptr;
   QMenu* recentMenu_ = nullptr;
   QMenu* viewMenu_ = nullptr;
+  QMenu* helpMenu_ = nullptr;
+  QDialog* quickStart_ = nullptr;
   QAction* showControlMesh_ = nullptr;
   QActionGroup* modeActions_ = nullptr;
   commands::LiveSolver* solver_ = nullptr;

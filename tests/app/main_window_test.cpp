@@ -12,13 +12,16 @@
 #include <QAbstractButton>
 #include <QApplication>
 #include <QStandardPaths>
+#include <QDialog>
 #include <QDir>
 #include <QDockWidget>
+#include <QMenuBar>
 #include <QMessageBox>
 #include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTextBrowser>
 #include <QTimer>
 #include <QUndoStack>
 
@@ -212,6 +215,34 @@ private slots:
       if (w.view().rect().contains(at) && w.view().pickCurve(at, nullptr) == c) ++picked;
     }
     QVERIFY2(picked >= 5, qPrintable(QString::number(picked)));
+  }
+
+  void helpMenuShowsTheQuickStartAndClosesWithEscape() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    const QList<QAction*> menus = w.menuBar()->actions();
+    QVERIFY(menus.last()->text().contains("Help"));
+    QAction* quick = w.findChild<QAction*>("quickStart");
+    QVERIFY(quick);
+    quick->trigger();
+    auto* dialog = w.findChild<QDialog*>("quickStartDialog");
+    QVERIFY(dialog && dialog->isVisible());
+    const QString text = dialog->findChild<QTextBrowser*>("quickStartText")->toPlainText();
+    for (const char* needed : {"Ctrl+I", "Ctrl+E", "Place", "Analysis", "Compare", "Reset Layout"})
+      QVERIFY2(text.contains(needed), needed);
+    // Every shortcut it names is one the window has.
+    QStringList shortcuts;
+    for (QAction* a : w.findChildren<QAction*>())
+      for (const QKeySequence& k : a->shortcuts()) shortcuts << k.toString();
+    for (const char* named : {"Ctrl+I", "Ctrl+O", "Ctrl+E", "Ctrl+S", "Ctrl+Z", "Ctrl+Shift+Z", "Ctrl+R", "Ctrl+W",
+                              "Ctrl+Shift+P"})
+      QVERIFY2(shortcuts.contains(named), named);
+    saveShot(dialog->grab().toImage(), "quick_start.png");
+    dialog->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(dialog));
+    QTest::keyClick(dialog, Qt::Key_Escape);
+    QVERIFY(!dialog->isVisible());
   }
 
   void screenshotActionWritesAPng() {
