@@ -129,6 +129,7 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
   connect(&doc_, &commands::Document::documentReset, this, [this] {
     stopWorker();
     outcome_.reset();
+    stale_ = false;
     snapshotA_.reset();
     panel_.setSnapshotKept(false);
     if (comparison_) comparison_->hide();
@@ -136,6 +137,15 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
     drawHeatmap();
     panel_.setStatus(tr("Not run yet."));
     refreshDefaults();
+  });
+  connect(&doc_, &commands::Document::networkChanged, this, [this] {
+    if (!outcome_) return;
+    const bool stale = !(*outcome_->network == doc_.network());
+    if (stale == stale_) return;
+    stale_ = stale;
+    drawHeatmap();
+    panel_.setStatus(stale ? tr("The network changed since this analysis: Run again for its heatmap.")
+                           : tr("The network is the analysed one again."));
   });
   connect(&doc_, &commands::Document::parametersChanged, this, &AnalysisWiring::refreshDefaults);
   connect(&doc_, &commands::Document::meshChanged, this, &AnalysisWiring::refreshDefaults);
@@ -160,7 +170,7 @@ void AnalysisWiring::refreshDefaults() {
 }
 
 void AnalysisWiring::drawHeatmap() {
-  if (!outcome_) {
+  if (!outcome_ || stale_) {
     view_.setVirtualEdges({}, 0.0, 1.0);
     return;
   }
@@ -304,6 +314,7 @@ void AnalysisWiring::start(const views::AnalysisSettings& settings) {
         panel_.setStatus(tr("Analysis cancelled."));
       } else {
         outcome_ = std::make_unique<AnalysisOutcome>(std::move(**shared));
+        stale_ = !(*outcome_->network == doc_.network());  // edited while it ran
         panel_.setProgress(1.0);
         panel_.setResult(outcome_->rows);
         // Up to the 99th percentile, the few above saturated: over [0, peak] one outlier would

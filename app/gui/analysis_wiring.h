@@ -59,6 +59,9 @@ public:
 
   /** The last finished analysis, or null. */
   const AnalysisOutcome* outcome() const { return outcome_.get(); }
+  /** The network changed since the result: its heatmap is hidden until the next run (or an
+   *  undo back to the analysed network). */
+  bool resultStale() const { return stale_; }
   /** Nodal displacements (mm) of the shown mode as animated, scaled to the amplitude; empty
    *  when no mode is shown. */
   const std::vector<Eigen::Vector3d>& shownDisplacement() const { return displacement_; }
@@ -93,6 +96,7 @@ private:
   std::thread worker_;
   std::shared_ptr<std::atomic<bool>> cancel_;
   std::unique_ptr<AnalysisOutcome> outcome_;
+  bool stale_ = false;  ///< the document's network is no longer the analysed one: no heatmap
   std::vector<Eigen::Vector3d> displacement_;
   QTimer* animation_ = nullptr;
   double phase_ = 0.0;

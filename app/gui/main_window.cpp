@@ -1,5 +1,6 @@
 #include "app/gui/main_window.h"
 
+#include "app/gui/edit_relaxation.h"
 #include "app/gui/help_dialogs.h"
 #include "app/gui/window_layout.h"
 #include "core/project/starting_project.h"
@@ -88,6 +89,7 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
           [this](const QString& why) { statusBar()->showMessage(tr("Autosave failed: %1").arg(why), 8000); });
 
   solver_ = new commands::LiveSolver(this);
+  relaxation_ = new EditRelaxation(*document_, *solver_, this);
   solverStatus_ = new QLabel(this);
   solverStatus_->setObjectName("solverStatus");
   meshStatus_ = new QLabel(this);
@@ -122,6 +124,7 @@ void MainWindow::resetLayout() {
 bool MainWindow::restoreSession() { return restoreWindowSession(*this); }
 
 void MainWindow::settleMode() {
+  relaxation_->settle();
   if (modes_.active()) modes_.active()->settle();
 }
 
@@ -144,8 +147,11 @@ bool MainWindow::addConnections(const std::vector<core::Connection>& connections
   document_->commitNetworkEdit(before, text);
   std::sort(curves.begin(), curves.end());
   curves.erase(std::unique(curves.begin(), curves.end()), curves.end());
-  if (!(modes_.active() && modes_.active()->relax(curves)) && activateMode(QStringLiteral("manual")))
-    modes_.active()->relax(curves);
+  // The designer stays in the mode (and the docks) they were in: the relaxation runs anyway.
+  if (modes_.active() && modes_.active()->relax(curves)) return true;
+  QString why;
+  if (!relaxation_->start(curves, &why) && !why.isEmpty())
+    statusBar()->showMessage(tr("The solver cannot relax this edit: %1").arg(why), 8000);
   return true;
 }
 

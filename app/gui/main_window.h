@@ -20,6 +20,7 @@ namespace cw::views { class PlotWidget; class PropertiesPanel; class SurfaceView
 
 namespace cw::app {
 
+class EditRelaxation;
 class ExportWiring;
 class NetworkWiring;
 
@@ -43,7 +44,7 @@ public:
   /** Lets the active mode finish background work before the document is undone or saved. */
   void settleMode();
   /** Adds connections to the network as one undo step named `text`, then lets the solver join
-   *  them (switching to Manual when the active mode does not run it). False and `error` set
+   *  them (in the active mode, which stays active). False and `error` set
    *  when they are not valid for the network (nothing changes). */
   bool addConnections(const std::vector<core::Connection>& connections, const QString& text, QString* error);
 
@@ -106,6 +107,7 @@ private:
   QActionGroup* modeActions_ = nullptr;
   commands::LiveSolver* solver_ = nullptr;
   NetworkWiring* networkWiring_ = nullptr;
+  EditRelaxation* relaxation_ = nullptr;  ///< relaxes edits made outside Manual Layout
   ExportWiring* exportWiring_ = nullptr;
   QDockWidget* modeDock_ = nullptr;
   QScrollArea* modeScroll_ = nullptr;  ///< the mode dock's content: holds the active mode's panel

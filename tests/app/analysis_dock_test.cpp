@@ -19,6 +19,7 @@
 #include <QApplication>
 #include <QDialogButtonBox>
 #include <QDir>
+#include <QDockWidget>
 #include <QLabel>
 #include <QListWidget>
 #include <QProgressBar>
@@ -224,12 +225,21 @@ private slots:
     s.panel->weakSpotList()->setCurrentRow(pick);
     QVERIFY(s.panel->connectSpotButton()->isEnabled());
     const int undoBefore = w.document().undoStack()->count();
+    const QString modeBefore = w.modes().active() ? w.modes().active()->id() : QString();
+    auto* analysisDock = w.findChild<QDockWidget*>("analysisDock");
+    const QRect dockBefore = analysisDock->geometry();
+    QVERIFY(w.view().virtualEdgesVisible());
     QTest::mouseClick(s.panel->connectSpotButton(), Qt::LeftButton);
     QCOMPARE(w.document().network().connections().size(), std::size_t(2));
     QCOMPARE(w.document().network().connections()[1], suggested);
     QCOMPARE(w.document().undoStack()->count(), undoBefore + 1);
     QCOMPARE(w.document().undoStack()->undoText(), QStringLiteral("Connect Weak Spot"));
-    QCOMPARE(w.modes().active()->id(), QStringLiteral("manual"));  // the solver joins it
+    // The designer stays where they were: same mode, the dock as it was; the old heatmap no
+    // longer describes the network, so it goes until the next run.
+    QCOMPARE(w.modes().active() ? w.modes().active()->id() : QString(), modeBefore);
+    QCOMPARE(analysisDock->geometry(), dockBefore);
+    QVERIFY(s.wiring->resultStale());
+    QVERIFY(!w.view().virtualEdgesVisible());
     // The two sites were a search radius apart; the solver pulls them together.
     const auto surface = w.document().surface();
     auto gap = [&] {
@@ -253,6 +263,7 @@ private slots:
     QTest::mouseClick(s.panel->runButton(), Qt::LeftButton);
     QVERIFY(ended.wait(120000));
     QCOMPARE(ended.count(), 2);
+    QVERIFY(!s.wiring->resultStale() && w.view().virtualEdgesVisible());
     const double peakB = s.wiring->outcome()->rows.peakScore;
     QVERIFY2(peakB < peakA, qPrintable(QStringLiteral("%1 -> %2").arg(peakA).arg(peakB)));  // what the edit bought
 
