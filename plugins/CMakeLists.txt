@@ -4,6 +4,7 @@ add_library(curvework_plugins STATIC
   inspect/inspect_mode.cpp
   manual/manual_mode.cpp
   manual/manual_mode_edits.cpp
+  manual/manual_mode_place.cpp
   manual/manual_panel.cpp
 )
 set_target_properties(curvework_plugins PROPERTIES AUTOMOC ON)

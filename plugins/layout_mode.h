@@ -35,6 +35,8 @@ struct NetworkHighlight {
   std::optional<int> selected;
   std::vector<int> active;                 ///< curves the solver moves
   std::optional<Eigen::Vector3d> marker;   ///< a pending pick
+  std::vector<Eigen::Vector3d> preview;    ///< a curve about to be placed (drawn, not pickable)
+  bool previewClosed = false;
 };
 
 /** Services a mode may use while active. */

@@ -34,6 +34,8 @@ NetworkDisplay makeNetworkDisplay(const core::Network& network, const core::Limi
   };
   for (const auto& k : network.connections()) d.connections.push_back(at(k.curveA, k.tA));
   for (const auto& p : network.pins()) d.pins.push_back(d.curves[p.curve].points[p.vertex]);
+  if (!highlight.preview.empty())
+    d.curves.push_back({highlight.preview, highlight.previewClosed, CurveState::Preview});
   return d;
 }
 

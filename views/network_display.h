@@ -11,7 +11,7 @@ namespace cw::core { class LimitSurface; }
 namespace cw::views {
 
 /** How a curve is drawn: the designer reads selection, solver activity and locks from colour. */
-enum class CurveState { Idle, Active, Selected, Locked };
+enum class CurveState { Idle, Active, Selected, Locked, Preview };
 
 /** A network as the 3D view draws it: plain 3D data, no solver types. */
 struct NetworkDisplay {
@@ -34,10 +34,13 @@ struct NetworkHighlight {
   std::optional<int> selected;
   std::set<int> active;  ///< curves the solver moves
   std::optional<Eigen::Vector3d> marker;
+  std::vector<Eigen::Vector3d> preview;  ///< drawn after the network's curves, as CurveState::Preview
+  bool previewClosed = false;
 };
 
 /** Evaluates a network's curves on the limit surface (lifted by half the radius along the
- *  normal, so tubes sit on the surface instead of inside it) with connection and pin markers. */
+ *  normal, so tubes sit on the surface instead of inside it) with connection and pin markers;
+ *  the highlight's preview, if any, comes last. */
 NetworkDisplay makeNetworkDisplay(const core::Network& network, const core::LimitSurface& surface,
                                   const NetworkHighlight& highlight, double radius);
 

@@ -44,6 +44,7 @@ vtkSmartPointer<vtkPolyData> toPolyData(const core::ControlMesh& m) {
 }
 
 constexpr int kScalarBarTitlePoints = 15;
+constexpr double kPreviewOpacity = 0.65;  // a curve about to be placed shows the surface through it
 constexpr int kScalarBarLabelPoints = 13;
 
 std::string formatScore(double v) {
@@ -120,8 +121,10 @@ namespace {
 
 const double* stateColour(CurveState s) {
   static const double idle[3] = {0.55, 0.16, 0.12}, active[3] = {0.15, 0.45, 0.85},
-                      selected[3] = {1.00, 0.55, 0.10}, locked[3] = {0.45, 0.45, 0.48};
+                      selected[3] = {1.00, 0.55, 0.10}, locked[3] = {0.45, 0.45, 0.48},
+                      preview[3] = {0.20, 0.75, 0.35};
   switch (s) {
+    case CurveState::Preview: return preview;
     case CurveState::Active: return active;
     case CurveState::Selected: return selected;
     case CurveState::Locked: return locked;
@@ -181,6 +184,10 @@ void SurfaceScene::setNetwork(const NetworkDisplay& network) {
     const double* rgb = stateColour(curve.state);
     actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
     actor->GetProperty()->SetSpecular(0.4);
+    if (curve.state == CurveState::Preview) {
+      actor->GetProperty()->SetOpacity(kPreviewOpacity);
+      actor->PickableOff();  // not a curve yet: a pick finds the surface under it
+    }
     renderer_->AddActor(actor);
     curveActors_.push_back(actor);
   }

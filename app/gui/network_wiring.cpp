@@ -41,6 +41,9 @@ void NetworkWiring::refresh() {
   if (!surface || doc_.network().curveCount() == 0 || doc_.network().faceCount() != surface->faceCount()) {
     views::NetworkDisplay none;
     none.marker = highlight_.marker;
+    if (!highlight_.preview.empty())
+      none.curves.push_back({highlight_.preview, highlight_.previewClosed, views::CurveState::Preview});
+    if (surface) none.radius = doc_.network().parameters().rodRadius;
     view_.setNetwork(none);
     return;
   }
@@ -48,6 +51,8 @@ void NetworkWiring::refresh() {
   h.selected = highlight_.selected;
   h.active.insert(highlight_.active.begin(), highlight_.active.end());
   h.marker = highlight_.marker;
+  h.preview = highlight_.preview;
+  h.previewClosed = highlight_.previewClosed;
   view_.setNetwork(views::makeNetworkDisplay(doc_.network(), *surface, h, doc_.network().parameters().rodRadius));
 }
 

@@ -62,6 +62,8 @@ public:
   commands::Document* document() const { return context_ ? context_->document : nullptr; }
   /** True while the solver is working (not yet converged) on the network. */
   bool solving() const;
+  /** While a Place drag goes on: the curve as it would be placed (3D points), else empty. */
+  const std::vector<Eigen::Vector3d>& placePreview() const { return preview_; }
 
 signals:
   void selectionChanged();
@@ -84,6 +86,9 @@ private:
   void updateHighlight();
   void status(const QString& text) const;
   bool placeCurve(const ViewEvent& release, bool extrude);
+  /** The direction and size a Place or Extrude gesture gives its curve. */
+  static std::pair<Eigen::Vector3d, double> placement(const Gesture& g, double surfaceScale);
+  void updatePlacePreview();
   double surfaceScale() const;
 
   ModeContext* context_ = nullptr;
@@ -97,6 +102,8 @@ private:
   QString actionText_;
   bool solverOurs_ = false;  ///< the running solve belongs to the current document state
   std::vector<int> active_;
+  std::vector<Eigen::Vector3d> preview_;  ///< the curve a Place drag would place
+  bool previewClosed_ = false;
   std::vector<QMetaObject::Connection> connections_;
   ManualPanel* panel_ = nullptr;
 };

@@ -9,6 +9,7 @@
 #include "plugins/manual/manual_mode.h"
 #include "plugins/manual/manual_panel.h"
 #include "views/surface_view.h"
+#include "tests/app/gui_test_support.h"
 
 #include <QApplication>
 #include <QComboBox>
@@ -182,6 +183,47 @@ private slots:
     reloaded.open(dir.filePath("manual.cwk"));
     QVERIFY(reloaded.project() == w.document().project());
     QVERIFY(!w.isWindowModified());
+    w.document().newDocument();
+  }
+
+  void placeShowsTheCurveWhileDragging() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QString error;
+    QVERIFY(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/icosphere.obj"), &error));
+    w.document().addPresetCurve("Circle");
+    QVERIFY(w.activateMode("manual"));
+    auto* mode = dynamic_cast<ManualMode*>(w.modes().active());
+    mode->setTool(ManualMode::Tool::Place);
+    auto* view = &w.view();
+    QTest::qWait(50);
+    const QImage before = w.view().grabView();
+    const QPoint c = view->rect().center(), to = c + QPoint(60, 0);
+    Eigen::Vector3d press, end;
+    QVERIFY(w.view().pickSurface(c, &press) && w.view().pickSurface(to, &end));
+    QTest::mousePress(view, Qt::LeftButton, {}, c);
+    for (int i = 1; i <= 6; ++i) {
+      moveTo(view, c + (to - c) * i / 6, Qt::LeftButton);
+      QTest::qWait(15);
+    }
+    // The circle as it will be: its samples, around the press point, the drag's size across.
+    const auto& preview = mode->placePreview();
+    QCOMPARE(int(preview.size()), w.document().library().curves[0].sampleCount);
+    const double size = (end - press).norm();
+    for (const Eigen::Vector3d& p : preview) {
+      const double r = (p - press).norm();
+      QVERIFY2(r > 0.4 * size && r < 0.6 * size, qPrintable(QString("%1 of %2").arg(r).arg(size)));
+    }
+    QCOMPARE(w.document().network().curveCount(), 0);  // nothing placed yet
+    QTest::qWait(30);
+    const QImage during = w.view().grabView();
+    during.save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/manual_place_preview.png"));
+    QVERIFY(cw::test::differingPixels(before, during) > 200);
+    QTest::mouseRelease(view, Qt::LeftButton, {}, to);
+    QVERIFY(mode->placePreview().empty());
+    QCOMPARE(w.document().network().curveCount(), 1);
+    settle(w, *mode);
+    w.document().undoStack()->clear();
     w.document().newDocument();
   }
 
