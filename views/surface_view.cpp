@@ -12,6 +12,7 @@
 #include <QOpenGLExtraFunctions>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
+#include <algorithm>
 #include <cmath>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
@@ -33,6 +34,7 @@ struct SurfaceView::Internals {
   vtkNew<vtkCellPicker> picker;
   vtkNew<vtkCellPicker> curvePicker;
   std::shared_ptr<const core::LimitSurface> surface;
+  NetworkDisplay network;  ///< as drawn: for picks near a curve, not only on it
   PointerHandler handler;
   KeyHandler keyHandler;
   bool pointerCaptured = false;  ///< a press went to the handler: its moves and release follow
@@ -46,6 +48,10 @@ namespace {
 // few millimetres of rod and nothing to say where on the shape they were.
 constexpr double kFocusContext = 3.0;
 constexpr double kFocusMinimumShare = 0.12;
+// A press within this many pixels of a drawn curve picks it; the curve counts as hidden when
+// the surface under it is nearer the eye by more than this many tube radii.
+constexpr double kCurvePickPixels = 8.0;
+constexpr double kCurvePickDepthRadii = 3.0;
 
 // VTK asks its host window to make the context current and whether it is; Qt owns the context.
 void onWindowEvent(vtkObject*, unsigned long eventId, void* clientData, void* callData) {
@@ -178,6 +184,7 @@ void SurfaceView::setSurface(std::shared_ptr<const core::LimitSurface> surface, 
 }
 
 void SurfaceView::setNetwork(const NetworkDisplay& network) {
+  d_->network = network;
   d_->scene.setNetwork(network);
   d_->curvePicker->InitializePickList();
   for (const auto& a : d_->scene.curveActors()) d_->curvePicker->AddPickList(a);
@@ -187,15 +194,69 @@ void SurfaceView::setNetwork(const NetworkDisplay& network) {
 int SurfaceView::pickCurve(const QPoint& widgetPos, Eigen::Vector3d* position) const {
   if (d_->scene.curveActors().empty()) return -1;
   const double dpr = devicePixelRatioF();
-  if (!d_->curvePicker->Pick(widgetPos.x() * dpr, (height() - widgetPos.y() - 1) * dpr, 0, d_->scene.renderer()))
-    return -1;
-  const int curve = d_->scene.curveOfActor(d_->curvePicker->GetActor());
-  if (curve >= 0 && position) {
+  if (d_->curvePicker->Pick(widgetPos.x() * dpr, (height() - widgetPos.y() - 1) * dpr, 0, d_->scene.renderer())) {
+    const int curve = d_->scene.curveOfActor(d_->curvePicker->GetActor());
     double p[3];
     d_->curvePicker->GetPickPosition(p);
-    *position = Eigen::Vector3d(p[0], p[1], p[2]);
+    const Eigen::Vector3d at(p[0], p[1], p[2]);
+    // The curve picker sees only the tubes: one behind the surface is not under the pointer.
+    if (curve >= 0 && !hiddenBySurface(at)) {
+      if (position) *position = at;
+      return curve;
+    }
   }
-  return curve;
+  return curveNear(widgetPos, position);
+}
+
+QPointF SurfaceView::projectF(const Eigen::Vector3d& world) const {
+  vtkRenderer* r = d_->scene.renderer();
+  r->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
+  r->WorldToDisplay();
+  const double* dp = r->GetDisplayPoint();
+  const double dpr = devicePixelRatioF();
+  return {dp[0] / dpr, height() - 1 - dp[1] / dpr};
+}
+
+int SurfaceView::curveNear(const QPoint& widgetPos, Eigen::Vector3d* position) const {
+  // A tube a few pixels wide is hard to hit: the nearest drawn curve within a few pixels of
+  // the pointer counts, unless the surface hides it there.
+  struct Candidate { double d2; int curve; Eigen::Vector3d at; };
+  std::vector<Candidate> near;
+  const QPointF q(widgetPos);
+  const double tolerance2 = kCurvePickPixels * kCurvePickPixels;
+  for (std::size_t c = 0; c < d_->network.curves.size(); ++c) {
+    const NetworkDisplay::Curve& curve = d_->network.curves[c];
+    if (curve.state == CurveState::Preview || curve.points.size() < 2) continue;
+    const std::size_t n = curve.points.size(), segments = curve.closed ? n : n - 1;
+    Candidate best{tolerance2, -1, {}};
+    for (std::size_t i = 0; i < segments; ++i) {
+      const Eigen::Vector3d& pa = curve.points[i];
+      const Eigen::Vector3d& pb = curve.points[(i + 1) % n];
+      const QPointF a = projectF(pa), ab = projectF(pb) - a;
+      const double len2 = QPointF::dotProduct(ab, ab);
+      const double t = len2 > 0 ? std::clamp(QPointF::dotProduct(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+      const QPointF off = a + t * ab - q;
+      const double d2 = QPointF::dotProduct(off, off);
+      if (d2 < best.d2) best = {d2, static_cast<int>(c), pa + t * (pb - pa)};
+    }
+    if (best.curve >= 0) near.push_back(best);
+  }
+  std::sort(near.begin(), near.end(), [](const Candidate& a, const Candidate& b) { return a.d2 < b.d2; });
+  for (const Candidate& k : near) {
+    if (hiddenBySurface(k.at)) continue;
+    if (position) *position = k.at;
+    return k.curve;
+  }
+  return -1;
+}
+
+bool SurfaceView::hiddenBySurface(const Eigen::Vector3d& point) const {
+  double eye[3];
+  d_->scene.renderer()->GetActiveCamera()->GetPosition(eye);
+  const Eigen::Vector3d e(eye[0], eye[1], eye[2]);
+  Eigen::Vector3d hit;
+  return pickSurface(projectF(point).toPoint(), &hit) &&
+         (hit - e).norm() < (point - e).norm() - kCurvePickDepthRadii * d_->network.radius;
 }
 
 QPoint SurfaceView::project(const Eigen::Vector3d& world) const {
@@ -350,7 +411,8 @@ bool SurfaceView::offerToHandler(PointerEvent::Kind kind, QMouseEvent* e) {
   ev.modifiers = e->modifiers();
   ev.widgetPos = e->position().toPoint();
   ev.hit = pickSurface(ev.widgetPos, &ev.position);
-  ev.curve = pickCurve(ev.widgetPos, &ev.curvePosition);
+  // Only a press starts anything on a curve; moves and releases need the surface point alone.
+  if (kind == PointerEvent::Kind::Press) ev.curve = pickCurve(ev.widgetPos, &ev.curvePosition);
   vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
   double fp[3], pos[3];
   cam->GetFocalPoint(fp);

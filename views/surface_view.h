@@ -24,7 +24,7 @@ struct PointerEvent {
   bool hit = false;             ///< the cursor is over the surface
   Eigen::Vector3d position{0, 0, 0};  ///< picked world point when hit
   Eigen::Vector3d viewDirection{0, 0, -1};  ///< from the eye into the scene
-  int curve = -1;               ///< the network curve under the cursor, if any
+  int curve = -1;               ///< the network curve under (or near) the cursor, on a press
   Eigen::Vector3d curvePosition{0, 0, 0};  ///< picked point on that curve's tube
 };
 
@@ -91,7 +91,8 @@ public:
 
   /** Picks the surface under a widget position. */
   bool pickSurface(const QPoint& widgetPos, Eigen::Vector3d* position) const;
-  /** Picks a network curve's tube under a widget position: its index, or -1. */
+  /** Picks a network curve's tube under a widget position, or the nearest curve drawn within a
+   *  few pixels of it and not hidden by the surface: its index, or -1. */
   int pickCurve(const QPoint& widgetPos, Eigen::Vector3d* position) const;
   /** Where a world point appears in the widget (for tests that click on things). */
   QPoint project(const Eigen::Vector3d& world) const;
@@ -111,6 +112,9 @@ protected:
   void keyReleaseEvent(QKeyEvent* e) override;
 
 private:
+  QPointF projectF(const Eigen::Vector3d& world) const;
+  int curveNear(const QPoint& widgetPos, Eigen::Vector3d* position) const;
+  bool hiddenBySurface(const Eigen::Vector3d& point) const;
   bool offerToHandler(PointerEvent::Kind kind, QMouseEvent* e);
   struct Internals;
   std::unique_ptr<Internals> d_;

@@ -1,5 +1,6 @@
 #include "core/mesh/sample_meshes.h"
 #include "core/surface/limit_surface.h"
+#include "views/network_display.h"
 #include "views/surface_view.h"
 
 #include <QApplication>
@@ -38,6 +39,39 @@ private slots:
     for (int y = 0; y < wire.height(); y += 2)
       for (int x = 0; x < wire.width(); x += 2) changed += wire.pixel(x, y) != sphere.pixel(x, y);
     QVERIFY(changed > 50);
+  }
+
+  void picksACurveNearThePointerUnlessTheSurfaceHidesIt() {
+    cw::views::SurfaceView v;
+    v.resize(400, 300);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.setSurface(std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1)), 2);
+    // A thin curve across the front of the sphere, through the centre of the view.
+    const QPoint c = v.rect().center();
+    cw::views::NetworkDisplay d;
+    d.radius = 0.004;
+    cw::views::NetworkDisplay::Curve curve;
+    for (int x = -60; x <= 60; x += 6) {
+      Eigen::Vector3d p;
+      QVERIFY(v.pickSurface(c + QPoint(x, 0), &p));
+      curve.points.push_back(p * 1.002);
+    }
+    d.curves.push_back(curve);
+    v.setNetwork(d);
+    QTest::qWait(30);
+    Eigen::Vector3d at;
+    QCOMPARE(v.pickCurve(c + QPoint(10, 0), &at), 0);  // on it
+    QCOMPARE(v.pickCurve(c + QPoint(10, 6), &at), 0);  // a near miss still picks it
+    const QPoint back = v.project(at);
+    QVERIFY2(std::abs(back.x() - (c.x() + 10)) <= 2 && std::abs(back.y() - c.y()) <= 2,
+             qPrintable(QString("%1,%2").arg(back.x()).arg(back.y())));  // the point under the pointer
+    QCOMPARE(v.pickCurve(c + QPoint(10, 25), &at), -1);  // too far
+    // Behind the sphere it is hidden: a press there is on the surface, not on the curve.
+    v.rotateCamera(180, 0);
+    QTest::qWait(30);
+    QCOMPARE(v.pickCurve(v.project(curve.points[10]), &at), -1);
+    QCOMPARE(v.pickCurve(v.project(curve.points[10]) + QPoint(0, 5), &at), -1);
   }
 };
 
