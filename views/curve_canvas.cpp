@@ -238,7 +238,9 @@ void CurveCanvas::mousePressEvent(QMouseEvent* e) {
     selected_ = dragging_ = hit;
     dragSerial_ = nextDragSerial();
     update();
-  } else if (e->modifiers() & Qt::ShiftModifier) {
+  } else if ((e->modifiers() & Qt::ShiftModifier) || (curve_->closed && curve_->isComplete())) {
+    // A closed curve has no end to append to: a point goes into the nearest segment, or the
+    // curve would cross itself back to its first point.
     const int at = insertionIndex(p);
     selected_ = at;
     emit controlPointInserted(index_, at, toQ(p));

@@ -246,10 +246,12 @@ RestState sampleEqualEdges(const std::function<Vector2d(double)>& f, const std::
     std::size_t bad = 0;
     for (std::size_t i = 0; i < E; ++i)
       if (std::abs(d[i] - h) > std::abs(d[bad] - h)) bad = i;
-    char where[64];
-    std::snprintf(where, sizeof where, "%.2f", t[bad]);
-    throw InputError("no polyline of " + std::to_string(count) + " equal edges follows the curve near spline parameter " +
-                     where + " (a cusp, or a loop smaller than an edge): smooth the curve there or change the sample count");
+    // Said as a designer sees the curve: where along it, and what to do about it.
+    const int along = static_cast<int>(std::lround(100.0 * std::clamp(t[bad] / tEnd, 0.0, 1.0)));
+    throw InputError("it cannot be sampled as " + std::to_string(count) + " equal steps: about " +
+                     std::to_string(along) +
+                     "% of the way along, it turns back on itself within one step (a sharp tip or a small loop); "
+                     "smooth it there, or use fewer samples");
   }
   std::vector<Vector2d> bestP(p.begin(), p.end());
   std::vector<double> bestT(t.begin(), t.end());

@@ -142,6 +142,14 @@ private slots:
     // The settings row: close the curve and switch its spline type, both undoable.
     dock->findChild<QCheckBox*>("curveClosed")->click();
     QVERIFY(doc.library().curves[0].closed);
+    // On a closed curve a plain click goes into the nearest segment, not after the last point
+    // (the curve would then cross itself on its way back to the first).
+    const QPoint between = (target + clicks[2]) / 2 + QPoint(0, 3);
+    QTest::mouseClick(canvas, Qt::LeftButton, {}, between);
+    QCOMPARE(int(pts().size()), 5);
+    QVERIFY(near(pts()[2], canvas->toCurve(between)));
+    stack->undo();
+    QCOMPARE(int(pts().size()), 4);
     auto* type = dock->findChild<QComboBox*>("curveSplineType");
     type->setCurrentIndex(type->findText("B-spline"));
     QCOMPARE(doc.library().curves[0].spline, cw::core::SplineType::BSpline);

@@ -230,7 +230,9 @@ TEST(Sampling, ALoopShorterThanAnEdgeIsRefusedSayingWhere) {
     sampleRestState(c, 4);
     FAIL() << "4 equal edges cannot follow the loop";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("curve 'looped': no polyline of 4 equal edges follows the curve near spline parameter 1.9"));
+    // Where along the curve (the loop is found at parameter 1.9 of the 6 segments) and what to do.
+    EXPECT_THAT(e.what(), HasSubstr("curve 'looped': it cannot be sampled as 4 equal steps: about 32% of the way along"));
+    EXPECT_THAT(e.what(), HasSubstr("use fewer samples"));
   }
 }
 
