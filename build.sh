@@ -90,7 +90,9 @@ MSG
     ;;
   fuzz) fuzz "${2:-60}" ;;
   asan)
-    # Any UBSan finding aborts the test (see cmake/CurveworkSanitizers.cmake); leaks are reported too.
+    # Any UBSan finding aborts the test (see cmake/CurveworkSanitizers.cmake); leaks are reported too,
+    # but for lib3MF 1.8's own (tests/sanitizers/lsan.supp). The save-crash loop kills fewer times.
+    CURVEWORK_CRASH_KILLS=40 LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp" \
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
       sanitized address "${CURVEWORK_ASAN_DIR:-build-asan}" 'core|commands' 'test_core_.*|test_commands.*|crash_helper'
     ;;

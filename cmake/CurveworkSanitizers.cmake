@@ -19,3 +19,13 @@ if(_cw_sanitize)
   add_compile_options(${_cw_sanitize} -fno-omit-frame-pointer -O1 -g1 -Wno-maybe-uninitialized)
   add_link_options(${_cw_sanitize})
 endif()
+
+# CGAL 5.5's Eigen_sparse_matrix default constructor leaves m_is_symmetric uninitialised, and
+# the heat method's build() swaps such a matrix (Heat_method_3/Surface_mesh_geodesic_distances_3.h:
+# m_mass_matrix.swap(M)): UBSan's bool check reports the load. The value is overwritten by the
+# swap and never read, so only that check is off, only where the heat method is compiled.
+function(curvework_cgal_heat_method_sanitizer_exception source)
+  if(CURVEWORK_SANITIZE STREQUAL "address")
+    set_source_files_properties(${source} PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool)
+  endif()
+endfunction()

@@ -79,6 +79,7 @@ add_library(curvework_core STATIC
   fabrication/printability_json.cpp
   project/info_report.cpp
 )
+curvework_cgal_heat_method_sanitizer_exception(surface/geodesic_distance.cpp)
 target_include_directories(curvework_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curvework_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

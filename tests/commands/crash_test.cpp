@@ -19,7 +19,10 @@ using namespace cw;
 
 namespace {
 
-constexpr int kKills = 300;
+// 300 kills take about 40 s; an instrumented build (./build.sh asan) is ten times slower and
+// asks for fewer through CURVEWORK_CRASH_KILLS, which still land inside saves there.
+const int kKills =
+    qEnvironmentVariableIsSet("CURVEWORK_CRASH_KILLS") ? qEnvironmentVariableIntValue("CURVEWORK_CRASH_KILLS") : 300;
 
 /** Starts the helper and waits until it prints `line`. */
 bool startHelper(QProcess& p, const QString& mode, const QString& dir, const QByteArray& line) {
