@@ -1,5 +1,7 @@
 #include "views/curve_library_dock.h"
 
+#include "views/file_locations.h"
+
 #include "core/library/presets.h"
 #include "views/curve_canvas.h"
 
@@ -189,12 +191,14 @@ void CurveLibraryDock::buildToolbar(QVBoxLayout* layout) {
   io->setPopupMode(QToolButton::InstantPopup);
   auto* ioMenu = new QMenu(io);
   ioMenu->addAction(tr("Import SVG..."), this, [this] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("Import SVG"), QString(), tr("SVG files (*.svg)"));
+    const QString p = QFileDialog::getOpenFileName(this, tr("Import SVG"), dialogDirectory(), tr("SVG files (*.svg)"));
+    rememberDialogChoice(p);
     if (!p.isEmpty()) emit importSvgRequested(p);
   });
   ioMenu->addAction(tr("Import Library..."), this, [this] {
     const QString p =
-        QFileDialog::getOpenFileName(this, tr("Import Library"), QString(), tr("Curve libraries (*.cwlib)"));
+        QFileDialog::getOpenFileName(this, tr("Import Library"), dialogDirectory(), tr("Curve libraries (*.cwlib)"));
+    rememberDialogChoice(p);
     if (!p.isEmpty()) emit importLibraryRequested(p);
   });
   ioMenu->addSeparator();
@@ -202,16 +206,19 @@ void CurveLibraryDock::buildToolbar(QVBoxLayout* layout) {
     if (currentCurve() < 0) return;
     QString p = QFileDialog::getSaveFileName(
         this, tr("Export Curve"),
-        QString::fromStdString(library_.curves[static_cast<std::size_t>(currentCurve())].name) + ".svg",
+        inDialogDirectory(QString::fromStdString(library_.curves[static_cast<std::size_t>(currentCurve())].name) + ".svg"),
         tr("SVG files (*.svg)"));
     if (p.isEmpty()) return;
+    rememberDialogChoice(p);
     if (!p.endsWith(".svg", Qt::CaseInsensitive)) p += ".svg";
     emit exportSvgRequested(currentCurve(), p);
   });
   exportSvg->setObjectName("exportCurveSvg");
   ioMenu->addAction(tr("Export Library..."), this, [this] {
-    QString p = QFileDialog::getSaveFileName(this, tr("Export Library"), "library.cwlib", tr("Curve libraries (*.cwlib)"));
+    QString p = QFileDialog::getSaveFileName(this, tr("Export Library"), inDialogDirectory("library.cwlib"),
+                                             tr("Curve libraries (*.cwlib)"));
     if (p.isEmpty()) return;
+    rememberDialogChoice(p);
     if (!p.endsWith(".cwlib", Qt::CaseInsensitive)) p += ".cwlib";
     emit exportLibraryRequested(p);
   });

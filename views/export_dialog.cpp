@@ -1,5 +1,7 @@
 #include "views/export_dialog.h"
 
+#include "views/file_locations.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
@@ -124,9 +126,11 @@ void ExportDialog::followFormat() {
 
 void ExportDialog::browse() {
   const QString suffix = format_->currentData().toString();
-  const QString p = QFileDialog::getSaveFileName(this, tr("Export for Printing"), path_->text(),
+  const QString start = QFileInfo(path_->text()).isAbsolute() ? path_->text() : inDialogDirectory(path_->text());
+  const QString p = QFileDialog::getSaveFileName(this, tr("Export for Printing"), start,
                                                  tr("%1 (*.%2)").arg(format_->currentText(), suffix));
   if (p.isEmpty()) return;
+  rememberDialogChoice(p);
   path_->setText(QFileInfo(p).suffix().isEmpty() ? p + "." + suffix : p);
   const int f = format_->findData(QFileInfo(path_->text()).suffix().toLower());
   if (f >= 0) {

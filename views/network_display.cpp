@@ -4,6 +4,17 @@
 
 namespace cw::views {
 
+std::array<double, 3> curveStateColour(CurveState s) {
+  switch (s) {
+    case CurveState::Preview: return {0.20, 0.75, 0.35};
+    case CurveState::Active: return {0.15, 0.45, 0.85};
+    case CurveState::Selected: return {1.00, 0.55, 0.10};
+    case CurveState::Locked: return {0.45, 0.45, 0.48};
+    case CurveState::Idle: break;
+  }
+  return {0.55, 0.16, 0.12};
+}
+
 NetworkDisplay makeNetworkDisplay(const core::Network& network, const core::LimitSurface& surface,
                                   const NetworkHighlight& highlight, double radius) {
   NetworkDisplay d;

@@ -2,6 +2,7 @@
 #include "core/solver/network.h"
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <set>
 #include <vector>
@@ -12,6 +13,8 @@ namespace cw::views {
 
 /** How a curve is drawn: the designer reads selection, solver activity and locks from colour. */
 enum class CurveState { Idle, Active, Selected, Locked, Preview };
+/** The colour a curve in that state is drawn in (RGB in [0, 1]); the view's legend names them. */
+std::array<double, 3> curveStateColour(CurveState state);
 
 /** A network as the 3D view draws it: plain 3D data, no solver types. */
 struct NetworkDisplay {

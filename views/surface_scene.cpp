@@ -119,19 +119,6 @@ SurfaceScene::SurfaceScene() {
 
 namespace {
 
-const double* stateColour(CurveState s) {
-  static const double idle[3] = {0.55, 0.16, 0.12}, active[3] = {0.15, 0.45, 0.85},
-                      selected[3] = {1.00, 0.55, 0.10}, locked[3] = {0.45, 0.45, 0.48},
-                      preview[3] = {0.20, 0.75, 0.35};
-  switch (s) {
-    case CurveState::Preview: return preview;
-    case CurveState::Active: return active;
-    case CurveState::Selected: return selected;
-    case CurveState::Locked: return locked;
-    default: return idle;
-  }
-}
-
 vtkSmartPointer<vtkPolyData> glyphs(const std::vector<Eigen::Vector3d>& at, vtkPolyDataAlgorithm* shape) {
   auto pts = vtkSmartPointer<vtkPoints>::New();
   for (const auto& p : at) pts->InsertNextPoint(p.x(), p.y(), p.z());
@@ -181,7 +168,7 @@ void SurfaceScene::setNetwork(const NetworkDisplay& network) {
     mapper->SetInputConnection(tube->GetOutputPort());
     auto actor = vtkSmartPointer<vtkActor>::New();
     actor->SetMapper(mapper);
-    const double* rgb = stateColour(curve.state);
+    const std::array<double, 3> rgb = curveStateColour(curve.state);
     actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
     actor->GetProperty()->SetSpecular(0.4);
     if (curve.state == CurveState::Preview) {

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <QKeyEvent>
+#include <QLabel>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLExtraFunctions>
@@ -35,6 +36,7 @@ struct SurfaceView::Internals {
   vtkNew<vtkCellPicker> curvePicker;
   std::shared_ptr<const core::LimitSurface> surface;
   NetworkDisplay network;  ///< as drawn: for picks near a curve, not only on it
+  QLabel* legend = nullptr;  ///< what the curve colours mean, over the view's corner
   PointerHandler handler;
   KeyHandler keyHandler;
   bool pointerCaptured = false;  ///< a press went to the handler: its moves and release follow
@@ -52,6 +54,31 @@ constexpr double kFocusMinimumShare = 0.12;
 // the surface under it is nearer the eye by more than this many tube radii.
 constexpr double kCurvePickPixels = 8.0;
 constexpr double kCurvePickDepthRadii = 3.0;
+
+/** The curve colours' legend: a small translucent label in the view's top-left corner. */
+QLabel* makeCurveLegend(QWidget* view) {
+  auto swatch = [](CurveState state, const QString& name) {
+    const auto c = curveStateColour(state);
+    const QColor q = QColor::fromRgbF(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]));
+    return QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;%2").arg(q.name(), name);
+  };
+  auto* legend = new QLabel(view);
+  legend->setObjectName("curveLegend");
+  legend->setTextFormat(Qt::RichText);
+  legend->setText(QStringList{swatch(CurveState::Idle, QObject::tr("curve")),
+                              swatch(CurveState::Selected, QObject::tr("selected")),
+                              swatch(CurveState::Active, QObject::tr("moving")),
+                              swatch(CurveState::Locked, QObject::tr("locked")),
+                              swatch(CurveState::Preview, QObject::tr("to be placed"))}
+                      .join(QStringLiteral("&nbsp;&nbsp; ")));
+  legend->setStyleSheet(QStringLiteral("QLabel { background: rgba(255, 255, 255, 170); border-radius: 4px; "
+                                       "padding: 2px 6px; color: #202020; }"));
+  legend->setAttribute(Qt::WA_TransparentForMouseEvents);  // clicks go to the view under it
+  legend->move(8, 8);
+  legend->adjustSize();
+  legend->hide();
+  return legend;
+}
 
 // VTK asks its host window to make the context current and whether it is; Qt owns the context.
 void onWindowEvent(vtkObject*, unsigned long eventId, void* clientData, void* callData) {
@@ -95,6 +122,7 @@ SurfaceView::SurfaceView(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_
   setFocusPolicy(Qt::StrongFocus);
   setMouseTracking(true);
   setMinimumSize(200, 150);
+  d_->legend = makeCurveLegend(this);
 
   d_->window->SetOwnContext(false);
   d_->window->SetFrameBlitModeToNoBlit();
@@ -185,6 +213,7 @@ void SurfaceView::setSurface(std::shared_ptr<const core::LimitSurface> surface, 
 
 void SurfaceView::setNetwork(const NetworkDisplay& network) {
   d_->network = network;
+  d_->legend->setVisible(!network.curves.empty());
   d_->scene.setNetwork(network);
   d_->curvePicker->InitializePickList();
   for (const auto& a : d_->scene.curveActors()) d_->curvePicker->AddPickList(a);

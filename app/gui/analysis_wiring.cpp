@@ -14,6 +14,7 @@
 #include "views/surface_view.h"
 #include "views/virtual_edge_paths.h"
 
+#include <QApplication>
 #include <QMetaObject>
 #include <algorithm>
 #include <cmath>
@@ -308,6 +309,10 @@ void AnalysisWiring::start(const views::AnalysisSettings& settings) {
       if (worker_.joinable()) worker_.join();
       cancel_.reset();
       panel_.setRunning(false);
+      // Run and Cancel turn disabled, and focus would fall to the next field of the panel,
+      // which then takes the keys meant for the window (Ctrl+Shift+P): back to the 3D view.
+      QWidget* focus = QApplication::focusWidget();
+      if (!focus || panel_.isAncestorOf(focus)) view_.setFocus(Qt::OtherFocusReason);
       if (!error.isEmpty()) {
         panel_.setStatus(tr("Analysis failed: %1").arg(error));
       } else if (!*shared) {

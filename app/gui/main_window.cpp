@@ -3,6 +3,8 @@
 #include "app/gui/edit_relaxation.h"
 #include "app/gui/help_dialogs.h"
 #include "app/gui/window_layout.h"
+#include "views/file_locations.h"
+#include "views/workstation_style.h"
 #include "core/project/starting_project.h"
 
 #include "app/gui/analysis_wiring.h"
@@ -28,6 +30,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDateTime>
+#include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -76,6 +79,7 @@ QDockWidget* makeDock(QMainWindow* w, const QString& title, const QString& name,
 MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
     : QMainWindow(parent), document_(std::make_unique<commands::Document>()),
       modes_(plugins::ModeRegistry::withBuiltIns()) {
+  views::installWorkstationStyle();
   setObjectName("MainWindow");
   view_ = new views::SurfaceView(this);
   view_->setObjectName("surfaceView");
@@ -379,6 +383,7 @@ bool MainWindow::openPath(const QString& path, QString* error) {
   try {
     if (QFileInfo(path).suffix().compare("cwk", Qt::CaseInsensitive) == 0) {
       document_->open(path);
+      view_->resetCamera();  // the new surface, whole: the last camera belonged to another shape
       rememberRecent(document_->filePath());
       statusBar()->showMessage(tr("Opened %1").arg(document_->displayName()), 5000);
       return true;
@@ -491,9 +496,10 @@ void MainWindow::startNewProject() {
 
 void MainWindow::onOpen() {
   if (!maybeSave()) return;
-  const QString path = QFileDialog::getOpenFileName(this, tr("Open"), QString(),
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open"), views::dialogDirectory(),
                                                     tr("Curvework projects (*.cwk);;") + meshFilter());
   if (path.isEmpty()) return;
+  views::rememberDialogChoice(path);
   if (QFileInfo(path).suffix().compare("cwk", Qt::CaseInsensitive) != 0) {
     if (importMeshInteractively(path)) rememberRecent(QFileInfo(path).absoluteFilePath());
     return;
@@ -511,9 +517,11 @@ bool MainWindow::onSave() {
 }
 
 bool MainWindow::onSaveAs() {
-  QString path = QFileDialog::getSaveFileName(this, tr("Save Project"), document_->filePath(),
-                                              tr("Curvework projects (*.cwk)"));
+  const QString start = !document_->filePath().isEmpty() ? document_->filePath()
+                                                          : views::inDialogDirectory(tr("untitled.cwk"));
+  QString path = QFileDialog::getSaveFileName(this, tr("Save Project"), start, tr("Curvework projects (*.cwk)"));
   if (path.isEmpty()) return false;
+  views::rememberDialogChoice(path);
   if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".cwk");
   QString error;
   if (savePath(path, &error)) return true;
@@ -522,8 +530,9 @@ bool MainWindow::onSaveAs() {
 }
 
 void MainWindow::onImportMesh() {
-  const QString path = QFileDialog::getOpenFileName(this, tr("Import Mesh"), QString(), meshFilter());
+  const QString path = QFileDialog::getOpenFileName(this, tr("Import Mesh"), views::dialogDirectory(), meshFilter());
   if (path.isEmpty()) return;
+  views::rememberDialogChoice(path);
   importMeshInteractively(path);
 }
 
@@ -563,9 +572,11 @@ bool MainWindow::importMeshInteractively(const QString& path) {
 }
 
 void MainWindow::onScreenshot() {
-  QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), QStringLiteral("curvework.png"),
+  QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"),
+                                              views::inDialogDirectory(QStringLiteral("curvework.png")),
                                               tr("PNG images (*.png)"));
   if (path.isEmpty()) return;
+  views::rememberDialogChoice(path);
   if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".png");
   QString error;
   if (!saveScreenshot(path, &error)) showError(tr("Screenshot failed"), error);
@@ -582,10 +593,17 @@ void MainWindow::onPreferences() {
 }
 
 void MainWindow::rememberRecent(const QString& path) {
+  // One entry per file, however it was named (relative, through a link, ...).
+  const QFileInfo info(path);
+  const QString canonical = info.canonicalFilePath().isEmpty() ? info.absoluteFilePath() : info.canonicalFilePath();
   QSettings settings;
-  QStringList recent = settings.value("recentFiles").toStringList();
-  recent.removeAll(path);
-  recent.prepend(path);
+  QStringList recent;
+  for (const QString& p : settings.value("recentFiles").toStringList()) {
+    const QFileInfo old(p);
+    const QString known = old.canonicalFilePath().isEmpty() ? old.absoluteFilePath() : old.canonicalFilePath();
+    if (known != canonical && !recent.contains(known)) recent << known;
+  }
+  recent.prepend(canonical);
   while (recent.size() > kMaxRecent) recent.removeLast();
   settings.setValue("recentFiles", recent);
   refreshRecentMenu();
@@ -595,7 +613,10 @@ void MainWindow::refreshRecentMenu() {
   recentMenu_->clear();
   const QStringList recent = QSettings().value("recentFiles").toStringList();
   for (const QString& path : recent) {
-    recentMenu_->addAction(QFileInfo(path).fileName(), this, [this, path] {
+    // The name first, then where it is: two files of one name stay apart.
+    const QString text = QStringLiteral("%1  (%2)").arg(QFileInfo(path).fileName(),
+                                                        QDir::toNativeSeparators(QFileInfo(path).absolutePath()));
+    recentMenu_->addAction(text, this, [this, path] {
       if (!maybeSave()) return;
       QString error;
       if (!openPath(path, &error)) showError(tr("Open failed"), error);

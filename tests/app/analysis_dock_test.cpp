@@ -94,6 +94,8 @@ private slots:
     QVERIFY(ended.wait(120000));
     QVERIFY2(s.wiring->outcome(), qPrintable(s.panel->statusLabel()->text()));
     QCOMPARE(s.panel->progressBar()->value(), 1000);
+    // The keys go back to the view, not to the panel's next field (it ate Ctrl+Shift+P).
+    QCOMPARE(w.focusWidget(), static_cast<QWidget*>(&w.view()));
 
     // The same analysis called directly on the core.
     const auto surface = w.document().surface();

@@ -11,6 +11,12 @@
 
 #include <QAbstractButton>
 #include <QApplication>
+#include <QAbstractItemView>
+#include <QSettings>
+#include <QLabel>
+#include <QLineEdit>
+#include <QFileDialog>
+#include <QComboBox>
 #include <QStandardPaths>
 #include <QDialog>
 #include <QDir>
@@ -243,6 +249,82 @@ private slots:
     QVERIFY(QTest::qWaitForWindowActive(dialog));
     QTest::keyClick(dialog, Qt::Key_Escape);
     QVERIFY(!dialog->isVisible());
+  }
+
+  void smallThingsACadUserExpects() {
+    QTemporaryDir dir;
+    QSettings().setValue("paths/lastDirectory", dir.path());
+    QSettings().remove("recentFiles");
+    cw::app::MainWindow w(recovery_.path());
+    w.resize(1280, 800);
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+
+    // A combo box's choices drop down below it, not over it.
+    auto* combo = w.findChild<QComboBox*>("curveSplineType");
+    QVERIFY(combo && combo->isVisible());
+    combo->showPopup();
+    QTest::qWait(50);
+    QWidget* popup = combo->view()->window();
+    QVERIFY(popup->isVisible());
+    QVERIFY2(popup->geometry().top() >= combo->mapToGlobal(QPoint(0, combo->height())).y() - 2,
+             qPrintable(QString("popup at %1, box bottom at %2").arg(popup->geometry().top())
+                            .arg(combo->mapToGlobal(QPoint(0, combo->height())).y())));
+    combo->hidePopup();
+
+    // File dialogs open where the last chosen file was, and remember the next choice.
+    QDir(dir.path()).mkdir("meshes");
+    const QString mesh = dir.filePath("meshes/ico.obj");
+    QVERIFY(QFile::copy(sample("icosphere.obj"), mesh));
+    QString openedIn;
+    QTimer poll;  // the dialog is modal: answer it from the event loop once it is up
+    poll.setInterval(50);
+    connect(&poll, &QTimer::timeout, [&] {
+      auto* d = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+      if (!d || !d->isVisible()) return;
+      poll.stop();
+      openedIn = d->directory().absolutePath();
+      auto* name = d->findChild<QLineEdit*>("fileNameEdit");  // the designer types the path, Enter
+      if (!name) return;
+      name->setText(mesh);
+      QTest::keyClick(name, Qt::Key_Return);
+    });
+    poll.start();
+    QTest::keyClick(&w, Qt::Key_I, Qt::ControlModifier);
+    poll.stop();
+    QCOMPARE(openedIn, QDir(dir.path()).absolutePath());
+    QCOMPARE(QSettings().value("paths/lastDirectory").toString(), QFileInfo(mesh).absolutePath());
+    QVERIFY(w.document().mesh().vertexCount() > 0);
+
+    // Open Recent: one entry per file however it was named, with where it is.
+    QString error;
+    QVERIFY(w.openPath(dir.filePath("meshes/../meshes/ico.obj"), &error));
+    QVERIFY(w.openPath(mesh, &error));
+    QMenu* recent = nullptr;
+    for (QMenu* m : w.findChildren<QMenu*>())
+      if (m->title() == "Open &Recent") recent = m;
+    QVERIFY(recent);
+    QCOMPARE(recent->actions().size(), 1);
+    QVERIFY2(recent->actions()[0]->text().contains("ico.obj") &&
+                 recent->actions()[0]->text().contains(QDir::toNativeSeparators(QFileInfo(mesh).absolutePath())),
+             qPrintable(recent->actions()[0]->text()));
+
+    // The curve colours are explained over the view once there are curves.
+    auto* legend = w.view().findChild<QLabel*>("curveLegend");
+    QVERIFY(legend && !legend->isVisible());
+    QVERIFY(w.openPath(sample("bunny-network.cwk"), &error));
+    QVERIFY(legend->isVisible());
+    // The opened project is framed whole: the bunny's centre is in view, not the old camera's.
+    const auto surface = w.document().surface();
+    const QPoint centre = w.view().project(surface->closestPoint(Eigen::Vector3d::Zero()).position);
+    QVERIFY(w.view().rect().contains(centre));
+    QVERIFY2((w.view().camera().position - w.view().focalPoint()).norm() > surface->scale(),
+             "the camera is still as close as it was on the small sphere");
+    for (const char* name : {"curve", "selected", "moving", "locked"}) QVERIFY2(legend->text().contains(name), name);
+    saveShot(w.grab().toImage(), "main_window_legend.png");
+    w.document().undoStack()->clear();
+    w.document().newDocument();
   }
 
   void screenshotActionWritesAPng() {
