@@ -63,21 +63,8 @@ QToolButton* toolButton(const QString& text, const QString& tip, const QString& 
 
 }  // namespace
 
-CurveLibraryDock::CurveLibraryDock(QWidget* parent) : QWidget(parent) {
-  setObjectName("curveLibraryDockContent");
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(4, 4, 4, 4);
-  layout->setSpacing(4);
-  buildToolbar(layout);
-
-  auto* splitter = new QSplitter(Qt::Vertical, this);
-  list_ = new QListWidget(splitter);
-  list_->setObjectName("curveList");
-  list_->setIconSize(QSize(40, 40));
-  list_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
-  list_->setMinimumHeight(100);
-
-  auto* editor = new QWidget(splitter);
+QWidget* CurveLibraryDock::buildEditor(QWidget* parent) {
+  auto* editor = new QWidget(parent);
   auto* editorLayout = new QVBoxLayout(editor);
   editorLayout->setContentsMargins(0, 0, 0, 0);
   editorLayout->setSpacing(2);
@@ -121,12 +108,6 @@ CurveLibraryDock::CurveLibraryDock(QWidget* parent) : QWidget(parent) {
 
   canvas_ = new CurveCanvas(editor);
   editorLayout->addWidget(canvas_, 1);
-  splitter->addWidget(list_);
-  splitter->addWidget(editor);
-  splitter->setStretchFactor(0, 1);
-  splitter->setStretchFactor(1, 3);
-  splitter->setSizes({170, 480});
-  layout->addWidget(splitter, 1);
 
   connect(grid, &QCheckBox::toggled, canvas_, &CurveCanvas::setGridVisible);
   connect(snap, &QCheckBox::toggled, canvas_, &CurveCanvas::setSnapToGrid);
@@ -136,6 +117,30 @@ CurveLibraryDock::CurveLibraryDock(QWidget* parent) : QWidget(parent) {
   connect(canvas_, &CurveCanvas::controlPointInserted, this, &CurveLibraryDock::controlPointInserted);
   connect(canvas_, &CurveCanvas::controlPointMoved, this, &CurveLibraryDock::controlPointMoved);
   connect(canvas_, &CurveCanvas::controlPointDeleted, this, &CurveLibraryDock::controlPointDeleted);
+  return editor;
+}
+
+CurveLibraryDock::CurveLibraryDock(QWidget* parent) : QWidget(parent) {
+  setObjectName("curveLibraryDockContent");
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  layout->setSpacing(4);
+  buildToolbar(layout);
+
+  auto* splitter = new QSplitter(Qt::Vertical, this);
+  list_ = new QListWidget(splitter);
+  list_->setObjectName("curveList");
+  list_->setIconSize(QSize(40, 40));
+  list_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
+  list_->setMinimumHeight(100);
+
+  QWidget* editor = buildEditor(splitter);
+  splitter->addWidget(list_);
+  splitter->addWidget(editor);
+  splitter->setStretchFactor(0, 1);
+  splitter->setStretchFactor(1, 3);
+  splitter->setSizes({170, 480});
+  layout->addWidget(splitter, 1);
 
   connect(list_, &QListWidget::currentRowChanged, this, [this](int row) {
     if (updating_) return;

@@ -63,6 +63,8 @@ signals:
 
 private:
   void buildToolbar(QVBoxLayout* layout);
+  /** The selected curve's settings row, view toggles and canvas. */
+  QWidget* buildEditor(QWidget* parent);
   void showCurrent();
   void refreshItem(int index);
   void refreshSettings();

@@ -270,52 +270,17 @@ bool ManualMode::press(const ViewEvent& e) {
       return true;
     }
     case Tool::Connect: {
-      if (!onCurve) { status(tr("Connect: click a point on a curve")); gesture_.reset(); return true; }
-      if (!pendingConnect_ || pendingConnect_->first == e.curve) {
-        pendingConnect_ = std::make_pair(e.curve, g.t);
-        updateHighlight();
-        status(tr("Connect: now click a point on another curve"));
-        gesture_.reset();
-        return true;
-      }
-      const auto [a, ta] = *pendingConnect_;
-      pendingConnect_.reset();
-      beginAction(tr("Connect Curves"));
-      core::Network n = network();
-      try {
-        core::Connection k;
-        k.curveA = a;
-        k.tA = ta;
-        k.curveB = e.curve;
-        k.tB = g.t;
-        n.addConnection(k);
-        applyLive(n);
-        commitAction();
-        restartSolver({a, e.curve});
-      } catch (const core::InputError& err) {
-        before_.reset();
-        status(QString::fromUtf8(err.what()));
-      }
+      const double t = g.t;  // a click, not a gesture: nothing follows it
       gesture_.reset();
+      if (!onCurve) status(tr("Connect: click a point on a curve"));
+      else clickToConnect(e.curve, t);
       return true;
     }
-    case Tool::Pin: {
-      if (!onCurve) { status(tr("Pin: click a point on a curve")); gesture_.reset(); return true; }
-      const auto pos = positions();
-      const int v = core::nearestCurveVertex(pos[e.curve], e.curvePosition);
-      beginAction(tr("Pin Curve Point"));
-      core::Network n = network();
-      try {
-        n.addPin({e.curve, v, n.curve(e.curve).points[v]});
-        applyLive(n);
-        commitAction();
-      } catch (const core::InputError& err) {
-        before_.reset();
-        status(QString::fromUtf8(err.what()));
-      }
+    case Tool::Pin:
       gesture_.reset();
+      if (!onCurve) status(tr("Pin: click a point on a curve"));
+      else clickToPin(e.curve, e.curvePosition);
       return true;
-    }
   }
   return false;
 }

@@ -89,6 +89,9 @@ private:
   /** The direction and size a Place or Extrude gesture gives its curve. */
   static std::pair<Eigen::Vector3d, double> placement(const Gesture& g, double surfaceScale);
   void updatePlacePreview();
+  /** Connect's click: the first pick, or the second one, which adds the connection. */
+  void clickToConnect(int curve, double t);
+  void clickToPin(int curve, const Eigen::Vector3d& at);
   double surfaceScale() const;
 
   ModeContext* context_ = nullptr;

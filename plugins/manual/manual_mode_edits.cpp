@@ -1,5 +1,6 @@
 // The Manual Layout mode's discrete edits, each one undo step: what its panel and keys do.
 #include "commands/document.h"
+#include "core/solver/network_queries.h"
 #include "core/util/input_error.h"
 #include "plugins/manual/manual_mode.h"
 
@@ -91,6 +92,50 @@ void ManualMode::removePinsOfSelected() {
       if (n.pins()[i].curve == c) n.removePin(i);
   }, context_->showStatus);
   emit networkEdited();
+}
+
+// --- click tools ----------------------------------------------------------------------------
+
+void ManualMode::clickToConnect(int curve, double t) {
+  if (!pendingConnect_ || pendingConnect_->first == curve) {
+    pendingConnect_ = std::make_pair(curve, t);
+    updateHighlight();
+    status(tr("Connect: now click a point on another curve"));
+    return;
+  }
+  const auto [a, ta] = *pendingConnect_;
+  pendingConnect_.reset();
+  beginAction(tr("Connect Curves"));
+  core::Network n = network();
+  try {
+    core::Connection k;
+    k.curveA = a;
+    k.tA = ta;
+    k.curveB = curve;
+    k.tB = t;
+    n.addConnection(k);
+    applyLive(n);
+    commitAction();
+    restartSolver({a, curve});
+  } catch (const core::InputError& err) {
+    before_.reset();
+    status(QString::fromUtf8(err.what()));
+  }
+}
+
+void ManualMode::clickToPin(int curve, const Eigen::Vector3d& at) {
+  const auto pos = positions();
+  const int v = core::nearestCurveVertex(pos[curve], at);
+  beginAction(tr("Pin Curve Point"));
+  core::Network n = network();
+  try {
+    n.addPin({curve, v, n.curve(curve).points[v]});
+    applyLive(n);
+    commitAction();
+  } catch (const core::InputError& err) {
+    before_.reset();
+    status(QString::fromUtf8(err.what()));
+  }
 }
 
 }  // namespace cw::plugins

@@ -22,7 +22,26 @@ namespace cw::plugins {
 ManualPanel::ManualPanel(ManualMode& mode, QWidget* parent) : QWidget(parent), mode_(mode) {
   setObjectName("manualPanel");
   auto* layout = new QVBoxLayout(this);
+  layout->addWidget(buildToolBox());
+  layout->addWidget(buildPlaceBox());
+  layout->addWidget(buildCurveBox());
+  layout->addWidget(buildConnectionBox());
+  solver_ = new QLabel(tr("Solver idle"), this);
+  solver_->setObjectName("solverStatus");
+  layout->addWidget(solver_);
+  layout->addStretch(1);
 
+  connect(&mode_, &ManualMode::selectionChanged, this, &ManualPanel::refreshSelection);
+  connect(&mode_, &ManualMode::networkEdited, this, &ManualPanel::refreshSelection);
+  connect(&mode_, &ManualMode::solverProgress, this, [this](int it, double energy, double ips, bool converged) {
+    refreshInfo();  // the scale grows live; the editable fields stay as the designer left them
+    solver_->setText(converged ? tr("Settled after %1 iterations, energy %2").arg(it).arg(energy, 0, 'g', 5)
+                               : tr("%1 it/s, iteration %2, energy %3").arg(ips, 0, 'f', 1).arg(it).arg(energy, 0, 'g', 5));
+  });
+  refresh();
+}
+
+QWidget* ManualPanel::buildToolBox() {
   auto* toolBox = new QGroupBox(tr("Tool"), this);
   auto* grid = new QGridLayout(toolBox);
   tools_ = new QButtonGroup(this);
@@ -44,8 +63,11 @@ ManualPanel::ManualPanel(ManualMode& mode, QWidget* parent) : QWidget(parent), m
     ++i;
   }
   connect(tools_, &QButtonGroup::idClicked, this, [this](int id) { mode_.setTool(static_cast<ManualMode::Tool>(id)); });
-  layout->addWidget(toolBox);
 
+  return toolBox;
+}
+
+QWidget* ManualPanel::buildPlaceBox() {
   auto* placeBox = new QGroupBox(tr("Placing"), this);
   auto* form = new QFormLayout(placeBox);
   libraryCurve_ = new QComboBox(placeBox);
@@ -64,8 +86,11 @@ ManualPanel::ManualPanel(ManualMode& mode, QWidget* parent) : QWidget(parent), m
   });
   form->addRow(tr("Library curve"), libraryCurve_);
   form->addRow(tr("Neighbourhood"), neighbourhood_);
-  layout->addWidget(placeBox);
 
+  return placeBox;
+}
+
+QWidget* ManualPanel::buildCurveBox() {
   auto* curveBox = new QGroupBox(tr("Selected curve"), this);
   auto* cform = new QFormLayout(curveBox);
   curveInfo_ = new QLabel(tr("none"), curveBox);
@@ -92,8 +117,11 @@ ManualPanel::ManualPanel(ManualMode& mode, QWidget* parent) : QWidget(parent), m
   buttons->addWidget(deleteCurve_);
   buttons->addWidget(removePins_);
   cform->addRow(buttons);
-  layout->addWidget(curveBox);
 
+  return curveBox;
+}
+
+QWidget* ManualPanel::buildConnectionBox() {
   auto* connBox = new QGroupBox(tr("Connections of the selected curve"), this);
   auto* kform = new QFormLayout(connBox);
   connections_ = new QListWidget(connBox);
@@ -114,7 +142,6 @@ ManualPanel::ManualPanel(ManualMode& mode, QWidget* parent) : QWidget(parent), m
   kform->addRow(slideA_);
   kform->addRow(slideB_);
   kform->addRow(removeConnection_);
-  layout->addWidget(connBox);
   auto applyAngle = [this] {
     if (updating_ || selectedConnection() < 0) return;
     mode_.setConnectionAngle(selectedConnection(), freeAngle_->isChecked()
@@ -138,19 +165,7 @@ ManualPanel::ManualPanel(ManualMode& mode, QWidget* parent) : QWidget(parent), m
   });
   connect(connections_, &QListWidget::currentRowChanged, this, [this] { refreshSelection(); });
 
-  solver_ = new QLabel(tr("Solver idle"), this);
-  solver_->setObjectName("solverStatus");
-  layout->addWidget(solver_);
-  layout->addStretch(1);
-
-  connect(&mode_, &ManualMode::selectionChanged, this, &ManualPanel::refreshSelection);
-  connect(&mode_, &ManualMode::networkEdited, this, &ManualPanel::refreshSelection);
-  connect(&mode_, &ManualMode::solverProgress, this, [this](int it, double energy, double ips, bool converged) {
-    refreshInfo();  // the scale grows live; the editable fields stay as the designer left them
-    solver_->setText(converged ? tr("Settled after %1 iterations, energy %2").arg(it).arg(energy, 0, 'g', 5)
-                               : tr("%1 it/s, iteration %2, energy %3").arg(ips, 0, 'f', 1).arg(it).arg(energy, 0, 'g', 5));
-  });
-  refresh();
+  return connBox;
 }
 
 void ManualPanel::refresh() {

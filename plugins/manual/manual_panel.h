@@ -24,6 +24,11 @@ public:
   void refresh();
 
 private:
+  // The panel's group boxes, built by the constructor in this order.
+  QWidget* buildToolBox();
+  QWidget* buildPlaceBox();
+  QWidget* buildCurveBox();
+  QWidget* buildConnectionBox();
   void refreshLibrary();
   void refreshSelection();
   void refreshInfo();
