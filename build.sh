@@ -21,7 +21,8 @@ PACKAGES=(
 BUILD_DIR=${CURVEWORK_BUILD_DIR:-build}
 FUZZ_DIR=${CURVEWORK_FUZZ_DIR:-build-fuzz}
 CI_FUZZ_SECONDS=20  # each fuzz target's share of ./build.sh test
-# The programs whose tests run our own threads (WorkPool, the live solver); ctest label "threads".
+# The programs whose tests run our own threads (WorkPool, the live solver): the only test programs
+# the tsan build compiles, so its `ctest -L 'core|commands'` runs exactly their tests.
 THREADED_TESTS='test_core_solver|test_core_analysis|test_core_pack|test_commands'
 
 as_root() {
@@ -98,7 +99,7 @@ MSG
     ;;
   tsan)
     TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
-      sanitized thread "${CURVEWORK_TSAN_DIR:-build-tsan}" threads "$THREADED_TESTS"
+      sanitized thread "${CURVEWORK_TSAN_DIR:-build-tsan}" 'core|commands' "$THREADED_TESTS"
     ;;
   build) build ;;
   *) echo "usage: ./build.sh run|test|build|fuzz [SECONDS]|asan|tsan" >&2; exit 2 ;;

@@ -4,8 +4,8 @@ include(GoogleTest)
 
 set(CURVEWORK_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# curvework_test(NAME LABELS LIBS... SOURCES ...): a GoogleTest executable; LABELS is one
-# label or a quoted list ("core;threads": its tests run our own threads, see ./build.sh tsan).
+# curvework_test(NAME LABEL LIBS... SOURCES ...): a GoogleTest executable with one label (a
+# list would not survive gtest_discover_tests: its second element became a property name).
 function(curvework_test name label)
   cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})

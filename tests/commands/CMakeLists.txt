@@ -9,7 +9,7 @@ target_compile_definitions(test_commands_library PRIVATE
   CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}" CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}")
 gtest_discover_tests(test_commands_library DISCOVERY_MODE PRE_TEST PROPERTIES LABELS commands
   ENVIRONMENT QT_QPA_PLATFORM=offscreen)
-gtest_discover_tests(test_commands DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "commands;threads"
+gtest_discover_tests(test_commands DISCOVERY_MODE PRE_TEST PROPERTIES LABELS commands
   ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 
 # Crash safety: a helper process that the tests kill with SIGKILL.

@@ -15,7 +15,7 @@ curvework_test(test_core_surface core LIBS curvework_core GTest::gtest_main SOUR
   limit_surface_test.cpp
   surface_tracing_test.cpp
   closest_point_test.cpp)
-curvework_test(test_core_analysis "core;threads" LIBS curvework_core GTest::gtest_main SOURCES
+curvework_test(test_core_analysis core LIBS curvework_core GTest::gtest_main SOURCES
   analysis_rod_energy_test.cpp
   analysis_statics_test.cpp
   analysis_modal_test.cpp
@@ -23,7 +23,7 @@ curvework_test(test_core_analysis "core;threads" LIBS curvework_core GTest::gtes
   analysis_weakness_test.cpp
   analysis_probe_test.cpp
   analysis_network_test.cpp)
-curvework_test(test_core_solver "core;threads" LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
+curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   solver_energies_test.cpp
   solver_network_test.cpp
   solver_network_json_test.cpp
@@ -34,7 +34,7 @@ curvework_test(test_core_solver "core;threads" LIBS curvework_core CGAL::CGAL GT
 # Separate: CGAL's shortest-path reference compiles slowly.
 curvework_test(test_core_geodesic core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   geodesic_test.cpp)
-curvework_test(test_core_pack "core;threads" LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
+curvework_test(test_core_pack core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   solver_pack_surface_test.cpp)
 curvework_test(test_core_fabrication core LIBS curvework_core OpenMeshCore GTest::gtest_main SOURCES
   fabrication_solid_test.cpp
