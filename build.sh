@@ -98,7 +98,8 @@ MSG
       sanitized address "${CURVEWORK_ASAN_DIR:-build-asan}" 'core|commands' 'test_core_.*|test_commands.*|crash_helper'
     ;;
   tsan)
-    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+    # Qt is not instrumented: its queued-call handoff is suppressed (tests/sanitizers/tsan.supp).
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/sanitizers/tsan.supp" \
       sanitized thread "${CURVEWORK_TSAN_DIR:-build-tsan}" 'core|commands' "$THREADED_TESTS"
     ;;
   build) build ;;
