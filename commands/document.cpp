@@ -14,6 +14,8 @@ Document::Document(QObject* parent) : QObject(parent) {
   connect(&undo_, &QUndoStack::cleanChanged, this, [this](bool) { emit modifiedChanged(isModified()); });
 }
 
+Document::~Document() { undo_.blockSignals(true); }
+
 QString Document::displayName() const {
   return filePath_.isEmpty() ? QStringLiteral("Untitled") : QFileInfo(filePath_).fileName();
 }

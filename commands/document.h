@@ -20,6 +20,9 @@ class Document : public QObject {
   Q_OBJECT
 public:
   explicit Document(QObject* parent = nullptr);
+  /** Tells no one: the undo stack's clear() on destruction would signal its observers about
+   *  a document whose members are already gone (the window read the freed file path). */
+  ~Document() override;
 
   const core::Project& project() const { return project_; }
   const core::ControlMesh& mesh() const { return project_.mesh; }

@@ -6,7 +6,23 @@
 #include <QTemporaryDir>
 #include <gtest/gtest.h>
 
+#include <QUndoStack>
+#include <memory>
+
 using cw::commands::Document;
+
+TEST(Document, DestroyingItSignalsNoObserver) {
+  // The undo stack clears itself as the document goes; its observers must not hear of it, since
+  // the document they would ask is half destroyed by then.
+  auto doc = std::make_unique<Document>();
+  doc->addPresetCurve("Circle");
+  ASSERT_EQ(doc->undoStack()->count(), 1);
+  int calls = 0;
+  QObject::connect(doc->undoStack(), &QUndoStack::indexChanged, [&calls] { ++calls; });
+  QObject::connect(doc->undoStack(), &QUndoStack::cleanChanged, [&calls] { ++calls; });
+  doc.reset();
+  EXPECT_EQ(calls, 0);
+}
 
 TEST(Document, ImportUndoRedoRestoresExactly) {
   Document doc;
