@@ -15,7 +15,7 @@ set(CURVEWORK_CORE_IO_SOURCES
   solver/curve_model.cpp
   solver/network.cpp
   solver/network_json.cpp
-  project/project.cpp project/starting_project.cpp
+  project/project.cpp project/project_settings.cpp project/starting_project.cpp
   util/atomic_file.cpp
   util/json_text.cpp
 )
@@ -42,6 +42,7 @@ add_library(curvework_core STATIC
   surface/geodesic_distance.cpp
   library/presets.cpp
   analysis/rod_input.cpp
+  analysis/material_presets.cpp
   analysis/rod_contacts.cpp
   analysis/rod_model.cpp
   analysis/rod_energy.cpp

@@ -106,6 +106,8 @@ Project projectFromDocument(const json& j) {
       p.network = networkFromJson(*net, p.mesh.faceCount());
     }
   }
+  // Added within version 1, optional: older readers ignore it, older files have none.
+  if (auto settings = j.find("settings"); settings != j.end()) p.settings = projectSettingsFromJson(*settings);
   return p;
 }
 
@@ -138,6 +140,7 @@ std::string projectToJson(const Project& project) {
   };
   j["library"] = libraryToJson(project.library);
   j["network"] = networkToJson(project.network);
+  if (project.settings != ProjectSettings{}) j["settings"] = projectSettingsToJson(project.settings);
   return j.dump(1) + "\n";
 }
 

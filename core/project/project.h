@@ -1,6 +1,7 @@
 #pragma once
 #include "core/library/curve_library.h"
 #include "core/mesh/control_mesh.h"
+#include "core/project/project_settings.h"
 #include "core/solver/network.h"
 
 #include <string>
@@ -24,6 +25,8 @@ struct Project {
   /** The curves laid out on the surface. Its face count is the mesh's; a version 1 file
    *  without one has an empty network. */
   Network network{0};
+  /** How the project was last worked on (analysis parameters, camera); optional parts. */
+  ProjectSettings settings;
   bool operator==(const Project&) const = default;
 };
 

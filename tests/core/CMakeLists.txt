@@ -22,7 +22,8 @@ curvework_test(test_core_analysis core LIBS curvework_core GTest::gtest_main SOU
   analysis_contacts_test.cpp
   analysis_weakness_test.cpp
   analysis_probe_test.cpp
-  analysis_network_test.cpp)
+  analysis_network_test.cpp
+  analysis_materials_test.cpp)
 curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   solver_energies_test.cpp
   solver_network_test.cpp

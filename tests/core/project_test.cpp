@@ -121,3 +121,68 @@ TEST(Project, NumbersThatDoNotFitAreRefusedNotAborted) {
 TEST(Project, LoadOfAMissingFileSaysSo) {
   EXPECT_THROW(loadProject("/nonexistent/folder/x.cwk"), InputError);
 }
+
+TEST(ProjectSettings, AnalysisAndCameraRoundTripExactly) {
+  Project p = bunnyProject();
+  AnalysisParameters a;
+  a.searchRadiusMm = 3.25;
+  a.modeCount = 12;
+  a.youngsModulusMpa = 76000;
+  a.poissonRatio = 0.37;
+  a.densityGPerCm3 = 10.36;
+  a.rodRadiusMm = 0.4;
+  CameraView c;
+  c.position = {0.1, -2.0 / 3.0, 5.5};
+  c.focalPoint = {0.01, 0.02, 0.03};
+  c.viewUp = {0, 0, 1};
+  c.viewAngleDegrees = 22.5;
+  p.settings.analysis = a;
+  p.settings.camera = c;
+  const Project back = projectFromJson(projectToJson(p));
+  ASSERT_TRUE(back.settings.analysis && back.settings.camera);
+  EXPECT_TRUE(*back.settings.analysis == a);
+  EXPECT_TRUE(*back.settings.camera == c);
+  EXPECT_TRUE(back == p);
+}
+
+TEST(ProjectSettings, AProjectWithoutThemWritesNoSectionAndReadsNone) {
+  const Project p = bunnyProject();
+  const nlohmann::json j = nlohmann::json::parse(projectToJson(p));
+  EXPECT_FALSE(j.contains("settings"));
+  const Project back = projectFromJson(j.dump());
+  EXPECT_FALSE(back.settings.analysis);
+  EXPECT_FALSE(back.settings.camera);
+  // Only a camera: the analysis part stays absent.
+  Project camOnly = p;
+  camOnly.settings.camera = CameraView{};
+  const nlohmann::json k = nlohmann::json::parse(projectToJson(camOnly));
+  EXPECT_TRUE(k["settings"].contains("camera"));
+  EXPECT_FALSE(k["settings"].contains("analysis"));
+}
+
+TEST(ProjectSettings, BadValuesAreRefusedByName) {
+  Project p = bunnyProject();
+  p.settings.analysis = AnalysisParameters{};
+  p.settings.camera = CameraView{};
+  const nlohmann::json good = nlohmann::json::parse(projectToJson(p));
+  auto errorWith = [&](const char* part, const char* key, const nlohmann::json& value) {
+    nlohmann::json j = good;
+    j["settings"][part][key] = value;
+    return parseError(j.dump());
+  };
+  EXPECT_THAT(errorWith("analysis", "poisson_ratio", 0.5), HasSubstr("settings.analysis.poisson_ratio"));
+  EXPECT_THAT(errorWith("analysis", "mode_count", 2.5), HasSubstr("settings.analysis.mode_count"));
+  EXPECT_THAT(errorWith("analysis", "mode_count", 1e30), HasSubstr("settings.analysis.mode_count"));
+  EXPECT_THAT(errorWith("analysis", "rod_radius_mm", -1), HasSubstr("settings.analysis.rod_radius_mm"));
+  EXPECT_THAT(errorWith("analysis", "density_g_per_cm3", "heavy"), HasSubstr("settings.analysis.density_g_per_cm3: must be a number"));
+  EXPECT_THAT(errorWith("camera", "view_up", nlohmann::json::array({0, 0, -1})), HasSubstr("parallel"));
+  EXPECT_THAT(errorWith("camera", "focal_point", nlohmann::json::array({0, 0, 1})), HasSubstr("its position is its focal point"));
+  EXPECT_THAT(errorWith("camera", "position", nlohmann::json::array({0, 0})), HasSubstr("settings.camera.position"));
+  EXPECT_THAT(errorWith("camera", "view_angle_degrees", 0), HasSubstr("view_angle_degrees"));
+  nlohmann::json missing = good;
+  missing["settings"]["camera"].erase("view_up");
+  EXPECT_THAT(parseError(missing.dump()), HasSubstr("missing field 'view_up'"));
+  nlohmann::json notObject = good;
+  notObject["settings"] = 3;
+  EXPECT_THAT(parseError(notObject.dump()), HasSubstr("settings must be an object"));
+}
