@@ -36,6 +36,7 @@ bool Autosave::saveNow() {
   if (!doc_.isModified()) return false;
   try {
     QDir().mkpath(folder_);
+    doc_.prepareToWrite();
     core::saveProject(doc_.project(), recoveryFile().toStdString());
     const QJsonObject meta{{"original_path", doc_.filePath()},
                            {"saved_at", QDateTime::currentDateTimeUtc().toString(Qt::ISODate)}};

@@ -4,6 +4,7 @@
 #include "core/mesh/mesh_import.h"
 #include "core/surface/limit_surface.h"
 #include "core/util/atomic_file.h"
+#include "core/util/input_error.h"
 
 #include <QFileInfo>
 #include <cmath>
@@ -34,7 +35,7 @@ QStringList Document::importMeshWith(const QString& path, const core::MeshImport
   SurfaceState after{std::move(r.mesh), QFileInfo(path).fileName().toStdString(), core::Network(0), project_.parameters};
   // A new surface gets a rod radius in proportion to its size (a designer adjusts it later).
   const double diagonal = (after.mesh.vertices.colwise().maxCoeff() - after.mesh.vertices.colwise().minCoeff()).norm();
-  after.parameters.rodRadius = defaultRodRadius(diagonal);
+  after.parameters.rodRadius = defaultRodRadius(diagonal, after.parameters.modelSizeMm, defaultRodRadiusMm_);
   after.network = core::Network(after.mesh.faceCount());
   after.network.setParameters(networkParametersFor(after.parameters.rodRadius, project_.network.parameters()));
   const QString repaired = options.repair ? QString::fromStdString(r.repair.summary()) : QString();
@@ -58,7 +59,31 @@ void Document::open(const QString& path) {
   resetTo(std::move(p), QFileInfo(path).absoluteFilePath(), false);
 }
 
+void Document::setDefaultRodRadiusMm(double millimetres) {
+  if (!std::isfinite(millimetres) || millimetres <= 0)
+    throw core::InputError("the default rod radius must be a positive number of millimetres");
+  defaultRodRadiusMm_ = millimetres;
+}
+
+void Document::setAnalysisSettings(const core::AnalysisParameters& analysis) {
+  core::validateAnalysisParameters(analysis);
+  if (project_.settings.analysis == analysis) return;
+  project_.settings.analysis = analysis;
+  // Part of the project, but not an edit of the design: no undo step, still a change to save.
+  const bool wasModified = isModified();
+  dirtyWithoutUndo_ = true;
+  if (!wasModified) emit modifiedChanged(true);
+}
+
+void Document::setCameraView(const core::CameraView& camera) {
+  core::validateCameraView(camera);
+  project_.settings.camera = camera;  // where the designer looked: not a change worth a prompt
+}
+
+void Document::prepareToWrite() { emit aboutToWrite(); }
+
 void Document::save(const QString& path) {
+  prepareToWrite();
   core::saveProject(project_, path.toStdString());  // atomic; throws with the old file intact
   dirtyWithoutUndo_ = false;
   setFilePath(QFileInfo(path).absoluteFilePath());
@@ -82,10 +107,10 @@ void Document::replaceSurface(const SurfaceState& state) {
   emit networkChanged();
 }
 
-double Document::defaultRodRadius(double diagonal) {
-  if (!(diagonal > 0)) return core::ProjectParameters{}.rodRadius;
-  // 0.25% of the size, rounded to two significant digits so the field reads well.
-  const double r = 0.0025 * diagonal;
+double Document::defaultRodRadius(double diagonal, double modelSizeMm, double printedRadiusMm) {
+  if (!(diagonal > 0) || !(modelSizeMm > 0) || !(printedRadiusMm > 0)) return core::ProjectParameters{}.rodRadius;
+  // The printed radius at the printed size, rounded to two significant digits so the field reads well.
+  const double r = printedRadiusMm * diagonal / modelSizeMm;
   const double mag = std::pow(10.0, std::floor(std::log10(r)) - 1);
   return std::round(r / mag) * mag;
 }

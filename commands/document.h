@@ -93,6 +93,17 @@ public:
    *  the current network, if it is still the newest step (not undone). Returns whether it did. */
   bool amendLastNetworkEdit();
 
+  // How the project was last worked on (core::ProjectSettings): saved with it, not undoable.
+  const core::ProjectSettings& settings() const { return project_.settings; }
+  /** The analysis parameters last used; a change marks the document modified. Throws
+   *  InputError for invalid values (nothing changes). */
+  void setAnalysisSettings(const core::AnalysisParameters& analysis);
+  /** The camera to restore on open; does not mark the document modified. Throws InputError
+   *  for a camera that cannot be rebuilt. */
+  void setCameraView(const core::CameraView& camera);
+  /** Asks the views to hand in what they keep (aboutToWrite), before a save or an autosave. */
+  void prepareToWrite();
+
   // File operations: not undoable; they reset or mark the undo stack's clean state.
   /** Replaces the document with `start` (by default an empty project), nothing to undo. */
   void newDocument(core::Project start = {});
@@ -113,8 +124,13 @@ public:
   /** The network parameters for a rod radius: the barrier reach and connection clearance keep
    *  their ratio to the radius. */
   static core::NetworkParameters networkParametersFor(double rodRadius, core::NetworkParameters current);
-  /** The rod radius a newly imported surface of this bounding-box diagonal starts with. */
-  static double defaultRodRadius(double diagonal);
+  /** The rod radius (model units) a newly imported surface of this bounding-box diagonal
+   *  starts with: `printedRadiusMm` when the surface is printed `modelSizeMm` across. */
+  static double defaultRodRadius(double diagonal, double modelSizeMm, double printedRadiusMm);
+  /** The printed rod radius a newly imported surface starts with (Preferences). Throws
+   *  InputError unless positive and finite. */
+  void setDefaultRodRadiusMm(double millimetres);
+  double defaultRodRadiusMm() const { return defaultRodRadiusMm_; }
 
 signals:
   void meshChanged();
@@ -129,6 +145,9 @@ signals:
   void documentReset();
   void filePathChanged(const QString& path);
   void modifiedChanged(bool modified);
+  /** A save or autosave is about to write the project: connect directly to store view state
+   *  (setCameraView) first. */
+  void aboutToWrite();
 
 private:
   QStringList importMeshWith(const QString& path, const core::MeshImportOptions& options);
@@ -140,6 +159,7 @@ private:
   mutable std::shared_ptr<const core::LimitSurface> surface_;  ///< cache; reset with the mesh
   QUndoStack undo_;
   QString filePath_;
+  double defaultRodRadiusMm_ = core::kDefaultPrintedRodRadiusMm;
   bool dirtyWithoutUndo_ = false;  ///< set by restore-from-recovery: changes that are not on the stack
 };
 

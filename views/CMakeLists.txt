@@ -5,6 +5,8 @@ add_library(curvework_views STATIC
   network_display.cpp
   surface_view.cpp
   offscreen_render.cpp
+  length_field.cpp
+  preferences_dialog.cpp
   properties_panel.cpp
   curve_canvas.cpp
   curve_library_dock.cpp

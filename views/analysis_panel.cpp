@@ -1,8 +1,11 @@
 #include "views/analysis_panel.h"
 
+#include "core/analysis/material_presets.h"
+#include "views/length_field.h"
 #include "views/plot_widget.h"
 #include "views/scrolling_content.h"
 
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -29,6 +32,18 @@ QDoubleSpinBox* spin(QWidget* parent, const char* name, double lo, double hi, in
   return s;
 }
 
+QDoubleSpinBox* lengthField(QWidget* parent, const char* name, double lo, double hi, int decimals, const QString& tip) {
+  auto* s = new LengthField(parent);
+  s->setObjectName(name);
+  s->setRange(lo, hi);
+  s->setDecimals(decimals);
+  s->setToolTip(tip);
+  return s;
+}
+
+/** Whether the field shows `value` (at its decimals). */
+bool showsValue(const QDoubleSpinBox* s, double value) { return s->textFromValue(s->value()) == s->textFromValue(value); }
+
 }  // namespace
 
 AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
@@ -44,21 +59,54 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
 
 void AnalysisPanel::buildSettings(QVBoxLayout* layout) {
   auto* form = new QFormLayout;
-  radius_ = spin(this, "analysisSearchRadius", 1e-3, 1e4, 3, tr(" mm"),
-                 tr("Virtual edges link nodes of different curves closer than this"));
+  radius_ = lengthField(this, "analysisSearchRadius", 1e-3, 1e4, 3, tr("Virtual edges link nodes of different curves closer than this"));
   modes_ = new QSpinBox(this);
   modes_->setObjectName("analysisModeCount");
   modes_->setRange(1, 200);
   modes_->setToolTip(tr("Number of lowest deformation modes (rigid-body modes are excluded)"));
+  material_ = new QComboBox(this);
+  material_->setObjectName("analysisMaterial");
+  material_->setToolTip(tr("Fills in the material's stiffness, Poisson ratio and density"));
+  for (const core::MaterialPreset& m : core::materialPresets()) material_->addItem(QString::fromStdString(m.name));
+  material_->addItem(tr("Custom"));
   youngs_ = spin(this, "analysisYoungsModulus", 1.0, 1e6, 1, tr(" MPa"), tr("Young's modulus E (PA12: about 1700 MPa)"));
   poisson_ = spin(this, "analysisPoissonRatio", 0.0, 0.499, 3, {}, tr("Poisson ratio (PA12: about 0.4)"));
-  rod_ = spin(this, "analysisRodRadius", 1e-3, 1e3, 3, tr(" mm"), tr("Printed rod radius"));
+  density_ = spin(this, "analysisDensity", 0.01, 30.0, 2, tr(" g/cm³"), tr("Density of the printed part (PA12: about 1.01 g/cm³)"));
+  rod_ = lengthField(this, "analysisRodRadius", 1e-3, 1e3, 3, tr("Printed rod radius"));
   form->addRow(tr("Search radius"), radius_);
   form->addRow(tr("Modes"), modes_);
+  form->addRow(tr("Material"), material_);
   form->addRow(tr("Young's modulus"), youngs_);
   form->addRow(tr("Poisson ratio"), poisson_);
+  form->addRow(tr("Density"), density_);
   form->addRow(tr("Rod radius"), rod_);
   layout->addLayout(form);
+  connect(material_, &QComboBox::activated, this, &AnalysisPanel::applyMaterialChoice);
+  for (QDoubleSpinBox* s : {youngs_, poisson_, density_})
+    connect(s, &QDoubleSpinBox::valueChanged, this, [this] { showMatchingMaterial(); });
+}
+
+void AnalysisPanel::applyMaterialChoice(int index) {
+  const auto& presets = core::materialPresets();
+  if (index < 0 || index >= static_cast<int>(presets.size())) return;  // Custom keeps the fields
+  const core::MaterialPreset& m = presets[static_cast<std::size_t>(index)];
+  youngs_->setValue(m.youngsModulusMpa);
+  poisson_->setValue(m.poissonRatio);
+  density_->setValue(m.densityGPerCm3);
+}
+
+void AnalysisPanel::showMatchingMaterial() {
+  // The combo names the preset the three fields match, or Custom once one is edited.
+  const auto& presets = core::materialPresets();
+  int match = static_cast<int>(presets.size());
+  for (std::size_t i = 0; i < presets.size(); ++i) {
+    const core::MaterialPreset& m = presets[i];
+    if (showsValue(youngs_, m.youngsModulusMpa) && showsValue(poisson_, m.poissonRatio) &&
+        showsValue(density_, m.densityGPerCm3))
+      match = static_cast<int>(i);
+  }
+  const QSignalBlocker block(material_);
+  material_->setCurrentIndex(match);
 }
 
 void AnalysisPanel::buildRunControls(QVBoxLayout* layout) {
@@ -120,7 +168,7 @@ void AnalysisPanel::buildResultViews(QVBoxLayout* layout) {
   shownMode_->setRange(0, 0);
   shownMode_->setSpecialValueText(tr("none"));
   shownMode_->setToolTip(tr("Animate the network along this deformation mode"));
-  amplitude_ = spin(this, "analysisModeAmplitude", 0.01, 1e4, 2, tr(" mm"), tr("Largest displacement shown"));
+  amplitude_ = lengthField(this, "analysisModeAmplitude", 0.01, 1e4, 2, tr("Largest displacement shown"));
   amplitude_->setValue(5.0);
   modeRow->addRow(tr("Show mode"), shownMode_);
   modeRow->addRow(tr("Amplitude"), amplitude_);
@@ -161,6 +209,7 @@ AnalysisSettings AnalysisPanel::settings() const {
   s.modeCount = modes_->value();
   s.youngsModulusMpa = youngs_->value();
   s.poissonRatio = poisson_->value();
+  s.densityGPerCm3 = density_->value();
   s.rodRadiusMm = rod_->value();
   return s;
 }
@@ -170,6 +219,7 @@ void AnalysisPanel::setSettings(const AnalysisSettings& s) {
   modes_->setValue(s.modeCount);
   youngs_->setValue(s.youngsModulusMpa);
   poisson_->setValue(s.poissonRatio);
+  density_->setValue(s.densityGPerCm3);
   rod_->setValue(s.rodRadiusMm);
 }
 

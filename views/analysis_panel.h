@@ -1,9 +1,12 @@
 #pragma once
+#include "core/project/project_settings.h"
+
 #include <Eigen/Core>
 #include <QString>
 #include <QWidget>
 #include <vector>
 
+class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QListWidget;
@@ -16,14 +19,8 @@ namespace cw::views {
 
 class PlotWidget;
 
-/** What the designer sets before a structural analysis; lengths in mm. */
-struct AnalysisSettings {
-  double searchRadiusMm = 5.0;     ///< virtual-edge search radius
-  int modeCount = 20;              ///< deformation modes to compute
-  double youngsModulusMpa = 1700;  ///< E (PA12 by default)
-  double poissonRatio = 0.4;
-  double rodRadiusMm = 1.0;        ///< printed rod radius
-};
+/** What the designer sets before a structural analysis (lengths in mm), as a project keeps it. */
+using AnalysisSettings = core::AnalysisParameters;
 
 /** A weak spot as the panel lists it: plain data, so the panel needs no analysis types. */
 struct AnalysisWeakSpotRow {
@@ -74,6 +71,7 @@ public:
   // For tests and wiring.
   PlotWidget* spectrumPlot() const { return spectrum_; }
   QListWidget* weakSpotList() const { return weakSpots_; }
+  QComboBox* materialBox() const { return material_; }
   QPushButton* runButton() const { return run_; }
   QPushButton* cancelButton() const { return cancel_; }
   QPushButton* keepButton() const { return keep_; }
@@ -110,7 +108,11 @@ private:
   void buildResultViews(QVBoxLayout* layout);
   void buildWeakSpots(QVBoxLayout* layout);
 
-  QDoubleSpinBox *radius_, *youngs_, *poisson_, *rod_, *colourLo_, *colourHi_;
+  void applyMaterialChoice(int index);
+  void showMatchingMaterial();
+
+  QComboBox* material_;
+  QDoubleSpinBox *radius_, *youngs_, *poisson_, *density_, *rod_, *colourLo_, *colourHi_;
   QSpinBox *modes_, *shownMode_;
   QDoubleSpinBox* amplitude_;
   QPushButton *run_, *cancel_, *keep_, *compare_, *connectSpot_, *convertContacts_;

@@ -1,5 +1,7 @@
 #include "views/export_dialog.h"
 
+#include "views/length_field.h"
+
 #include "views/file_locations.h"
 
 #include <QCheckBox>
@@ -31,11 +33,10 @@ constexpr Resolution kResolutions[] = {
     {"Draft (voxel = radius / 3)", 3.0}, {"Standard (radius / 5)", 5.0}, {"Fine (radius / 8)", 8.0}};
 
 QDoubleSpinBox* millimetres(QWidget* parent, const char* name, double lo, double hi, int decimals, const QString& tip) {
-  auto* s = new QDoubleSpinBox(parent);
+  auto* s = new LengthField(parent);
   s->setObjectName(name);
   s->setRange(lo, hi);
   s->setDecimals(decimals);
-  s->setSuffix(QObject::tr(" mm"));
   s->setToolTip(tip);
   return s;
 }

@@ -1,5 +1,7 @@
 #include "views/properties_panel.h"
 
+#include "views/length_field.h"
+
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGroupBox>
@@ -27,10 +29,9 @@ PropertiesPanel::PropertiesPanel(QWidget* parent) : QWidget(parent) {
   rodRadius_->setRange(1e-5, 1e3);
   rodRadius_->setSingleStep(0.001);
   rodRadius_->setToolTip(tr("Printed curve radius, in model units"));
-  modelSize_ = new QDoubleSpinBox(paramBox);
+  modelSize_ = new LengthField(paramBox);
   modelSize_->setObjectName("modelSize");
   modelSize_->setRange(0.1, 1e5);
-  modelSize_->setSuffix(tr(" mm"));
   modelSize_->setToolTip(tr("The surface's bounding-box diagonal when printed"));
   level_ = new QSpinBox(paramBox);
   level_->setObjectName("displayLevel");

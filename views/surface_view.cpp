@@ -399,7 +399,32 @@ SurfaceView::CameraPose SurfaceView::camera() const {
   cam->GetPosition(p.position.data());
   cam->GetFocalPoint(p.focalPoint.data());
   cam->GetViewUp(p.viewUp.data());
+  p.viewAngle = cam->GetViewAngle();
   return p;
+}
+
+core::CameraView SurfaceView::cameraView() const {
+  const CameraPose p = camera();
+  core::CameraView v;
+  for (int i = 0; i < 3; ++i) {
+    v.position[i] = p.position[i];
+    v.focalPoint[i] = p.focalPoint[i];
+    v.viewUp[i] = p.viewUp[i];
+  }
+  v.viewAngleDegrees = p.viewAngle;
+  return v;
+}
+
+void SurfaceView::setCameraView(const core::CameraView& v) {
+  CameraPose p;
+  for (int i = 0; i < 3; ++i) {
+    p.position[i] = v.position[i];
+    p.focalPoint[i] = v.focalPoint[i];
+    p.viewUp[i] = v.viewUp[i];
+  }
+  p.viewAngle = v.viewAngleDegrees;
+  setCamera(p);
+  emit cameraChanged();
 }
 
 void SurfaceView::setCamera(const CameraPose& pose) {
@@ -407,6 +432,8 @@ void SurfaceView::setCamera(const CameraPose& pose) {
   cam->SetPosition(pose.position.data());
   cam->SetFocalPoint(pose.focalPoint.data());
   cam->SetViewUp(pose.viewUp.data());
+  cam->SetViewAngle(pose.viewAngle);
+  cam->OrthogonalizeViewUp();
   d_->scene.renderer()->ResetCameraClippingRange();
   update();
 }

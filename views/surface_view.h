@@ -1,4 +1,5 @@
 #pragma once
+#include "core/project/project_settings.h"
 #include "core/mesh/control_mesh.h"
 #include "views/network_display.h"
 #include "views/scored_segment.h"
@@ -75,9 +76,15 @@ public:
   Eigen::Vector3d focalPoint() const;
   /** The camera as position, focal point and view-up (to link two views); setCamera does not
    *  emit cameraChanged, so linked views do not echo. */
-  struct CameraPose { Eigen::Vector3d position, focalPoint, viewUp; };
+  struct CameraPose {
+    Eigen::Vector3d position, focalPoint, viewUp;
+    double viewAngle = 30.0;  ///< vertical, degrees
+  };
   CameraPose camera() const;
   void setCamera(const CameraPose& pose);
+  /** The camera as a project keeps it (core::ProjectSettings), and back. */
+  core::CameraView cameraView() const;
+  void setCameraView(const core::CameraView& view);
 
   /** Renders now and returns the framebuffer as an image (what the user sees). */
   QImage grabView();

@@ -24,6 +24,8 @@ namespace cw::app {
 
 namespace {
 
+/** g/cm^3 to the t/mm^3 the rod model uses (so that mm, N and s go together). */
+constexpr double kTonnesPerMm3PerGPerCm3 = 1e-9;
 constexpr int kGeodesicLevel = 2;  // as the CLI's default: fine enough for a few-mm radius
 
 views::AnalysisResultRows rowsOf(const core::StabilityReport& r, double mmPerUnit, double searchRadiusMm) {
@@ -69,6 +71,7 @@ std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network
   no.millimetresPerUnit = parameters.modelSizeMm / surface->scale();
   no.material.youngsModulus = settings.youngsModulusMpa;
   no.material.poissonRatio = settings.poissonRatio;
+  no.material.density = settings.densityGPerCm3 * kTonnesPerMm3PerGPerCm3;
   no.rodRadius = settings.rodRadiusMm;
   const core::NetworkRods rods = core::networkToRods(network, embedding, no);
   if (progress && !progress(0.0)) return std::nullopt;
@@ -137,7 +140,7 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
     panel_.clearResult();
     drawHeatmap();
     panel_.setStatus(tr("Not run yet."));
-    refreshDefaults();
+    settingsForNewDocument();
   });
   connect(&doc_, &commands::Document::networkChanged, this, [this] {
     if (!outcome_) return;
@@ -150,13 +153,32 @@ AnalysisWiring::AnalysisWiring(commands::Document& doc, views::AnalysisPanel& pa
   });
   connect(&doc_, &commands::Document::parametersChanged, this, &AnalysisWiring::refreshDefaults);
   connect(&doc_, &commands::Document::meshChanged, this, &AnalysisWiring::refreshDefaults);
-  refreshDefaults();
+  settingsForNewDocument();
 }
 
 AnalysisWiring::~AnalysisWiring() {
   // Only the thread: the panel may already be gone (the window deletes its children in order).
   if (cancel_) *cancel_ = true;
   if (worker_.joinable()) worker_.join();
+}
+
+void AnalysisWiring::setDefaultMaterial(const core::MaterialPreset& material) {
+  defaultMaterial_ = material;
+  if (!doc_.settings().analysis && !panel_.running()) settingsForNewDocument();
+}
+
+void AnalysisWiring::settingsForNewDocument() {
+  if (panel_.running()) return;
+  if (const auto& saved = doc_.settings().analysis) {  // the project remembers its last run
+    panel_.setSettings(*saved);
+    return;
+  }
+  const auto surface = doc_.mesh().vertexCount() > 0 ? doc_.surface() : nullptr;
+  views::AnalysisSettings s = defaultAnalysisSettings(doc_.project().parameters, surface.get());
+  s.youngsModulusMpa = defaultMaterial_.youngsModulusMpa;
+  s.poissonRatio = defaultMaterial_.poissonRatio;
+  s.densityGPerCm3 = defaultMaterial_.densityGPerCm3;
+  panel_.setSettings(s);
 }
 
 void AnalysisWiring::refreshDefaults() {
@@ -167,6 +189,7 @@ void AnalysisWiring::refreshDefaults() {
   s.modeCount = current.modeCount;  // not document-derived: keep what the designer chose
   s.youngsModulusMpa = current.youngsModulusMpa;
   s.poissonRatio = current.poissonRatio;
+  s.densityGPerCm3 = current.densityGPerCm3;
   panel_.setSettings(s);
 }
 
@@ -278,6 +301,13 @@ void AnalysisWiring::start(const views::AnalysisSettings& settings) {
   const auto surface = doc_.mesh().vertexCount() > 0 ? doc_.surface() : nullptr;
   if (!surface || doc_.network().curveCount() == 0) {
     panel_.setStatus(tr("Nothing to analyse: the network has no curves."));
+    emit runEnded();
+    return;
+  }
+  try {
+    doc_.setAnalysisSettings(settings);  // the project remembers what it was analysed with
+  } catch (const core::InputError& e) {
+    panel_.setStatus(tr("Cannot analyse: %1").arg(QString::fromUtf8(e.what())));
     emit runEnded();
     return;
   }

@@ -1,4 +1,5 @@
 #pragma once
+#include "core/analysis/material_presets.h"
 #include "core/solver/network.h"
 #include "views/analysis_panel.h"
 #include "views/scored_segment.h"
@@ -66,6 +67,8 @@ public:
    *  when no mode is shown. */
   const std::vector<Eigen::Vector3d>& shownDisplacement() const { return displacement_; }
   int animationFrames() const { return frames_; }
+  /** The material a project that remembers none starts with (Preferences). */
+  void setDefaultMaterial(const core::MaterialPreset& material);
   /** Snapshot A of a before/after comparison, or null. */
   const AnalysisOutcome* snapshotA() const { return snapshotA_ ? &*snapshotA_ : nullptr; }
   /** The before/after window, null until first shown. */
@@ -83,6 +86,8 @@ private:
   void start(const views::AnalysisSettings& settings);
   void stopWorker();
   void refreshDefaults();
+  /** The project's remembered settings, or the defaults for its surface and material. */
+  void settingsForNewDocument();
   void drawHeatmap();
   void showMode(int mode, double amplitudeMm);
   void drawModeFrame();
@@ -103,6 +108,7 @@ private:
   int frames_ = 0;
   std::optional<AnalysisOutcome> snapshotA_;
   views::AnalysisComparison* comparison_ = nullptr;
+  core::MaterialPreset defaultMaterial_ = core::materialPresets().front();
   int run_ = 0;  ///< serial of the current run; stale reports from a stopped one are dropped
 };
 

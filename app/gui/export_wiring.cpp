@@ -5,6 +5,7 @@
 #include "core/fabrication/solid_io.h"
 #include "core/solver/embedding_surface.h"
 #include "core/surface/limit_surface.h"
+#include "views/length_field.h"
 #include "views/solid_preview.h"
 #include "views/surface_view.h"
 
@@ -72,15 +73,16 @@ views::PrintReportRows printReportRows(const core::PrintabilityReport& r, const 
   views::PrintReportRows rows;
   rows.file = file;
   const Eigen::Vector3d size = r.boxMax - r.boxMin;
-  rows.summary = QObject::tr("%1\nSize %2 x %3 x %4 mm, volume %5 mm³\n%6 triangles, %7 part(s)\nRod diameter %8 mm "
-                             "(printer minimum %9 mm), voxel %10 mm")
+  // Volumes stay in mm³ (what slicers report); lengths follow the displayed unit.
+  rows.summary = QObject::tr("%1\nSize %2 x %3 x %4, volume %5 mm³\n%6 triangles, %7 part(s)\nRod diameter %8 "
+                             "(printer minimum %9), voxel %10")
                      .arg(QFileInfo(file).fileName())
-                     .arg(size.x(), 0, 'f', 1).arg(size.y(), 0, 'f', 1).arg(size.z(), 0, 'f', 1)
+                     .arg(views::lengthText(size.x(), 1), views::lengthText(size.y(), 1), views::lengthText(size.z(), 1))
                      .arg(r.volume, 0, 'f', 1)
                      .arg(r.triangles)
                      .arg(r.parts.size())
-                     .arg(r.minRodDiameter, 0, 'g', 3).arg(r.minFeature, 0, 'g', 3)
-                     .arg(r.voxel, 0, 'g', 3);
+                     .arg(views::lengthText(r.minRodDiameter, 2), views::lengthText(r.minFeature, 2),
+                          views::lengthText(r.voxel, 3));
   for (const std::string& w : r.warnings) rows.warnings.push_back(QString::fromStdString(w));
   const double toModel = 1.0 / r.millimetresPerUnit;
   for (std::size_t i = 1; i < r.parts.size(); ++i) {
@@ -93,7 +95,7 @@ views::PrintReportRows printReportRows(const core::PrintabilityReport& r, const 
                                                : QObject::tr("curves %1 and %2").arg(m.curveA).arg(m.curveB);
     rows.issues.push_back({QObject::tr("Near miss: %1, %2").arg(what).arg(
                                m.fused() ? QObject::tr("tubes overlap (they fuse)")
-                                         : QObject::tr("gap %1 mm").arg(m.gap, 0, 'f', 2)),
+                                         : QObject::tr("gap %1").arg(views::lengthText(m.gap, 2))),
                            toModel * m.location(), toModel * std::max(kMinFrameMm, 4 * r.minRodDiameter), true});
   }
   return rows;

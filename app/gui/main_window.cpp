@@ -10,6 +10,7 @@
 #include "app/gui/library_wiring.h"
 
 #include "app/gui/network_wiring.h"
+#include "app/gui/preferences.h"
 #include "commands/autosave.h"
 #include "commands/live_solver.h"
 #include "commands/document.h"
@@ -47,8 +48,6 @@
 namespace cw::app {
 namespace {
 
-constexpr int kDefaultAutosaveMinutes = 3;
-
 // No dock narrower than this (pixels): the panels' forms need it to stay readable.
 constexpr int kDockMinimumWidth = 220;
 
@@ -76,10 +75,9 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
   view_->setObjectName("surfaceView");
   setCentralWidget(view_);
 
-  const int minutes = QSettings().value("autosave/intervalMinutes", kDefaultAutosaveMinutes).toInt();
   autosave_ = new commands::Autosave(*document_,
                                      recoveryFolder.isEmpty() ? commands::Autosave::defaultFolder() : recoveryFolder,
-                                     std::max(1, minutes) * 60 * 1000, this);
+                                     preferences_.autosaveMinutes * 60 * 1000, this);
   connect(autosave_, &commands::Autosave::autosaveFailed, this,
           [this](const QString& why) { statusBar()->showMessage(tr("Autosave failed: %1").arg(why), 8000); });
 
@@ -96,6 +94,7 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
   wireDocument();
   statusBar()->addPermanentWidget(solverStatus_);
   statusBar()->addPermanentWidget(meshStatus_);
+  applyPreferences(loadPreferences());
   refreshMesh();
   refreshTitle();
   resize(1400, 900);
@@ -254,8 +253,8 @@ void MainWindow::buildDocks() {
   QDockWidget* props = makeDock(this, tr("Properties"), "propertiesDock", properties_, Qt::RightDockWidgetArea);
   auto* analysisPanel = new views::AnalysisPanel(this);
   analysisPanel->setObjectName("analysisPanel");
-  auto* analysisWiring = new AnalysisWiring(*document_, *analysisPanel, *view_, this);
-  connect(analysisWiring, &AnalysisWiring::connectionsRequested, this,
+  analysisWiring_ = new AnalysisWiring(*document_, *analysisPanel, *view_, this);
+  connect(analysisWiring_, &AnalysisWiring::connectionsRequested, this,
           [this](const std::vector<core::Connection>& connections, const QString& text) {
             QString error;
             if (!addConnections(connections, text, &error)) showError(text, error);
@@ -336,6 +335,10 @@ void MainWindow::wireDocument() {
     properties_->setParameters(document_->project().parameters);
     refreshMesh();
   });
+  // Direct: the camera must be in the project before the save or autosave writes it.
+  connect(document_.get(), &commands::Document::aboutToWrite, this, [this] {
+    if (!document_->mesh().empty()) document_->setCameraView(view_->cameraView());
+  });
   connect(document_.get(), &commands::Document::modifiedChanged, this, &MainWindow::refreshTitle);
   connect(document_.get(), &commands::Document::filePathChanged, this, &MainWindow::refreshTitle);
   connect(document_->undoStack(), &QUndoStack::indexChanged, this, &MainWindow::refreshTitle);
@@ -370,11 +373,20 @@ void MainWindow::showError(const QString& title, const QString& message) {
   QMessageBox::warning(this, title, message);
 }
 
+void MainWindow::showProjectCamera() {
+  // The camera the project was saved with; otherwise the new surface, whole (the last camera
+  // belonged to another shape).
+  if (const auto& c = document_->settings().camera)
+    view_->setCameraView(*c);
+  else
+    view_->resetCamera();
+}
+
 bool MainWindow::openPath(const QString& path, QString* error) {
   try {
     if (QFileInfo(path).suffix().compare("cwk", Qt::CaseInsensitive) == 0) {
       document_->open(path);
-      view_->resetCamera();  // the new surface, whole: the last camera belonged to another shape
+      showProjectCamera();
       rememberRecent(document_->filePath());
       statusBar()->showMessage(tr("Opened %1").arg(document_->displayName()), 5000);
       return true;
@@ -444,6 +456,7 @@ void MainWindow::offerRecovery() {
   if (box.clickedButton() == static_cast<QAbstractButton*>(restore)) {
     try {
       document_->restoreFromRecovery(autosave_->recoveryFile(), original);
+      showProjectCamera();
       statusBar()->showMessage(tr("Restored unsaved work"), 8000);
       return;  // keep the recovery file until the user saves or exits cleanly
     } catch (const core::InputError& e) {

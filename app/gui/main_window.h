@@ -1,5 +1,6 @@
 #pragma once
 #include "plugins/mode_registry.h"
+#include "views/preferences_dialog.h"
 
 #include <QMainWindow>
 #include <memory>
@@ -20,6 +21,7 @@ namespace cw::views { class PlotWidget; class PropertiesPanel; class SurfaceView
 
 namespace cw::app {
 
+class AnalysisWiring;
 class EditRelaxation;
 class ExportWiring;
 class NetworkWiring;
@@ -51,6 +53,8 @@ public:
   /** Opens a project (.cwk) or imports a mesh file. Returns false and sets `error` (the
    *  document unchanged) on failure; the interactive paths show the error in a dialog. */
   bool openPath(const QString& path, QString* error);
+  /** The camera the project was saved with, or the whole surface. */
+  void showProjectCamera();
   bool importMeshPath(const QString& path, QString* error);
   /** Imports a mesh; if it is refused for defects a repair can fix, asks (listing what will
    *  change) and imports it repaired. The interactive path of File > Import Mesh and Open. */
@@ -64,6 +68,11 @@ public:
   void resetLayout();
   /** The window geometry and dock layout of the last session, if there is one (true). */
   bool restoreSession();
+
+  /** File > Preferences' values, applied at once: the unit lengths are shown in, a new
+   *  surface's rod radius, the material a first analysis assumes, the autosave interval. */
+  void applyPreferences(const views::Preferences& p);
+  const views::Preferences& preferences() const { return preferences_; }
 
   /** After a crash: asks whether to restore the recovery file, and does. */
   void offerRecovery();
@@ -109,6 +118,8 @@ private:
   NetworkWiring* networkWiring_ = nullptr;
   EditRelaxation* relaxation_ = nullptr;  ///< relaxes edits made outside Manual Layout
   ExportWiring* exportWiring_ = nullptr;
+  AnalysisWiring* analysisWiring_ = nullptr;
+  views::Preferences preferences_;
   QDockWidget* modeDock_ = nullptr;
   QScrollArea* modeScroll_ = nullptr;  ///< the mode dock's content: holds the active mode's panel
   QByteArray defaultLayout_;           ///< the dock layout as built, for Reset Layout

@@ -1,6 +1,9 @@
 // The main window's File menu: new, open, save, import, screenshot, preferences, recent files.
 #include "app/gui/main_window.h"
 
+#include "app/gui/analysis_wiring.h"
+#include "app/gui/preferences.h"
+
 #include "commands/autosave.h"
 #include "commands/document.h"
 #include "core/project/starting_project.h"
@@ -10,7 +13,6 @@
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QInputDialog>
 #include <QMenu>
 #include <QMessageBox>
 #include <QPushButton>
@@ -129,13 +131,20 @@ void MainWindow::onScreenshot() {
 }
 
 void MainWindow::onPreferences() {
-  bool ok = false;
-  const int current = autosave_->interval() / 60000;
-  const int minutes = QInputDialog::getInt(this, tr("Preferences"), tr("Autosave every (minutes):"), current, 1,
-                                           120, 1, &ok);
-  if (!ok) return;
-  QSettings().setValue("autosave/intervalMinutes", minutes);
-  autosave_->setInterval(minutes * 60 * 1000);
+  views::PreferencesDialog dialog(this);
+  dialog.setPreferences(preferences_);
+  if (dialog.exec() != QDialog::Accepted) return;
+  applyPreferences(dialog.preferences());
+  savePreferences(preferences_);
+}
+
+void MainWindow::applyPreferences(const views::Preferences& p) {
+  preferences_ = p;
+  views::setDisplayedLengthUnit(p.lengthUnit);
+  document_->setDefaultRodRadiusMm(p.defaultRodRadiusMm);
+  const core::MaterialPreset* material = core::findMaterialPreset(p.defaultMaterial.toStdString());
+  analysisWiring_->setDefaultMaterial(material ? *material : core::materialPresets().front());
+  autosave_->setInterval(p.autosaveMinutes * 60 * 1000);
 }
 
 void MainWindow::rememberRecent(const QString& path) {

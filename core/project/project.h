@@ -8,6 +8,10 @@
 
 namespace cw::core {
 
+/** A new surface's printed rod radius unless Preferences say otherwise: 0.25% of the default
+ *  100 mm printed size. */
+inline constexpr double kDefaultPrintedRodRadiusMm = 0.25;
+
 /** Physical and display parameters a project carries. Lengths in model units unless named. */
 struct ProjectParameters {
   double rodRadius = 0.01;        ///< printed curve radius, model units
