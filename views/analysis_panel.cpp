@@ -41,6 +41,8 @@ QDoubleSpinBox* lengthField(QWidget* parent, const char* name, double lo, double
   return s;
 }
 
+constexpr int kMaterialBoxCharacters = 12;
+
 /** Whether the field shows `value` (at its decimals). */
 bool showsValue(const QDoubleSpinBox* s, double value) { return s->textFromValue(s->value()) == s->textFromValue(value); }
 
@@ -67,6 +69,9 @@ void AnalysisPanel::buildSettings(QVBoxLayout* layout) {
   material_ = new QComboBox(this);
   material_->setObjectName("analysisMaterial");
   material_->setToolTip(tr("Fills in the material's stiffness, Poisson ratio and density"));
+  // Long preset names must not widen the dock (it would scroll sideways): the box elides them.
+  material_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  material_->setMinimumContentsLength(kMaterialBoxCharacters);
   for (const core::MaterialPreset& m : core::materialPresets()) material_->addItem(QString::fromStdString(m.name));
   material_->addItem(tr("Custom"));
   youngs_ = spin(this, "analysisYoungsModulus", 1.0, 1e6, 1, tr(" MPa"), tr("Young's modulus E (PA12: about 1700 MPa)"));

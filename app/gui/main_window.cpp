@@ -184,7 +184,8 @@ void MainWindow::buildActions() {
   });
   exportSolid->setObjectName("exportForPrinting");
   file->addSeparator();
-  file->addAction(tr("&Preferences..."), QKeySequence::Preferences, this, &MainWindow::onPreferences);
+  file->addAction(tr("&Preferences..."), QKeySequence::Preferences, this, &MainWindow::onPreferences)
+      ->setObjectName("actionPreferences");
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
   refreshRecentMenu();

@@ -69,3 +69,18 @@ TEST(Autosave, RecoveryRemembersWhichFileTheWorkBelongedTo) {
   ASSERT_TRUE(autosave.saveNow());
   EXPECT_EQ(autosave.recoveredOriginalPath(), doc.filePath());
 }
+
+TEST(Autosave, TheRecoveryFileHoldsTheCameraOfTheMomentItWasWritten) {
+  QTemporaryDir dir;
+  Document doc;
+  Autosave autosave(doc, dir.path(), 60000);
+  cw::core::CameraView now;
+  QObject::connect(&doc, &Document::aboutToWrite, [&doc, &now] { doc.setCameraView(now); });
+  doc.importMesh(QString::fromStdString(cw::test::sampleFile("bunny.obj")));
+  now.position = {0, -4, 0.5};
+  now.viewUp = {0, 0, 1};
+  ASSERT_TRUE(autosave.saveNow());
+  const cw::core::Project recovered = cw::core::loadProject(autosave.recoveryFile().toStdString());
+  ASSERT_TRUE(recovered.settings.camera);
+  EXPECT_TRUE(*recovered.settings.camera == now);
+}

@@ -109,3 +109,69 @@ TEST(Document, FailedOpenKeepsTheCurrentProject) {
   EXPECT_TRUE(doc.project() == before);
   EXPECT_EQ(doc.undoStack()->count(), 1);
 }
+
+TEST(Document, AnalysisSettingsAreKeptAsAChangeToSaveButNotAnUndoStep) {
+  Document doc;
+  QSignalSpy modified(&doc, &Document::modifiedChanged);
+  cw::core::AnalysisParameters a;
+  a.modeCount = 9;
+  a.youngsModulusMpa = 3500;
+  doc.setAnalysisSettings(a);
+  ASSERT_TRUE(doc.settings().analysis);
+  EXPECT_TRUE(*doc.settings().analysis == a);
+  EXPECT_TRUE(doc.isModified());
+  EXPECT_EQ(doc.undoStack()->count(), 0);
+  EXPECT_EQ(modified.count(), 1);
+  // The same values again change nothing; invalid ones are refused with nothing changed.
+  doc.setAnalysisSettings(a);
+  EXPECT_EQ(modified.count(), 1);
+  cw::core::AnalysisParameters bad = a;
+  bad.poissonRatio = 0.7;
+  EXPECT_THROW(doc.setAnalysisSettings(bad), cw::core::InputError);
+  EXPECT_TRUE(*doc.settings().analysis == a);
+
+  QTemporaryDir dir;
+  const QString path = dir.filePath("analysed.cwk");
+  doc.save(path);
+  EXPECT_FALSE(doc.isModified());
+  Document other;
+  other.open(path);
+  ASSERT_TRUE(other.settings().analysis);
+  EXPECT_TRUE(*other.settings().analysis == a);
+}
+
+TEST(Document, TheCameraIsCollectedBeforeEverySaveWithoutMarkingAChange) {
+  Document doc;
+  cw::core::CameraView seen;
+  seen.position = {3, 2, 1};
+  // A view hands its camera in when asked, directly, before the file is written.
+  QObject::connect(&doc, &Document::aboutToWrite, [&doc, &seen] { doc.setCameraView(seen); });
+  QTemporaryDir dir;
+  const QString path = dir.filePath("camera.cwk");
+  doc.save(path);
+  EXPECT_FALSE(doc.isModified());
+  EXPECT_TRUE(cw::core::loadProject(path.toStdString()).settings.camera == seen);
+  cw::core::CameraView bad;
+  bad.viewUp = {0, 0, -1};  // along the view direction
+  EXPECT_THROW(doc.setCameraView(bad), cw::core::InputError);
+  EXPECT_TRUE(doc.settings().camera == seen);
+}
+
+TEST(Document, ANewSurfaceStartsWithThePreferredPrintedRodRadius) {
+  // The printed radius at the printed size, to two significant digits; 0.25 mm is 0.25% of the
+  // default 100 mm.
+  EXPECT_DOUBLE_EQ(Document::defaultRodRadius(2.0, 100.0, 0.25), 0.005);
+  EXPECT_DOUBLE_EQ(Document::defaultRodRadius(3.0, 60.0, 0.4), 0.02);
+  EXPECT_DOUBLE_EQ(Document::defaultRodRadius(1.0, 100.0, 0.333), 0.0033);
+  Document doc;
+  EXPECT_THROW(doc.setDefaultRodRadiusMm(0.0), cw::core::InputError);
+  EXPECT_THROW(doc.setDefaultRodRadiusMm(std::nan("")), cw::core::InputError);
+  EXPECT_DOUBLE_EQ(doc.defaultRodRadiusMm(), cw::core::kDefaultPrintedRodRadiusMm);
+  doc.setDefaultRodRadiusMm(0.8);
+  doc.importMesh(QString::fromStdString(cw::test::sampleFile("bunny.obj")));
+  const auto& v = doc.mesh().vertices;
+  const double diagonal = (v.colwise().maxCoeff() - v.colwise().minCoeff()).norm();
+  const double printedSize = doc.project().parameters.modelSizeMm;
+  EXPECT_DOUBLE_EQ(doc.project().parameters.rodRadius, Document::defaultRodRadius(diagonal, printedSize, 0.8));
+  EXPECT_NEAR(doc.project().parameters.rodRadius * printedSize / diagonal, 0.8, 0.8 * 0.05);  // 2 digits
+}

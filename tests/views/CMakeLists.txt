@@ -10,3 +10,4 @@ endfunction()
 
 curvework_view_test(test_views_surface_view surface_view_test.cpp)
 curvework_view_test(test_views_plot plot_widget_test.cpp)
+curvework_view_test(test_views_length_field length_field_test.cpp)
