@@ -19,6 +19,9 @@
 namespace cw::app::cli {
 namespace {
 
+/** The search radius without a remembered one: 5% of the printed size, as in the workstation. */
+constexpr double kDefaultSearchShare = 0.05;
+
 bool number(const QCommandLineParser& p, const QCommandLineOption& o, double& out, std::string& error) {
   if (!p.isSet(o)) return true;
   bool ok = false;
@@ -37,10 +40,15 @@ bool integer(const QCommandLineParser& p, const QCommandLineOption& o, int& out,
 
 /** Options both commands share: material, rod radius, discretisation, search radius, geodesics. */
 struct Common {
-  QCommandLineOption radius{"radius", "Virtual-edge search radius in mm (default 5% of the model size).", "MM"};
-  QCommandLineOption youngs{"youngs-modulus", "Young's modulus in MPa (default 1700, PA12).", "MPA"};
-  QCommandLineOption poisson{"poisson-ratio", "Poisson ratio (default 0.4).", "NU"};
-  QCommandLineOption rod{"rod-radius", "Printed rod radius in mm (default: the project's, scaled).", "MM"};
+  // Unset options take what the project remembers of its last analysis in the workstation.
+  QCommandLineOption radius{"radius", "Virtual-edge search radius in mm (default: the project's last, else 5% of the "
+                                      "model size).", "MM"};
+  QCommandLineOption youngs{"youngs-modulus", "Young's modulus in MPa (default: the project's last, else 1700, PA12).",
+                            "MPA"};
+  QCommandLineOption poisson{"poisson-ratio", "Poisson ratio (default: the project's last, else 0.4).", "NU"};
+  QCommandLineOption density{"density", "Density in g/cm^3 (default: the project's last, else 1.01).", "G_CM3"};
+  QCommandLineOption rod{"rod-radius", "Printed rod radius in mm (default: the project's last, else its rod radius "
+                                       "scaled).", "MM"};
   QCommandLineOption segment{"segment", "Rod edge length in mm after down-sampling (default 4 rod radii).", "MM"};
   QCommandLineOption noFuse{"no-fuse", "Do not join curves where they touch."};
   QCommandLineOption geodesics{"geodesics", "'heat' (heat method on the limit surface, default) or 'euclidean'.",
@@ -49,7 +57,7 @@ struct Common {
   QCommandLineOption out{"out", "Write the JSON report here instead of printing it.", "FILE"};
   QCommandLineOption repair = repairOption();
 
-  void add(QCommandLineParser& p) { p.addOptions({radius, youngs, poisson, rod, segment, noFuse, geodesics, level, out, repair}); }
+  void add(QCommandLineParser& p) { p.addOptions({radius, youngs, poisson, density, rod, segment, noFuse, geodesics, level, out, repair}); }
 };
 
 /** The project's network as a rod model and its virtual edges, with everything they refer to. */
@@ -69,26 +77,35 @@ struct Prepared {
 std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out) {
   std::string error;
   core::NetworkRodOptions no;
-  double radius = 0.0, segment = 0.0;
+  double radius = 0.0, segment = 0.0, density = no.material.density / core::kTonnesPerMm3PerGPerCm3;
   int level = 2;
   if (!number(p, c.youngs, no.material.youngsModulus, error) || !number(p, c.poisson, no.material.poissonRatio, error) ||
-      !number(p, c.rod, no.rodRadius, error) || !number(p, c.segment, segment, error) ||
-      !number(p, c.radius, radius, error) || !integer(p, c.level, level, error))
+      !number(p, c.density, density, error) || !number(p, c.rod, no.rodRadius, error) ||
+      !number(p, c.segment, segment, error) || !number(p, c.radius, radius, error) || !integer(p, c.level, level, error))
     return "usage: " + error;
   const QString kind = p.value(c.geodesics);
   if (kind != "heat" && kind != "euclidean") return "usage: --geodesics must be 'heat' or 'euclidean'";
 
   out.loaded = loadSurface(p.positionalArguments().first().toStdString(), p.isSet(c.repair));
+  if (const auto& last = out.loaded.settings.analysis) {  // what no option says
+    if (!p.isSet(c.youngs)) no.material.youngsModulus = last->youngsModulusMpa;
+    if (!p.isSet(c.poisson)) no.material.poissonRatio = last->poissonRatio;
+    if (!p.isSet(c.density)) density = last->densityGPerCm3;
+    if (!p.isSet(c.rod)) no.rodRadius = last->rodRadiusMm;
+    if (!p.isSet(c.radius)) radius = last->searchRadiusMm;
+  }
+  no.material.density = density * core::kTonnesPerMm3PerGPerCm3;
   if (out.loaded.network.curveCount() == 0) throw core::InputError("the project has no curves to analyse");
   out.surface = std::make_unique<core::LimitSurface>(out.loaded.mesh);
   out.embedding = std::make_unique<core::LimitSurfaceEmbedding>(*out.surface);
   core::validateParameters(out.loaded.parameters);
   no.millimetresPerUnit = out.loaded.parameters.modelSizeMm / out.surface->scale();
-  if (!p.isSet(c.rod)) no.rodRadius = out.loaded.parameters.rodRadius * no.millimetresPerUnit;
+  if (!p.isSet(c.rod) && !out.loaded.settings.analysis) no.rodRadius = out.loaded.parameters.rodRadius * no.millimetresPerUnit;
   out.rods = core::networkToRods(out.loaded.network, *out.embedding, no);
   out.modelOptions.segmentLength = segment;
   out.modelOptions.fuseContacts = !p.isSet(c.noFuse);
-  out.searchRadius = p.isSet(c.radius) ? radius : 0.05 * out.loaded.parameters.modelSizeMm;
+  const bool radiusKnown = p.isSet(c.radius) || out.loaded.settings.analysis;
+  out.searchRadius = radiusKnown ? radius : kDefaultSearchShare * out.loaded.parameters.modelSizeMm;
   if (kind == "heat") {
     out.heat = std::make_unique<core::GeodesicDistance>(*out.surface, level);
     out.geodesics = core::surfaceGeodesics(out.rods, *out.heat);
@@ -114,6 +131,7 @@ nlohmann::json modelJson(const core::RodModel& m, const Prepared& prep) {
           {"segment_length_mm", m.segmentLength()},
           {"youngs_modulus_mpa", m.material().youngsModulus},
           {"poisson_ratio", m.material().poissonRatio},
+          {"density_g_per_cm3", m.material().density / core::kTonnesPerMm3PerGPerCm3},
           {"curves", m.curves().size()},
           {"nodes", m.nodes().size()},
           {"dofs", m.dofCount()},
@@ -213,6 +231,7 @@ int runAnalyze(const QStringList& args) {
       std::fprintf(stderr, "curvework-cli analyze: %s\n", e.substr(7).c_str());
       return 2;
     }
+    if (const auto& last = prep.loaded.settings.analysis; last && !parser.isSet(modes)) o.modal.modeCount = last->modeCount;
     o.model = prep.modelOptions;
     o.virtualEdges.radius = prep.searchRadius;
     const auto r = core::analyzeStability(prep.rods.input, o, prep.geodesics);

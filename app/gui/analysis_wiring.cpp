@@ -24,8 +24,6 @@ namespace cw::app {
 
 namespace {
 
-/** g/cm^3 to the t/mm^3 the rod model uses (so that mm, N and s go together). */
-constexpr double kTonnesPerMm3PerGPerCm3 = 1e-9;
 constexpr int kGeodesicLevel = 2;  // as the CLI's default: fine enough for a few-mm radius
 
 views::AnalysisResultRows rowsOf(const core::StabilityReport& r, double mmPerUnit, double searchRadiusMm) {
@@ -71,7 +69,7 @@ std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network
   no.millimetresPerUnit = parameters.modelSizeMm / surface->scale();
   no.material.youngsModulus = settings.youngsModulusMpa;
   no.material.poissonRatio = settings.poissonRatio;
-  no.material.density = settings.densityGPerCm3 * kTonnesPerMm3PerGPerCm3;
+  no.material.density = settings.densityGPerCm3 * core::kTonnesPerMm3PerGPerCm3;
   no.rodRadius = settings.rodRadiusMm;
   const core::NetworkRods rods = core::networkToRods(network, embedding, no);
   if (progress && !progress(0.0)) return std::nullopt;

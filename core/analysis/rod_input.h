@@ -32,6 +32,9 @@ struct Junction {
   std::vector<RodSite> members;
 };
 
+/** g/cm^3 (how densities are quoted) to the t/mm^3 of RodMaterial. */
+inline constexpr double kTonnesPerMm3PerGPerCm3 = 1e-9;
+
 /** Isotropic linear-elastic material. Defaults: PA12 as laser sintered. Units: MPa (N/mm^2) and
  *  t/mm^3, so that with millimetres and newtons the time unit is the second and eigenvalues of
  *  the modal analysis are angular frequencies squared in 1/s^2. */

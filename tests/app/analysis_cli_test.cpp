@@ -1,5 +1,6 @@
 // curvework-cli analyze and probe: scripts compare designs with them, so their JSON keys and exit
 // codes are an interface.
+#include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -71,6 +72,45 @@ private slots:
     const Run r = cli({"analyze", project_, "--modes", "4", "--geodesics", "euclidean"});
     QCOMPARE(r.exitCode, 0);
     QCOMPARE(QJsonDocument::fromJson(r.out).object()["eigenvalues"].toArray().size(), 4);
+  }
+
+  void analyzeTakesWhatTheProjectRemembersUnlessAnOptionSaysOtherwise() {
+    // The project as the workstation saves it after a run: its analysis settings kept.
+    QFile in(project_);
+    QVERIFY(in.open(QIODevice::ReadOnly));
+    QJsonObject project = QJsonDocument::fromJson(in.readAll()).object();
+    project["settings"] = QJsonObject{{"analysis", QJsonObject{{"search_radius_mm", 4.5}, {"mode_count", 5},
+                                                               {"youngs_modulus_mpa", 3500.0}, {"poisson_ratio", 0.36},
+                                                               {"density_g_per_cm3", 1.24}, {"rod_radius_mm", 0.3}}}};
+    const QString remembered = dir_.filePath("remembered.cwk");
+    QFile out(remembered);
+    QVERIFY(out.open(QIODevice::WriteOnly));
+    out.write(QJsonDocument(project).toJson());
+    out.close();
+
+    const Run r = cli({"analyze", remembered, "--geodesics", "euclidean"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject j = QJsonDocument::fromJson(r.out).object();
+    const QJsonObject model = j["model"].toObject();
+    QCOMPARE(model["youngs_modulus_mpa"].toDouble(), 3500.0);
+    QCOMPARE(model["poisson_ratio"].toDouble(), 0.36);
+    QCOMPARE(model["density_g_per_cm3"].toDouble(), 1.24);
+    QCOMPARE(model["rod_radius_mm"].toDouble(), 0.3);
+    QCOMPARE(j["search_radius_mm"].toDouble(), 4.5);
+    const QJsonArray base = j["eigenvalues"].toArray();
+    QCOMPARE(base.size(), 5);
+
+    // An option wins: twice the stiffness at the same density and Poisson ratio doubles every
+    // eigenvalue (K is linear in E, M does not change).
+    const Run stiff = cli({"analyze", remembered, "--geodesics", "euclidean", "--youngs-modulus", "7000", "--modes", "3"});
+    QCOMPARE(stiff.exitCode, 0);
+    const QJsonObject k = QJsonDocument::fromJson(stiff.out).object();
+    QCOMPARE(k["model"].toObject()["youngs_modulus_mpa"].toDouble(), 7000.0);
+    QCOMPARE(k["model"].toObject()["rod_radius_mm"].toDouble(), 0.3);
+    const QJsonArray doubled = k["eigenvalues"].toArray();
+    QCOMPARE(doubled.size(), 3);
+    for (int i = 0; i < 3; ++i)
+      QVERIFY2(std::abs(doubled[i].toDouble() / base[i].toDouble() - 2.0) < 1e-6, qPrintable(QString::number(i)));
   }
 
   void probeReportsAveragePeakAndPeak() {

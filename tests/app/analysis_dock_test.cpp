@@ -104,6 +104,7 @@ private slots:
     no.millimetresPerUnit = mmPerUnit;
     no.material.youngsModulus = settings.youngsModulusMpa;
     no.material.poissonRatio = settings.poissonRatio;
+    no.material.density = settings.densityGPerCm3 * core::kTonnesPerMm3PerGPerCm3;
     no.rodRadius = settings.rodRadiusMm;
     const core::NetworkRods rods = core::networkToRods(w.document().network(), embedding, no);
     const core::GeodesicDistance heat(*surface, 2);
