@@ -32,15 +32,6 @@ QDoubleSpinBox* spin(QWidget* parent, const char* name, double lo, double hi, in
   return s;
 }
 
-QDoubleSpinBox* lengthField(QWidget* parent, const char* name, double lo, double hi, int decimals, const QString& tip) {
-  auto* s = new LengthField(parent);
-  s->setObjectName(name);
-  s->setRange(lo, hi);
-  s->setDecimals(decimals);
-  s->setToolTip(tip);
-  return s;
-}
-
 constexpr int kMaterialBoxCharacters = 12;
 
 /** Whether the field shows `value` (at its decimals). */
@@ -61,7 +52,7 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
 
 void AnalysisPanel::buildSettings(QVBoxLayout* layout) {
   auto* form = new QFormLayout;
-  radius_ = lengthField(this, "analysisSearchRadius", 1e-3, 1e4, 3, tr("Virtual edges link nodes of different curves closer than this"));
+  radius_ = makeLengthField(this, "analysisSearchRadius", 1e-3, 1e4, 3, tr("Virtual edges link nodes of different curves closer than this"));
   modes_ = new QSpinBox(this);
   modes_->setObjectName("analysisModeCount");
   modes_->setRange(1, 200);
@@ -77,7 +68,7 @@ void AnalysisPanel::buildSettings(QVBoxLayout* layout) {
   youngs_ = spin(this, "analysisYoungsModulus", 1.0, 1e6, 1, tr(" MPa"), tr("Young's modulus E (PA12: about 1700 MPa)"));
   poisson_ = spin(this, "analysisPoissonRatio", 0.0, 0.499, 3, {}, tr("Poisson ratio (PA12: about 0.4)"));
   density_ = spin(this, "analysisDensity", 0.01, 30.0, 2, tr(" g/cm³"), tr("Density of the printed part (PA12: about 1.01 g/cm³)"));
-  rod_ = lengthField(this, "analysisRodRadius", 1e-3, 1e3, 3, tr("Printed rod radius"));
+  rod_ = makeLengthField(this, "analysisRodRadius", 1e-3, 1e3, 3, tr("Printed rod radius"));
   form->addRow(tr("Search radius"), radius_);
   form->addRow(tr("Modes"), modes_);
   form->addRow(tr("Material"), material_);
@@ -173,7 +164,7 @@ void AnalysisPanel::buildResultViews(QVBoxLayout* layout) {
   shownMode_->setRange(0, 0);
   shownMode_->setSpecialValueText(tr("none"));
   shownMode_->setToolTip(tr("Animate the network along this deformation mode"));
-  amplitude_ = lengthField(this, "analysisModeAmplitude", 0.01, 1e4, 2, tr("Largest displacement shown"));
+  amplitude_ = makeLengthField(this, "analysisModeAmplitude", 0.01, 1e4, 2, tr("Largest displacement shown"));
   amplitude_->setValue(5.0);
   modeRow->addRow(tr("Show mode"), shownMode_);
   modeRow->addRow(tr("Amplitude"), amplitude_);

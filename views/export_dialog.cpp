@@ -32,15 +32,6 @@ struct Resolution {
 constexpr Resolution kResolutions[] = {
     {"Draft (voxel = radius / 3)", 3.0}, {"Standard (radius / 5)", 5.0}, {"Fine (radius / 8)", 8.0}};
 
-QDoubleSpinBox* millimetres(QWidget* parent, const char* name, double lo, double hi, int decimals, const QString& tip) {
-  auto* s = new LengthField(parent);
-  s->setObjectName(name);
-  s->setRange(lo, hi);
-  s->setDecimals(decimals);
-  s->setToolTip(tip);
-  return s;
-}
-
 }  // namespace
 
 ExportDialog::ExportDialog(QWidget* parent) : QDialog(parent) {
@@ -60,18 +51,18 @@ ExportDialog::ExportDialog(QWidget* parent) : QDialog(parent) {
   for (const Format& f : kFormats) format_->addItem(tr(f.name), QString::fromLatin1(f.suffix));
   connect(format_, &QComboBox::currentIndexChanged, this, &ExportDialog::followFormat);
   form->addRow(tr("Format"), format_);
-  size_ = millimetres(this, "exportSize", 1.0, 2000.0, 1, tr("The surface's bounding-box diagonal when printed"));
+  size_ = makeLengthField(this, "exportSize", 1.0, 2000.0, 1, tr("The surface's bounding-box diagonal when printed"));
   form->addRow(tr("Printed size"), size_);
-  radius_ = millimetres(this, "exportRadius", 0.01, 100.0, 3, tr("Radius of the printed rods"));
+  radius_ = makeLengthField(this, "exportRadius", 0.01, 100.0, 3, tr("Radius of the printed rods"));
   form->addRow(tr("Rod radius"), radius_);
   resolution_ = new QComboBox(this);
   resolution_->setObjectName("exportResolution");
   for (const Resolution& r : kResolutions) resolution_->addItem(tr(r.name), r.voxelsPerRadius);
   resolution_->setToolTip(tr("Finer voxels follow the tubes more closely and make more triangles"));
   form->addRow(tr("Resolution"), resolution_);
-  minFeature_ = millimetres(this, "exportMinFeature", 0.0, 20.0, 2, tr("The printer's smallest feature: thinner rods are warned about"));
+  minFeature_ = makeLengthField(this, "exportMinFeature", 0.0, 20.0, 2, tr("The printer's smallest feature: thinner rods are warned about"));
   form->addRow(tr("Minimum feature"), minFeature_);
-  gap_ = millimetres(this, "exportGap", 0.0, 20.0, 2, tr("Unconnected tubes closer than this fuse or bridge: they are listed"));
+  gap_ = makeLengthField(this, "exportGap", 0.0, 20.0, 2, tr("Unconnected tubes closer than this fuse or bridge: they are listed"));
   form->addRow(tr("Near-miss gap"), gap_);
   mainPart_ = new QCheckBox(tr("Main part only (leave loose parts out)"), this);
   mainPart_->setObjectName("exportMainPartOnly");

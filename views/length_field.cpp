@@ -62,4 +62,14 @@ QValidator::State LengthField::validate(QString& text, int&) const {
   return mm >= minimum() && mm <= maximum() ? QValidator::Acceptable : QValidator::Intermediate;
 }
 
+LengthField* makeLengthField(QWidget* parent, const char* name, double loMm, double hiMm, int decimals,
+                             const QString& tip) {
+  auto* s = new LengthField(parent);
+  s->setObjectName(name);
+  s->setRange(loMm, hiMm);
+  s->setDecimals(decimals);
+  s->setToolTip(tip);
+  return s;
+}
+
 }  // namespace cw::views

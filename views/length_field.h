@@ -35,4 +35,8 @@ private:
   bool typedNumber(const QString& text, double* shown) const;
 };
 
+/** A LengthField with object name `name` (tests find it by it); range and decimals in mm. */
+LengthField* makeLengthField(QWidget* parent, const char* name, double loMm, double hiMm, int decimals,
+                             const QString& tip);
+
 }  // namespace cw::views

@@ -20,12 +20,9 @@ PreferencesDialog::PreferencesDialog(QWidget* parent) : QDialog(parent) {
   unit_->addItem(tr("Inches (in)"), static_cast<int>(LengthUnit::Inch));
   unit_->setToolTip(tr("The unit printed lengths are shown and typed in"));
   form->addRow(tr("Lengths in"), unit_);
-  rodRadius_ = new LengthField(this);
-  rodRadius_->setObjectName("preferencesRodRadius");
-  rodRadius_->setRange(kMinDefaultRodRadiusMm, kMaxDefaultRodRadiusMm);
-  rodRadius_->setDecimals(3);
+  rodRadius_ = makeLengthField(this, "preferencesRodRadius", kMinDefaultRodRadiusMm, kMaxDefaultRodRadiusMm, 3,
+                               tr("The printed rod radius a newly imported surface starts with"));
   rodRadius_->setSingleStep(0.05);
-  rodRadius_->setToolTip(tr("The printed rod radius a newly imported surface starts with"));
   form->addRow(tr("Default rod radius"), rodRadius_);
   material_ = new QComboBox(this);
   material_->setObjectName("preferencesMaterial");
