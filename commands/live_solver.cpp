@@ -20,12 +20,10 @@ LiveSolver::~LiveSolver() { stop(); }
 void LiveSolver::start(std::shared_ptr<const core::LimitSurface> surface, const core::Network& network,
                        const std::vector<int>& activeCurves, const core::SolverSettings& settings) {
   stop();
-  {
-    // Validate on the caller's thread so a bad start state is an exception here, not a silent
-    // worker that never runs.
-    core::LimitSurfaceEmbedding embedding(*surface);
-    core::NetworkSolver probe(embedding, network, activeCurves, settings);
-  }
+  // Built here, once, and handed to the worker: a bad start state is then an exception to the
+  // caller, not a silent worker that never runs (it used to be built twice, here to check).
+  WorkerState state{surface, std::make_unique<core::LimitSurfaceEmbedding>(*surface), nullptr, activeCurves, settings};
+  state.solver = std::make_unique<core::NetworkSolver>(*state.embedding, network, activeCurves, settings);
   {
     std::lock_guard lock(mutex_);
     pendingPulls_.reset();
@@ -37,7 +35,7 @@ void LiveSolver::start(std::shared_ptr<const core::LimitSurface> surface, const 
   }
   stopRequested_ = false;
   running_ = true;
-  worker_ = std::thread(&LiveSolver::run, this, std::move(surface), network, activeCurves, settings);
+  worker_ = std::thread(&LiveSolver::run, this, std::move(state));
 }
 
 void LiveSolver::stop() {
@@ -89,11 +87,10 @@ void LiveSolver::publish(SolverSnapshot snapshot) {
     }, Qt::QueuedConnection);
 }
 
-void LiveSolver::run(std::shared_ptr<const core::LimitSurface> surface, core::Network network, std::vector<int> active,
-                     core::SolverSettings settings) {
+void LiveSolver::run(WorkerState state) {
   QString why;
   try {
-    runSteps(std::move(surface), std::move(network), std::move(active), settings);
+    runSteps(state);
   } catch (const std::bad_alloc&) {
     why = tr("the solver ran out of memory");
   } catch (const std::exception& e) {
@@ -105,11 +102,12 @@ void LiveSolver::run(std::shared_ptr<const core::LimitSurface> surface, core::Ne
   if (!why.isEmpty()) QMetaObject::invokeMethod(this, [this, why] { emit failed(why); }, Qt::QueuedConnection);
 }
 
-void LiveSolver::runSteps(std::shared_ptr<const core::LimitSurface> surface, core::Network network,
-                          std::vector<int> active, core::SolverSettings settings) {
+void LiveSolver::runSteps(WorkerState& state) {
   using Clock = std::chrono::steady_clock;
-  core::LimitSurfaceEmbedding embedding(*surface);
-  auto solver = std::make_unique<core::NetworkSolver>(embedding, network, active, settings);
+  const core::LimitSurfaceEmbedding& embedding = *state.embedding;
+  const std::vector<int>& active = state.active;
+  const core::SolverSettings& settings = state.settings;
+  std::unique_ptr<core::NetworkSolver>& solver = state.solver;
   int iteration = 0;
   std::deque<Clock::time_point> recent;  // end times of the last steps, for a live rate
   std::deque<double> energies;           // energies of the last steps, to see it has settled

@@ -1,4 +1,5 @@
 #pragma once
+#include "core/solver/embedding_surface.h"
 #include "core/solver/network.h"
 #include "core/solver/newton_solver.h"
 #include "core/util/input_error.h"
@@ -74,10 +75,16 @@ signals:
 private:
   /** The worker's body: runSteps, with any exception reported as failed() instead of ending
    *  the program. */
-  void run(std::shared_ptr<const core::LimitSurface> surface, core::Network network, std::vector<int> active,
-           core::SolverSettings settings);
-  void runSteps(std::shared_ptr<const core::LimitSurface> surface, core::Network network, std::vector<int> active,
-                core::SolverSettings settings);
+  /** What start() built and the worker then owns: the solver, and what it refers to. */
+  struct WorkerState {
+    std::shared_ptr<const core::LimitSurface> surface;
+    std::unique_ptr<core::LimitSurfaceEmbedding> embedding;
+    std::unique_ptr<core::NetworkSolver> solver;
+    std::vector<int> active;
+    core::SolverSettings settings;
+  };
+  void run(WorkerState state);
+  void runSteps(WorkerState& state);
   void publish(SolverSnapshot snapshot);
 
   std::thread worker_;

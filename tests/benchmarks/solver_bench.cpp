@@ -37,6 +37,25 @@ BENCHMARK(BM_PackSphereStep)
     ->Iterations(500)
     ->Unit(benchmark::kMillisecond);
 
+// What starting the live solver costs (LiveSolver::start builds one NetworkSolver; it used to
+// build a second one only to check the start state): a solver over every curve of the packed
+// sphere, after 500 steps.
+void BM_SolverConstruction(benchmark::State& state) {
+  PackSphereOptions o;
+  o.curves = static_cast<int>(state.range(0));
+  const PackSphereSetup set = makePackSphere(o);
+  std::vector<int> all(o.curves);
+  for (int i = 0; i < o.curves; ++i) all[i] = i;
+  NetworkSolver packer(*set.surface, set.network, all, {});
+  for (int i = 0; i < 500; ++i) packer.step();
+  const Network packed = packer.network();
+  for (auto _ : state) {
+    NetworkSolver solver(*set.surface, packed, all, {});
+    benchmark::DoNotOptimize(solver.dofCount());
+  }
+}
+BENCHMARK(BM_SolverConstruction)->Arg(83)->Arg(304)->Unit(benchmark::kMillisecond);
+
 // The lower triangle of the packed state's Hessian plus a diagonal that makes it dominant.
 const Eigen::SparseMatrix<double>& packedHessian(int curves) {
   static std::map<int, Eigen::SparseMatrix<double>> cache;
