@@ -19,9 +19,6 @@
 namespace cw::app::cli {
 namespace {
 
-/** The search radius without a remembered one: 5% of the printed size, as in the workstation. */
-constexpr double kDefaultSearchShare = 0.05;
-
 bool number(const QCommandLineParser& p, const QCommandLineOption& o, double& out, std::string& error) {
   if (!p.isSet(o)) return true;
   bool ok = false;
@@ -105,7 +102,8 @@ std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out)
   out.modelOptions.segmentLength = segment;
   out.modelOptions.fuseContacts = !p.isSet(c.noFuse);
   const bool radiusKnown = p.isSet(c.radius) || out.loaded.settings.analysis;
-  out.searchRadius = radiusKnown ? radius : kDefaultSearchShare * out.loaded.parameters.modelSizeMm;
+  out.searchRadius =
+      radiusKnown ? radius : core::defaultAnalysisParameters(out.loaded.parameters.modelSizeMm, no.rodRadius).searchRadiusMm;
   if (kind == "heat") {
     out.heat = std::make_unique<core::GeodesicDistance>(*out.surface, level);
     out.geodesics = core::surfaceGeodesics(out.rods, *out.heat);

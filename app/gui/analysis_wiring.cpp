@@ -50,11 +50,8 @@ views::AnalysisResultRows rowsOf(const core::StabilityReport& r, double mmPerUni
 
 views::AnalysisSettings defaultAnalysisSettings(const core::ProjectParameters& parameters,
                                                 const core::LimitSurface* surface) {
-  views::AnalysisSettings s;
-  s.searchRadiusMm = 0.05 * parameters.modelSizeMm;
   const double mmPerUnit = surface && surface->scale() > 0 ? parameters.modelSizeMm / surface->scale() : 1.0;
-  s.rodRadiusMm = parameters.rodRadius * mmPerUnit;
-  return s;
+  return core::defaultAnalysisParameters(parameters.modelSizeMm, parameters.rodRadius * mmPerUnit);
 }
 
 std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network,

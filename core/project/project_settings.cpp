@@ -73,6 +73,13 @@ CameraView cameraFromJson(const json& j) {
 
 }  // namespace
 
+AnalysisParameters defaultAnalysisParameters(double printedSizeMm, double printedRodRadiusMm) {
+  AnalysisParameters a;
+  a.searchRadiusMm = kDefaultSearchShare * printedSizeMm;
+  a.rodRadiusMm = printedRodRadiusMm;
+  return a;
+}
+
 void validateAnalysisParameters(const AnalysisParameters& a) {
   auto positive = [](double v, const char* name) {
     if (!std::isfinite(v) || v <= 0) refuse(std::string("analysis.") + name, "must be a positive finite number");

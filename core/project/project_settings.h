@@ -37,6 +37,14 @@ struct ProjectSettings {
 /** Range limits the Analysis dock also enforces. */
 inline constexpr int kMaxAnalysisModes = 200;
 
+/** Without remembered settings the virtual-edge search radius is this share of the printed size. */
+inline constexpr double kDefaultSearchShare = 0.05;
+
+/** What an analysis of a project without remembered settings starts from, in the workstation and
+ *  the CLI alike: the search radius kDefaultSearchShare of the printed size, the project's printed
+ *  rod radius, PA12 and 20 modes. */
+AnalysisParameters defaultAnalysisParameters(double printedSizeMm, double printedRodRadiusMm);
+
 /** Throw InputError naming the field when a value is non-finite or out of range (a Poisson
  *  ratio outside [0, 0.5), a camera whose view-up is parallel to its view direction, ...). */
 void validateAnalysisParameters(const AnalysisParameters& a);

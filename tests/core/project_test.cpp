@@ -186,3 +186,11 @@ TEST(ProjectSettings, BadValuesAreRefusedByName) {
   notObject["settings"] = 3;
   EXPECT_THAT(parseError(notObject.dump()), HasSubstr("settings must be an object"));
 }
+
+TEST(ProjectSettings, DefaultsTakeAShareOfThePrintedSizeAndThePrintedRodRadius) {
+  const AnalysisParameters a = defaultAnalysisParameters(80.0, 0.6);
+  EXPECT_DOUBLE_EQ(a.searchRadiusMm, kDefaultSearchShare * 80.0);
+  EXPECT_DOUBLE_EQ(a.rodRadiusMm, 0.6);
+  EXPECT_EQ(a.modeCount, AnalysisParameters{}.modeCount);
+  EXPECT_NO_THROW(validateAnalysisParameters(a));
+}
