@@ -66,6 +66,7 @@ add_library(curvework_core STATIC
   solver/collision.cpp
   solver/network_energy.cpp
   solver/newton_solver.cpp
+  solver/newton_step.cpp
   solver/supernodal_cholesky.cpp
   solver/network_queries.cpp
   solver/pack_sphere.cpp
