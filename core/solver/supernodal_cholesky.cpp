@@ -26,6 +26,8 @@ constexpr int kSplitWidth = 16;
 constexpr double kSplitCost = 2e5;  // in w m^2
 // The split's estimate of the rest's time relative to its work (two threads on big supernodes).
 constexpr double kRestTime = 0.6;
+// A supernode's estimated cost is w m^2 plus this per row: the overhead of an update.
+constexpr double kUpdateOverhead = 20.0;
 
 // Counting sort of (key, value) pairs into CSR-like arrays: start has keys + 1 entries.
 template <class KeyOf, class ValueOf>
@@ -40,24 +42,41 @@ void bucket(int keys, int count, KeyOf key, ValueOf value, std::vector<int>& sta
 
 }  // namespace
 
-void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
-  Eigen::SparseMatrix<double> copy;
-  const Eigen::SparseMatrix<double>* in = &input;
-  if (!input.isCompressed()) {
-    copy = input;
-    copy.makeCompressed();
-    in = &copy;
-  }
-  const int* cp = in->outerIndexPtr();
-  const int* ri = in->innerIndexPtr();
-  n_ = static_cast<int>(in->rows());
-  const int n = n_;
-  const int nnz = cp[n];
+namespace cholesky_detail {
 
-  // 1. The structure by column (lower triangle), without duplicates: the input's own arrays
-  // when they are that already (the solver's are), otherwise sorted out here (an entry above
-  // the diagonal stands for its mirror).
-  std::vector<int> csCopy, crCopy, mark(n, -1);
+/** Supervariables (runs of consecutive columns with the same structure) and their graph. */
+struct NodeGraph {
+  std::vector<int> nodeOf, nodeFirst;  ///< each column's node; each node's first column (+ n at the end)
+  int nodes = 0;
+  std::vector<int> edgeA, edgeB;       ///< edge k joins edgeA[k] < edgeB[k]
+  int edges() const { return static_cast<int>(edgeA.size()); }
+};
+
+/** The nodes' elimination tree (Liu's algorithm with path compression) in its postorder, so
+ *  that every supernode is a run of consecutive nodes: fin[node] its final position, par and
+ *  size by final position, colFirst the first column of each. */
+struct Postorder {
+  std::vector<int> fin, par, size, colFirst;
+};
+
+}  // namespace cholesky_detail
+
+namespace {
+
+using cholesky_detail::NodeGraph;
+using cholesky_detail::Postorder;
+
+/** The lower triangle by column without duplicates: the input's own arrays when they are that
+ *  already (the solver's are), otherwise sorted out here (an entry above the diagonal stands
+ *  for its mirror). */
+struct LowerStructure {
+  std::vector<int> startCopy, rowCopy;
+  const int* start = nullptr;
+  const int* row = nullptr;
+};
+
+void lowerStructure(int n, const int* cp, const int* ri, LowerStructure& out) {
+  const int nnz = cp[n];
   bool plain = true;
   for (int c = 0; c < n && plain; ++c)
     for (int k = cp[c]; k < cp[c + 1]; ++k)
@@ -65,28 +84,33 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
         plain = false;
         break;
       }
-  if (!plain) {
-    std::vector<int> entryCol(nnz), entryRow(nnz);
-    for (int c = 0; c < n; ++c)
-      for (int k = cp[c]; k < cp[c + 1]; ++k) entryCol[k] = std::min(ri[k], c), entryRow[k] = std::max(ri[k], c);
-    bucket(n, nnz, [&](int k) { return entryCol[k]; }, [&](int k) { return entryRow[k]; }, csCopy, crCopy);
-    int out = 0;
-    for (int c = 0; c < n; ++c) {
-      const int b = csCopy[c], e = csCopy[c + 1];
-      csCopy[c] = out;
-      for (int k = b; k < e; ++k)
-        if (mark[crCopy[k]] != c) mark[crCopy[k]] = c, crCopy[out++] = crCopy[k];
-    }
-    csCopy[n] = out;
+  out.start = cp, out.row = ri;
+  if (plain) return;
+  std::vector<int> entryCol(nnz), entryRow(nnz), mark(n, -1);
+  for (int c = 0; c < n; ++c)
+    for (int k = cp[c]; k < cp[c + 1]; ++k) entryCol[k] = std::min(ri[k], c), entryRow[k] = std::max(ri[k], c);
+  std::vector<int>& cs = out.startCopy;
+  std::vector<int>& cr = out.rowCopy;
+  bucket(n, nnz, [&](int k) { return entryCol[k]; }, [&](int k) { return entryRow[k]; }, cs, cr);
+  int kept = 0;
+  for (int c = 0; c < n; ++c) {
+    const int b = cs[c], e = cs[c + 1];
+    cs[c] = kept;
+    for (int k = b; k < e; ++k)
+      if (mark[cr[k]] != c) mark[cr[k]] = c, cr[kept++] = cr[k];
   }
-  const int* cs = plain ? cp : csCopy.data();
-  const int* cr = plain ? ri : crCopy.data();
-  // 2. Supervariables: same[j] when columns j and j + 1 of the symmetric matrix have the same
-  // structure (each in the other's): in every earlier column both rows or neither, column j
-  // holding j + 1 and otherwise the rows of column j + 1.
+  cs[n] = kept;
+  out.start = cs.data(), out.row = cr.data();
+}
+
+
+NodeGraph supervariables(int n, const int* cs, const int* cr) {
+  // same[j] when columns j and j + 1 of the symmetric matrix have the same structure (each in
+  // the other's): in every earlier column both rows or neither, column j holding j + 1 and
+  // otherwise the rows of column j + 1.
   std::vector<char> same(n, 1);
+  std::vector<int> mark(n, -1);
   if (n > 0) same[n - 1] = 0;
-  std::fill(mark.begin(), mark.end(), -1);
   for (int k = 0; k < n; ++k) {
     mark[k] = k;
     for (int t = cs[k]; t < cs[k + 1]; ++t) mark[cr[t]] = k;
@@ -105,54 +129,67 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
       if (!ok || below != belowNext) same[k] = 0;
     }
   }
-  std::vector<int> nodeOf(n), nodeFirst;
+  NodeGraph g;
+  g.nodeOf.resize(n);
   for (int j = 0; j < n; ++j) {
-    if (j == 0 || !same[j - 1]) nodeFirst.push_back(j);
-    nodeOf[j] = static_cast<int>(nodeFirst.size()) - 1;
+    if (j == 0 || !same[j - 1]) g.nodeFirst.push_back(j);
+    g.nodeOf[j] = static_cast<int>(g.nodeFirst.size()) - 1;
   }
-  const int M = static_cast<int>(nodeFirst.size());
-  nodeFirst.push_back(n);
+  g.nodes = static_cast<int>(g.nodeFirst.size());
+  g.nodeFirst.push_back(n);
   // The node graph, lower triangle without the diagonal, from each node's first column.
-  std::vector<int> edgeA, edgeB;  // edge k joins edgeA[k] < edgeB[k]
   std::fill(mark.begin(), mark.end(), -1);
-  for (int a = 0; a < M; ++a) {
-    const int f = nodeFirst[a];
+  for (int a = 0; a < g.nodes; ++a) {
+    const int f = g.nodeFirst[a];
     mark[a] = a;
     for (int t = cs[f]; t < cs[f + 1]; ++t) {
-      const int b = nodeOf[cr[t]];
-      if (mark[b] != a) mark[b] = a, edgeA.push_back(a), edgeB.push_back(b);
+      const int b = g.nodeOf[cr[t]];
+      if (mark[b] != a) mark[b] = a, g.edgeA.push_back(a), g.edgeB.push_back(b);
     }
   }
-  const int E = static_cast<int>(edgeA.size());
+  return g;
+}
 
-  // 3. Fill-reducing ordering: Eigen's AMD (internal::minimum_degree_ordering, what
-  // AMDOrdering runs) on the node graph's symmetric pattern, built here directly: AMDOrdering
-  // would form A^T + A through two sparse copies, which cost about as much as the ordering.
-  // Eigen's port of it expects the diagonal in the pattern (without, the fill grew sixfold).
-  std::vector<int> p0(M);  // node -> position
+/** Fill-reducing order of the nodes (node -> position): Eigen's AMD
+ *  (internal::minimum_degree_ordering, what AMDOrdering runs) on the node graph's symmetric
+ *  pattern, built here directly: AMDOrdering would form A^T + A through two sparse copies,
+ *  which cost about as much as the ordering. Eigen's port of it expects the diagonal in the
+ *  pattern (without, the fill grew sixfold). */
+std::vector<int> minimumDegreeOrder(const NodeGraph& g) {
+  const int M = g.nodes, E = g.edges();
+  std::vector<int> p0(M);
   std::iota(p0.begin(), p0.end(), 0);
-  if (M >= 3 && E > 0) {
-    Eigen::SparseMatrix<double, Eigen::ColMajor, int> G(M, M);
-    G.resizeNonZeros(2 * E + M);
-    int* gp = G.outerIndexPtr();
-    int* gi = G.innerIndexPtr();
-    std::fill(gp, gp + M + 1, 0);
-    for (int a = 0; a < M; ++a) ++gp[a + 1];
-    for (int k = 0; k < E; ++k) ++gp[edgeA[k] + 1], ++gp[edgeB[k] + 1];
-    std::partial_sum(gp, gp + M + 1, gp);
-    std::vector<int> next(gp, gp + M);
-    for (int a = 0; a < M; ++a) gi[next[a]++] = a;
-    for (int k = 0; k < E; ++k) gi[next[edgeA[k]]++] = edgeB[k], gi[next[edgeB[k]]++] = edgeA[k];
-    std::fill(G.valuePtr(), G.valuePtr() + 2 * E + M, 0.0);
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
-    Eigen::internal::minimum_degree_ordering(G, order);
-    for (int k = 0; k < M; ++k) p0[order.indices()[k]] = k;
-  }
-  // Node graph entries by row in the AMD order: what the elimination tree needs.
+  if (M < 3 || E == 0) return p0;
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> G(M, M);
+  G.resizeNonZeros(2 * E + M);
+  int* gp = G.outerIndexPtr();
+  int* gi = G.innerIndexPtr();
+  std::fill(gp, gp + M + 1, 0);
+  for (int a = 0; a < M; ++a) ++gp[a + 1];
+  for (int k = 0; k < E; ++k) ++gp[g.edgeA[k] + 1], ++gp[g.edgeB[k] + 1];
+  std::partial_sum(gp, gp + M + 1, gp);
+  std::vector<int> next(gp, gp + M);
+  for (int a = 0; a < M; ++a) gi[next[a]++] = a;
+  for (int k = 0; k < E; ++k) gi[next[g.edgeA[k]]++] = g.edgeB[k], gi[next[g.edgeB[k]]++] = g.edgeA[k];
+  std::fill(G.valuePtr(), G.valuePtr() + 2 * E + M, 0.0);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
+  Eigen::internal::minimum_degree_ordering(G, order);
+  for (int k = 0; k < M; ++k) p0[order.indices()[k]] = k;
+  return p0;
+}
+
+/** The node graph's entries by row in an order: row of each, and the columns in it. */
+void rowsInOrder(const NodeGraph& g, const std::vector<int>& order, std::vector<int>& rowStart,
+                 std::vector<int>& rowCols) {
+  bucket(g.nodes, g.edges(), [&](int k) { return std::max(order[g.edgeA[k]], order[g.edgeB[k]]); },
+         [&](int k) { return std::min(order[g.edgeA[k]], order[g.edgeB[k]]); }, rowStart, rowCols);
+}
+
+
+Postorder eliminationPostorder(const NodeGraph& g, const std::vector<int>& p0) {
+  const int M = g.nodes;
   std::vector<int> rowStart, rowCols;
-  bucket(M, E, [&](int k) { return std::max(p0[edgeA[k]], p0[edgeB[k]]); },
-         [&](int k) { return std::min(p0[edgeA[k]], p0[edgeB[k]]); }, rowStart, rowCols);
-  // 4. Elimination tree of the nodes (Liu's algorithm with path compression).
+  rowsInOrder(g, p0, rowStart, rowCols);
   std::vector<int> parent(M, -1), ancestor(M, -1);
   for (int i = 0; i < M; ++i)
     for (int k = rowStart[i]; k < rowStart[i + 1]; ++k) {
@@ -164,12 +201,10 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
       }
       if (ancestor[j] == -1) ancestor[j] = i, parent[j] = i;
     }
-  // 5. Postorder, so that every supernode is a run of consecutive nodes.
-  std::vector<int> childHead(M, -1), sibling(M, -1), post;
+  std::vector<int> childHead(M, -1), sibling(M, -1), post, stack;
   post.reserve(M);
   for (int j = M - 1; j >= 0; --j)
     if (parent[j] >= 0) sibling[j] = childHead[parent[j]], childHead[parent[j]] = j;
-  std::vector<int> stack;
   for (int root = 0; root < M; ++root) {
     if (parent[root] != -1) continue;
     stack.push_back(root);
@@ -185,64 +220,98 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
       }
     }
   }
-  std::vector<int> q(M), fin(M), par(M, -1), size(M), colFirst(M + 1, 0);
+  Postorder o;
+  std::vector<int> q(M);
+  o.fin.resize(M), o.par.assign(M, -1), o.size.resize(M), o.colFirst.assign(M + 1, 0);
   for (int i = 0; i < M; ++i) q[post[i]] = i;
-  for (int a = 0; a < M; ++a) fin[a] = q[p0[a]], size[fin[a]] = nodeFirst[a + 1] - nodeFirst[a];
+  for (int a = 0; a < M; ++a) o.fin[a] = q[p0[a]], o.size[o.fin[a]] = g.nodeFirst[a + 1] - g.nodeFirst[a];
   for (int j = 0; j < M; ++j)
-    if (parent[j] >= 0) par[q[j]] = q[parent[j]];
-  for (int i = 0; i < M; ++i) colFirst[i + 1] = colFirst[i] + size[i];
-  perm_.resize(n);
-  for (int c = 0; c < n; ++c) perm_[c] = colFirst[fin[nodeOf[c]]] + (c - nodeFirst[nodeOf[c]]);
+    if (parent[j] >= 0) o.par[q[j]] = q[parent[j]];
+  for (int i = 0; i < M; ++i) o.colFirst[i + 1] = o.colFirst[i] + o.size[i];
+  return o;
+}
+
+/** Columns a relaxed supernode may reach by joining its parent, whatever zeros that adds: such
+ *  thin blocks cost more in per-update overhead than in arithmetic. (CHOLMOD's defaults, up to
+ *  16 columns at 80% zeros and beyond at 5 to 10%, made the factor 30% bigger and no faster
+ *  here; 4 columns took 4 to 7% of the instructions off for 4% more entries.) */
+constexpr int kRelaxedColumns = 4;
+
+/** First node of each supernode (+ the node count): fundamental supernodes (node j joins j - 1's
+ *  when it is j - 1's only parent-child link and has j - 1's structure minus itself), then
+ *  relaxed (a supernode joins the next one when that is its parent, up to kRelaxedColumns). */
+std::vector<int> supernodeStarts(const Postorder& o, const std::vector<int>& below) {
+  const int M = static_cast<int>(o.par.size());
+  std::vector<int> childCount(M, 0), fundamental;
+  for (int j = 0; j < M; ++j)
+    if (o.par[j] >= 0) ++childCount[o.par[j]];
+  for (int j = 0; j < M; ++j) {
+    const bool joins = j > 0 && o.par[j - 1] == j && below[j - 1] == below[j] + o.size[j] && childCount[j] == 1;
+    if (!joins) fundamental.push_back(j);
+  }
+  fundamental.push_back(M);
+  std::vector<int> superFirst;
+  const int F = static_cast<int>(fundamental.size()) - 1;
+  int groupFirst = 0;  // first node of the current group
+  for (int f = 0; f < F; ++f) {
+    const int last = fundamental[f + 1] - 1;
+    const bool parentNext = f + 1 < F && o.par[last] == fundamental[f + 1];
+    if (parentNext && o.colFirst[fundamental[f + 2]] - o.colFirst[groupFirst] <= kRelaxedColumns) continue;
+    superFirst.push_back(groupFirst);
+    groupFirst = fundamental[f + 1];
+  }
+  superFirst.push_back(M);
+  return superFirst;
+}
+
+}  // namespace
+
+void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
+  Eigen::SparseMatrix<double> copy;
+  const Eigen::SparseMatrix<double>* in = &input;
+  if (!input.isCompressed()) {
+    copy = input;
+    copy.makeCompressed();
+    in = &copy;
+  }
+  const int* cp = in->outerIndexPtr();
+  const int* ri = in->innerIndexPtr();
+  n_ = static_cast<int>(in->rows());
+  LowerStructure lower;
+  lowerStructure(n_, cp, ri, lower);
+  const NodeGraph g = supervariables(n_, lower.start, lower.row);
+  const Postorder o = eliminationPostorder(g, minimumDegreeOrder(g));
+  perm_.resize(n_);
+  for (int c = 0; c < n_; ++c) perm_[c] = o.colFirst[o.fin[g.nodeOf[c]]] + (c - g.nodeFirst[g.nodeOf[c]]);
   mapValues(cp, ri);
-  // 7. Row i of L (in nodes) is the set of nodes reached from the graph's row i up the
-  // elimination tree. First pass: column counts in rows; then supernodes; second pass: each
-  // supernode's rows, which come out sorted because rows are visited in order.
-  bucket(M, E, [&](int k) { return std::max(fin[edgeA[k]], fin[edgeB[k]]); },
-         [&](int k) { return std::min(fin[edgeA[k]], fin[edgeB[k]]); }, rowStart, rowCols);
-  std::vector<int> nodeMark(M, -1), below(M, 0), childCount(M, 0);
-  for (int j = 0; j < M; ++j)
-    if (par[j] >= 0) ++childCount[par[j]];
+  symbolicFactor(g, o);
+  splitForThreads();
+}
+
+void SupernodalCholesky::symbolicFactor(const cholesky_detail::NodeGraph& g, const cholesky_detail::Postorder& o) {
+  // Row i of L (in nodes) is the set of nodes reached from the graph's row i up the elimination
+  // tree. First pass: column counts in rows; then supernodes; second pass: each supernode's
+  // rows, which come out sorted because rows are visited in order.
+  const int M = g.nodes;
+  std::vector<int> rowStart, rowCols;
+  rowsInOrder(g, o.fin, rowStart, rowCols);
+  std::vector<int> nodeMark(M, -1), below(M, 0);
   auto reach = [&](int i, auto&& visit) {
     nodeMark[i] = i;
     for (int k = rowStart[i]; k < rowStart[i + 1]; ++k)
-      for (int j = rowCols[k]; nodeMark[j] != i; j = par[j]) {
+      for (int j = rowCols[k]; nodeMark[j] != i; j = o.par[j]) {
         nodeMark[j] = i;
         visit(j);
       }
   };
-  for (int i = 0; i < M; ++i) reach(i, [&](int j) { below[j] += size[i]; });
-  // Fundamental supernodes: node j joins j - 1's when it is j - 1's only parent-child link and
-  // has j - 1's structure minus itself.
-  std::vector<int> fundamental;
-  for (int j = 0; j < M; ++j) {
-    const bool joins = j > 0 && par[j - 1] == j && below[j - 1] == below[j] + size[j] && childCount[j] == 1;
-    if (!joins) fundamental.push_back(j);
-  }
-  fundamental.push_back(M);
-  // Relaxed supernodes: a supernode joins the next one when that is its parent, up to 4 columns
-  // (two vertices), whatever zeros that adds: such thin blocks cost more in per-update overhead
-  // than in arithmetic. (CHOLMOD's defaults, up to 16 columns at 80% zeros and beyond
-  // at 5 to 10%, made the factor 30% bigger and no faster here; 4 columns took 4 to 7% of the
-  // instructions off for 4% more entries.)
-  std::vector<int> superFirst;
-  {
-    const int F = static_cast<int>(fundamental.size()) - 1;
-    int groupFirst = 0;  // first node of the current group
-    for (int f = 0; f < F; ++f) {
-      const int last = fundamental[f + 1] - 1;
-      const bool parentNext = f + 1 < F && par[last] == fundamental[f + 1];
-      if (parentNext && colFirst[fundamental[f + 2]] - colFirst[groupFirst] <= 4) continue;
-      superFirst.push_back(groupFirst);
-      groupFirst = fundamental[f + 1];
-    }
-  }
-  const int S = static_cast<int>(superFirst.size());
-  superFirst.push_back(M);
+  for (int i = 0; i < M; ++i) reach(i, [&](int j) { below[j] += o.size[i]; });
+  const std::vector<int> superFirst = supernodeStarts(o, below);
+  const int S = static_cast<int>(superFirst.size()) - 1;
   std::vector<int> superOfNode(M);
   for (int s = 0; s < S; ++s) std::fill(superOfNode.begin() + superFirst[s], superOfNode.begin() + superFirst[s + 1], s);
   first_.resize(S + 1);
-  for (int s = 0; s <= S; ++s) first_[s] = colFirst[superFirst[s]];
-  superOf_.resize(n);
+  for (int s = 0; s <= S; ++s) first_[s] = o.colFirst[superFirst[s]];
+  superOf_.resize(n_);
   for (int s = 0; s < S; ++s) std::fill(superOf_.begin() + first_[s], superOf_.begin() + first_[s + 1], s);
   // Rows of supernode s below its own columns: those below its last node.
   rowStart_.assign(S + 1, 0);
@@ -265,20 +334,23 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
       const int t = superOfNode[j];
       if (i >= superFirst[t + 1] && lastRow[t] != i) {
         lastRow[t] = i;
-        for (int c = colFirst[i]; c < colFirst[i + 1]; ++c) rows_[fillAt[t]++] = c;
+        for (int c = o.colFirst[i]; c < o.colFirst[i + 1]; ++c) rows_[fillAt[t]++] = c;
       }
     });
   L_.resize(valStart_[S]);
+}
 
-  // 8. The parallel split. Supernodes are in postorder: the subtree of s is the run of
-  // supernodes ending at s. Greedily move the heaviest subtree's root to the serial rest (its
-  // children become candidates) while that lowers the estimated time, rest + max(heaviest
-  // candidate, half of all candidates); then deal the candidates into parts, heaviest first.
+void SupernodalCholesky::splitForThreads() {
+  // Supernodes are in postorder: the subtree of s is the run of supernodes ending at s. Greedily
+  // move the heaviest subtree's root to the serial rest (its children become candidates) while
+  // that lowers the estimated time, rest + max(heaviest candidate, half of all candidates);
+  // then deal the candidates into parts, heaviest first.
+  const int S = static_cast<int>(first_.size()) - 1;
   std::vector<int> sparent(S, -1), count(S, 1);
   std::vector<double> cost(S), sub(S);
   for (int s = 0; s < S; ++s) {
     const double w = first_[s + 1] - first_[s], m = rowStart_[s + 1] - rowStart_[s];
-    cost[s] = w * m * m + 20.0 * m;
+    cost[s] = w * m * m + kUpdateOverhead * m;
     if (m > w) sparent[s] = superOf_[rows_[rowStart_[s] + static_cast<int>(w)]];
   }
   std::vector<std::vector<int>> children(S);
@@ -303,8 +375,7 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
       restCost += cost[h];
       candidates -= cost[h];
       for (int c : children[h]) heap.push(c);
-      const double estimate =
-          kRestTime * restCost + std::max(heap.empty() ? 0.0 : sub[heap.top()], 0.5 * candidates);
+      const double estimate = kRestTime * restCost + std::max(heap.empty() ? 0.0 : sub[heap.top()], 0.5 * candidates);
       if (estimate < best) best = estimate, bestSteps = k + 1;
       if (kRestTime * restCost >= best) break;
     }
@@ -312,12 +383,19 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
     while (!heap.empty()) left.push_back(heap.top()), heap.pop();
     return std::pair(bestSteps, left);
   };
+  std::vector<int> rest;
+  const std::vector<int> candidates = greedy(greedy(S, nullptr).first, &rest).second;
+  dealIntoParts(candidates, rest, sub, cost, count, total);
+}
+
+void SupernodalCholesky::dealIntoParts(const std::vector<int>& candidates, const std::vector<int>& rest,
+                                       const std::vector<double>& sub, const std::vector<double>& cost,
+                                       const std::vector<int>& count, double total) {
+  const int S = static_cast<int>(first_.size()) - 1;
   order_.clear();
   partStart_.assign(1, 0);
   partOf_.assign(S, -1);
   serialShare_ = 1.0;
-  std::vector<int> rest;
-  const std::vector<int> candidates = greedy(greedy(S, nullptr).first, &rest).second;
   if (candidates.size() >= 2 && total > 0) {
     // candidates come heaviest first: deal each to the lightest part.
     const int parts = std::min<int>(kParts, static_cast<int>(candidates.size()));
@@ -340,7 +418,7 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
   }
   for (int s = 0; s < S; ++s)
     if (partOf_[s] < 0) order_.push_back(s);
-  restIndex_.assign(n, -1);
+  restIndex_.assign(n_, -1);
   restColumns_.clear();
   for (std::size_t k = partStart_.back(); k < order_.size(); ++k)
     for (int c = first_[order_[k]]; c < first_[order_[k] + 1]; ++c)
@@ -361,7 +439,7 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& input) {
   link_.assign(S, -1);
   pos_.assign(S, 0);
   scratch_.resize(std::max(2, parallelParts()));
-  for (Scratch& w : scratch_) w.relpos.assign(n, -1);
+  for (Scratch& w : scratch_) w.relpos.assign(n_, -1);
 }
 
 void SupernodalCholesky::mapValues(const int* cp, const int* ri) {

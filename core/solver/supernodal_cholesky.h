@@ -9,6 +9,10 @@
 namespace cw::core {
 
 class WorkPool;
+namespace cholesky_detail {
+struct NodeGraph;
+struct Postorder;
+}  // namespace cholesky_detail
 
 /** Sparse Cholesky factorisation A = L L^T of a symmetric matrix given by its lower triangle,
  *  supernodal and left-looking: columns of L with the same structure are stored and updated
@@ -67,6 +71,12 @@ private:
   void linkTo(int d, int target, Scratch& w, bool deferOutside);
   // aStart_, aRow_, aSource_ for the pattern (cp, ri) in the current order.
   void mapValues(const int* cp, const int* ri);
+  // analyze's last phases (the first ones are free functions of the .cpp): the supernodes and
+  // their rows; then the split of the tree into parts for the threads and the serial rest.
+  void symbolicFactor(const cholesky_detail::NodeGraph& g, const cholesky_detail::Postorder& o);
+  void splitForThreads();
+  void dealIntoParts(const std::vector<int>& candidates, const std::vector<int>& rest, const std::vector<double>& sub,
+                     const std::vector<double>& cost, const std::vector<int>& count, double total);
 
   int n_ = 0;
   std::vector<int> perm_;       // perm_[old] = new
