@@ -40,6 +40,8 @@ struct SurfaceView::Internals {
   PointerHandler handler;
   KeyHandler keyHandler;
   bool pointerCaptured = false;  ///< a press went to the handler: its moves and release follow
+  bool hoverPicks = false;       ///< moves without a button get a surface pick too
+  int handlerPicks = 0;
   bool glReady = false;
 };
 
@@ -442,6 +444,10 @@ QImage SurfaceView::grabView() { return grabFramebuffer(); }
 
 void SurfaceView::setPointerHandler(PointerHandler handler) { d_->handler = std::move(handler); }
 
+void SurfaceView::setHoverPicks(bool on) { d_->hoverPicks = on; }
+
+int SurfaceView::handlerPickCount() const { return d_->handlerPicks; }
+
 void SurfaceView::setKeyHandler(KeyHandler handler) { d_->keyHandler = std::move(handler); }
 
 bool SurfaceView::pickSurface(const QPoint& widgetPos, Eigen::Vector3d* position) const {
@@ -466,7 +472,11 @@ bool SurfaceView::offerToHandler(PointerEvent::Kind kind, QMouseEvent* e) {
   ev.buttons = e->buttons();
   ev.modifiers = e->modifiers();
   ev.widgetPos = e->position().toPoint();
-  ev.hit = pickSurface(ev.widgetPos, &ev.position);
+  const bool hovering = kind == PointerEvent::Kind::Move && e->buttons() == Qt::NoButton;
+  if (!hovering || d_->hoverPicks) {
+    ev.hit = pickSurface(ev.widgetPos, &ev.position);
+    ++d_->handlerPicks;
+  }
   // Only a press starts anything on a curve; moves and releases need the surface point alone.
   if (kind == PointerEvent::Kind::Press) ev.curve = pickCurve(ev.widgetPos, &ev.curvePosition);
   vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();

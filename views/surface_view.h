@@ -96,6 +96,13 @@ public:
   using KeyHandler = std::function<bool(int key, Qt::KeyboardModifiers modifiers)>;
   void setKeyHandler(KeyHandler handler);
 
+  /** Whether moves with no button held reach the handler with a surface pick (a mode that
+   *  shows something under the pointer asks for it). Off by default: a pick casts a ray
+   *  against the whole surface, and no mode reads hovering moves yet. */
+  void setHoverPicks(bool on);
+  /** Surface picks made for the pointer handler so far; for tests. */
+  int handlerPickCount() const;
+
   /** Picks the surface under a widget position. */
   bool pickSurface(const QPoint& widgetPos, Eigen::Vector3d* position) const;
   /** Picks a network curve's tube under a widget position, or the nearest curve drawn within a

@@ -4,6 +4,7 @@
 #include "views/surface_view.h"
 
 #include <QApplication>
+#include <QMouseEvent>
 #include <QSurfaceFormat>
 #include <QTest>
 
@@ -39,6 +40,38 @@ private slots:
     for (int y = 0; y < wire.height(); y += 2)
       for (int x = 0; x < wire.width(); x += 2) changed += wire.pixel(x, y) != sphere.pixel(x, y);
     QVERIFY(changed > 50);
+  }
+
+  void hoveringMovesPickOnlyWhenAsked() {
+    cw::views::SurfaceView v;
+    v.resize(400, 300);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.setSurface(std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1)), 2);
+    std::vector<cw::views::PointerEvent> seen;
+    v.setPointerHandler([&](const cw::views::PointerEvent& e) {
+      seen.push_back(e);
+      return e.kind != cw::views::PointerEvent::Kind::Move || e.buttons != Qt::NoButton;
+    });
+    const QPoint c = v.rect().center();
+    QTest::mouseMove(&v, c + QPoint(5, 0));
+    QTest::mouseMove(&v, c);
+    QCOMPARE(v.handlerPickCount(), 0);  // hovering: no ray cast
+    QVERIFY(!seen.empty());
+    QVERIFY(!seen.back().hit);
+    // A drag picks on every step: the mode follows the surface point.
+    QTest::mousePress(&v, Qt::LeftButton, {}, c);
+    QMouseEvent drag(QEvent::MouseMove, QPointF(c + QPoint(10, 5)), v.mapToGlobal(QPointF(c + QPoint(10, 5))),
+                     Qt::NoButton, Qt::LeftButton, {});
+    QApplication::sendEvent(&v, &drag);
+    QTest::mouseRelease(&v, Qt::LeftButton, {}, c + QPoint(10, 5));
+    QCOMPARE(v.handlerPickCount(), 3);  // press, move, release
+    QVERIFY(seen.back().hit);
+    // A mode that shows something under the pointer asks for hovering picks.
+    v.setHoverPicks(true);
+    QTest::mouseMove(&v, c);
+    QCOMPARE(v.handlerPickCount(), 4);
+    QVERIFY(seen.back().hit);
   }
 
   void picksACurveNearThePointerUnlessTheSurfaceHidesIt() {
