@@ -59,6 +59,13 @@ void Document::open(const QString& path) {
   resetTo(std::move(p), QFileInfo(path).absoluteFilePath(), false);
 }
 
+void Document::adoptProject(core::Project project, std::shared_ptr<const core::LimitSurface> surface,
+                            const QString& path) {
+  if (surface && surface->faceCount() != project.mesh.faceCount())
+    throw core::InputError("the surface given does not belong to the project's mesh");
+  resetTo(std::move(project), QFileInfo(path).absoluteFilePath(), false, std::move(surface));
+}
+
 void Document::setDefaultRodRadiusMm(double millimetres) {
   if (!std::isfinite(millimetres) || millimetres <= 0)
     throw core::InputError("the default rod radius must be a positive number of millimetres");
@@ -142,7 +149,8 @@ void Document::setFilePath(const QString& path) {
   emit filePathChanged(path);
 }
 
-void Document::resetTo(core::Project project, const QString& path, bool dirty) {
+void Document::resetTo(core::Project project, const QString& path, bool dirty,
+                       std::shared_ptr<const core::LimitSurface> surface) {
   undo_.clear();
   project_ = std::move(project);
   if (project_.network.curveCount() == 0 && project_.network.faceCount() != project_.mesh.faceCount()) {
@@ -151,7 +159,7 @@ void Document::resetTo(core::Project project, const QString& path, bool dirty) {
     n.setParameters(project_.network.parameters());
     project_.network = std::move(n);
   }
-  surface_.reset();
+  surface_ = std::move(surface);
   dirtyWithoutUndo_ = dirty;
   setFilePath(path);
   emit documentReset();

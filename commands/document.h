@@ -108,6 +108,10 @@ public:
   /** Replaces the document with `start` (by default an empty project), nothing to undo. */
   void newDocument(core::Project start = {});
   void open(const QString& path);
+  /** Opens a project read (and its limit surface built) elsewhere, e.g. on a worker so the
+   *  window stays responsive: `surface` must be the limit surface of `project.mesh`, or null
+   *  (built on first use). `path` is the file it came from. */
+  void adoptProject(core::Project project, std::shared_ptr<const core::LimitSurface> surface, const QString& path);
   void save(const QString& path);
   /** Loads a recovery file's content as an unsaved change of `originalPath` (may be empty). */
   void restoreFromRecovery(const QString& recoveryPath, const QString& originalPath);
@@ -153,7 +157,8 @@ private:
   QStringList importMeshWith(const QString& path, const core::MeshImportOptions& options);
   void setFilePath(const QString& path);
   const core::LibraryCurve& checkedCurve(int index) const;
-  void resetTo(core::Project project, const QString& path, bool dirty);
+  void resetTo(core::Project project, const QString& path, bool dirty,
+               std::shared_ptr<const core::LimitSurface> surface = nullptr);
 
   core::Project project_;
   mutable std::shared_ptr<const core::LimitSurface> surface_;  ///< cache; reset with the mesh

@@ -6,6 +6,7 @@
 #include "views/workstation_style.h"
 
 #include "app/gui/analysis_wiring.h"
+#include "app/gui/background_open.h"
 #include "app/gui/export_wiring.h"
 #include "app/gui/library_wiring.h"
 
@@ -386,7 +387,10 @@ void MainWindow::showProjectCamera() {
 bool MainWindow::openPath(const QString& path, QString* error) {
   try {
     if (QFileInfo(path).suffix().compare("cwk", Qt::CaseInsensitive) == 0) {
-      document_->open(path);
+      // The surface is built on a worker: the window keeps drawing meanwhile.
+      std::optional<OpenedProject> opened = openInBackground(this, path, error);
+      if (!opened) return false;
+      document_->adoptProject(std::move(opened->project), std::move(opened->surface), path);
       showProjectCamera();
       rememberRecent(document_->filePath());
       statusBar()->showMessage(tr("Opened %1").arg(document_->displayName()), 5000);

@@ -4,6 +4,7 @@
 #include "commands/autosave.h"
 #include "commands/document.h"
 #include "core/library/presets.h"
+#include "core/project/project.h"
 #include "core/surface/limit_surface.h"
 #include "plugins/layout_mode.h"
 #include "plugins/inspect/inspect_mode.h"
@@ -15,6 +16,7 @@
 #include <QSettings>
 #include <QLabel>
 #include <QLineEdit>
+#include <QFile>
 #include <QFileDialog>
 #include <QComboBox>
 #include <QStandardPaths>
@@ -221,6 +223,37 @@ private slots:
       if (w.view().rect().contains(at) && w.view().pickCurve(at, nullptr) == c) ++picked;
     }
     QVERIFY2(picked >= 5, qPrintable(QString::number(picked)));
+  }
+
+  void openingAProjectBuildsItsSurfaceWhileTheWindowKeepsRunning() {
+    cw::app::MainWindow w(recovery_.path());
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    // A timer stands for everything the event loop does (drawing, the solver's snapshots): it
+    // ticks while the bunny's limit surface is built, which takes well over 100 ms.
+    int ticks = 0;
+    QTimer timer;
+    connect(&timer, &QTimer::timeout, [&ticks] { ++ticks; });
+    timer.start(5);
+    QString error;
+    QVERIFY2(w.openPath(sample("bunny-network.cwk"), &error), qPrintable(error));
+    timer.stop();
+    QVERIFY2(ticks >= 10, qPrintable(QString::number(ticks)));
+    QVERIFY(w.document().project() == cw::core::loadProject(sample("bunny-network.cwk").toStdString()));
+    QVERIFY(w.document().surface());
+    QCOMPARE(w.document().surface()->faceCount(), w.document().mesh().faceCount());
+    QVERIFY(!w.isWindowModified());
+    // A file it refuses: the reason, and the open project stays.
+    QTemporaryDir dir;
+    QFile bad(dir.filePath("truncated.cwk"));
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write("{\"format\": \"curvework-project\", \"version\": 1, \"mesh\"");
+    bad.close();
+    QVERIFY(!w.openPath(bad.fileName(), &error));
+    QVERIFY2(error.contains("malformed"), qPrintable(error));
+    QVERIFY(w.document().network().curveCount() > 0);
+    w.document().newDocument();
   }
 
   void helpMenuShowsTheQuickStartAndClosesWithEscape() {

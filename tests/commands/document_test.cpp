@@ -1,4 +1,6 @@
 #include "commands/document.h"
+#include "core/mesh/sample_meshes.h"
+#include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
 #include "tests/test_paths.h"
 
@@ -174,4 +176,21 @@ TEST(Document, ANewSurfaceStartsWithThePreferredPrintedRodRadius) {
   const double printedSize = doc.project().parameters.modelSizeMm;
   EXPECT_DOUBLE_EQ(doc.project().parameters.rodRadius, Document::defaultRodRadius(diagonal, printedSize, 0.8));
   EXPECT_NEAR(doc.project().parameters.rodRadius * printedSize / diagonal, 0.8, 0.8 * 0.05);  // 2 digits
+}
+
+TEST(Document, AdoptingAProjectKeepsTheSurfaceBuiltForItAndRefusesAnotherOne) {
+  const cw::core::Project bunny = cw::core::loadProject(std::string(CURVEWORK_RESOURCES_DIR) + "/samples/bunny-network.cwk");
+  const auto built = std::make_shared<const cw::core::LimitSurface>(bunny.mesh);
+  Document doc;
+  QSignalSpy reset(&doc, &Document::documentReset);
+  const auto other = std::make_shared<const cw::core::LimitSurface>(cw::core::makeIcosphere(1));
+  EXPECT_THROW(doc.adoptProject(bunny, other, "bunny-network.cwk"), cw::core::InputError);
+  EXPECT_EQ(reset.count(), 0);
+  EXPECT_TRUE(doc.mesh().empty());
+  doc.adoptProject(bunny, built, "bunny-network.cwk");
+  EXPECT_EQ(reset.count(), 1);
+  EXPECT_EQ(doc.surface(), built);  // not built again
+  EXPECT_TRUE(doc.project() == bunny);
+  EXPECT_FALSE(doc.isModified());
+  EXPECT_TRUE(doc.filePath().endsWith("bunny-network.cwk"));
 }

@@ -1,0 +1,25 @@
+#pragma once
+#include "core/project/project.h"
+
+#include <QString>
+#include <memory>
+#include <optional>
+
+class QWidget;
+namespace cw::core { class LimitSurface; }
+
+namespace cw::app {
+
+/** A project read from its file, with its limit surface built (null without a mesh). */
+struct OpenedProject {
+  core::Project project;
+  std::shared_ptr<const core::LimitSurface> surface;
+};
+
+/** Reads a project and builds its limit surface (about 2 s for the bunny) on a worker, while
+ *  the event loop goes on: the window keeps drawing, and a busy dialog with Cancel appears if
+ *  it takes long. std::nullopt with `error` set when the file is refused or the designer
+ *  cancels (the worker's result is then dropped). */
+std::optional<OpenedProject> openInBackground(QWidget* parent, const QString& path, QString* error);
+
+}  // namespace cw::app
