@@ -31,17 +31,25 @@ QStringList Document::importMeshRepaired(const QString& path) {
 
 QStringList Document::importMeshWith(const QString& path, const core::MeshImportOptions& options) {
   core::MeshImportResult r = core::importMesh(path.toStdString(), options);  // throws: nothing changed
-  SurfaceState before{project_.mesh, project_.meshSource, project_.network, project_.parameters};
-  SurfaceState after{std::move(r.mesh), QFileInfo(path).fileName().toStdString(), core::Network(0), project_.parameters};
+  return importMeshResult(std::move(r), path, nullptr, options.repair);
+}
+
+QStringList Document::importMeshResult(core::MeshImportResult r, const QString& path,
+                                       std::shared_ptr<const core::LimitSurface> surface, bool repaired) {
+  if (surface && surface->faceCount() != r.mesh.faceCount())
+    throw core::InputError("the surface given does not belong to the imported mesh");
+  SurfaceState before{project_.mesh, project_.meshSource, project_.network, project_.parameters, surface_};
+  SurfaceState after{std::move(r.mesh), QFileInfo(path).fileName().toStdString(), core::Network(0),
+                     project_.parameters, std::move(surface)};
   // A new surface gets a rod radius in proportion to its size (a designer adjusts it later).
   const double diagonal = (after.mesh.vertices.colwise().maxCoeff() - after.mesh.vertices.colwise().minCoeff()).norm();
   after.parameters.rodRadius = defaultRodRadius(diagonal, after.parameters.modelSizeMm, defaultRodRadiusMm_);
   after.network = core::Network(after.mesh.faceCount());
   after.network.setParameters(networkParametersFor(after.parameters.rodRadius, project_.network.parameters()));
-  const QString repaired = options.repair ? QString::fromStdString(r.repair.summary()) : QString();
-  undo_.push(new ImportMeshCommand(*this, std::move(before), std::move(after), repaired));
+  const QString repairedText = repaired ? QString::fromStdString(r.repair.summary()) : QString();
+  undo_.push(new ImportMeshCommand(*this, std::move(before), std::move(after), repairedText));
   QStringList notes;
-  if (options.repair) notes << tr("repaired: %1").arg(repaired);
+  if (repaired) notes << tr("repaired: %1").arg(repairedText);
   for (const auto& m : r.notes.messages) notes << QString::fromStdString(m);
   return notes;
 }
@@ -108,7 +116,7 @@ void Document::replaceSurface(const SurfaceState& state) {
   project_.meshSource = state.source;
   project_.network = state.network;
   project_.parameters = state.parameters;
-  surface_.reset();
+  surface_ = state.surface;
   emit meshChanged();
   emit parametersChanged();
   emit networkChanged();

@@ -45,6 +45,11 @@ public:
    *  what was repaired; returns the notes with the repair's summary first. Throws InputError
    *  when even the repaired mesh is not valid; nothing changes then. */
   QStringList importMeshRepaired(const QString& path);
+  /** Imports an already read mesh (core::importMesh's result, e.g. from a worker) with its
+   *  limit surface (null: built on first use), as one undo step; `path` names the file,
+   *  `repaired` says whether the read repaired it. */
+  QStringList importMeshResult(core::MeshImportResult result, const QString& path,
+                               std::shared_ptr<const core::LimitSurface> surface, bool repaired);
   void setParameters(const core::ProjectParameters& parameters);
 
   // Curve library edits (document_library.cpp). Curve and point indices are checked; a bad one,

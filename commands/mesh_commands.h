@@ -1,9 +1,12 @@
 #pragma once
+#include <memory>
 #include "core/mesh/control_mesh.h"
 #include "core/project/project.h"
 
 #include <QUndoCommand>
 #include <string>
+
+namespace cw::core { class LimitSurface; }
 
 namespace cw::commands {
 
@@ -16,6 +19,9 @@ struct SurfaceState {
   std::string source;
   core::Network network{0};
   core::ProjectParameters parameters;  ///< the rod radius follows the surface's size
+  /** The mesh's limit surface if it was built (null: built on first use), so undo and redo
+   *  swap surfaces instead of building them again. */
+  std::shared_ptr<const core::LimitSurface> surface;
 };
 
 /** Replaces the control mesh; keeps both states so undo never re-reads a file. */

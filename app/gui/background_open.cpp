@@ -8,6 +8,7 @@
 #include <QTimer>
 #include <atomic>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -16,49 +17,46 @@ namespace {
 
 /** How often the event loop looks whether the worker is done. */
 constexpr int kPollMs = 15;
-/** A busy dialog only for an open that takes longer than this. */
+/** A busy dialog only for work that takes longer than this. */
 constexpr int kBusyDialogDelayMs = 400;
 
 /** Shared by the worker and the window; the worker touches no Qt object. */
-struct OpenState {
+template <class T>
+struct Job {
   std::mutex mutex;
-  std::optional<OpenedProject> result;
+  std::optional<T> result;
   QString error;
   std::atomic<bool> done{false};
 };
 
-void readAndBuild(const std::shared_ptr<OpenState>& state, const std::string& path) {
-  OpenedProject opened;
-  QString error;
-  try {
-    opened.project = core::loadProject(path);
-    if (!opened.project.mesh.empty()) opened.surface = std::make_shared<const core::LimitSurface>(opened.project.mesh);
-  } catch (const std::bad_alloc&) {
-    error = QObject::tr("out of memory while opening the project");
-  } catch (const std::exception& e) {  // InputError, or anything a reader let through
-    error = QString::fromUtf8(e.what());
-  }
-  std::lock_guard lock(state->mutex);
-  if (error.isEmpty()) state->result = std::move(opened);
-  else state->error = error;
-  state->done = true;
-}
-
-}  // namespace
-
-std::optional<OpenedProject> openInBackground(QWidget* parent, const QString& path, QString* error) {
-  auto state = std::make_shared<OpenState>();
-  // Detached: a cancelled open finishes on its own and drops its result with the state.
-  std::thread(readAndBuild, state, path.toStdString()).detach();
+/** Runs `work` on a detached worker (a cancelled job finishes on its own and drops its result
+ *  with the job) while a local event loop runs; false when the designer cancels first. */
+template <class T>
+std::optional<T> runInBackground(QWidget* parent, const QString& label, std::function<T()> work, QString* error) {
+  auto job = std::make_shared<Job<T>>();
+  std::thread([job, work = std::move(work)] {
+    std::optional<T> result;
+    QString why;
+    try {
+      result = work();
+    } catch (const std::bad_alloc&) {
+      why = QObject::tr("out of memory");
+    } catch (const std::exception& e) {  // InputError, or anything a reader let through
+      why = QString::fromUtf8(e.what());
+    }
+    std::lock_guard lock(job->mutex);
+    job->result = std::move(result);
+    job->error = why;
+    job->done = true;
+  }).detach();
   QEventLoop loop;
   QTimer poll;
   QObject::connect(&poll, &QTimer::timeout, &loop, [&] {
-    if (state->done) loop.quit();
+    if (job->done) loop.quit();
   });
   poll.start(kPollMs);
-  QProgressDialog busy(QObject::tr("Opening %1 and building its smooth surface...").arg(QFileInfo(path).fileName()),
-                       QObject::tr("Cancel"), 0, 0, parent);
-  busy.setObjectName("openProgress");
+  QProgressDialog busy(label, QObject::tr("Cancel"), 0, 0, parent);
+  busy.setObjectName("backgroundProgress");
   busy.setWindowModality(Qt::WindowModal);
   busy.setMinimumDuration(kBusyDialogDelayMs);
   bool cancelled = false;
@@ -66,14 +64,41 @@ std::optional<OpenedProject> openInBackground(QWidget* parent, const QString& pa
     cancelled = true;
     loop.quit();
   });
-  if (!state->done) loop.exec();
-  if (cancelled && !state->done) {
-    if (error) *error = QObject::tr("opening %1 was cancelled").arg(QFileInfo(path).fileName());
+  if (!job->done) loop.exec();
+  if (cancelled && !job->done) {
+    if (error) error->clear();  // nothing to report: the designer asked for it
     return std::nullopt;
   }
-  std::lock_guard lock(state->mutex);
-  if (!state->result && error) *error = state->error;
-  return std::move(state->result);
+  std::lock_guard lock(job->mutex);
+  if (!job->result && error) *error = job->error;
+  return std::move(job->result);
+}
+
+std::shared_ptr<const core::LimitSurface> surfaceOf(const core::ControlMesh& mesh) {
+  return mesh.empty() ? nullptr : std::make_shared<const core::LimitSurface>(mesh);
+}
+
+}  // namespace
+
+std::optional<OpenedProject> openInBackground(QWidget* parent, const QString& path, QString* error) {
+  const QString label = QObject::tr("Opening %1 and building its smooth surface...").arg(QFileInfo(path).fileName());
+  return runInBackground<OpenedProject>(parent, label, [file = path.toStdString()] {
+    OpenedProject opened;
+    opened.project = core::loadProject(file);
+    opened.surface = surfaceOf(opened.project.mesh);
+    return opened;
+  }, error);
+}
+
+std::optional<ImportedMesh> importInBackground(QWidget* parent, const QString& path,
+                                               const core::MeshImportOptions& options, QString* error) {
+  const QString label = QObject::tr("Importing %1 and building its smooth surface...").arg(QFileInfo(path).fileName());
+  return runInBackground<ImportedMesh>(parent, label, [file = path.toStdString(), options] {
+    ImportedMesh imported;
+    imported.result = core::importMesh(file, options);
+    imported.surface = surfaceOf(imported.result.mesh);
+    return imported;
+  }, error);
 }
 
 }  // namespace cw::app

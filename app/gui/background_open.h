@@ -1,4 +1,5 @@
 #pragma once
+#include "core/mesh/mesh_import.h"
 #include "core/project/project.h"
 
 #include <QString>
@@ -16,10 +17,18 @@ struct OpenedProject {
   std::shared_ptr<const core::LimitSurface> surface;
 };
 
-/** Reads a project and builds its limit surface (about 2 s for the bunny) on a worker, while
- *  the event loop goes on: the window keeps drawing, and a busy dialog with Cancel appears if
- *  it takes long. std::nullopt with `error` set when the file is refused or the designer
- *  cancels (the worker's result is then dropped). */
+/** A mesh file read, with its limit surface built. */
+struct ImportedMesh {
+  core::MeshImportResult result;
+  std::shared_ptr<const core::LimitSurface> surface;
+};
+
+/** Read a project or a mesh and build its limit surface (about 2 s for the bunny) on a worker,
+ *  while the event loop goes on: the window keeps drawing, and a busy dialog with Cancel
+ *  appears if it takes long. std::nullopt with `error` saying why when the file is refused, and
+ *  with `error` empty when the designer cancels (the worker's result is then dropped). */
 std::optional<OpenedProject> openInBackground(QWidget* parent, const QString& path, QString* error);
+std::optional<ImportedMesh> importInBackground(QWidget* parent, const QString& path,
+                                               const core::MeshImportOptions& options, QString* error);
 
 }  // namespace cw::app

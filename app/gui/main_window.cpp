@@ -408,7 +408,10 @@ bool MainWindow::openPath(const QString& path, QString* error) {
 
 bool MainWindow::importMeshPath(const QString& path, QString* error) {
   try {
-    const QStringList notes = document_->importMesh(path);
+    std::optional<ImportedMesh> imported = importInBackground(this, path, {}, error);  // the window keeps drawing
+    if (!imported) return false;
+    const QStringList notes =
+        document_->importMeshResult(std::move(imported->result), path, std::move(imported->surface), false);
     QString msg = tr("Imported %1").arg(QFileInfo(path).fileName());
     if (!notes.isEmpty()) msg += QStringLiteral(": ") + notes.join(QStringLiteral("; "));
     statusBar()->showMessage(msg, 10000);

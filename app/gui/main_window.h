@@ -50,8 +50,9 @@ public:
    *  when they are not valid for the network (nothing changes). */
   bool addConnections(const std::vector<core::Connection>& connections, const QString& text, QString* error);
 
-  /** Opens a project (.cwk) or imports a mesh file. Returns false and sets `error` (the
-   *  document unchanged) on failure; the interactive paths show the error in a dialog. */
+  /** Opens a project (.cwk) or imports a mesh file, reading it and building its surface on a
+   *  worker. Returns false and sets `error` (the document unchanged) on failure, or leaves it
+   *  empty when the designer cancelled; the interactive paths show the error in a dialog. */
   bool openPath(const QString& path, QString* error);
   /** The camera the project was saved with, or the whole surface. */
   void showProjectCamera();

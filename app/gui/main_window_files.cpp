@@ -2,6 +2,7 @@
 #include "app/gui/main_window.h"
 
 #include "app/gui/analysis_wiring.h"
+#include "app/gui/background_open.h"
 #include "app/gui/preferences.h"
 
 #include "commands/autosave.h"
@@ -53,7 +54,7 @@ void MainWindow::onOpen() {
     return;
   }
   QString error;
-  if (!openPath(path, &error)) showError(tr("Open failed"), error);
+  if (!openPath(path, &error) && !error.isEmpty()) showError(tr("Open failed"), error);  // empty: cancelled
 }
 
 bool MainWindow::onSave() {
@@ -87,6 +88,7 @@ void MainWindow::onImportMesh() {
 bool MainWindow::importMeshInteractively(const QString& path) {
   QString error;
   if (importMeshPath(path, &error)) return true;
+  if (error.isEmpty()) return false;  // cancelled
   // Would a repair fix it? A dry run says what it would change before the designer agrees.
   core::MeshImportOptions options;
   options.repair = true;
@@ -109,7 +111,14 @@ bool MainWindow::importMeshInteractively(const QString& path) {
   box.exec();
   if (box.clickedButton() != repair) return false;
   try {
-    const QStringList notes = document_->importMeshRepaired(path);
+    QString why;
+    std::optional<ImportedMesh> imported = importInBackground(this, path, options, &why);
+    if (!imported) {
+      if (!why.isEmpty()) showError(tr("Import failed"), why);
+      return false;
+    }
+    const QStringList notes =
+        document_->importMeshResult(std::move(imported->result), path, std::move(imported->surface), true);
     statusBar()->showMessage(tr("Imported %1, %2").arg(QFileInfo(path).fileName(), notes.join(QStringLiteral("; "))), 15000);
     view_->resetCamera();
     return true;
@@ -174,7 +183,7 @@ void MainWindow::refreshRecentMenu() {
     recentMenu_->addAction(text, this, [this, path] {
       if (!maybeSave()) return;
       QString error;
-      if (!openPath(path, &error)) showError(tr("Open failed"), error);
+      if (!openPath(path, &error) && !error.isEmpty()) showError(tr("Open failed"), error);
     })->setToolTip(path);
   }
   recentMenu_->setEnabled(!recent.isEmpty());

@@ -253,6 +253,14 @@ private slots:
     QVERIFY(!w.openPath(bad.fileName(), &error));
     QVERIFY2(error.contains("malformed"), qPrintable(error));
     QVERIFY(w.document().network().curveCount() > 0);
+    // Importing a mesh builds its surface on the worker too.
+    ticks = 0;
+    timer.start(5);
+    QVERIFY2(w.openPath(sample("bunny.obj"), &error), qPrintable(error));
+    timer.stop();
+    QVERIFY2(ticks >= 10, qPrintable(QString::number(ticks)));
+    QCOMPARE(w.document().mesh().vertexCount(), 1839);
+    QCOMPARE(w.document().surface()->faceCount(), w.document().mesh().faceCount());
     w.document().newDocument();
   }
 

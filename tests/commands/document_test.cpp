@@ -194,3 +194,25 @@ TEST(Document, AdoptingAProjectKeepsTheSurfaceBuiltForItAndRefusesAnotherOne) {
   EXPECT_FALSE(doc.isModified());
   EXPECT_TRUE(doc.filePath().endsWith("bunny-network.cwk"));
 }
+
+TEST(Document, UndoAndRedoOfAnImportSwapSurfacesInsteadOfBuildingThem) {
+  Document doc;
+  const QString bunnyPath = QString::fromStdString(cw::test::sampleFile("bunny.obj"));
+  const QString torusPath = QString::fromStdString(cw::test::sampleFile("torus.obj"));
+  cw::core::MeshImportResult bunny = cw::core::importMesh(bunnyPath.toStdString());
+  const auto bunnySurface = std::make_shared<const cw::core::LimitSurface>(bunny.mesh);
+  cw::core::MeshImportResult torus = cw::core::importMesh(torusPath.toStdString());
+  EXPECT_THROW(doc.importMeshResult(torus, torusPath, bunnySurface, false), cw::core::InputError);
+  EXPECT_EQ(doc.undoStack()->count(), 0);
+  doc.importMeshResult(std::move(bunny), bunnyPath, bunnySurface, false);
+  EXPECT_EQ(doc.surface(), bunnySurface);
+  const auto torusSurface = std::make_shared<const cw::core::LimitSurface>(torus.mesh);
+  doc.importMeshResult(std::move(torus), torusPath, torusSurface, false);
+  EXPECT_EQ(doc.surface(), torusSurface);
+  doc.undoStack()->undo();
+  EXPECT_EQ(doc.surface(), bunnySurface);  // the same object: nothing rebuilt
+  EXPECT_EQ(doc.mesh().vertexCount(), 1839);
+  doc.undoStack()->redo();
+  EXPECT_EQ(doc.surface(), torusSurface);
+  EXPECT_EQ(doc.project().meshSource, "torus.obj");
+}
