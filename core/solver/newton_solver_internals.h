@@ -97,6 +97,21 @@ struct NetworkSolver::Internals {
     return framesOf(surface, s.points, 0, int(s.points.size()), f, x, evals[0]);
   }
 
+  /** Calls f(slot, dof, curve, rest) for each sliding connection parameter that is a DOF:
+   *  slot 2k + side of state.t, the curve it slides on and that curve's rest shape. */
+  template <class F>
+  void forEachSlidingParameter(const Network& net, F&& f) const {
+    const DofLayout& layout = energy.layout();
+    for (std::size_t k = 0; k < net.connections().size(); ++k)
+      for (int side = 0; side < 2; ++side) {
+        const int d = layout.scalarDof[energy.tScalar(int(k), side)];
+        if (d < 0) continue;
+        const Connection& cn = net.connections()[k];
+        const int curve = side == 0 ? cn.curveA : cn.curveB;
+        f(2 * k + side, d, curve, net.curves()[curve].rest);
+      }
+  }
+
   // The phases of a Newton step (newton_step.cpp), in order.
   /** Each connection side's tangent edge, fixed for the step. */
   void fixTangentEdges(const Network& net);

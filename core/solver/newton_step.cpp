@@ -42,18 +42,12 @@ std::vector<NetworkSolver::Internals::RegEntry> NetworkSolver::Internals::regula
     for (int v = b0; v < b1; ++v) sum += (positions[v] - centroid).squaredNorm();
     reg.push_back({d, d, sum / (state.scales[c] * state.scales[c])});
   }
-  for (std::size_t k = 0; k < net.connections().size(); ++k)
-    for (int side = 0; side < 2; ++side) {
-      const int d = layout.scalarDof[E.tScalar(int(k), side)];
-      if (d < 0) continue;
-      const Connection& cn = net.connections()[k];
-      const int curve = side == 0 ? cn.curveA : cn.curveB;
-      const RestShape& rest = net.curves()[curve].rest;
-      const CurveLocation loc = locateOnCurve(rest, state.t[2 * k + side]);
-      const Eigen::Vector3d e = positions[E.vertexBase(curve) + rest.edgeEnd(loc.edge)] -
-                                positions[E.vertexBase(curve) + rest.edgeStart(loc.edge)];
-      reg.push_back({d, d, e.squaredNorm() / (rest.edgeLengths[loc.edge] * rest.edgeLengths[loc.edge])});
-    }
+  forEachSlidingParameter(net, [&](std::size_t slot, int d, int curve, const RestShape& rest) {
+    const CurveLocation loc = locateOnCurve(rest, state.t[slot]);
+    const Eigen::Vector3d e = positions[E.vertexBase(curve) + rest.edgeEnd(loc.edge)] -
+                              positions[E.vertexBase(curve) + rest.edgeStart(loc.edge)];
+    reg.push_back({d, d, e.squaredNorm() / (rest.edgeLengths[loc.edge] * rest.edgeLengths[loc.edge])});
+  });
   return reg;
 }
 
@@ -91,15 +85,10 @@ void NetworkSolver::Internals::holdSlidingEnds(const Network& net, Eigen::Vector
   const DofLayout& layout = E.layout();
   const Eigen::SparseMatrix<double>& H = assembler.lower();  // held rows are changed in place
   std::vector<int> held;
-  for (std::size_t k = 0; k < net.connections().size(); ++k)
-    for (int side = 0; side < 2; ++side) {
-      const int d = layout.scalarDof[E.tScalar(int(k), side)];
-      if (d < 0) continue;
-      const Connection& cn = net.connections()[k];
-      const RestShape& rest = net.curves()[side == 0 ? cn.curveA : cn.curveB].rest;
-      const double t = state.t[2 * k + side];
-      if (!rest.closed && ((t <= 0 && g(d) > 0) || (t >= rest.length && g(d) < 0))) held.push_back(d);
-    }
+  forEachSlidingParameter(net, [&](std::size_t slot, int d, int, const RestShape& rest) {
+    const double t = state.t[slot];
+    if (!rest.closed && ((t <= 0 && g(d) > 0) || (t >= rest.length && g(d) < 0))) held.push_back(d);
+  });
   if (held.empty()) return;
   std::vector<char> isHeld(layout.dofCount, 0);
   for (int d : held) isHeld[d] = 1, g(d) = 0;
@@ -210,21 +199,16 @@ bool NetworkSolver::Internals::makeTrial(const Network& net, const EmbeddingSurf
     const int d = layout.scalarDof[E.scaleScalar(c)];
     if (d >= 0) trial.state.scales[c] += a * dir(d);
   }
-  for (std::size_t k = 0; k < net.connections().size(); ++k)
-    for (int side = 0; side < 2; ++side) {
-      const int d = layout.scalarDof[E.tScalar(int(k), side)];
-      if (d < 0) continue;
-      const Connection& cn = net.connections()[k];
-      const RestShape& rest = net.curves()[side == 0 ? cn.curveA : cn.curveB].rest;
-      double t = trial.state.t[2 * k + side] + a * dir(d);
-      if (rest.closed) {
-        t = std::fmod(t, rest.length);
-        if (t < 0) t += rest.length;
-      } else {
-        t = std::clamp(t, 0.0, rest.length);
-      }
-      trial.state.t[2 * k + side] = t;
+  forEachSlidingParameter(net, [&](std::size_t slot, int d, int, const RestShape& rest) {
+    double t = trial.state.t[slot] + a * dir(d);
+    if (rest.closed) {
+      t = std::fmod(t, rest.length);
+      if (t < 0) t += rest.length;
+    } else {
+      t = std::clamp(t, 0.0, rest.length);
     }
+    trial.state.t[slot] = t;
+  });
   // Each vertex traced and evaluated on its own: in ranges, in parallel.
   const int vertices = E.vertexCount();
   trial.frames.resize(vertices);
