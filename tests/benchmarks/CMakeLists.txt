@@ -12,3 +12,9 @@ curvework_benchmark(bench_analysis LIBS curvework_core SOURCES analysis_bench.cp
 curvework_benchmark(bench_manual_drag LIBS curvework_core SOURCES manual_drag_bench.cpp)
 curvework_benchmark(bench_solver LIBS curvework_core SOURCES solver_bench.cpp)
 curvework_benchmark(bench_fabrication LIBS curvework_core SOURCES fabrication_bench.cpp)
+
+# The workstation under the live solver: a plain program (no Google Benchmark), run under a display.
+add_executable(bench_gui_latency gui_latency_bench.cpp)
+target_link_libraries(bench_gui_latency PRIVATE curvework_app_gui Qt6::Test)
+target_include_directories(bench_gui_latency PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(bench_gui_latency PRIVATE CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}")

@@ -1,0 +1,129 @@
+// How the workstation feels while the live solver runs: opens a project (the bundled bunny
+// network, or argv[1]) in the main window, drags a curve with the Select tool for a few seconds
+// (a pointer move every 16 ms, as a hand makes them) and prints JSON: the event loop's lateness
+// (a 5 ms timer's ticks against when they were due: median and maximum, ms) and the solver
+// snapshots drawn per second. A benchmark, not a test: run it under a display
+// (`xvfb-run -a ./build/tests/benchmarks/bench_gui_latency`).
+#include "app/gui/main_window.h"
+#include "commands/document.h"
+#include "core/surface/limit_surface.h"
+#include "plugins/manual/manual_mode.h"
+#include "views/surface_view.h"
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QMouseEvent>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+
+#include <algorithm>
+#include <cstdio>
+#include <optional>
+#include <vector>
+
+namespace {
+
+constexpr int kProbeMs = 5;          // the lateness probe's period
+constexpr int kMoveMs = 16;          // one pointer move per frame of a 60 Hz mouse
+constexpr int kDragMs = 4000;        // how long the hand drags
+constexpr int kDragPixelsPerMove = 1;
+
+QPoint onCurve(cw::app::MainWindow& w, int curve, int vertex) {
+  const auto& doc = w.document();
+  const auto e = doc.surface()->evaluate(doc.network().curve(curve).points[vertex]);
+  return w.view().project(e.x + 0.5 * doc.network().parameters().rodRadius * e.normal);
+}
+
+/** A screen point on a curve the view shows (the pointer picks it), or nullopt. */
+std::optional<QPoint> visibleCurvePoint(cw::app::MainWindow& w) {
+  const auto& net = w.document().network();
+  for (int c = 0; c < net.curveCount(); ++c)
+    for (int v = 0; v < static_cast<int>(net.curve(c).points.size()); v += 4) {
+      const QPoint p = onCurve(w, c, v);
+      if (w.view().rect().adjusted(50, 50, -50, -200).contains(p) && w.view().pickCurve(p, nullptr) == c) return p;
+    }
+  return std::nullopt;
+}
+
+void moveTo(QWidget* view, const QPoint& p) {
+  QMouseEvent move(QEvent::MouseMove, p, view->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(view, &move);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cw::views::SurfaceView::useVtkSurfaceFormat();
+  QApplication app(argc, argv);
+  QStandardPaths::setTestModeEnabled(true);
+  const QString path = argc > 1 ? QString::fromLocal8Bit(argv[1])
+                                : QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk");
+  QTemporaryDir recovery;
+  cw::app::MainWindow w(recovery.path());
+  w.resize(1600, 1000);
+  w.show();
+  if (!QTest::qWaitForWindowExposed(&w)) return 1;
+  QString error;
+  if (!w.openPath(path, &error) || w.document().network().curveCount() == 0) {
+    std::fprintf(stderr, "bench_gui_latency: %s\n", error.isEmpty() ? "the project has no curves" : qPrintable(error));
+    return 1;
+  }
+  w.activateMode("manual");
+  auto* mode = dynamic_cast<cw::plugins::ManualMode*>(w.modes().active());
+  if (!mode) return 1;
+  mode->setTool(cw::plugins::ManualMode::Tool::Select);
+  QTest::qWait(200);
+
+  int drawn = 0;
+  QObject::connect(&w.document(), &cw::commands::Document::networkChanged, [&drawn] { ++drawn; });
+  std::vector<double> lateness;
+  QElapsedTimer clock;
+  clock.start();
+  qint64 due = kProbeMs;
+  QTimer probe;
+  probe.setTimerType(Qt::PreciseTimer);
+  QObject::connect(&probe, &QTimer::timeout, [&] {
+    const qint64 now = clock.elapsed();
+    lateness.push_back(static_cast<double>(std::max<qint64>(0, now - due)));
+    due = now + kProbeMs;
+  });
+  QWidget* view = &w.view();
+  const std::optional<QPoint> picked = visibleCurvePoint(w);
+  if (!picked) {
+    std::fprintf(stderr, "bench_gui_latency: no curve is in view to drag\n");
+    return 1;
+  }
+  const QPoint grab = *picked;
+  QTest::mousePress(view, Qt::LeftButton, {}, grab);
+  QPoint at = grab;
+  QTimer hand;
+  QObject::connect(&hand, &QTimer::timeout, [&] {
+    at += QPoint(0, kDragPixelsPerMove);
+    moveTo(view, at);
+  });
+  drawn = 0;
+  probe.start(kProbeMs);
+  hand.start(kMoveMs);
+  QTest::qWait(kDragMs);
+  hand.stop();
+  probe.stop();
+  QTest::mouseRelease(view, Qt::LeftButton, {}, at);
+  w.settleMode();
+
+  if (!mode->selected()) {
+    std::fprintf(stderr, "bench_gui_latency: the press did not pick the curve\n");
+    return 1;
+  }
+  std::sort(lateness.begin(), lateness.end());
+  const double median = lateness.empty() ? 0.0 : lateness[lateness.size() / 2];
+  const double worst = lateness.empty() ? 0.0 : lateness.back();
+  std::printf("{\n \"project\": \"%s\",\n \"curves\": %d,\n \"drag_seconds\": %.1f,\n"
+              " \"event_loop_lateness_median_ms\": %.1f,\n \"event_loop_lateness_max_ms\": %.1f,\n"
+              " \"snapshots_drawn_per_second\": %.1f\n}\n",
+              qPrintable(QFileInfo(path).fileName()), w.document().network().curveCount(), kDragMs / 1000.0, median,
+              worst, drawn / (kDragMs / 1000.0));
+  return 0;
+}
