@@ -40,6 +40,9 @@ add_library(curvework_core STATIC
   surface/limit_tessellation.cpp
   surface/closest_point.cpp
   surface/geodesic_distance.cpp
+  surface/heat_geodesics.cpp
+  surface/heat_system.cpp
+  surface/intrinsic_triangulation.cpp
   library/presets.cpp
   analysis/rod_input.cpp
   analysis/material_presets.cpp
@@ -51,6 +54,7 @@ add_library(curvework_core STATIC
   analysis/virtual_edges.cpp
   analysis/stability_analysis.cpp
   analysis/probe.cpp
+  analysis/network_analysis.cpp
   analysis/network_to_rods.cpp
   solver/energies/bending.cpp
   solver/energies/stretching.cpp
@@ -67,6 +71,7 @@ add_library(curvework_core STATIC
   solver/network_energy.cpp
   solver/newton_solver.cpp
   solver/newton_step.cpp
+  solver/supernodal_block_solve.cpp
   solver/supernodal_cholesky.cpp
   solver/network_queries.cpp
   solver/pack_sphere.cpp

@@ -99,7 +99,11 @@ NetworkRods networkToRods(const Network& network, const EmbeddingSurface& surfac
   return out;
 }
 
-GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistance& geodesics, int threads) {
+namespace {
+
+/** Both heat methods answer the same batch question (one source, its targets) the same way. */
+template <class Engine>
+GeodesicDistances batchGeodesics(const NetworkRods& rods, const Engine& geodesics, int threads) {
   if (threads < 0) throw InputError("the geodesic thread count must be 0 (all cores) or positive");
   const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return [&rods, &geodesics, n](std::vector<GeodesicQuery>& queries, const AnalysisProgress& progress) {
@@ -110,7 +114,7 @@ GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistan
       for (const GeodesicEnd& t : queries[q].targets) to[q].push_back(rods.nearestSurfacePoint(t.site));
     }
     // One heat solve per source: the heat method's distance from a set of sources is not the
-    // distance from each of them, so sources cannot share a solve; they run in parallel instead.
+    // distance from each of them, so sources cannot share a solve.
     const auto d = geodesics.distancesFromEach(from, to, n, progress);
     if (d.size() != queries.size()) return false;  // cancelled
     for (std::size_t q = 0; q < queries.size(); ++q) {
@@ -119,6 +123,16 @@ GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistan
     }
     return true;
   };
+}
+
+}  // namespace
+
+GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistance& geodesics, int threads) {
+  return batchGeodesics(rods, geodesics, threads);
+}
+
+GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const HeatGeodesics& geodesics, int threads) {
+  return batchGeodesics(rods, geodesics, threads);
 }
 
 }  // namespace cw::core

@@ -5,6 +5,7 @@
 #include "core/solver/embedding_surface.h"
 #include "core/solver/network.h"
 #include "core/surface/geodesic_distance.h"
+#include "core/surface/heat_geodesics.h"
 
 #include <vector>
 
@@ -51,5 +52,7 @@ NetworkRods networkToRods(const Network& network, const EmbeddingSurface& surfac
  *  vertex, distances come back in mm. Keeps references to both arguments, which must outlive
  *  it. Throws InputError for a negative thread count. */
 GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const GeodesicDistance& geodesics, int threads = 0);
+/** The same from HeatGeodesics (the same heat method, the sources solved in blocks: the default). */
+GeodesicDistances surfaceGeodesics(const NetworkRods& rods, const HeatGeodesics& geodesics, int threads = 0);
 
 }  // namespace cw::core

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <span>
 #include <vector>
 
 namespace cw::core {
@@ -44,6 +45,12 @@ public:
   /** x with A x = b; only after a successful factorize. With a pool, the parts of the tree
    *  in parallel (the same result). */
   Eigen::VectorXd solve(const Eigen::VectorXd& b, WorkPool* pool = nullptr) const;
+  /** X with A X = B for a block of right-hand sides (B n x k, each row's k values adjacent),
+   *  in place, on the calling thread: each supernode is read once for all k. Supernodes that
+   *  a sparse B leaves at zero are skipped. With `wanted` rows, only those rows of X are
+   *  computed (the others are left unspecified), which skips most of the back-substitution. */
+  using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  void solveInPlace(RowMajorMatrix& b, std::span<const int> wanted = {}) const;
 
   int size() const { return n_; }
   long factorNonZeros() const;  ///< stored entries of L (supernode blocks, lower parts)

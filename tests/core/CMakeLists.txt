@@ -34,7 +34,7 @@ curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest
   solver_sparse_cholesky_test.cpp)
 # Separate: CGAL's shortest-path reference compiles slowly.
 curvework_test(test_core_geodesic core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
-  geodesic_test.cpp)
+  geodesic_test.cpp heat_geodesics_test.cpp)
 curvework_test(test_core_pack core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   solver_pack_surface_test.cpp)
 curvework_test(test_core_fabrication core LIBS curvework_core OpenMeshCore GTest::gtest_main SOURCES
