@@ -3,10 +3,9 @@
 #include "app/cli/cli_commands.h"
 #include "app/cli/cli_support.h"
 #include "app/cli/load_surface.h"
-#include "core/analysis/network_to_rods.h"
+#include "core/analysis/network_analysis.h"
 #include "core/analysis/probe.h"
 #include "core/analysis/stability_analysis.h"
-#include "core/surface/geodesic_distance.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
 #include "views/offscreen_render.h"
@@ -48,7 +47,9 @@ struct Common {
                                        "scaled).", "MM"};
   QCommandLineOption segment{"segment", "Rod edge length in mm after down-sampling (default 4 rod radii).", "MM"};
   QCommandLineOption noFuse{"no-fuse", "Do not join curves where they touch."};
-  QCommandLineOption geodesics{"geodesics", "'heat' (heat method on the limit surface, default) or 'euclidean'.",
+  QCommandLineOption geodesics{"geodesics", "'heat' (heat method on patches of the limit surface around each "
+                               "source, default), 'heat-global' (on the whole surface per source: the reference, "
+                               "slower) or 'euclidean'.",
                                "KIND", "heat"};
   QCommandLineOption level{"geodesic-level", "Tessellation level of the heat method (default 2).", "L", "2"};
   QCommandLineOption out{"out", "Write the JSON report here instead of printing it.", "FILE"};
@@ -57,31 +58,31 @@ struct Common {
   void add(QCommandLineParser& p) { p.addOptions({radius, youngs, poisson, density, rod, segment, noFuse, geodesics, level, out, repair}); }
 };
 
-/** The project's network as a rod model and its virtual edges, with everything they refer to. */
+/** The project's network as rods with the geodesics for its virtual edges. */
 struct Prepared {
   LoadedSurface loaded;
   std::unique_ptr<core::LimitSurface> surface;
-  std::unique_ptr<core::LimitSurfaceEmbedding> embedding;
-  std::unique_ptr<core::GeodesicDistance> heat;
-  core::NetworkRods rods;
-  core::RodModelOptions modelOptions;
-  double searchRadius = 0.0;
-  core::GeodesicDistances geodesics;
+  std::unique_ptr<core::PreparedNetwork> network;
+  const core::NetworkRods& rods() const { return network->rods(); }
+  double searchRadius() const { return network->setup().searchRadiusMm; }
 };
 
 /** Reads the shared options and the project; "" on success, else the reason (usage errors start
  *  with "usage: "). */
 std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out) {
   std::string error;
-  core::NetworkRodOptions no;
-  double radius = 0.0, segment = 0.0, density = no.material.density / core::kTonnesPerMm3PerGPerCm3;
-  int level = 2;
+  core::NetworkAnalysisSetup setup;
+  core::NetworkRodOptions& no = setup.rods;
+  double radius = 0.0, density = no.material.density / core::kTonnesPerMm3PerGPerCm3;
   if (!number(p, c.youngs, no.material.youngsModulus, error) || !number(p, c.poisson, no.material.poissonRatio, error) ||
       !number(p, c.density, density, error) || !number(p, c.rod, no.rodRadius, error) ||
-      !number(p, c.segment, segment, error) || !number(p, c.radius, radius, error) || !integer(p, c.level, level, error))
+      !number(p, c.segment, setup.model.segmentLength, error) || !number(p, c.radius, radius, error) ||
+      !integer(p, c.level, setup.geodesicLevel, error))
     return "usage: " + error;
-  const QString kind = p.value(c.geodesics);
-  if (kind != "heat" && kind != "euclidean") return "usage: --geodesics must be 'heat' or 'euclidean'";
+  const auto method = core::geodesicMethodNamed(p.value(c.geodesics).toStdString());
+  if (!method) return "usage: --geodesics must be 'heat', 'heat-global' or 'euclidean'";
+  setup.geodesics = *method;
+  setup.model.fuseContacts = !p.isSet(c.noFuse);
 
   out.loaded = loadSurface(p.positionalArguments().first().toStdString(), p.isSet(c.repair));
   if (const auto& last = out.loaded.settings.analysis) {  // what no option says
@@ -94,20 +95,13 @@ std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out)
   no.material.density = density * core::kTonnesPerMm3PerGPerCm3;
   if (out.loaded.network.curveCount() == 0) throw core::InputError("the project has no curves to analyse");
   out.surface = std::make_unique<core::LimitSurface>(out.loaded.mesh);
-  out.embedding = std::make_unique<core::LimitSurfaceEmbedding>(*out.surface);
   core::validateParameters(out.loaded.parameters);
-  no.millimetresPerUnit = out.loaded.parameters.modelSizeMm / out.surface->scale();
+  no.millimetresPerUnit = core::millimetresPerUnit(out.loaded.parameters.modelSizeMm, *out.surface);
   if (!p.isSet(c.rod) && !out.loaded.settings.analysis) no.rodRadius = out.loaded.parameters.rodRadius * no.millimetresPerUnit;
-  out.rods = core::networkToRods(out.loaded.network, *out.embedding, no);
-  out.modelOptions.segmentLength = segment;
-  out.modelOptions.fuseContacts = !p.isSet(c.noFuse);
   const bool radiusKnown = p.isSet(c.radius) || out.loaded.settings.analysis;
-  out.searchRadius =
+  setup.searchRadiusMm =
       radiusKnown ? radius : core::defaultAnalysisParameters(out.loaded.parameters.modelSizeMm, no.rodRadius).searchRadiusMm;
-  if (kind == "heat") {
-    out.heat = std::make_unique<core::GeodesicDistance>(*out.surface, level);
-    out.geodesics = core::surfaceGeodesics(out.rods, *out.heat);
-  }
+  out.network = std::make_unique<core::PreparedNetwork>(out.loaded.network, *out.surface, setup);
   return "";
 }
 
@@ -124,7 +118,7 @@ nlohmann::json modelJson(const core::RodModel& m, const Prepared& prep) {
   nlohmann::json comps = nlohmann::json::array();
   for (const core::RodComponent& comp : m.components())
     comps.push_back({{"curves", comp.curves}, {"length_mm", comp.length}, {"analysed", comp.modelled}});
-  return {{"millimetres_per_unit", prep.rods.millimetresPerUnit},
+  return {{"millimetres_per_unit", prep.rods().millimetresPerUnit},
           {"rod_radius_mm", m.rodRadius()},
           {"segment_length_mm", m.segmentLength()},
           {"youngs_modulus_mpa", m.material().youngsModulus},
@@ -162,9 +156,9 @@ nlohmann::json analysisJson(const Prepared& prep, const core::StabilityReport& r
                     {"a", site(w.a)},
                     {"b", site(w.b)},
                     {"connection", {{"curve_a", w.a.curve},
-                                    {"t_a", prep.rods.restArcLength(w.a)},
+                                    {"t_a", prep.rods().restArcLength(w.a)},
                                     {"curve_b", w.b.curve},
-                                    {"t_b", prep.rods.restArcLength(w.b)}}}});
+                                    {"t_b", prep.rods().restArcLength(w.b)}}}});
   }
   return {
       {"model", modelJson(m, prep)},
@@ -176,7 +170,7 @@ nlohmann::json analysisJson(const Prepared& prep, const core::StabilityReport& r
       {"rigid_modes_excluded", r.modal.rigidModesExcluded},
       {"mechanisms", r.modal.mechanismCount},
       {"components", modelJson(m, prep)["components"]},
-      {"search_radius_mm", prep.searchRadius},
+      {"search_radius_mm", prep.searchRadius()},
       {"score_scaling", "unit_energy"},
       {"peak_score", r.scores.peak},
       {"mean_score", r.scores.mean},
@@ -190,7 +184,7 @@ void renderHeatmap(const Prepared& prep, const core::StabilityReport& r, const s
   views::RenderContent c;
   const core::Network& net = prep.loaded.network;
   c.network = views::makeNetworkDisplay(net, *prep.surface, {}, net.parameters().rodRadius);
-  c.heatmap = views::virtualEdgePaths(r, prep.rods.input.rodRadius, prep.rods.millimetresPerUnit);
+  c.heatmap = views::virtualEdgePaths(r, prep.rods().input.rodRadius, prep.rods().millimetresPerUnit);
   c.heatHi = views::robustUpperScore(c.heatmap);
   views::RenderOptions o;
   o.subdivisionLevel = prep.loaded.parameters.displaySubdivisionLevel;
@@ -230,9 +224,7 @@ int runAnalyze(const QStringList& args) {
       return 2;
     }
     if (const auto& last = prep.loaded.settings.analysis; last && !parser.isSet(modes)) o.modal.modeCount = last->modeCount;
-    o.model = prep.modelOptions;
-    o.virtualEdges.radius = prep.searchRadius;
-    const auto r = core::analyzeStability(prep.rods.input, o, prep.geodesics);
+    const auto r = core::analyzeNetwork(*prep.network, o.modal, o.weakSpotCount);
     const nlohmann::json j = analysisJson(prep, *r);
     writeReport(parser, common, j);
     if (parser.isSet(heatmap)) renderHeatmap(prep, *r, parser.value(heatmap).toStdString());
@@ -293,10 +285,9 @@ int runProbe(const QStringList& args) {
       std::fprintf(stderr, "curvework-cli probe: %s\n", e.substr(7).c_str());
       return 2;
     }
-    const core::RodModel m = core::RodModel::build(prep.rods.input, prep.modelOptions);
-    core::VirtualEdgeOptions vo;
-    vo.radius = prep.searchRadius;
-    const std::vector<core::VirtualEdge> edges = *core::findVirtualEdges(m, vo, prep.geodesics);
+    const core::RodModel m = core::RodModel::build(prep.rods().input, prep.network->setup().model);
+    const std::vector<core::VirtualEdge> edges =
+        *core::findVirtualEdges(m, prep.network->virtualEdgeOptions(), prep.network->geodesics());
     const auto r = core::probeNetwork(m, edges, o);
     nlohmann::json samples = nlohmann::json::array();
     for (const core::ProbeSample& s : r->samples)
@@ -311,7 +302,7 @@ int runProbe(const QStringList& args) {
         {"force_n", o.force},
         {"supports", r->supports.size()},
         {"virtual_edges", edges.size()},
-        {"search_radius_mm", prep.searchRadius},
+        {"search_radius_mm", prep.searchRadius()},
         {"average_peak", r->averagePeak},
         {"peak", r->peak},
         {"unconverged", r->unconverged},

@@ -24,7 +24,7 @@ inline LoadedSurface loadSurface(const std::string& path, bool repair = false) {
   options.repair = repair;
   core::ControlMesh mesh = core::importMesh(path, options).mesh;
   const int faces = mesh.faceCount();
-  return {std::move(mesh), {}, core::Network(faces)};
+  return {std::move(mesh), {}, core::Network(faces), {}};
 }
 
 }  // namespace cw::app::cli

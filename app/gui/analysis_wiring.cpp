@@ -1,12 +1,11 @@
 #include "app/gui/analysis_wiring.h"
 
 #include "commands/document.h"
-#include "core/analysis/network_to_rods.h"
+#include "core/analysis/network_analysis.h"
 #include "core/analysis/rod_contacts.h"
 #include "core/analysis/rod_energy.h"
 #include "core/analysis/stability_analysis.h"
 #include "core/solver/embedding_surface.h"
-#include "core/surface/geodesic_distance.h"
 #include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
 #include "views/analysis_comparison.h"
@@ -24,7 +23,6 @@ namespace cw::app {
 
 namespace {
 
-constexpr int kGeodesicLevel = 2;  // as the CLI's default: fine enough for a few-mm radius
 
 views::AnalysisResultRows rowsOf(const core::StabilityReport& r, double mmPerUnit, double searchRadiusMm) {
   views::AnalysisResultRows rows;
@@ -61,22 +59,21 @@ std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network
                                                     const std::function<bool(double)>& progress) {
   if (!surface) throw core::InputError("there is no surface to analyse on");
   if (network.curveCount() == 0) throw core::InputError("the network has no curves to analyse");
-  core::LimitSurfaceEmbedding embedding(*surface);
-  core::NetworkRodOptions no;
-  no.millimetresPerUnit = parameters.modelSizeMm / surface->scale();
-  no.material.youngsModulus = settings.youngsModulusMpa;
-  no.material.poissonRatio = settings.poissonRatio;
-  no.material.density = settings.densityGPerCm3 * core::kTonnesPerMm3PerGPerCm3;
-  no.rodRadius = settings.rodRadiusMm;
-  const core::NetworkRods rods = core::networkToRods(network, embedding, no);
+  core::NetworkAnalysisSetup setup;
+  setup.rods.millimetresPerUnit = core::millimetresPerUnit(parameters.modelSizeMm, *surface);
+  setup.rods.material.youngsModulus = settings.youngsModulusMpa;
+  setup.rods.material.poissonRatio = settings.poissonRatio;
+  setup.rods.material.density = settings.densityGPerCm3 * core::kTonnesPerMm3PerGPerCm3;
+  setup.rods.rodRadius = settings.rodRadiusMm;
+  setup.searchRadiusMm = settings.searchRadiusMm;
   if (progress && !progress(0.0)) return std::nullopt;
-  const core::GeodesicDistance heat(*surface, kGeodesicLevel);  // not cancellable: check after
+  const core::PreparedNetwork prepared(network, *surface, setup);  // not cancellable: check after
   if (progress && !progress(0.0)) return std::nullopt;
-  core::StabilityOptions o;
-  o.modal.modeCount = settings.modeCount;
-  o.virtualEdges.radius = settings.searchRadiusMm;
-  auto report = core::analyzeStability(rods.input, o, core::surfaceGeodesics(rods, heat), progress);
+  core::ModalOptions modal;
+  modal.modeCount = settings.modeCount;
+  auto report = core::analyzeNetwork(prepared, modal, core::StabilityOptions{}.weakSpotCount, progress);
   if (!report) return std::nullopt;
+  const core::NetworkRods& rods = prepared.rods();
   AnalysisOutcome out;
   out.network = std::make_shared<const core::Network>(network);
   out.millimetresPerUnit = rods.millimetresPerUnit;

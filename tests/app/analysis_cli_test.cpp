@@ -181,6 +181,33 @@ private slots:
     QVERIFY(r.out.contains("--threads <N>"));
   }
 
+  // The default geodesics (the heat method, sources in blocks) against the reference (CGAL's
+  // heat method, one source at a time): the same virtual edges with the same scores within 1%.
+  void defaultGeodesicsMatchTheReference() {
+    QJsonObject reports[2];
+    const QStringList kinds{"heat-global", "heat"};
+    for (int k = 0; k < 2; ++k) {
+      const QString out = dir_.filePath(kinds[k] + ".json");
+      const Run r = cli({"analyze", project_, "--modes", "6", "--geodesics", kinds[k], "--out", out});
+      QCOMPARE(r.exitCode, 0);
+      QFile f(out);
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      reports[k] = QJsonDocument::fromJson(f.readAll()).object();
+    }
+    const QJsonArray ref = reports[0]["virtual_edges"].toArray(), got = reports[1]["virtual_edges"].toArray();
+    QVERIFY(ref.size() > 50);
+    QCOMPARE(got.size(), ref.size());
+    int curved = 0;  // edges whose geodesic is longer than their chord: where the method matters
+    for (int e = 0; e < ref.size(); ++e) {
+      const QJsonObject a = ref[e].toObject(), b = got[e].toObject();
+      QCOMPARE(b["a"].toObject(), a["a"].toObject());
+      QVERIFY(std::abs(b["geodesic_mm"].toDouble() - a["geodesic_mm"].toDouble()) <= 0.01 * a["geodesic_mm"].toDouble());
+      QVERIFY(std::abs(b["score"].toDouble() - a["score"].toDouble()) <= 0.01 * std::abs(a["score"].toDouble()));
+      curved += a["geodesic_mm"].toDouble() > 1.001 * a["length_mm"].toDouble();
+    }
+    QVERIFY(curved > 10);
+  }
+
   void badInputExitsWithOneLine_data() {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<int>("code");

@@ -235,6 +235,37 @@ BENCHMARK(BM_VirtualEdgesHeat_PackBunny100)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
+/** The same with the default geodesics: the same heat method, the sources solved in blocks
+ *  (HeatGeodesics; set-up included). */
+void BM_VirtualEdgesBlockedHeat_PackBunny100(benchmark::State& state) {
+  const PackedBunny& b = packedBunny();
+  VirtualEdgeOptions o;
+  o.radius = 5.0;
+  std::optional<std::vector<VirtualEdge>> edges;
+  for (auto _ : state) {
+    const HeatGeodesics heat(*b.surface, 2);
+    edges = findVirtualEdges(*b.model, o, surfaceGeodesics(b.rods, heat, static_cast<int>(state.range(0))));
+  }
+  state.counters["edges"] = static_cast<double>(edges->size());
+}
+BENCHMARK(BM_VirtualEdgesBlockedHeat_PackBunny100)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+/** HeatGeodesics' set-up alone: tessellation, intrinsic Delaunay flips, two factorisations. */
+void BM_HeatGeodesicsSetup_Bunny(benchmark::State& state) {
+  const PackedBunny& b = packedBunny();
+  for (auto _ : state) {
+    const HeatGeodesics heat(*b.surface, 2);
+    benchmark::DoNotOptimize(heat.timeStep());
+  }
+}
+BENCHMARK(BM_HeatGeodesicsSetup_Bunny)->Unit(benchmark::kMillisecond);
+
 void BM_Modes20_PackBunny100(benchmark::State& state) {
   const RodModel& m = packBunnyModel();
   std::optional<ModalAnalysis> r;
