@@ -104,6 +104,13 @@ ClosestPoint LimitSurface::closestPoint(const Eigen::Vector3d& q) const {
     curvature << r.dot(e.xuu), r.dot(e.xuv), r.dot(e.xuv), r.dot(e.xvv);
     if (const Eigen::Matrix2d full = h + curvature; full.determinant() > 0 && full.trace() > 0) h = full;
     Eigen::Vector2d step = -h.ldlt().solve(g);
+    // The gradient that must vanish: all of it, or only its part along the boundary edge when
+    // the step slides along one (the part across it does not vanish at a minimum on the rim).
+    Eigen::Vector2d slide = Eigen::Vector2d::Zero();
+    const auto stationarity = [&](const SurfaceEval& at) {
+      const Eigen::Vector2d grad = jacobian(at).transpose() * (at.x - q);
+      return slide.isZero() ? grad.norm() : std::abs(grad.dot(slide)) / (jacobian(at) * slide).norm();
+    };
     // On a boundary edge, a step that leaves the surface slides along the edge instead.
     if (const int c = boundaryCoordinate(*this, p); c >= 0) {
       const double rate[3] = {-(step.x() + step.y()), step.x(), step.y()};
@@ -115,19 +122,20 @@ ClosestPoint LimitSurface::closestPoint(const Eigen::Vector3d& q) const {
                               t.y() * t.y() * r.dot(e.xvv);
         const double curv = jt.squaredNorm() + second > 0 ? jt.squaredNorm() + second : jt.squaredNorm();
         step = -(jt.dot(r) / curv) * t;
+        slide = t;
       }
     }
     bool moved = false;
+    const double current = stationarity(e);
     for (double alpha = 1.0; alpha > 1e-6; alpha *= 0.5) {
       const TraceResult tr = trace(p, alpha * step);
       SurfaceEval trial;
       impl_->evaluateChecked(tr.point, trial);
       // The change of |x - q|^2 from the displacement itself (comparing the two squared
       // distances would lose it in rounding far from the surface); close to the minimum, where
-      // even that is below rounding, a smaller gradient decides.
+      // even that is below rounding, a smaller (projected) gradient decides.
       const Eigen::Vector3d dx = trial.x - e.x;
-      const double trialGradient = (jacobian(trial).transpose() * (trial.x - q)).norm();
-      if (dx.dot(dx + 2 * r) <= 0 || trialGradient < 0.5 * g.norm()) {
+      if (dx.dot(dx + 2 * r) <= 0 || stationarity(trial) < 0.5 * current) {
         moved = dx.norm() > kNewtonTolerance * impl_->scale;
         p = tr.point, e = trial;
         break;
