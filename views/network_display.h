@@ -32,6 +32,13 @@ struct NetworkDisplay {
   bool empty() const { return curves.empty(); }
 };
 
+/** What drawing a NetworkDisplay did to the curves: tube actors made anew, and tubes whose
+ *  points moved (updated in place). */
+struct NetworkUpdate {
+  int rebuilt = 0;
+  int moved = 0;
+};
+
 /** What the editor wants highlighted. */
 struct NetworkHighlight {
   std::optional<int> selected;

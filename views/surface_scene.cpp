@@ -142,14 +142,54 @@ void showGlyphs(vtkActor* actor, const std::vector<Eigen::Vector3d>& at, vtkPoly
 
 }  // namespace
 
-void SurfaceScene::setNetwork(const NetworkDisplay& network) {
+namespace {
+
+void styleCurve(vtkActor* actor, CurveState state) {
+  const std::array<double, 3> rgb = curveStateColour(state);
+  actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+  actor->GetProperty()->SetSpecular(0.4);
+  const bool preview = state == CurveState::Preview;
+  actor->GetProperty()->SetOpacity(preview ? kPreviewOpacity : 1.0);
+  actor->SetPickable(!preview);  // not a curve yet: a pick finds the surface under it
+}
+
+/** Writes `points` into `to` (which has as many); false, and nothing touched, when they are
+ *  already there: an unmoved curve's tube is not computed again. */
+bool writePoints(vtkPoints* to, const std::vector<Eigen::Vector3d>& points) {
+  bool same = true;
+  for (std::size_t i = 0; i < points.size() && same; ++i) {
+    double p[3];
+    to->GetPoint(static_cast<vtkIdType>(i), p);
+    same = p[0] == points[i].x() && p[1] == points[i].y() && p[2] == points[i].z();
+  }
+  if (same) return false;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    to->SetPoint(static_cast<vtkIdType>(i), points[i].x(), points[i].y(), points[i].z());
+  to->Modified();
+  return true;
+}
+
+}  // namespace
+
+bool SurfaceScene::sameCurveStructure(const NetworkDisplay& network) const {
+  if (network.curves.size() != curveTubes_.size()) return false;
+  for (std::size_t c = 0; c < curveTubes_.size(); ++c)
+    if (network.curves[c].points.size() != curveTubes_[c].count || network.curves[c].closed != curveTubes_[c].closed)
+      return false;
+  return true;
+}
+
+void SurfaceScene::rebuildCurves(const NetworkDisplay& network) {
   for (auto& a : curveActors_) renderer_->RemoveActor(a);
   curveActors_.clear();
+  curveTubes_.clear();
   for (const auto& curve : network.curves) {
     const auto n = static_cast<vtkIdType>(curve.points.size());
-    auto pts = vtkSmartPointer<vtkPoints>::New();
-    pts->SetDataTypeToDouble();
-    for (const auto& p : curve.points) pts->InsertNextPoint(p.x(), p.y(), p.z());
+    CurveTube t;
+    t.points = vtkSmartPointer<vtkPoints>::New();
+    t.points->SetDataTypeToDouble();
+    t.points->SetNumberOfPoints(n);
+    for (vtkIdType i = 0; i < n; ++i) t.points->SetPoint(i, curve.points[i].x(), curve.points[i].y(), curve.points[i].z());
     vtkNew<vtkPolyLine> line;
     line->GetPointIds()->SetNumberOfIds(curve.closed ? n + 1 : n);
     for (vtkIdType i = 0; i < n; ++i) line->GetPointIds()->SetId(i, i);
@@ -157,27 +197,44 @@ void SurfaceScene::setNetwork(const NetworkDisplay& network) {
     vtkNew<vtkCellArray> cells;
     cells->InsertNextCell(line);
     vtkNew<vtkPolyData> poly;
-    poly->SetPoints(pts);
+    poly->SetPoints(t.points);
     poly->SetLines(cells);
-    vtkNew<vtkTubeFilter> tube;
-    tube->SetInputData(poly);
-    tube->SetRadius(network.radius);
-    tube->SetNumberOfSides(10);
-    tube->CappingOn();
+    t.tube = vtkSmartPointer<vtkTubeFilter>::New();
+    t.tube->SetInputData(poly);
+    t.tube->SetRadius(network.radius);
+    t.tube->SetNumberOfSides(10);
+    t.tube->CappingOn();
     vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputConnection(tube->GetOutputPort());
+    mapper->SetInputConnection(t.tube->GetOutputPort());
     auto actor = vtkSmartPointer<vtkActor>::New();
     actor->SetMapper(mapper);
-    const std::array<double, 3> rgb = curveStateColour(curve.state);
-    actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
-    actor->GetProperty()->SetSpecular(0.4);
-    if (curve.state == CurveState::Preview) {
-      actor->GetProperty()->SetOpacity(kPreviewOpacity);
-      actor->PickableOff();  // not a curve yet: a pick finds the surface under it
-    }
+    styleCurve(actor, curve.state);
+    t.count = curve.points.size();
+    t.closed = curve.closed;
+    t.state = curve.state;
     renderer_->AddActor(actor);
     curveActors_.push_back(actor);
+    curveTubes_.push_back(t);
   }
+  lastUpdate_ = {static_cast<int>(network.curves.size()), static_cast<int>(network.curves.size())};
+}
+
+void SurfaceScene::updateCurves(const NetworkDisplay& network) {
+  lastUpdate_ = {0, 0};
+  for (std::size_t c = 0; c < curveTubes_.size(); ++c) {
+    CurveTube& t = curveTubes_[c];
+    const NetworkDisplay::Curve& curve = network.curves[c];
+    lastUpdate_.moved += writePoints(t.points, curve.points);
+    if (t.tube->GetRadius() != network.radius) t.tube->SetRadius(network.radius);
+    if (t.state != curve.state) styleCurve(curveActors_[c], t.state = curve.state);
+  }
+}
+
+void SurfaceScene::setNetwork(const NetworkDisplay& network) {
+  // The same curves with the same point counts (a solver step, a drag, a new highlight): their
+  // tubes are updated in place, and only those that moved are computed again.
+  if (sameCurveStructure(network)) updateCurves(network);
+  else rebuildCurves(network);
   vtkNew<vtkSphereSource> sphere;
   sphere->SetRadius(network.radius * 2.2);
   sphere->SetThetaResolution(12);

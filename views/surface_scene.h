@@ -9,6 +9,8 @@ namespace cw::views { class SolidPreview; }
 
 #include <vtkActor.h>
 #include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkTubeFilter.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkSmartPointer.h>
@@ -37,8 +39,10 @@ public:
   void resetCamera();
 
   /** Replaces the drawn curve network: one tube actor per curve (so a pick names the curve),
-   *  spheres at connections, cubes at pins. */
+   *  spheres at connections, cubes at pins. When the curves are the same ones with the same
+   *  point counts, their actors stay and only the tubes of the curves that moved are updated. */
   void setNetwork(const NetworkDisplay& network);
+  NetworkUpdate lastNetworkUpdate() const { return lastUpdate_; }
   /** The curve whose actor this is, or -1. */
   int curveOfActor(vtkProp* actor) const;
   const std::vector<vtkSmartPointer<vtkActor>>& curveActors() const { return curveActors_; }
@@ -64,12 +68,26 @@ public:
 
 private:
   void applyNetworkVisibility();
+  bool sameCurveStructure(const NetworkDisplay& network) const;
+  void rebuildCurves(const NetworkDisplay& network);
+  void updateCurves(const NetworkDisplay& network);
+
+  /** A curve's tube pipeline, kept so that a moved curve only gets new points. */
+  struct CurveTube {
+    vtkSmartPointer<vtkPoints> points;
+    vtkSmartPointer<vtkTubeFilter> tube;
+    std::size_t count = 0;
+    bool closed = false;
+    CurveState state = CurveState::Idle;
+  };
 
   vtkNew<vtkRenderer> renderer_;
   vtkNew<vtkActor> surface_;
   vtkNew<vtkActor> wireframe_;
   bool hasSurface_ = false;
   std::vector<vtkSmartPointer<vtkActor>> curveActors_;
+  std::vector<CurveTube> curveTubes_;  ///< parallel to curveActors_
+  NetworkUpdate lastUpdate_;
   vtkNew<vtkActor> connections_;
   vtkNew<vtkActor> pins_;
   vtkNew<vtkActor> marker_;

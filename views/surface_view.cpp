@@ -32,7 +32,6 @@ struct SurfaceView::Internals {
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   vtkNew<vtkGenericRenderWindowInteractor> interactor;
   vtkNew<vtkInteractorStyleTrackballCamera> style;
-  vtkNew<vtkCellPicker> picker;
   vtkNew<vtkCellPicker> curvePicker;
   std::shared_ptr<const core::LimitSurface> surface;
   NetworkDisplay network;  ///< as drawn: for picks near a curve, not only on it
@@ -147,11 +146,8 @@ SurfaceView::SurfaceView(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_
   d_->interactor->AddObserver(vtkCommand::RenderEvent, renderCb);
   d_->interactor->Initialize();
 
-  d_->picker->SetTolerance(0.0005);
   d_->curvePicker->SetTolerance(0.004);  // tubes are thin: a few pixels of slack
   d_->curvePicker->PickFromListOn();
-  d_->picker->PickFromListOn();
-  d_->picker->AddPickList(d_->scene.surfaceActor());
   d_->scene.resetCamera();
 }
 
@@ -221,6 +217,8 @@ void SurfaceView::setNetwork(const NetworkDisplay& network) {
   for (const auto& a : d_->scene.curveActors()) d_->curvePicker->AddPickList(a);
   update();
 }
+
+NetworkUpdate SurfaceView::lastNetworkUpdate() const { return d_->scene.lastNetworkUpdate(); }
 
 int SurfaceView::pickCurve(const QPoint& widgetPos, Eigen::Vector3d* position) const {
   if (d_->scene.curveActors().empty()) return -1;
@@ -451,16 +449,25 @@ int SurfaceView::handlerPickCount() const { return d_->handlerPicks; }
 void SurfaceView::setKeyHandler(KeyHandler handler) { d_->keyHandler = std::move(handler); }
 
 bool SurfaceView::pickSurface(const QPoint& widgetPos, Eigen::Vector3d* position) const {
-  if (!d_->scene.hasSurface()) return false;
+  if (!d_->scene.hasSurface() || !d_->surface) return false;
+  // The ray through the pixel, from the near to the far clipping plane, cast on the limit
+  // surface itself (its search tree and Newton): a VTK cell pick tests every triangle of the
+  // drawn surface, some 10 ms per mouse move on the bunny, and finds a point of a flat facet.
   const double dpr = devicePixelRatioF();
   const double x = widgetPos.x() * dpr;
   const double y = (height() - widgetPos.y() - 1) * dpr;  // VTK's origin is bottom-left
-  if (!d_->picker->Pick(x, y, 0, d_->scene.renderer()) || d_->picker->GetCellId() < 0) return false;
-  if (position) {
-    double p[3];
-    d_->picker->GetPickPosition(p);
-    *position = Eigen::Vector3d(p[0], p[1], p[2]);
+  vtkRenderer* r = d_->scene.renderer();
+  Eigen::Vector3d ends[2];
+  for (int k = 0; k < 2; ++k) {
+    r->SetDisplayPoint(x, y, k);
+    r->DisplayToWorld();
+    const double* w = r->GetWorldPoint();
+    if (w[3] == 0) return false;
+    ends[k] = Eigen::Vector3d(w[0], w[1], w[2]) / w[3];
   }
+  const auto hit = d_->surface->pick(ends[0], ends[1] - ends[0]);
+  if (!hit) return false;
+  if (position) *position = hit->position;
   return true;
 }
 

@@ -47,6 +47,8 @@ public:
   void setSurface(std::shared_ptr<const core::LimitSurface> surface, int subdivisionLevel);
   /** Draws the curve network on the surface (replaces the previous one). */
   void setNetwork(const NetworkDisplay& network);
+  /** What the last setNetwork did to the curve tubes (for tests and benchmarks). */
+  NetworkUpdate lastNetworkUpdate() const;
   void setControlMeshVisible(bool visible);
   bool controlMeshVisible() const;
   void resetCamera();

@@ -75,7 +75,11 @@ std::optional<T> runInBackground(QWidget* parent, const QString& label, std::fun
 }
 
 std::shared_ptr<const core::LimitSurface> surfaceOf(const core::ControlMesh& mesh) {
-  return mesh.empty() ? nullptr : std::make_shared<const core::LimitSurface>(mesh);
+  if (mesh.empty()) return nullptr;
+  auto surface = std::make_shared<const core::LimitSurface>(mesh);
+  // Its search tree, here on the worker: the view's first pick would build it on the GUI thread.
+  (void)surface->closestPoint(Eigen::Vector3d::Zero());
+  return surface;
 }
 
 }  // namespace

@@ -106,6 +106,52 @@ private slots:
     QCOMPARE(v.pickCurve(v.project(curve.points[10]), &at), -1);
     QCOMPARE(v.pickCurve(v.project(curve.points[10]) + QPoint(0, 5), &at), -1);
   }
+
+  // A solver step or a drag moves some curves: their tubes move in place (the actors stay, so
+  // picks keep working) and the unmoved ones are not touched; new curves build new actors.
+  void movedCurvesUpdateTheirTubesInPlace() {
+    cw::views::SurfaceView v;
+    v.resize(400, 300);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.setSurface(std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1)), 2);
+    const QPoint c = v.rect().center();
+    Eigen::Vector3d at;
+    cw::views::NetworkDisplay d;
+    d.radius = 0.01;
+    for (int row : {-40, 0, 40}) {
+      cw::views::NetworkDisplay::Curve curve;
+      for (int x = -60; x <= 60; x += 6) {
+        Eigen::Vector3d p;
+        QVERIFY(v.pickSurface(c + QPoint(x, row), &p));
+        curve.points.push_back(p * 1.01);
+      }
+      d.curves.push_back(curve);
+    }
+    v.setNetwork(d);
+    QCOMPARE(v.lastNetworkUpdate().rebuilt, 3);
+    QTest::qWait(30);
+    QCOMPARE(v.pickCurve(c + QPoint(0, 40), &at), 2);
+    // Curve 2 slides up onto where curve 1 was; curve 1 goes down; curve 0 stays.
+    cw::views::NetworkDisplay moved = d;
+    moved.curves[2].points = d.curves[1].points;
+    moved.curves[1].points = d.curves[2].points;
+    moved.curves[0].state = cw::views::CurveState::Selected;  // a highlight is no move
+    v.setNetwork(moved);
+    QCOMPARE(v.lastNetworkUpdate().rebuilt, 0);
+    QCOMPARE(v.lastNetworkUpdate().moved, 2);
+    QTest::qWait(30);
+    QCOMPARE(v.pickCurve(c + QPoint(0, 0), &at), 2);  // the tube drawn where it now is
+    QCOMPARE(v.pickCurve(c + QPoint(0, 40), &at), 1);
+    QCOMPARE(v.pickCurve(c + QPoint(0, -40), &at), 0);
+    v.setNetwork(moved);  // nothing moved
+    QCOMPARE(v.lastNetworkUpdate().moved, 0);
+    moved.curves.pop_back();  // a curve deleted: new actors
+    v.setNetwork(moved);
+    QCOMPARE(v.lastNetworkUpdate().rebuilt, 2);
+    QTest::qWait(30);
+    QCOMPARE(v.pickCurve(c + QPoint(0, 0), &at), -1);
+  }
 };
 
 int main(int argc, char** argv) {
