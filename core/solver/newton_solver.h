@@ -29,9 +29,9 @@ struct SolverSettings {
   /** SpringsGaussNewton by default: see HessianModel for why the exact spring Hessian fails
    *  when a connection joins far-apart points. */
   HessianModel hessianModel = HessianModel::SpringsGaussNewton;
-  /** 1: everything on the calling thread. Otherwise, where the machine has a second core, a
-   *  helper thread shares the work that splits (see WorkPool). The results do not depend on
-   *  it. 0 (the default) leaves it to the environment: CURVEWORK_SOLVER_THREADS=1 is serial. */
+  /** Threads in all, the calling one included (1: everything on it); helper threads share the
+   *  work that splits (see WorkPool). The results do not depend on it. 0 (the default) leaves
+   *  it to the environment (CURVEWORK_SOLVER_THREADS), else every hardware thread. */
   int threads = 0;
 };
 

@@ -28,13 +28,13 @@ struct RegEntry {
   double value;
 };
 
-// A helper thread where there is a second core, unless the settings or, when they leave it
-// open, CURVEWORK_SOLVER_THREADS=1 (for measurements) say serial.
-inline bool useHelperThread(const SolverSettings& settings) {
+// The settings' thread count; when they leave it open, CURVEWORK_SOLVER_THREADS (for
+// measurements), else every hardware thread.
+inline int solverThreads(const SolverSettings& settings) {
   int threads = settings.threads;
   if (threads == 0)
     if (const char* env = std::getenv("CURVEWORK_SOLVER_THREADS")) threads = std::atoi(env);
-  return threads != 1 && std::thread::hardware_concurrency() > 1;
+  return threads > 0 ? threads : WorkPool::hardwareThreads();
 }
 
 /** A trial state of the line search, with its frames and positions. */
@@ -66,7 +66,7 @@ struct NetworkSolver::Internals {
   WorkPool pool;
 
   Internals(const Network& n, const std::vector<int>& active, const SolverSettings& settings)
-      : energy(n, active), state(energy.stateOf(n)), pool(solver_detail::useHelperThread(settings)) {}
+      : energy(n, active), state(energy.stateOf(n)), pool(solver_detail::solverThreads(settings)) {}
 
   std::array<std::vector<SurfaceEval>, kVertexChunks> evals;  // per chunk, kept to save allocations
 

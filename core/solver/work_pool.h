@@ -1,10 +1,12 @@
 #pragma once
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <exception>
 #include <mutex>
 #include <utility>
+#include <vector>
 #include <thread>
 #include <type_traits>
 #if defined(__x86_64__) || defined(__i386__)
@@ -13,14 +15,13 @@
 
 namespace cw::core {
 
-/** One helper thread for the network solver's data-parallel loops (it is tuned for two cores),
- *  and for one task at a time that overlaps them (startAsync: the pattern analysis during the
- *  assembly). run(count, task) calls task(i) for every i in [0, count) and returns when all
- *  have returned.
- *  The caller and the helper take indices from one shared counter, so a helper that the OS has
+/** Helper threads for the network solver's data-parallel loops, and for one task at a time
+ *  that overlaps them (startAsync: the pattern analysis during the assembly). run(count, task)
+ *  calls task(i) for every i in [0, count) and returns when all have returned.
+ *  The caller and the helpers take indices from one shared counter, so a helper that the OS has
  *  not scheduled (a busy machine) costs nothing: the caller runs what is left. How the work is
  *  split into tasks is up to the caller and must not depend on which thread runs a task; the
- *  results are then the same with and without the helper.
+ *  results are then the same for any number of helpers.
  *
  *  Written by hand rather than with OpenMP or a task library: the solver needs a few short
  *  fork-joins per Newton step (about 10 to 1000 us each), where a thread started per loop
@@ -32,19 +33,27 @@ namespace cw::core {
  *  (the pool belongs to one solver). */
 class WorkPool {
 public:
-  explicit WorkPool(bool helper = std::thread::hardware_concurrency() > 1) {
-    if (helper) helper_ = std::thread([this] { helperLoop(); });
+  /** Every hardware thread: the caller and one helper per further thread. */
+  static int hardwareThreads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+  /** `threads` threads in all, the caller's included (1: no helper); at most kMaxThreads. */
+  explicit WorkPool(int threads = hardwareThreads()) {
+    const int helpers = std::clamp(threads, 1, kMaxThreads) - 1;
+    for (int h = 0; h < helpers; ++h) helpers_.emplace_back([this] { helperLoop(); });
   }
   ~WorkPool() {
-    if (!helper_.joinable()) return;
+    if (helpers_.empty()) return;
     stop_.store(true, std::memory_order_relaxed);
     publish(0, {});
-    helper_.join();
+    for (std::thread& h : helpers_) h.join();
   }
+  WorkPool(bool) = delete;  // a thread count, not whether to have a helper
   WorkPool(const WorkPool&) = delete;
   WorkPool& operator=(const WorkPool&) = delete;
 
-  bool parallel() const { return helper_.joinable(); }
+  static constexpr int kMaxThreads = 64;
+  bool parallel() const { return !helpers_.empty(); }
+  int threads() const { return static_cast<int>(helpers_.size()) + 1; }
 
   /** Starts task() on the helper and returns at once; waitAsync() returns when it has run (on
    *  the helper, or on the caller if the helper had not taken it yet). The task must live until
@@ -52,7 +61,7 @@ public:
   template <class F>
   void startAsync(F& task) {
     using Fn = std::remove_reference_t<F>;
-    if (!helper_.joinable()) {
+    if (helpers_.empty()) {
       task();
       return;
     }
@@ -62,7 +71,7 @@ public:
     ring();
   }
   void waitAsync() {
-    if (!helper_.joinable()) return;
+    if (helpers_.empty()) return;
     int expected = kAsyncWaiting;
     if (async_.compare_exchange_strong(expected, kAsyncRunning, std::memory_order_acq_rel)) {
       asyncJob_.fn(asyncJob_.ctx, 0, this);  // not taken yet: run it here
@@ -78,7 +87,7 @@ public:
   template <class F>
   void run(int count, F&& task) {
     using Fn = std::remove_reference_t<F>;
-    if (!helper_.joinable() || count <= 1 || count > 0xffff) {
+    if (helpers_.empty() || count <= 1 || count > 0xffff) {
       for (int i = 0; i < count; ++i) task(i);
       return;
     }
@@ -128,10 +137,10 @@ private:
 
   enum : int { kAsyncIdle, kAsyncWaiting, kAsyncRunning, kAsyncDone };
 
-  // Wakes the helper if it sleeps; after the work it is to see has been published.
+  // Wakes the helpers that sleep; after the work they are to see has been published.
   void ring() {
     bell_.fetch_add(1);
-    bell_.notify_one();
+    bell_.notify_all();
   }
 
   void publish(int count, Job job) {
@@ -164,7 +173,7 @@ private:
       job.fn(job.ctx, index, this);
       ++mine;
     }
-    // The helper's tasks: it is running them now, so this wait is short.
+    // The helpers' tasks: they are running them now, so this wait is short.
     for (int spins = 0; done_.load(std::memory_order_acquire) != count - mine; ++spins)
       if (spins < 4096) relax();
       else std::this_thread::yield();
@@ -218,7 +227,7 @@ private:
   Job jobs_[2];
   std::mutex errorMutex_;
   std::exception_ptr error_;  ///< the first exception a task threw, for the caller
-  std::thread helper_;
+  std::vector<std::thread> helpers_;
 };
 
 }  // namespace cw::core

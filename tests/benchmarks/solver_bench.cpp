@@ -109,7 +109,7 @@ void BM_CholeskyFactorize(benchmark::State& state) {
   const Eigen::SparseMatrix<double>& H = packedHessian(static_cast<int>(state.range(0)));
   SupernodalCholesky chol;
   chol.analyze(H);
-  WorkPool pool(state.range(1) > 1);
+  WorkPool pool(static_cast<int>(state.range(1)));
   for (auto _ : state) benchmark::DoNotOptimize(chol.factorize(H.valuePtr(), &pool));
 }
 

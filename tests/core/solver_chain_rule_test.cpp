@@ -485,7 +485,7 @@ TEST(SolverChainRule, AssemblyInParallelChunksEqualsSerial) {
   for (const SurfaceEval& e : evals) frames.push_back(makeVertexFrame(e)), x.push_back(e.x);
   const std::vector<EdgePair> pairs =
       findEdgePairs(E.edges(), x, x, 0.5 * net.parameters().dMax, {}, E.exemptions(net, s, x, {}));
-  WorkPool pool(true);
+  WorkPool pool(2);
   HessianAssembler one, two;
   for (int pass = 0; pass < 2; ++pass) {
     one.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);

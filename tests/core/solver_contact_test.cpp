@@ -439,25 +439,32 @@ TEST(SolverContact, AConnectionBetweenFarApartCurvesClosesWithoutTearingThem) {
   RecordProperty("energy", sci(solver.energy().total()));
 }
 
-TEST(SolverRun, TakesTheSameStepsOnOneThreadAndOnTwo) {
-  // Everything the helper thread takes part in (assembly, factorisation, line search) is split
-  // the same way on one thread: the same steps, bit for bit.
+TEST(SolverRun, TakesTheSameStepsOnAnyNumberOfThreads) {
+  // Everything the helper threads take part in (assembly, factorisation, line search) is split
+  // the same way on one thread: the same steps, bit for bit, on 1, 2, 3, 4 and 8 threads.
   PackSphereOptions o;
   o.curves = 21;
   const PackSphereSetup set = makePackSphere(o);
   std::vector<int> all(o.curves);
   for (int i = 0; i < o.curves; ++i) all[i] = i;
-  SolverSettings one, two;
+  SolverSettings one;
   one.threads = 1;
-  two.threads = 2;
-  NetworkSolver a(*set.surface, set.network, all, one), b(*set.surface, set.network, all, two);
-  for (int i = 0; i < 120; ++i) {
-    const StepReport ra = a.step(), rb = b.step();
-    ASSERT_EQ(ra.status, rb.status) << "step " << i;
-    ASSERT_EQ(ra.energy, rb.energy) << "step " << i;
-    ASSERT_EQ(ra.stepLength, rb.stepLength) << "step " << i;
-    ASSERT_EQ(ra.factorizations, rb.factorizations) << "step " << i;
+  NetworkSolver a(*set.surface, set.network, all, one);
+  std::vector<StepReport> reference;
+  for (int i = 0; i < 60; ++i) reference.push_back(a.step());
+  for (int threads : {2, 3, 4, 8}) {
+    SolverSettings many;
+    many.threads = threads;
+    NetworkSolver b(*set.surface, set.network, all, many);
+    for (int i = 0; i < 60; ++i) {
+      const StepReport& ra = reference[static_cast<std::size_t>(i)];
+      const StepReport rb = b.step();
+      ASSERT_EQ(ra.status, rb.status) << threads << " threads, step " << i;
+      ASSERT_EQ(ra.energy, rb.energy) << threads << " threads, step " << i;
+      ASSERT_EQ(ra.stepLength, rb.stepLength) << threads << " threads, step " << i;
+      ASSERT_EQ(ra.factorizations, rb.factorizations) << threads << " threads, step " << i;
+    }
+    EXPECT_EQ(a.minCurveDistance(), b.minCurveDistance()) << threads;
+    for (int c = 0; c < o.curves; ++c) EXPECT_EQ(a.curvePositions(c), b.curvePositions(c)) << threads << " threads, curve " << c;
   }
-  EXPECT_EQ(a.minCurveDistance(), b.minCurveDistance());
-  for (int c = 0; c < o.curves; ++c) EXPECT_EQ(a.curvePositions(c), b.curvePositions(c)) << "curve " << c;
 }

@@ -93,7 +93,8 @@ TEST(SupernodalCholesky, SolvesMatricesWithoutBlockStructure) {
 TEST(SupernodalCholesky, ParallelFactorisationEqualsSerial) {
   // Loosely coupled rings, like the circles of pack-sphere: independent subtrees to split;
   // with many couplings (seed 5) also big supernodes at the top that both threads work on.
-  WorkPool pool(true);
+  for (int threads : {2, 3, 4, 8}) {
+  WorkPool pool(threads);
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const Eigen::SparseMatrix<double> lower = ringMatrix(24, 39, seed < 5 ? 15 * seed : 800, 0.1, seed);
     SupernodalCholesky chol;
@@ -104,7 +105,7 @@ TEST(SupernodalCholesky, ParallelFactorisationEqualsSerial) {
     Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(lower.rows(), -1.0, 2.0);
     ASSERT_TRUE(chol.factorize(lower.valuePtr()));
     const Eigen::VectorXd serial = chol.solve(b);
-    for (int repeat = 0; repeat < 20; ++repeat) {
+    for (int repeat = 0; repeat < 5; ++repeat) {
       ASSERT_TRUE(chol.factorize(lower.valuePtr(), &pool));
       const Eigen::VectorXd parallel = chol.solve(b, &pool);
       // The split is fixed by the analysis, so the operations are the same: equal, not close.
@@ -120,14 +121,18 @@ TEST(SupernodalCholesky, ParallelFactorisationEqualsSerial) {
     ASSERT_TRUE(chol.factorize(lower.valuePtr(), &pool));
     EXPECT_EQ(chol.solve(b), serial);
   }
+  }
 }
 
 TEST(WorkPool, RunsEveryTaskOnceAndWaitsForAll) {
-  WorkPool pool(true);
+  for (int threads : {2, 3, 4, 8}) {
+  SCOPED_TRACE(threads);
+  WorkPool pool(threads);
   EXPECT_TRUE(pool.parallel());
+  EXPECT_EQ(pool.threads(), threads);
   std::vector<std::atomic<int>> hits(64);
   long expected = 0;
-  for (int run = 0; run < 20000; ++run) {
+  for (int run = 0; run < 5000; ++run) {
     const int count = run % 9;
     std::atomic<long> sum{0};
     pool.run(count, [&](int i) {
@@ -153,8 +158,9 @@ TEST(WorkPool, RunsEveryTaskOnceAndWaitsForAll) {
     });
   EXPECT_EQ(longRan.load(), 16000);
   if (std::thread::hardware_concurrency() > 1) { EXPECT_GT(onHelper.load(), 0); }
-  RecordProperty("tasks_on_helper", onHelper.load());
-  WorkPool serial(false);
+  }
+  WorkPool serial(1);
+  EXPECT_FALSE(serial.parallel());
   int ran = 0;
   serial.run(5, [&](int) { ++ran; });
   EXPECT_EQ(ran, 5);
@@ -165,9 +171,10 @@ TEST(WorkPool, RunsEveryTaskOnceAndWaitsForAll) {
 }
 
 TEST(WorkPool, AnAsyncTaskRunsOnceWhileLoopsGoOn) {
-  // The analysis runs on the helper while the assembly's loops run: the caller then does them.
-  WorkPool pool(true);
-  for (int round = 0; round < 2000; ++round) {
+  // The analysis runs on a helper while the assembly's loops run: the caller then does them.
+  for (int threads : {2, 3, 8}) {
+  WorkPool pool(threads);
+  for (int round = 0; round < 1000; ++round) {
     std::atomic<int> async{0}, tasks{0};
     auto task = [&] {
       const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(round % 3 == 0 ? 20 : 0);
@@ -179,13 +186,14 @@ TEST(WorkPool, AnAsyncTaskRunsOnceWhileLoopsGoOn) {
     for (int loop = 0; loop < round % 4; ++loop) pool.run(4, [&](int) { tasks.fetch_add(1); });
     ASSERT_EQ(tasks.load(), 4 * (round % 4));
     pool.waitAsync();
-    ASSERT_EQ(async.load(), 1) << "round " << round;
+    ASSERT_EQ(async.load(), 1) << threads << " threads, round " << round;
+  }
   }
 }
 
 TEST(WorkPool, ATaskThatThrowsReachesTheCallerAndThePoolGoesOn) {
-  for (bool helper : {true, false}) {
-    WorkPool pool(helper);
+  for (int threads : {1, 2, 3, 8}) {
+    WorkPool pool(threads);
     for (int round = 0; round < 200; ++round) {
       std::atomic<int> ran{0};
       const int bad = round % 8;
@@ -198,12 +206,12 @@ TEST(WorkPool, ATaskThatThrowsReachesTheCallerAndThePoolGoesOn) {
       } catch (const cw::core::InputError& e) {
         EXPECT_EQ(std::string(e.what()), "task " + std::to_string(bad) + " failed");
       }
-      if (helper) { EXPECT_EQ(ran.load(), 8); }  // the others still ran, and run() waited for them
+      if (pool.parallel()) { EXPECT_EQ(ran.load(), 8); }  // the others still ran, and run() waited for them
       std::atomic<int> again{0};
       pool.run(4, [&](int) { again.fetch_add(1); });  // usable again, and no stale exception
       EXPECT_EQ(again.load(), 4);
       auto failing = [] { throw std::runtime_error("analysis failed"); };
-      if (helper) {
+      if (pool.parallel()) {
         pool.startAsync(failing);
         EXPECT_THROW(pool.waitAsync(), std::runtime_error);
       } else {
