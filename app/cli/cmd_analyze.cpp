@@ -68,10 +68,11 @@ struct Prepared {
 };
 
 /** Reads the shared options and the project; "" on success, else the reason (usage errors start
- *  with "usage: "). */
-std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out) {
+ *  with "usage: "). `threads` for the geodesics. */
+std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out, int threads) {
   std::string error;
   core::NetworkAnalysisSetup setup;
+  setup.threads = threads;
   core::NetworkRodOptions& no = setup.rods;
   double radius = 0.0, density = no.material.density / core::kTonnesPerMm3PerGPerCm3;
   if (!number(p, c.youngs, no.material.youngsModulus, error) || !number(p, c.poisson, no.material.poissonRatio, error) ||
@@ -207,19 +208,30 @@ int runAnalyze(const QStringList& args) {
   const QCommandLineOption spots("weak-spots", "Number of weak spots to list (default 10).", "N", "10");
   const QCommandLineOption heatmap("heatmap", "Also render the network with its virtual edges coloured by score (blue 0 "
                                               "to red at the 99th percentile) to this PNG; needs an X display.", "FILE");
-  parser.addOptions({modes, spots, heatmap});
+  const QCommandLineOption threads(
+      "threads",
+      QString("Threads for the geodesics (default: the hardware threads, here %1). The report does not depend on it.")
+          .arg(core::hardwareThreadCount()),
+      "N");
+  parser.addOptions({modes, spots, heatmap, threads});
   if (int rc = parseOrExit(parser, "analyze", args, 1, 1); rc >= 0) return rc;
   try {
     Prepared prep;
     core::StabilityOptions o;
     std::string error;
-    if (!integer(parser, modes, o.modal.modeCount, error) || !integer(parser, spots, o.weakSpotCount, error)) {
+    int geodesicThreads = core::hardwareThreadCount();
+    if (!integer(parser, modes, o.modal.modeCount, error) || !integer(parser, spots, o.weakSpotCount, error) ||
+        !integer(parser, threads, geodesicThreads, error)) {
       std::fprintf(stderr, "curvework-cli analyze: %s\n", error.c_str());
+      return 2;
+    }
+    if (geodesicThreads < 1) {
+      std::fprintf(stderr, "curvework-cli analyze: --threads must be at least 1, not %d\n", geodesicThreads);
       return 2;
     }
     if (parser.isSet(heatmap) && !views::displayAvailable())
       throw core::InputError("--heatmap needs an X display; run under 'xvfb-run -a curvework-cli analyze ...'");
-    if (const std::string e = prepare(parser, common, prep); !e.empty()) {
+    if (const std::string e = prepare(parser, common, prep, geodesicThreads); !e.empty()) {
       std::fprintf(stderr, "curvework-cli analyze: %s\n", e.substr(7).c_str());
       return 2;
     }
@@ -281,7 +293,7 @@ int runProbe(const QStringList& args) {
       return 2;
     }
     o.up = Eigen::Vector3d::Unit(axis == "x" ? 0 : axis == "y" ? 1 : 2);
-    if (const std::string e = prepare(parser, common, prep); !e.empty()) {
+    if (const std::string e = prepare(parser, common, prep, o.threads); !e.empty()) {
       std::fprintf(stderr, "curvework-cli probe: %s\n", e.substr(7).c_str());
       return 2;
     }

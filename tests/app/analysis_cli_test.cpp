@@ -208,6 +208,22 @@ private slots:
     QVERIFY(curved > 10);
   }
 
+  // Any thread count gives the same report, byte for byte.
+  void theReportDoesNotDependOnTheThreads() {
+    QByteArray reports[2];
+    const QStringList threads{"1", "3"};
+    for (int k = 0; k < 2; ++k) {
+      const QString out = dir_.filePath("threads" + threads[k] + ".json");
+      const Run r = cli({"analyze", project_, "--modes", "6", "--threads", threads[k], "--out", out});
+      QCOMPARE(r.exitCode, 0);
+      QFile f(out);
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      reports[k] = f.readAll();
+    }
+    QVERIFY(reports[0].size() > 1000);
+    QCOMPARE(reports[1], reports[0]);
+  }
+
   void badInputExitsWithOneLine_data() {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<int>("code");
@@ -215,6 +231,7 @@ private slots:
     QTest::newRow("no curves") << QStringList{"analyze", QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/icosphere.obj")} << 1;
     QTest::newRow("bad radius") << QStringList{"analyze", project_, "--radius", "wide"} << 2;
     QTest::newRow("bad geodesics") << QStringList{"analyze", project_, "--geodesics", "straight"} << 2;
+    QTest::newRow("no threads") << QStringList{"analyze", project_, "--threads", "0"} << 2;
     QTest::newRow("negative force") << QStringList{"probe", project_, "--force", "-1"} << 1;
     QTest::newRow("bad axis") << QStringList{"probe", project_, "--up", "w"} << 2;
   }
