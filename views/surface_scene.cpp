@@ -44,7 +44,8 @@ vtkSmartPointer<vtkPolyData> toPolyData(const core::ControlMesh& m) {
 }
 
 constexpr int kScalarBarTitlePoints = 15;
-constexpr double kPreviewOpacity = 0.65;  // a curve about to be placed shows the surface through it
+constexpr double kPreviewOpacity = 0.65;
+constexpr int kCoarsestInteractiveLevel = 1;  // the stand-in is one level coarser, never below this  // a curve about to be placed shows the surface through it
 constexpr int kScalarBarLabelPoints = 13;
 
 std::string formatScore(double v) {
@@ -301,6 +302,24 @@ int SurfaceScene::curveOfActor(vtkProp* actor) const {
   return -1;
 }
 
+namespace {
+
+/** The limit surface tessellated at `level`, with its exact normals (no normals filter). */
+vtkSmartPointer<vtkPolyDataMapper> limitMapper(const core::LimitSurface& surface, int level) {
+  const core::LimitTessellation t = surface.tessellate(level);
+  vtkSmartPointer<vtkPolyData> limit = toPolyData(core::ControlMesh{t.positions, t.triangles});
+  vtkNew<vtkDoubleArray> normals;
+  normals->SetNumberOfComponents(3);
+  normals->SetNumberOfTuples(t.normals.rows());
+  for (Eigen::Index v = 0; v < t.normals.rows(); ++v) normals->SetTuple3(v, t.normals(v, 0), t.normals(v, 1), t.normals(v, 2));
+  limit->GetPointData()->SetNormals(normals);
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(limit);
+  return mapper;
+}
+
+}  // namespace
+
 void SurfaceScene::setSurface(const core::LimitSurface* surface, int level) {
   hasSurface_ = surface != nullptr;
   surface_->SetVisibility(hasSurface_ && !solidShown());
@@ -309,22 +328,24 @@ void SurfaceScene::setSurface(const core::LimitSurface* surface, int level) {
     return;
   }
   const core::ControlMesh& control = surface->controlMesh();
-  // The limit surface itself, with its exact normals (no normals filter needed).
-  const core::LimitTessellation t = surface->tessellate(level);
-  vtkSmartPointer<vtkPolyData> limit = toPolyData(core::ControlMesh{t.positions, t.triangles});
-  vtkNew<vtkDoubleArray> normals;
-  normals->SetNumberOfComponents(3);
-  normals->SetNumberOfTuples(t.normals.rows());
-  for (Eigen::Index v = 0; v < t.normals.rows(); ++v) normals->SetTuple3(v, t.normals(v, 0), t.normals(v, 1), t.normals(v, 2));
-  limit->GetPointData()->SetNormals(normals);
-  vtkNew<vtkPolyDataMapper> surfaceMapper;
-  surfaceMapper->SetInputData(limit);
-  surface_->SetMapper(surfaceMapper);
+  fullSurface_ = limitMapper(*surface, level);
+  // A lighter stand-in for frames drawn while things move, when full frames are slow.
+  coarseSurface_ = level > kCoarsestInteractiveLevel ? limitMapper(*surface, level - 1) : fullSurface_;
+  surface_->SetMapper(coarse_ ? coarseSurface_ : fullSurface_);
 
   vtkNew<vtkPolyDataMapper> wireMapper;
   wireMapper->SetInputData(toPolyData(control));
   wireMapper->SetResolveCoincidentTopologyToPolygonOffset();
   wireframe_->SetMapper(wireMapper);
+}
+
+void SurfaceScene::setCoarseSurface(bool coarse) {
+  coarse_ = coarse;
+  if (fullSurface_) surface_->SetMapper(coarse ? coarseSurface_ : fullSurface_);
+}
+
+bool SurfaceScene::coarseSurfaceShown() const {
+  return fullSurface_ && coarseSurface_ != fullSurface_ && surface_->GetMapper() == coarseSurface_.Get();
 }
 
 void SurfaceScene::setControlMeshVisible(bool visible) { wireframe_->SetVisibility(visible && hasSurface_); }

@@ -10,6 +10,7 @@ namespace cw::views { class SolidPreview; }
 #include <vtkActor.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
+#include <vtkPolyDataMapper.h>
 #include <vtkTubeFilter.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
@@ -33,6 +34,10 @@ public:
    *  control edge) and the control mesh for the wireframe. Null shows nothing. */
   void setSurface(const core::LimitSurface* surface, int level);
   void setControlMeshVisible(bool visible);
+  /** Draws the surface one tessellation level coarser (a quarter of the triangles) while
+   *  true: the view's stand-in while things move and full frames are slow. */
+  void setCoarseSurface(bool coarse);
+  bool coarseSurfaceShown() const;
   bool controlMeshVisible() const;
   bool hasSurface() const { return hasSurface_; }
   /** Frames the surface from a fixed three-quarter direction. */
@@ -85,6 +90,8 @@ private:
   vtkNew<vtkActor> surface_;
   vtkNew<vtkActor> wireframe_;
   bool hasSurface_ = false;
+  vtkSmartPointer<vtkPolyDataMapper> fullSurface_, coarseSurface_;
+  bool coarse_ = false;
   std::vector<vtkSmartPointer<vtkActor>> curveActors_;
   std::vector<CurveTube> curveTubes_;  ///< parallel to curveActors_
   NetworkUpdate lastUpdate_;

@@ -13,6 +13,8 @@
 #include <QOpenGLExtraFunctions>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
+#include <QElapsedTimer>
+#include <QTimer>
 #include <algorithm>
 #include <cmath>
 #include <vtkCallbackCommand.h>
@@ -42,6 +44,9 @@ struct SurfaceView::Internals {
   bool hoverPicks = false;       ///< moves without a button get a surface pick too
   int handlerPicks = 0;
   bool glReady = false;
+  double fullFrameMs = 0;          ///< the last frame drawn with the full surface
+  double frameBudgetMs = 0;        ///< slower full frames use the coarse surface while things move
+  QTimer* idle = nullptr;          ///< back to the full surface when nothing moved for a while
 };
 
 namespace {
@@ -54,6 +59,12 @@ constexpr double kFocusMinimumShare = 0.12;
 // A press within this many pixels of a drawn curve picks it; the curve counts as hidden when
 // the surface under it is nearer the eye by more than this many tube radii.
 constexpr double kCurvePickPixels = 8.0;
+// While the network moves (the live solver, a drag), a full frame slower than this (about 60
+// frames a second) makes the view draw the surface one level coarser, until nothing has moved
+// for kInteractiveIdleMs: on a GPU this never happens; with a software renderer it is the
+// difference between a fluid drag and a stuttering one.
+constexpr double kInteractiveFrameBudgetMs = 16.0;
+constexpr int kInteractiveIdleMs = 300;
 constexpr double kCurvePickDepthRadii = 3.0;
 
 /** The curve colours' legend: a small translucent label in the view's top-left corner. */
@@ -124,6 +135,15 @@ SurfaceView::SurfaceView(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_
   setMouseTracking(true);
   setMinimumSize(200, 150);
   d_->legend = makeCurveLegend(this);
+  d_->frameBudgetMs = kInteractiveFrameBudgetMs;
+  d_->idle = new QTimer(this);
+  d_->idle->setSingleShot(true);
+  d_->idle->setInterval(kInteractiveIdleMs);
+  connect(d_->idle, &QTimer::timeout, this, [this] {
+    if (!d_->scene.coarseSurfaceShown()) return;
+    d_->scene.setCoarseSurface(false);
+    update();
+  });
 
   d_->window->SetOwnContext(false);
   d_->window->SetFrameBlitModeToNoBlit();
@@ -174,7 +194,10 @@ void SurfaceView::resizeGL(int w, int h) {
 
 void SurfaceView::paintGL() {
   if (!d_->glReady) return;
+  QElapsedTimer frame;
+  frame.start();
   d_->window->Render();
+  if (!d_->scene.coarseSurfaceShown()) d_->fullFrameMs = static_cast<double>(frame.nsecsElapsed()) * 1e-6;
   // Copy VTK's display framebuffer into the widget's framebuffer, then force alpha to 1 so
   // the compositor does not blend the view with what lies behind it (Mesa keeps VTK's alpha).
   makeCurrent();
@@ -209,7 +232,19 @@ void SurfaceView::setSurface(std::shared_ptr<const core::LimitSurface> surface, 
   update();
 }
 
+void SurfaceView::setInteractiveFrameBudget(double ms) { d_->frameBudgetMs = ms; }
+
+bool SurfaceView::drawingCoarseSurface() const { return d_->scene.coarseSurfaceShown(); }
+
+double SurfaceView::lastFullFrameMs() const { return d_->fullFrameMs; }
+
+void SurfaceView::noteMotion() {
+  if (d_->fullFrameMs > d_->frameBudgetMs && !d_->scene.coarseSurfaceShown()) d_->scene.setCoarseSurface(true);
+  d_->idle->start();
+}
+
 void SurfaceView::setNetwork(const NetworkDisplay& network) {
+  noteMotion();
   d_->network = network;
   d_->legend->setVisible(!network.curves.empty());
   d_->scene.setNetwork(network);

@@ -49,6 +49,11 @@ public:
   void setNetwork(const NetworkDisplay& network);
   /** What the last setNetwork did to the curve tubes (for tests and benchmarks). */
   NetworkUpdate lastNetworkUpdate() const;
+  /** While the network moves, full frames slower than `ms` make the view draw the surface one
+   *  tessellation level coarser until it has been still for a moment (default 16 ms). */
+  void setInteractiveFrameBudget(double ms);
+  bool drawingCoarseSurface() const;
+  double lastFullFrameMs() const;  ///< how long the last frame with the full surface took
   void setControlMeshVisible(bool visible);
   bool controlMeshVisible() const;
   void resetCamera();
@@ -128,6 +133,7 @@ protected:
   void keyReleaseEvent(QKeyEvent* e) override;
 
 private:
+  void noteMotion();  // the network moved: maybe draw the coarse surface until it rests
   QPointF projectF(const Eigen::Vector3d& world) const;
   int curveNear(const QPoint& widgetPos, Eigen::Vector3d* position) const;
   bool hiddenBySurface(const Eigen::Vector3d& point) const;

@@ -30,6 +30,7 @@ constexpr int kProbeMs = 5;          // the lateness probe's period
 constexpr int kMoveMs = 16;          // one pointer move per frame of a 60 Hz mouse
 constexpr int kDragMs = 4000;        // how long the hand drags
 constexpr int kDragPixelsPerMove = 1;
+constexpr int kFrames = 15;          // repaints timed before the drag
 
 QPoint onCurve(cw::app::MainWindow& w, int curve, int vertex) {
   const auto& doc = w.document();
@@ -59,8 +60,11 @@ int main(int argc, char** argv) {
   cw::views::SurfaceView::useVtkSurfaceFormat();
   QApplication app(argc, argv);
   QStandardPaths::setTestModeEnabled(true);
-  const QString path = argc > 1 ? QString::fromLocal8Bit(argv[1])
-                                : QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk");
+  // Arguments: [--full-detail] [project.cwk]; --full-detail keeps the full surface while the
+  // network moves (no coarse stand-in for slow frames), for comparison.
+  QStringList args = app.arguments().mid(1);
+  const bool fullDetail = args.removeAll("--full-detail") > 0;
+  const QString path = !args.isEmpty() ? args.front() : QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk");
   QTemporaryDir recovery;
   cw::app::MainWindow w(recovery.path());
   w.resize(1600, 1000);
@@ -71,11 +75,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_gui_latency: %s\n", error.isEmpty() ? "the project has no curves" : qPrintable(error));
     return 1;
   }
+  if (fullDetail) w.view().setInteractiveFrameBudget(1e9);
   w.activateMode("manual");
   auto* mode = dynamic_cast<cw::plugins::ManualMode*>(w.modes().active());
   if (!mode) return 1;
   mode->setTool(cw::plugins::ManualMode::Tool::Select);
   QTest::qWait(200);
+
+  // One frame of the whole scene on its own (the renderer's share of the lateness below), as
+  // the view times its own frames: the median of a few.
+  std::vector<double> frames;
+  for (int k = 0; k < kFrames; ++k) {
+    w.view().update();
+    QTest::qWait(kMoveMs);
+    frames.push_back(w.view().lastFullFrameMs());
+  }
+  std::sort(frames.begin(), frames.end());
 
   int drawn = 0;
   QObject::connect(&w.document(), &cw::commands::Document::networkChanged, [&drawn] { ++drawn; });
@@ -120,10 +135,10 @@ int main(int argc, char** argv) {
   std::sort(lateness.begin(), lateness.end());
   const double median = lateness.empty() ? 0.0 : lateness[lateness.size() / 2];
   const double worst = lateness.empty() ? 0.0 : lateness.back();
-  std::printf("{\n \"project\": \"%s\",\n \"curves\": %d,\n \"drag_seconds\": %.1f,\n"
+  std::printf("{\n \"project\": \"%s\",\n \"full_detail\": %s,\n \"curves\": %d,\n \"drag_seconds\": %.1f,\n"
               " \"event_loop_lateness_median_ms\": %.1f,\n \"event_loop_lateness_max_ms\": %.1f,\n"
-              " \"snapshots_drawn_per_second\": %.1f\n}\n",
-              qPrintable(QFileInfo(path).fileName()), w.document().network().curveCount(), kDragMs / 1000.0, median,
-              worst, drawn / (kDragMs / 1000.0));
+              " \"snapshots_drawn_per_second\": %.1f,\n \"full_frame_ms_median\": %.1f\n}\n",
+              qPrintable(QFileInfo(path).fileName()), fullDetail ? "true" : "false", w.document().network().curveCount(), kDragMs / 1000.0, median,
+              worst, drawn / (kDragMs / 1000.0), frames[frames.size() / 2]);
   return 0;
 }

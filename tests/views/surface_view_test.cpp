@@ -152,6 +152,37 @@ private slots:
     QTest::qWait(30);
     QCOMPARE(v.pickCurve(c + QPoint(0, 0), &at), -1);
   }
+
+  // Slow full frames while the network moves: the coarse surface stands in, and the full one
+  // comes back once the network has rested. Fast frames never switch.
+  void slowFramesDrawACoarseSurfaceWhileTheNetworkMoves() {
+    cw::views::SurfaceView v;
+    v.resize(400, 300);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    const auto surface = std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1));
+    v.setSurface(surface, 3);
+    v.repaint();
+    QVERIFY(v.lastFullFrameMs() > 0);
+    cw::views::NetworkDisplay d;
+    d.radius = 0.01;
+    d.curves.push_back({{Eigen::Vector3d(0, 0, 1.01), Eigen::Vector3d(0.1, 0, 1.0)}, false, cw::views::CurveState::Idle});
+    v.setInteractiveFrameBudget(1e9);  // every frame is fast enough
+    v.setNetwork(d);
+    QVERIFY(!v.drawingCoarseSurface());
+    v.setInteractiveFrameBudget(0.0);  // every frame is too slow
+    for (int step = 0; step < 5; ++step) {
+      d.curves[0].points[1].y() += 0.01;
+      v.setNetwork(d);
+      QVERIFY(v.drawingCoarseSurface());
+      QTest::qWait(50);  // moving on: still coarse
+    }
+    QTRY_VERIFY_WITH_TIMEOUT(!v.drawingCoarseSurface(), 2000);  // at rest: the full surface again
+    // Picks meanwhile hit the exact surface, whatever is drawn.
+    Eigen::Vector3d at;
+    QVERIFY(v.pickSurface(v.rect().center(), &at));
+    QVERIFY(surface->closestPoint(at).distance < 1e-9 * surface->scale());
+  }
 };
 
 int main(int argc, char** argv) {
