@@ -15,6 +15,7 @@ PACKAGES=(
   libvtk9-dev libeigen3-dev libspectra-dev libosd-dev libopenmesh-dev libcgal-dev
   nlohmann-json3-dev libtinyxml2-dev libgtest-dev libgmock-dev libbenchmark-dev
   libopenvdb-dev libboost-iostreams-dev libtbb-dev lib3mf-dev prusa-slicer
+  libsuitesparse-dev
   clang libclang-rt-14-dev
   xvfb xauth libgl1-mesa-dri
 )

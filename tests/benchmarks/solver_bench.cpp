@@ -3,20 +3,24 @@
 // the packed state, so the mean is comparable with the paper's t_avg. Second argument: the
 // solver's threads (1: serial, 2: with the helper thread).
 //
-// BM_Cholesky*: the factorisation alone, on the Hessian of the packed state after 500 steps
-// (made positive definite by a diagonal shift, same pattern).
+// BM_Cholesky*: the analysis, factorisation and one solve alone, on the Hessian of the packed
+// state after 500 steps (made positive definite by a diagonal shift, same pattern); CHOLMOD on
+// the same matrices: cholmod_bench.cpp.
 #include "core/solver/pack_sphere.h"
 #include "core/solver/supernodal_cholesky.h"
 #include "core/solver/work_pool.h"
+#include "tests/benchmarks/packed_hessian.h"
 
 #include <Eigen/SparseCholesky>
 #include <benchmark/benchmark.h>
-#include <map>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 namespace {
 
 using namespace cw::core;
+using cw::bench::packedHessian;
 
 void BM_PackSphereStep(benchmark::State& state) {
   PackSphereOptions o;
@@ -56,41 +60,6 @@ void BM_SolverConstruction(benchmark::State& state) {
 }
 BENCHMARK(BM_SolverConstruction)->Arg(83)->Arg(304)->Unit(benchmark::kMillisecond);
 
-// The lower triangle of the packed state's Hessian plus a diagonal that makes it dominant.
-const Eigen::SparseMatrix<double>& packedHessian(int curves) {
-  static std::map<int, Eigen::SparseMatrix<double>> cache;
-  if (auto it = cache.find(curves); it != cache.end()) return it->second;
-  PackSphereOptions o;
-  o.curves = curves;
-  const PackSphereSetup set = makePackSphere(o);
-  std::vector<int> all(curves);
-  for (int i = 0; i < curves; ++i) all[i] = i;
-  NetworkSolver solver(*set.surface, set.network, all);
-  solver.run(500);
-  const Network& net = solver.network();
-  NetworkEnergy E(net, all);
-  const NetworkState s = E.stateOf(net);
-  std::vector<SurfaceEval> evals(s.points.size());
-  set.surface->evaluate(s.points, evals);
-  std::vector<VertexFrame> frames;
-  std::vector<Eigen::Vector3d> x;
-  for (const SurfaceEval& e : evals) frames.push_back(makeVertexFrame(e)), x.push_back(e.x);
-  const PairExemptions exempt = E.exemptions(net, s, x, {});
-  const std::vector<EdgePair> pairs = findEdgePairs(E.edges(), x, x, 0.5 * net.parameters().dMax, {}, exempt);
-  HessianAssembler A;
-  A.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
-  E.evaluate(net, s, frames, pairs, &A);
-  A.finish();
-  Eigen::SparseMatrix<double> lower = A.lower();
-  const Eigen::SparseMatrix<double> full = lower.selfadjointView<Eigen::Lower>();
-  Eigen::VectorXd rowSum = Eigen::VectorXd::Zero(full.cols());
-  for (int c = 0; c < full.outerSize(); ++c)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(full, c); it; ++it) rowSum(it.row()) += std::abs(it.value());
-  for (int c = 0; c < lower.outerSize(); ++c) lower.coeffRef(c, c) += rowSum(c) + 1.0;
-  lower.makeCompressed();
-  return cache.emplace(curves, std::move(lower)).first->second;
-}
-
 void BM_CholeskyAnalyze(benchmark::State& state) {
   const Eigen::SparseMatrix<double>& H = packedHessian(static_cast<int>(state.range(0)));
   SupernodalCholesky chol;
@@ -113,7 +82,27 @@ void BM_CholeskyFactorize(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(chol.factorize(H.valuePtr(), &pool));
 }
 
+// One solve with the factor; the setup checks that it solves the system (as cholmod_bench does).
+void BM_CholeskySolve(benchmark::State& state) {
+  constexpr double kMaxRelativeResidual = 1e-10;  // the matrix is diagonally dominant
+  const Eigen::SparseMatrix<double>& H = packedHessian(static_cast<int>(state.range(0)));
+  SupernodalCholesky chol;
+  chol.analyze(H);
+  WorkPool pool(static_cast<int>(state.range(1)));
+  if (!chol.factorize(H.valuePtr(), &pool)) std::abort();
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(H.cols(), 1.0, 2.0);
+  const Eigen::VectorXd x = chol.solve(b, &pool);
+  const double residual = (H.selfadjointView<Eigen::Lower>() * x - b).norm() / b.norm();
+  if (!(residual < kMaxRelativeResidual)) {
+    std::fprintf(stderr, "BM_CholeskySolve: relative residual %g\n", residual);
+    std::abort();
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(chol.solve(b, &pool));
+  state.counters["residual"] = residual;
+}
+
 BENCHMARK(BM_CholeskyAnalyze)->Arg(37)->Arg(83)->Arg(304)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CholeskyFactorize)->ArgsProduct({{37, 83, 304}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CholeskySolve)->ArgsProduct({{37, 83, 304}, {1, 2}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
