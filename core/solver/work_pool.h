@@ -26,7 +26,12 @@ namespace cw::core {
  *  Written by hand rather than with OpenMP or a task library: the solver needs a few short
  *  fork-joins per Newton step (about 10 to 1000 us each), where a thread started per loop
  *  (about 50 us) or a blocking wake-up on every loop would cost a good part of the gain. After
- *  a loop the helper spins for a short while for the next one, then sleeps.
+ *  a loop the helpers spin for a short while for the next one, then sleep. Measured against
+ *  oneTBB (this class's interface over tbb::parallel_for and a task_group in a task arena, the
+ *  same solver; BM_PackSphereStep on two threads, two rounds): 0.59-0.62 against 0.71-0.90 ms
+ *  per step at 13 curves, 0.88-1.11 against 1.11-1.35 at 21, 2.1-3.1 against 2.7-3.3 at 37,
+ *  and a tie at 83 (6.7-6.9 against 6.6-7.5) and 304 (24-25 against 25-29); bare fork-joins
+ *  tie within 1 us (bench_work_pool). Kept for the small networks of interactive editing.
  *
  *  A task that throws does not take the program down: the other tasks still run, and run()
  *  (or waitAsync()) then rethrows the first exception on the caller's thread. One run at a time

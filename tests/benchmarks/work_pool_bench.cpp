@@ -25,8 +25,6 @@ void BM_ForkJoin_WorkPool(benchmark::State& state) {
   const double micros = static_cast<double>(state.range(1));
   WorkPool pool(static_cast<int>(state.range(2)));
   for (auto _ : state) pool.run(tasks, [&](int) { work(micros); });
-  state.counters["loop_us"] = benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6,
-                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_ForkJoin_Tbb(benchmark::State& state) {
@@ -35,8 +33,6 @@ void BM_ForkJoin_Tbb(benchmark::State& state) {
   tbb::task_arena arena(static_cast<int>(state.range(2)));
   for (auto _ : state)
     arena.execute([&] { tbb::parallel_for(0, tasks, [&](int) { work(micros); }); });
-  state.counters["loop_us"] = benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6,
-                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // Solver-like loops: 8 to 64 chunks of 1 to 100 us; on 1 and 2 threads (the machine's cores).
