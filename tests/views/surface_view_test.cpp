@@ -8,14 +8,31 @@
 #include <QSurfaceFormat>
 #include <QTest>
 
+namespace {
+
+/** Shows `v` at 400 x 300 and waits until it is on screen. */
+bool showView(cw::views::SurfaceView& v) {
+  v.resize(400, 300);
+  v.show();
+  return QTest::qWaitForWindowExposed(&v);
+}
+
+/** Shows `v` with the limit of a level-1 icosphere, tessellated at `level`. */
+std::shared_ptr<const cw::core::LimitSurface> showSphere(cw::views::SurfaceView& v, int level = 2) {
+  if (!showView(v)) return nullptr;
+  auto surface = std::make_shared<const cw::core::LimitSurface>(cw::core::makeIcosphere(1));
+  v.setSurface(surface, level);
+  return surface;
+}
+
+}  // namespace
+
 class SurfaceViewTest : public QObject {
   Q_OBJECT
 private slots:
   void drawsPicksAndTogglesTheWireframe() {
     cw::views::SurfaceView v;
-    v.resize(400, 300);
-    v.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    QVERIFY(showView(v));
     const QImage empty = v.grabView();
     v.setSurface(std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1)), 2);
     const QImage sphere = v.grabView();
@@ -44,10 +61,7 @@ private slots:
 
   void hoveringMovesPickOnlyWhenAsked() {
     cw::views::SurfaceView v;
-    v.resize(400, 300);
-    v.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&v));
-    v.setSurface(std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1)), 2);
+    QVERIFY(showSphere(v));
     std::vector<cw::views::PointerEvent> seen;
     v.setPointerHandler([&](const cw::views::PointerEvent& e) {
       seen.push_back(e);
@@ -76,10 +90,7 @@ private slots:
 
   void picksACurveNearThePointerUnlessTheSurfaceHidesIt() {
     cw::views::SurfaceView v;
-    v.resize(400, 300);
-    v.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&v));
-    v.setSurface(std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1)), 2);
+    QVERIFY(showSphere(v));
     // A thin curve across the front of the sphere, through the centre of the view.
     const QPoint c = v.rect().center();
     cw::views::NetworkDisplay d;
@@ -111,10 +122,7 @@ private slots:
   // picks keep working) and the unmoved ones are not touched; new curves build new actors.
   void movedCurvesUpdateTheirTubesInPlace() {
     cw::views::SurfaceView v;
-    v.resize(400, 300);
-    v.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&v));
-    v.setSurface(std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1)), 2);
+    QVERIFY(showSphere(v));
     const QPoint c = v.rect().center();
     Eigen::Vector3d at;
     cw::views::NetworkDisplay d;
@@ -157,11 +165,8 @@ private slots:
   // comes back once the network has rested. Fast frames never switch.
   void slowFramesDrawACoarseSurfaceWhileTheNetworkMoves() {
     cw::views::SurfaceView v;
-    v.resize(400, 300);
-    v.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&v));
-    const auto surface = std::make_shared<cw::core::LimitSurface>(cw::core::makeIcosphere(1));
-    v.setSurface(surface, 3);
+    const auto surface = showSphere(v, 3);
+    QVERIFY(surface);
     v.repaint();
     QVERIFY(v.lastFullFrameMs() > 0);
     cw::views::NetworkDisplay d;
