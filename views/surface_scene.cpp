@@ -306,7 +306,7 @@ namespace {
 
 /** The limit surface tessellated at `level`, with its exact normals (no normals filter). */
 vtkSmartPointer<vtkPolyDataMapper> limitMapper(const core::LimitSurface& surface, int level) {
-  const core::LimitTessellation t = surface.tessellate(level);
+  const core::LimitTessellation& t = *surface.sharedTessellation(level);
   vtkSmartPointer<vtkPolyData> limit = toPolyData(core::ControlMesh{t.positions, t.triangles});
   vtkNew<vtkDoubleArray> normals;
   normals->SetNumberOfComponents(3);
@@ -330,7 +330,7 @@ void SurfaceScene::setSurface(const core::LimitSurface* surface, int level) {
   const core::ControlMesh& control = surface->controlMesh();
   fullSurface_ = limitMapper(*surface, level);
   // A lighter stand-in for frames drawn while things move, when full frames are slow.
-  coarseSurface_ = level > kCoarsestInteractiveLevel ? limitMapper(*surface, level - 1) : fullSurface_;
+  coarseSurface_ = coarseLevelFor(level) != level ? limitMapper(*surface, coarseLevelFor(level)) : fullSurface_;
   surface_->SetMapper(coarse_ ? coarseSurface_ : fullSurface_);
 
   vtkNew<vtkPolyDataMapper> wireMapper;

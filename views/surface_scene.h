@@ -21,6 +21,10 @@ namespace cw::views { class SolidPreview; }
 
 namespace cw::views {
 
+/** The level of the surface's stand-in while things move (see setCoarseSurface): one coarser,
+ *  never below level 1. */
+inline int coarseLevelFor(int level) { return level > 1 ? level - 1 : level; }
+
 /** The actors that show a project's surface: the smooth refined surface and, optionally, the
  *  control mesh as a wireframe. Shared by the interactive view and the offscreen renderer so
  *  the CLI's render is exactly what the GUI shows. */

@@ -234,6 +234,11 @@ void SurfaceView::setSurface(std::shared_ptr<const core::LimitSurface> surface, 
 
 void SurfaceView::setInteractiveFrameBudget(double ms) { d_->frameBudgetMs = ms; }
 
+std::vector<int> SurfaceView::drawnLevels(int level) {
+  if (coarseLevelFor(level) == level) return {level};
+  return {level, coarseLevelFor(level)};
+}
+
 bool SurfaceView::drawingCoarseSurface() const { return d_->scene.coarseSurfaceShown(); }
 
 double SurfaceView::lastFullFrameMs() const { return d_->fullFrameMs; }

@@ -52,6 +52,9 @@ public:
   /** While the network moves, full frames slower than `ms` make the view draw the surface one
    *  tessellation level coarser until it has been still for a moment (default 16 ms). */
   void setInteractiveFrameBudget(double ms);
+  /** The tessellation levels setSurface(surface, level) draws: building them beforehand
+   *  (LimitSurface::sharedTessellation, on a worker) leaves the GUI thread only the drawing. */
+  static std::vector<int> drawnLevels(int level);
   bool drawingCoarseSurface() const;
   double lastFullFrameMs() const;  ///< how long the last frame with the full surface took
   void setControlMeshVisible(bool visible);

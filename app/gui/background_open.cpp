@@ -1,5 +1,7 @@
 #include "app/gui/background_open.h"
 
+#include "views/surface_view.h"
+
 #include "core/surface/limit_surface.h"
 
 #include <QEventLoop>
@@ -74,11 +76,13 @@ std::optional<T> runInBackground(QWidget* parent, const QString& label, std::fun
   return std::move(job->result);
 }
 
-std::shared_ptr<const core::LimitSurface> surfaceOf(const core::ControlMesh& mesh) {
+std::shared_ptr<const core::LimitSurface> surfaceOf(const core::ControlMesh& mesh, int displayLevel) {
   if (mesh.empty()) return nullptr;
   auto surface = std::make_shared<const core::LimitSurface>(mesh);
-  // Its search tree, here on the worker: the view's first pick would build it on the GUI thread.
+  // Its search tree and the tessellations the view draws, here on the worker: the view's first
+  // pick and its setSurface would build them on the GUI thread.
   (void)surface->closestPoint(Eigen::Vector3d::Zero());
+  for (int level : views::SurfaceView::drawnLevels(displayLevel)) (void)surface->sharedTessellation(level);
   return surface;
 }
 
@@ -89,18 +93,19 @@ std::optional<OpenedProject> openInBackground(QWidget* parent, const QString& pa
   return runInBackground<OpenedProject>(parent, label, [file = path.toStdString()] {
     OpenedProject opened;
     opened.project = core::loadProject(file);
-    opened.surface = surfaceOf(opened.project.mesh);
+    opened.surface = surfaceOf(opened.project.mesh, opened.project.parameters.displaySubdivisionLevel);
     return opened;
   }, error);
 }
 
 std::optional<ImportedMesh> importInBackground(QWidget* parent, const QString& path,
-                                               const core::MeshImportOptions& options, QString* error) {
+                                               const core::MeshImportOptions& options, int displayLevel,
+                                               QString* error) {
   const QString label = QObject::tr("Importing %1 and building its smooth surface...").arg(QFileInfo(path).fileName());
-  return runInBackground<ImportedMesh>(parent, label, [file = path.toStdString(), options] {
+  return runInBackground<ImportedMesh>(parent, label, [file = path.toStdString(), options, displayLevel] {
     ImportedMesh imported;
     imported.result = core::importMesh(file, options);
-    imported.surface = surfaceOf(imported.result.mesh);
+    imported.surface = surfaceOf(imported.result.mesh, displayLevel);
     return imported;
   }, error);
 }

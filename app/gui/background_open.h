@@ -23,12 +23,14 @@ struct ImportedMesh {
   std::shared_ptr<const core::LimitSurface> surface;
 };
 
-/** Read a project or a mesh and build its limit surface (about 2 s for the bunny) on a worker,
- *  while the event loop goes on: the window keeps drawing, and a busy dialog with Cancel
+/** Read a project or a mesh and build its limit surface (about 2 s for the bunny), its search
+ *  tree and the tessellations the view draws at `displayLevel` (a project: its own) on a
+ *  worker, while the event loop goes on: the window keeps drawing, and a busy dialog with Cancel
  *  appears if it takes long. std::nullopt with `error` saying why when the file is refused, and
  *  with `error` empty when the designer cancels (the worker's result is then dropped). */
 std::optional<OpenedProject> openInBackground(QWidget* parent, const QString& path, QString* error);
 std::optional<ImportedMesh> importInBackground(QWidget* parent, const QString& path,
-                                               const core::MeshImportOptions& options, QString* error);
+                                               const core::MeshImportOptions& options, int displayLevel,
+                                               QString* error);
 
 }  // namespace cw::app

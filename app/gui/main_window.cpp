@@ -408,7 +408,9 @@ bool MainWindow::openPath(const QString& path, QString* error) {
 
 bool MainWindow::importMeshPath(const QString& path, QString* error) {
   try {
-    std::optional<ImportedMesh> imported = importInBackground(this, path, {}, error);  // the window keeps drawing
+    // The window keeps drawing meanwhile.
+    std::optional<ImportedMesh> imported =
+        importInBackground(this, path, {}, document_->project().parameters.displaySubdivisionLevel, error);
     if (!imported) return false;
     const QStringList notes =
         document_->importMeshResult(std::move(imported->result), path, std::move(imported->surface), false);

@@ -112,7 +112,8 @@ bool MainWindow::importMeshInteractively(const QString& path) {
   if (box.clickedButton() != repair) return false;
   try {
     QString why;
-    std::optional<ImportedMesh> imported = importInBackground(this, path, options, &why);
+    std::optional<ImportedMesh> imported =
+        importInBackground(this, path, options, document_->project().parameters.displaySubdivisionLevel, &why);
     if (!imported) {
       if (!why.isEmpty()) showError(tr("Import failed"), why);
       return false;

@@ -163,6 +163,11 @@ public:
 
   /** Limit tessellation with 2^level segments per base edge (level 0..8). */
   LimitTessellation tessellate(int level) const;
+  /** The same, built once per level and kept (the view's surface: the opening worker builds it
+   *  so that the GUI thread only draws it). */
+  std::shared_ptr<const LimitTessellation> sharedTessellation(int level) const;
+  /** Whether sharedTessellation(level) has been built already. */
+  bool hasSharedTessellation(int level) const;
 
   struct Impl;
 

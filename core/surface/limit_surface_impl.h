@@ -59,6 +59,10 @@ struct LimitSurface::Impl {
   std::vector<int> stencilIndices;
   std::vector<double> stencilWeights;
 
+  static constexpr int kTessellationLevels = 9;  // 0..8, as tessellate() takes them
+  mutable std::array<std::once_flag, kTessellationLevels> tessellationOnce;
+  mutable std::array<std::shared_ptr<const LimitTessellation>, kTessellationLevels> tessellations;
+  mutable std::mutex tessellationMutex;  // guards tessellations (hasSharedTessellation reads them)
   mutable std::once_flag locatorOnce;
   mutable std::shared_ptr<const SurfaceLocator> locator;
 

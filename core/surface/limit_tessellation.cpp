@@ -56,6 +56,25 @@ SurfacePoint LimitTessellation::pointIn(int triangle, const Eigen::Vector3d& bar
   return {face, u, v};
 }
 
+std::shared_ptr<const LimitTessellation> LimitSurface::sharedTessellation(int level) const {
+  if (level < 0 || level >= Impl::kTessellationLevels)
+    throw InputError("tessellation level must be between 0 and 8, not " + std::to_string(level));
+  const Impl& impl = *impl_;
+  std::call_once(impl.tessellationOnce[static_cast<std::size_t>(level)], [&] {
+    auto built = std::make_shared<const LimitTessellation>(tessellate(level));
+    std::lock_guard lock(impl.tessellationMutex);
+    impl.tessellations[static_cast<std::size_t>(level)] = std::move(built);
+  });
+  std::lock_guard lock(impl.tessellationMutex);
+  return impl.tessellations[static_cast<std::size_t>(level)];
+}
+
+bool LimitSurface::hasSharedTessellation(int level) const {
+  if (level < 0 || level >= Impl::kTessellationLevels) return false;
+  std::lock_guard lock(impl_->tessellationMutex);
+  return impl_->tessellations[static_cast<std::size_t>(level)] != nullptr;
+}
+
 LimitTessellation LimitSurface::tessellate(int level) const {
   if (level < 0 || level > 8)
     throw InputError("tessellation level must be between 0 and 8, not " + std::to_string(level));

@@ -1,5 +1,6 @@
 // The workstation driven as a person would: real window under Xvfb, shortcuts, mouse events,
 // framebuffer grabs. Screenshots go to CURVEWORK_SCREENSHOT_DIR for a human to look at.
+#include "app/gui/background_open.h"
 #include "app/gui/main_window.h"
 #include "commands/autosave.h"
 #include "commands/document.h"
@@ -244,6 +245,15 @@ private slots:
     QVERIFY(w.document().surface());
     QCOMPARE(w.document().surface()->faceCount(), w.document().mesh().faceCount());
     QVERIFY(!w.isWindowModified());
+    // The worker also builds what the view draws, so the GUI thread only draws it.
+    {
+      QString why;
+      const auto opened = cw::app::openInBackground(&w, sample("bunny-network.cwk"), &why);
+      QVERIFY2(opened && opened->surface, qPrintable(why));
+      const int level = opened->project.parameters.displaySubdivisionLevel;
+      for (int drawn : cw::views::SurfaceView::drawnLevels(level)) QVERIFY(opened->surface->hasSharedTessellation(drawn));
+      QCOMPARE(cw::views::SurfaceView::drawnLevels(level).size(), std::size_t(2));  // and the coarse stand-in
+    }
     // A file it refuses: the reason, and the open project stays.
     QTemporaryDir dir;
     QFile bad(dir.filePath("truncated.cwk"));

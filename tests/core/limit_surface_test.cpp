@@ -324,3 +324,21 @@ TEST(LimitSurface, RejectsMeshesThatAreNotTriangle2Manifolds) {
   }
   EXPECT_THROW((LimitSurface(makeIcosphere(1), {0})), InputError);
 }
+
+// The view's tessellations are built once per level, on whichever thread asks first, and shared.
+TEST(LimitSurface, SharedTessellationsAreBuiltOnceAndEqualFreshOnes) {
+  const LimitSurface s(makeIcosphere(1));
+  EXPECT_FALSE(s.hasSharedTessellation(3));
+  std::vector<std::shared_ptr<const LimitTessellation>> got(4);
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < got.size(); ++k) threads.emplace_back([&, k] { got[k] = s.sharedTessellation(3); });
+  for (std::thread& t : threads) t.join();
+  EXPECT_TRUE(s.hasSharedTessellation(3));
+  EXPECT_FALSE(s.hasSharedTessellation(2));
+  for (const auto& g : got) EXPECT_EQ(g.get(), got.front().get());  // one build, shared
+  const LimitTessellation fresh = s.tessellate(3);
+  EXPECT_EQ(got.front()->positions, fresh.positions);
+  EXPECT_EQ(got.front()->triangles, fresh.triangles);
+  EXPECT_THROW((void)s.sharedTessellation(9), InputError);
+  EXPECT_FALSE(s.hasSharedTessellation(-1));
+}
