@@ -362,8 +362,15 @@ private slots:
   }
 
   void cancelStopsTheRun() {
+    // The bundled bunny network: a run long enough (about a second) that the click on Cancel
+    // always comes first; two circles on the sphere could finish before it on a busy machine.
     app::MainWindow w(recovery_.path());
-    const Setup s = open(w);
+    w.resize(1600, 1000);
+    w.show();
+    QString error;
+    QVERIFY2(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk"), &error), qPrintable(error));
+    const Setup s{&w, w.findChild<views::AnalysisPanel*>("analysisPanel"), w.findChild<app::AnalysisWiring*>()};
+    QVERIFY(s.panel && s.wiring);
     QSignalSpy ended(s.wiring, &app::AnalysisWiring::runEnded);
     QTest::mouseClick(s.panel->runButton(), Qt::LeftButton);
     QVERIFY(s.panel->cancelButton()->isEnabled());
