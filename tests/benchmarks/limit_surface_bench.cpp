@@ -63,7 +63,9 @@ void BM_EvaluateBatchAlongCurves(benchmark::State& state) {
   for (const SurfacePoint& start : randomPoints(1000, 7)) {
     const double a = angle(rng);
     const Eigen::Vector2d step(0.05 * std::cos(a), 0.05 * std::sin(a));
-    TraceResult r{start, step};
+    TraceResult r;
+    r.point = start;
+    r.direction = step;
     for (int i = 0; i < 100; ++i) {
       points.push_back(r.point);
       r = s.trace(r.point, r.direction);
