@@ -1,15 +1,14 @@
 #include "commands/live_solver.h"
 
-#include <algorithm>
-#include <cstdlib>
-#include <thread>
-
 #include "core/solver/embedding_surface.h"
 #include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
 
 #include <QMetaObject>
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <thread>
 
 namespace cw::commands {
 namespace {

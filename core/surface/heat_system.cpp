@@ -83,11 +83,8 @@ HeatSystem::HeatSystem(const IntrinsicTriangulation& m, double timeStep, const H
   L.setFromTriplets(laplacian.begin(), laplacian.end());
   Sparse lower = L.triangularView<Eigen::Lower>();
   lower.makeCompressed();
-  Sparse heat = lower;  // the same pattern: the mass matrix is diagonal
-  for (int i = 0; i < n; ++i) heat.coeffRef(i, i) = mass[i] + timeStep * lower.coeff(i, i);
-  for (int col = 0; col < n; ++col)
-    for (Sparse::InnerIterator it(heat, col); it; ++it)
-      if (it.row() != col) it.valueRef() *= timeStep;
+  Sparse heat = timeStep * lower;  // M + t L: the same pattern, the mass matrix is diagonal
+  for (int i = 0; i < n; ++i) heat.coeffRef(i, i) += mass[i];
   poisson_.analyze(lower);
   heat_ = poisson_;
   if (!heat_.factorize(heat.valuePtr()) || !poisson_.factorize(lower.valuePtr()))
