@@ -63,6 +63,7 @@ struct Accumulator {
   double energy = 0.0;
   Eigen::VectorXd* gradient = nullptr;
   std::vector<Eigen::Triplet<double>>* triplets = nullptr;
+  bool gaussNewton = false;  // bending and twisting: only J^T C J into the triplets
 };
 
 double localValue(const Eigen::VectorXd& delta, const LocalDofs& l, int i) {
@@ -159,12 +160,54 @@ void evaluateChained(const ZFn& zOf, int m, const Inner& inner, const LocalDofs&
   throw std::logic_error("rod element with more than 20 local variables");
 }
 
+/** J^T C J of a bend-twist element at the current state (see rodGaussNewtonHessian): the
+ *  Jacobian J of its three strains in the N local variables, chained through the M <= 8 inner
+ *  ones, and C their stiffnesses. */
+template <int N, class ZFn, class Strains>
+void gaussNewtonChained(const ZFn& zOf, int m, const Strains& strains, const Eigen::Vector3d& stiffness,
+                        const LocalDofs& l, Accumulator& acc) {
+  constexpr int M = 8;
+  std::array<ad::Dual1<N>, N> q;
+  for (int i = 0; i < N; ++i) q[i] = ad::Dual1<N>::variable(0.0, i);
+  std::array<ad::Dual1<N>, M> z;
+  zOf(q.data(), z.data());
+  std::array<ad::Dual1<M>, M> w;
+  for (int k = 0; k < M; ++k) w[k] = ad::Dual1<M>::variable(k < m ? z[k].v : 0.0, k);
+  std::array<ad::Dual1<M>, 3> e;
+  strains(w.data(), e.data());
+  Eigen::Matrix<double, M, N> jac = Eigen::Matrix<double, M, N>::Zero();
+  for (int k = 0; k < m; ++k) jac.row(k) = z[k].g.transpose();
+  Eigen::Matrix<double, 3, N> j;
+  for (int r = 0; r < 3; ++r) j.row(r) = e[r].g.transpose() * jac;
+  const Eigen::Matrix<double, N, N> h = j.transpose() * stiffness.asDiagonal() * j;
+  for (int c = 0; c < l.count; ++c)
+    for (int i = 0; i < l.count; ++i) acc.triplets->emplace_back(l.global[i], l.global[c], h(i, c));
+}
+
+template <class ZFn, class Strains>
+void gaussNewton(const ZFn& zOf, int m, const Strains& strains, const Eigen::Vector3d& stiffness, const LocalDofs& l,
+                 Accumulator& acc) {
+#define CW_ROD_GAUSS_NEWTON(N)                                       \
+  if (l.count <= N) {                                                \
+    gaussNewtonChained<N>(zOf, m, strains, stiffness, l, acc);       \
+    return;                                                          \
+  }
+  CW_ROD_GAUSS_NEWTON(8)
+  CW_ROD_GAUSS_NEWTON(12)
+  CW_ROD_GAUSS_NEWTON(16)
+  CW_ROD_GAUSS_NEWTON(20)
+#undef CW_ROD_GAUSS_NEWTON
+  throw std::logic_error("rod element with more than 20 local variables");
+}
+
 Eigen::Vector3d edgeVector(const RodModel& m, const RodState& s, int edge) {
   const RodEdge& e = m.edges()[edge];
   return s.positions[e.b] - s.positions[e.a];
 }
 
-void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::VectorXd& delta, Accumulator& acc) {
+void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::VectorXd& delta, RodTerms terms,
+                       Accumulator& acc) {
+  if (terms == RodTerms::None) return;
   const double ea = m.stretchStiffness(), ei = m.bendingStiffness(), gj = m.twistStiffness();
   for (int i = 0; i < static_cast<int>(m.edges().size()); ++i) {
     const RodEdge& e = m.edges()[i];
@@ -192,11 +235,20 @@ void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::Vector
     const Eigen::Vector3d edgeA = a.body ? Eigen::Vector3d::Zero() : edgeVector(m, s, el.a.edge);
     const Eigen::Vector3d edgeB = b.body ? Eigen::Vector3d::Zero() : edgeVector(m, s, el.b.edge);
     const int ma = rodkernel::innerCount(a), mb = rodkernel::innerCount(b);
+    const auto inner = [&](const auto* q, auto* z) {
+      rodkernel::innerOf(a, edgeA, q, z);
+      rodkernel::innerOf(b, edgeB, q, z + ma);
+    };
+    if (acc.gaussNewton) {
+      const auto strains = [&](const auto* z, auto* e) {
+        rodkernel::bendTwistStrains(rodkernel::innerFrame(a, edgeA, z), rodkernel::innerFrame(b, edgeB, z + ma),
+                                    el.restTwist, e[0], e[1], e[2]);
+      };
+      gaussNewton(inner, ma + mb, strains, Eigen::Vector3d(ei, ei, gj) / el.length, l, acc);
+      continue;
+    }
     evaluateChained<8>(
-        [&](const auto* q, auto* z) {
-          rodkernel::innerOf(a, edgeA, q, z);
-          rodkernel::innerOf(b, edgeB, q, z + ma);
-        },
+        inner,
         ma + mb,
         [&](const auto* z) {
           return rodkernel::bendTwistEnergy(rodkernel::innerFrame(a, edgeA, z), rodkernel::innerFrame(b, edgeB, z + ma),
@@ -241,7 +293,8 @@ void accumulateLoads(const RodModel& m, const RodState& s, const Eigen::VectorXd
 }
 
 double run(const RodModel& m, const RodState& s, const Eigen::VectorXd& delta, std::span<const NodalLoad> loads,
-           Eigen::VectorXd* gradient, Eigen::SparseMatrix<double>* hessian) {
+           Eigen::VectorXd* gradient, Eigen::SparseMatrix<double>* hessian, RodTerms terms,
+           bool gaussNewton = false) {
   if (delta.size() != 0 && delta.size() != m.dofCount()) {
     std::ostringstream msg;
     msg << "increment has " << delta.size() << " entries, the model " << m.dofCount() << " DOFs";
@@ -258,8 +311,9 @@ double run(const RodModel& m, const RodState& s, const Eigen::VectorXd& delta, s
   if (hessian) {
     triplets.reserve(150 * (m.edges().size() + m.bendTwistElements().size()));
     acc.triplets = &triplets;
+    acc.gaussNewton = gaussNewton;
   }
-  accumulateElastic(m, s, delta, acc);
+  accumulateElastic(m, s, delta, terms, acc);
   accumulateLoads(m, s, delta, loads, acc);
   if (hessian) {
     hessian->resize(m.dofCount(), m.dofCount());
@@ -314,14 +368,19 @@ RodState applyIncrement(const RodModel& model, const RodState& state, const Eige
 }
 
 double rodEnergy(const RodModel& model, const RodState& state, const Eigen::VectorXd& delta,
-                 Eigen::VectorXd* gradient, Eigen::SparseMatrix<double>* hessian) {
-  return run(model, state, delta, {}, gradient, hessian);
+                 Eigen::VectorXd* gradient, Eigen::SparseMatrix<double>* hessian, RodTerms terms) {
+  return run(model, state, delta, {}, gradient, hessian, terms);
 }
 
 double rodPotential(const RodModel& model, const RodState& state, const Eigen::VectorXd& delta,
                     std::span<const NodalLoad> loads, Eigen::VectorXd* gradient,
-                    Eigen::SparseMatrix<double>* hessian) {
-  return run(model, state, delta, loads, gradient, hessian);
+                    Eigen::SparseMatrix<double>* hessian, RodTerms terms) {
+  return run(model, state, delta, loads, gradient, hessian, terms);
+}
+
+void rodGaussNewtonHessian(const RodModel& model, const RodState& state, std::span<const NodalLoad> loads,
+                           Eigen::SparseMatrix<double>& hessian) {
+  run(model, state, {}, loads, nullptr, &hessian, RodTerms::All, true);
 }
 
 std::vector<Eigen::Vector3d> nodeDisplacements(const RodModel& model, const Eigen::VectorXd& dofs) {

@@ -35,17 +35,31 @@ struct NodalLoad {
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
 };
 
+/** Whether to sum the elastic energies, or none of them: rodPotential is then only the loads'
+ *  potential (a load case's part of the potential at rest, whose elastic part is shared). */
+enum class RodTerms { All, None };
+
 /** Elastic energy (N mm) of state (+) delta (delta empty means zero). When gradient or hessian
  *  are given they receive the exact derivatives with respect to delta (the Hessian in full, both
  *  triangles). */
 double rodEnergy(const RodModel& model, const RodState& state, const Eigen::VectorXd& delta,
-                 Eigen::VectorXd* gradient = nullptr, Eigen::SparseMatrix<double>* hessian = nullptr);
+                 Eigen::VectorXd* gradient = nullptr, Eigen::SparseMatrix<double>* hessian = nullptr,
+                 RodTerms terms = RodTerms::All);
 
 /** Total potential: elastic energy minus the work of the loads (measured from `state`). Throws
  *  InputError for a load at an unknown node or a moment at a free node. */
 double rodPotential(const RodModel& model, const RodState& state, const Eigen::VectorXd& delta,
                     std::span<const NodalLoad> loads, Eigen::VectorXd* gradient = nullptr,
-                    Eigen::SparseMatrix<double>* hessian = nullptr);
+                    Eigen::SparseMatrix<double>* hessian = nullptr, RodTerms terms = RodTerms::All);
+
+/** A Gauss-Newton tangent of rodPotential at `state`: the exact Hessian of the stretching terms
+ *  and the loads, and J^T C J for bending and twisting, with J the Jacobian of each element's
+ *  material curvatures and twist and C their stiffnesses. The terms left out are the strains'
+ *  second derivatives times the strains' change from rest: it equals the exact Hessian at rest
+ *  and stays close to it under small strains (however far the rods turn), at about a tenth of
+ *  its cost (the cost of a gradient and the stretching terms' Hessian). Full, both triangles. */
+void rodGaussNewtonHessian(const RodModel& model, const RodState& state, std::span<const NodalLoad> loads,
+                           Eigen::SparseMatrix<double>& hessian);
 
 /** Linearised displacement of every node for a DOF vector taken at the rest state:
  *  free nodes their own entries, attached nodes dp + dw x offset. */

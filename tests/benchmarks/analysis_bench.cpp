@@ -6,6 +6,8 @@
 // 100 circles packed on the bunny until they touch (section 4.3; set-up ~30 s).
 #include "core/analysis/network_to_rods.h"
 #include "core/analysis/probe.h"
+#include "core/analysis/rod_energy.h"
+#include "core/analysis/rod_statics.h"
 #include "core/analysis/stability_analysis.h"
 #include "core/mesh/mesh_import.h"
 #include "core/project/project.h"
@@ -174,6 +176,48 @@ void BM_Modes20_PackSphere83(benchmark::State& state) {
   state.counters["fused"] = static_cast<double>(m.junctions().size());
 }
 BENCHMARK(BM_Modes20_PackSphere83)->Unit(benchmark::kMillisecond);
+
+/** A state of the pack-sphere model as a probing load case meets it: the linear response to
+ *  0.1 N at a node, held at the default supports. */
+const RodState& loadedPackSphereState() {
+  static const RodState s = [] {
+    const RodModel& m = packSphereModel();
+    const StaticSolver solver(m, defaultSupports(m));
+    const int node = probeLocations(m, solver.supports(), 1, Eigen::Vector3d::UnitZ()).front();
+    const std::vector<NodalLoad> loads{{node, Eigen::Vector3d(0, 0, -0.1), Eigen::Vector3d::Zero()}};
+    return applyIncrement(m, restState(m), solver.linearResponse(loads));
+  }();
+  return s;
+}
+
+/** The exact tangent stiffness of the whole model (probing factorises one per load case). */
+void BM_RodHessian_PackSphere83(benchmark::State& state) {
+  const RodModel& m = packSphereModel();
+  const RodState& s = loadedPackSphereState();
+  Eigen::VectorXd g;
+  Eigen::SparseMatrix<double> h;
+  for (auto _ : state) benchmark::DoNotOptimize(rodEnergy(m, s, {}, &g, &h));
+  state.counters["dofs"] = m.dofCount();
+}
+BENCHMARK(BM_RodHessian_PackSphere83)->Unit(benchmark::kMillisecond);
+
+/** The Gauss-Newton tangent of the whole model (probing's quasi-Newton starts from one). */
+void BM_RodGaussNewtonHessian_PackSphere83(benchmark::State& state) {
+  const RodModel& m = packSphereModel();
+  const RodState& s = loadedPackSphereState();
+  Eigen::SparseMatrix<double> h;
+  for (auto _ : state) rodGaussNewtonHessian(m, s, {}, h);
+}
+BENCHMARK(BM_RodGaussNewtonHessian_PackSphere83)->Unit(benchmark::kMillisecond);
+
+/** The energy gradient of the whole model (probing takes about a dozen per load case). */
+void BM_RodGradient_PackSphere83(benchmark::State& state) {
+  const RodModel& m = packSphereModel();
+  const RodState& s = loadedPackSphereState();
+  Eigen::VectorXd g;
+  for (auto _ : state) benchmark::DoNotOptimize(rodEnergy(m, s, {}, &g));
+}
+BENCHMARK(BM_RodGradient_PackSphere83)->Unit(benchmark::kMillisecond);
 
 /** 100 circles packed on the bunny (curvework-cli pack's defaults) for enough solver steps that
  *  they touch, at the project's default size (100 mm bounding-box diagonal), contacts fused.

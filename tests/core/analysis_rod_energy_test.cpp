@@ -40,6 +40,20 @@ protected:
   RodModel model;
 };
 
+/** The rest state turned and moved as a whole: every strain as at rest, every rod turned. */
+RodState rigidlyMoved(const RodModel& model) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  RodState s = restState(model);
+  for (auto& x : s.positions) x = R * x + Eigen::Vector3d(3, -1, 2);
+  for (auto& c : s.centers) c = R * c + Eigen::Vector3d(3, -1, 2);
+  for (auto& q : s.rotations) q = R;
+  for (auto& v : s.tangents) v = R * v;
+  for (auto& v : s.directors) v = R * v;
+  return s;
+}
+
+double largestEntry(const Eigen::SparseMatrix<double>& m) { return Eigen::MatrixXd(m).cwiseAbs().maxCoeff(); }
+
 }  // namespace
 
 TEST_F(RodEnergyTest, NetworkHasBodiesWithOffsetsAndAllElementKinds) {
@@ -119,14 +133,7 @@ TEST_F(RodEnergyTest, RestHessianIsPositiveSemidefiniteWithTheRigidMotionsAsNull
 
 TEST_F(RodEnergyTest, FiniteRigidRotationCostsNothing) {
   // Rotate and translate the rest state as a whole: positions, frames and body rotations.
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
-  const Eigen::Vector3d t(3, -1, 2);
-  RodState s = restState(model);
-  for (auto& x : s.positions) x = R * x + t;
-  for (auto& c : s.centers) c = R * c + t;
-  for (auto& q : s.rotations) q = R;
-  for (auto& v : s.tangents) v = R * v;
-  for (auto& v : s.directors) v = R * v;
+  const RodState s = rigidlyMoved(model);
   Eigen::VectorXd g;
   EXPECT_LT(std::abs(rodEnergy(model, s, {}, &g)), 1e-18);
   EXPECT_LT(g.lpNorm<Eigen::Infinity>(), 1e-9);
@@ -156,6 +163,51 @@ TEST_F(RodEnergyTest, LoadsEnterThePotential) {
   EXPECT_TRUE(g.segment<3>(b.dof + 3).isApprox(-(loads[1].moment + arm.cross(loads[1].force)), 1e-12));
   std::vector<NodalLoad> bad{{freeNode, Eigen::Vector3d::Zero(), {1, 0, 0}}};
   EXPECT_THROW(rodPotential(model, s, {}, bad), InputError);
+}
+
+TEST_F(RodEnergyTest, GaussNewtonTangentIsExactWhereverTheStrainsAreAtRest) {
+  // At rest and at any rigid motion of it the bending and twisting strains are those of rest,
+  // so the terms Gauss-Newton leaves out vanish. The loads' Hessian (of a body's arm) is kept.
+  const int anchored = model.bodies()[2].nodes[0];
+  const std::vector<NodalLoad> loads{{anchored, {0.0, 0.5, -0.2}, Eigen::Vector3d::Zero()}};
+  for (const RodState& s : {restState(model), rigidlyMoved(model)}) {
+    Eigen::SparseMatrix<double> exact, gaussNewton;
+    rodPotential(model, s, {}, loads, nullptr, &exact);
+    rodGaussNewtonHessian(model, s, loads, gaussNewton);
+    EXPECT_LT(largestEntry(exact - gaussNewton), 1e-9 * largestEntry(exact));
+  }
+}
+
+TEST_F(RodEnergyTest, GaussNewtonTangentLeavesOutOnlyTermsOfTheStrainChange) {
+  // Bent by a small t d, the left-out terms are the strain changes (linear in t) times the
+  // strains' second derivatives: halving t halves the difference from the exact Hessian.
+  const Eigen::VectorXd d = randomIncrement(model, 0.05, 0.03, 7);
+  double difference[2];
+  for (int k = 0; k < 2; ++k) {
+    const RodState s = applyIncrement(model, restState(model), (k == 0 ? 0.1 : 0.05) * d);
+    Eigen::SparseMatrix<double> exact, gaussNewton;
+    rodEnergy(model, s, {}, nullptr, &exact);
+    rodGaussNewtonHessian(model, s, {}, gaussNewton);
+    difference[k] = largestEntry(exact - gaussNewton);
+    EXPECT_GT(difference[k], 1e-6 * largestEntry(exact));  // not exact away from rest
+    EXPECT_LT(difference[k], 0.05 * largestEntry(exact));
+  }
+  EXPECT_NEAR(difference[1] / difference[0], 0.5, 0.05);
+}
+
+TEST_F(RodEnergyTest, WithoutElasticTermsThePotentialIsTheLoadsAlone) {
+  const RodState s = applyIncrement(model, restState(model), randomIncrement(model, 0.05, 0.03, 8));
+  const Eigen::VectorXd d = randomIncrement(model, 0.01, 0.01, 9);
+  const int anchored = model.bodies()[2].nodes[0];
+  const std::vector<NodalLoad> loads{{model.curves()[0].nodes[5], {0.1, 0.2, -0.3}, Eigen::Vector3d::Zero()},
+                                     {anchored, {0.0, 0.5, 0.0}, {1.0, 0.0, 2.0}}};
+  Eigen::VectorXd all, elastic, loadsOnly;
+  const double pAll = rodPotential(model, s, d, loads, &all);
+  const double pElastic = rodEnergy(model, s, d, &elastic);
+  const double pLoads = rodPotential(model, s, d, loads, &loadsOnly, nullptr, RodTerms::None);
+  EXPECT_NE(pLoads, 0.0);
+  EXPECT_NEAR(pLoads, pAll - pElastic, 1e-12 * std::abs(pAll));
+  EXPECT_LT((loadsOnly - (all - elastic)).lpNorm<Eigen::Infinity>(), 1e-12 * all.lpNorm<Eigen::Infinity>());
 }
 
 TEST(RodModel, RejectsBadInput) {
