@@ -1,5 +1,6 @@
 #include "core/analysis/rod_statics.h"
 
+#include "core/analysis/rest_quasi_newton.h"
 #include "core/util/input_error.h"
 
 #include <Eigen/Eigenvalues>
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace cw::core {
 
@@ -23,6 +25,8 @@ struct StaticSolver::Factor {
   std::vector<int> fullOuter, fullInner;
   SparseMatrix reduced;
   std::vector<int> gather;
+  double energy = 0.0;       // at rest: zero but for rounding
+  Eigen::VectorXd gradient;
 };
 
 struct StaticSolver::Workspace::State {
@@ -134,7 +138,7 @@ StaticSolver::StaticSolver(const RodModel& model, std::vector<int> supports)
   rest_->select.setFromTriplets(sel.begin(), sel.end());
 
   SparseMatrix k;
-  rodEnergy(model, restState(model), {}, nullptr, &k);
+  rest_->energy = rodEnergy(model, restState(model), {}, &rest_->gradient, &k);
   k.makeCompressed();
   rest_->fullOuter.assign(k.outerIndexPtr(), k.outerIndexPtr() + k.outerSize() + 1);
   rest_->fullInner.assign(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
@@ -156,9 +160,15 @@ StaticSolver::StaticSolver(const RodModel& model, std::vector<int> supports)
     throw InputError("the supported network is a mechanism: its stiffness is singular");
 }
 
-SparseMatrix StaticSolver::reducedHessian(const RodState& state, std::span<const NodalLoad> loads) const {
+bool StaticSolver::factorizeGaussNewtonTangent(const RodState& state, std::span<const NodalLoad> loads,
+                                               Workspace::State& ws) const {
   SparseMatrix h;
-  rodPotential(model_, state, {}, loads, nullptr, &h);
+  rodGaussNewtonHessian(model_, state, loads, h);
+  ws.factorize(reduceHessian(h));
+  return positiveDefinite(ws.tangent);
+}
+
+SparseMatrix StaticSolver::reduceHessian(const SparseMatrix& h) const {
   if (!hasPattern(h, rest_->fullOuter, rest_->fullInner)) return rest_->select * h * rest_->select.transpose();
   SparseMatrix hr = rest_->reduced;
   double* to = hr.valuePtr();
@@ -202,8 +212,9 @@ std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loa
   // also the applied generalised forces (the elastic one vanishes there), and where a single
   // step starts.
   const RodState rest = restState(model_);
-  Eigen::VectorXd restGradient;
-  const double restPotential = rodPotential(model_, rest, {}, loads, &restGradient);
+  Eigen::VectorXd restGradient;  // the elastic part is the same for every load case
+  const double restPotential = rest_->energy + rodPotential(model_, rest, {}, loads, &restGradient, nullptr, RodTerms::None);
+  restGradient += rest_->gradient;
   const Eigen::VectorXd restReduced = reduce(restGradient);
   const double appliedScale = restReduced.lpNorm<Eigen::Infinity>();
   const std::vector<Eigen::Vector3d> u = nodeDisplacements(model_, expand(rest_->ldlt.solve(-restReduced)));
@@ -244,136 +255,195 @@ std::optional<StaticSolution> StaticSolver::solve(std::span<const NodalLoad> loa
   return out;
 }
 
+namespace {
+
+// Tuning of the iterations of a load step.
+/** Steps are capped so that no edge, twist or body turns by more than this (radians): a far-off
+ *  predictor then cannot throw the rods into a tangle, while large overall motions still go in
+ *  few steps. */
+constexpr double kMaxTurnPerStep = 0.5;
+/** Quasi-Newton on the rest stiffness goes on while it halves the residual at least every
+ *  kQuasiStallSteps steps, and for at most kMaxQuasiSteps: an exact tangent costs about eighteen
+ *  gradients (83 against 4.6 ms on pack-sphere 83, bench_analysis BM_Rod*_PackSphere83). */
+constexpr double kQuasiProgress = 0.5;
+constexpr int kQuasiStallSteps = 3;
+constexpr int kMaxQuasiSteps = 30;
+/** Gauss-Newton tangents a load step may factorise for its quasi-Newton: one after the first
+ *  step, one more should that stall. */
+constexpr int kMaxGaussNewtonTangents = 2;
+/** Chord steps on the last exact tangent go on while each cuts the residual by this factor. */
+constexpr double kChordProgress = 0.25;
+/** Armijo's sufficient decrease, and the step length below which the line search gives up. */
+constexpr double kArmijo = 1e-4;
+constexpr double kMinStepLength = 1e-10;
+
+}  // namespace
+
+/** What the iterations of one load step carry from one to the next. */
+struct StaticSolver::Iteration {
+  Iteration(std::span<const NodalLoad> l, const Ldlt& rest) : loads(l), quasiNewton(rest) {}
+  std::span<const NodalLoad> loads;
+  Eigen::VectorXd g, gr;  // gradient of the potential, in full and reduced
+  double pi = 0.0;        // the potential
+  double forceScale = 1.0;
+  bool quasi = true;         // quasi-Newton on the rest stiffness, else the exact tangent
+  bool haveTangent = false;  // the workspace holds a usable factorised tangent (chord steps)
+  RestQuasiNewton<Ldlt> quasiNewton;
+  int quasiSteps = 0, sinceProgress = 0, gaussNewtonTangents = 0;
+  double best = std::numeric_limits<double>::infinity();
+};
+
+Eigen::VectorXd StaticSolver::direction(Iteration& it, const RodState& state, Workspace::State& ws) const {
+  if (it.quasi) return it.quasiNewton.direction(it.gr);
+  // A chord step on the last tangent removes most of the stretch that a straight-line step of
+  // turning edges leaves behind, at the price of one back-substitution.
+  if (it.haveTangent) return ws.tangent.solve(-it.gr);
+  SparseMatrix h;
+  rodPotential(model_, state, {}, it.loads, nullptr, &h);
+  const SparseMatrix hr = reduceHessian(h);
+  ws.factorize(hr);
+  // Past a limit point the tangent is indefinite: shift it until it is a descent metric.
+  double shift = 1e-8 * hr.diagonal().cwiseAbs().maxCoeff();
+  for (int tries = 0; !positiveDefinite(ws.tangent) && tries < 8; ++tries, shift *= 100.0) {
+    SparseMatrix id(hr.rows(), hr.cols());
+    id.setIdentity();
+    ws.factorize(hr + shift * id);
+  }
+  it.haveTangent = positiveDefinite(ws.tangent);
+  return it.haveTangent ? Eigen::VectorXd(ws.tangent.solve(-it.gr)) : Eigen::VectorXd(rest_->ldlt.solve(-it.gr));
+}
+
+bool StaticSolver::capStep(Eigen::VectorXd& step, bool mayConverge) const {
+  double maxMove = 0.0, maxTurn = 0.0;
+  for (int r = 0; r < step.size(); ++r) {
+    double& worst = isAngle_[freeDofs_[r]] ? maxTurn : maxMove;
+    worst = std::max(worst, std::abs(step[r]));
+  }
+  if (mayConverge && maxMove <= precision_ && maxTurn <= 1e-12) return true;
+  const std::vector<Eigen::Vector3d> u = nodeDisplacements(model_, expand(step));
+  for (const RodEdge& e : model_.edges()) maxTurn = std::max(maxTurn, (u[e.b] - u[e.a]).norm() / e.restLength);
+  if (maxTurn > kMaxTurnPerStep) step *= kMaxTurnPerStep / maxTurn;
+  return false;
+}
+
+Eigen::VectorXd StaticSolver::secondOrderCorrection(const Iteration& it, const RodState& state,
+                                                    const Eigen::VectorXd& full, const Workspace::State& ws,
+                                                    double stepNorm) const {
+  // A straight-line step lengthens the edges it turns, by a term quadratic in the step. One
+  // back-substitution at the trial point, c = -H^-1 g(x + d), and the curved search path
+  // a d + a^2 c cancel that term (geodesic acceleration).
+  Eigen::VectorXd gt;
+  rodPotential(model_, state, full, it.loads, &gt);
+  const Eigen::VectorXd c = ws.tangent.solve(-reduce(gt));
+  if (c.allFinite() && c.norm() < stepNorm) return expand(c);
+  return Eigen::VectorXd::Zero(full.size());
+}
+
+double StaticSolver::lineSearch(const Iteration& it, const RodState& state, const Eigen::VectorXd& full,
+                                const Eigen::VectorXd& correction, double slope) const {
+  const auto path = [&](double a) { return Eigen::VectorXd(a * full + a * a * correction); };
+  // Backtracking (Armijo) on the potential; the slack absorbs rounding once converged.
+  const double slack = 1e-13 * (std::abs(it.pi) + it.forceScale * full.lpNorm<Eigen::Infinity>());
+  double alpha = 1.0, trial = rodPotential(model_, state, path(1.0), it.loads);
+  while (trial > it.pi + kArmijo * alpha * slope + slack && alpha > kMinStepLength) {
+    alpha *= 0.5;
+    trial = rodPotential(model_, state, path(alpha), it.loads);
+  }
+  return alpha;
+}
+
+void StaticSolver::nextKind(Iteration& it, const RodState& state, Workspace::State& ws, double before,
+                            double now) const {
+  // The first step, on the rest stiffness, is the linear response; the residual it leaves is
+  // mostly the stretching of edges that a straight-line step turns. The Gauss-Newton tangent
+  // there follows the turned edges, and quasi-Newton on it converges superlinearly. Single
+  // steps may not shrink the residual, so quasi-Newton is given a few steps to halve it; when
+  // it stalls, a fresh Gauss-Newton tangent, then the exact one. Chord steps stop at the first
+  // slow step.
+  if (it.quasi) {
+    if (it.quasiSteps == 0) it.best = before;
+    ++it.quasiSteps;
+    if (now < kQuasiProgress * it.best) {
+      it.best = now;
+      it.sinceProgress = 0;
+    } else {
+      ++it.sinceProgress;
+    }
+    const bool stalled = it.sinceProgress >= kQuasiStallSteps || it.quasiSteps >= kMaxQuasiSteps;
+    if ((it.quasiSteps == 1 || stalled) && it.gaussNewtonTangents < kMaxGaussNewtonTangents) {
+      ++it.gaussNewtonTangents;
+      if (factorizeGaussNewtonTangent(state, it.loads, ws)) {
+        it.quasiNewton.restart(ws.tangent);
+        it.sinceProgress = 0;
+        it.best = now;
+        return;
+      }
+      it.quasiNewton.restart(rest_->ldlt);  // the workspace's factor is not usable
+    }
+    if (stalled) it.quasi = false;
+  } else if (it.haveTangent && now > kChordProgress * before) {
+    it.haveTangent = false;
+  }
+}
+
 bool StaticSolver::equilibrate(std::span<const NodalLoad> loads, double tolerance, int maxIterations,
                                const AnalysisProgress& progress, const Start& start, Workspace::State& ws,
                                StaticSolution& out, double& momentWork, int& iterations) const {
-  Eigen::VectorXd g;
-  double pi = 0.0;
+  Iteration it(loads, rest_->ldlt);
   if (start.gradient) {
-    g = *start.gradient;
-    pi = start.potential;
+    it.g = *start.gradient;
+    it.pi = start.potential;
   } else {
-    pi = rodPotential(model_, out.state, {}, loads, &g);
+    it.pi = rodPotential(model_, out.state, {}, loads, &it.g);
   }
-  Eigen::VectorXd gr = reduce(g);
-  const double scale = start.scale;
+  it.gr = reduce(it.g);
   out.converged = false;
-  if (scale == 0.0) {
-    out.converged = gr.lpNorm<Eigen::Infinity>() == 0.0;
+  if (start.scale == 0.0) {
+    out.converged = it.gr.lpNorm<Eigen::Infinity>() == 0.0;
     out.residual = 0.0;
     if (out.converged) return true;
   }
-  const double forceScale = scale > 0 ? scale : 1.0;
-
-  Ldlt& tangent = ws.tangent;
-  bool useRest = true, haveTangent = false;
-  int restSteps = 0;
-  double twoBefore = std::numeric_limits<double>::infinity();
-  for (int it = 0;; ++it) {
-    out.residual = gr.lpNorm<Eigen::Infinity>() / forceScale;
-    iterations = it;
+  it.forceScale = start.scale > 0 ? start.scale : 1.0;
+  for (int n = 0;; ++n) {
+    out.residual = it.gr.lpNorm<Eigen::Infinity>() / it.forceScale;
+    iterations = n;
     if (out.residual <= tolerance) {
       out.converged = true;
       return true;
     }
-    if (it >= maxIterations) return true;
-    if (progress && !progress(static_cast<double>(it) / maxIterations)) return false;
+    if (n >= maxIterations) return true;
+    if (progress && !progress(static_cast<double>(n) / maxIterations)) return false;
 
-    Eigen::VectorXd step;
-    const bool chord = !useRest && haveTangent;
-    if (useRest) {
-      step = rest_->ldlt.solve(-gr);
-    } else if (chord) {
-      // A chord step on the last tangent: it removes most of the stretch that a straight-line
-      // step of turning edges leaves behind, at the price of one back-substitution.
-      step = tangent.solve(-gr);
-    } else {
-      const SparseMatrix hr = reducedHessian(out.state, loads);
-      ws.factorize(hr);
-      // Past a limit point the tangent is indefinite: shift it until it is a descent metric.
-      double shift = 1e-8 * hr.diagonal().cwiseAbs().maxCoeff();
-      for (int tries = 0; !positiveDefinite(tangent) && tries < 8; ++tries, shift *= 100.0) {
-        SparseMatrix id(hr.rows(), hr.cols());
-        id.setIdentity();
-        ws.factorize(hr + shift * id);
-      }
-      haveTangent = positiveDefinite(tangent);
-      step = haveTangent ? Eigen::VectorXd(tangent.solve(-gr)) : Eigen::VectorXd(rest_->ldlt.solve(-gr));
-    }
-    // A step below the precision of the positions means converged. Steps are capped so that no
-    // edge, twist or body turns by more than half a radian: a far-off predictor then cannot
-    // throw the rods into a tangle, while large overall motions still go in few steps.
-    double maxMove = 0.0, maxTurn = 0.0;
-    for (int r = 0; r < step.size(); ++r) {
-      double& worst = isAngle_[freeDofs_[r]] ? maxTurn : maxMove;
-      worst = std::max(worst, std::abs(step[r]));
-    }
-    if (!useRest && maxMove <= precision_ && maxTurn <= 1e-12) {
+    const bool quasi = it.quasi, exact = !quasi && !it.haveTangent;
+    Eigen::VectorXd step = direction(it, out.state, ws);
+    // A step of a tangent below the precision of the positions means converged.
+    if (capStep(step, !quasi)) {
       out.converged = true;
       return true;
     }
-    {
-      const std::vector<Eigen::Vector3d> u = nodeDisplacements(model_, expand(step));
-      for (const RodEdge& e : model_.edges()) maxTurn = std::max(maxTurn, (u[e.b] - u[e.a]).norm() / e.restLength);
-      if (maxTurn > 0.5) step *= 0.5 / maxTurn;
-    }
-    const double slope = gr.dot(step);
-    if (!(slope < 0.0)) {
-      if (useRest || chord) {
-        useRest = haveTangent = false;
-        continue;
-      }
-      return true;
-    }
-
-    // Second-order correction: a straight-line step lengthens the edges it turns, by a term
-    // quadratic in the step. One back-substitution at the trial point, c = -H^-1 g(x + d), and
-    // the curved search path a d + a^2 c cancel that term (geodesic acceleration).
+    const double slope = it.gr.dot(step);
     const Eigen::VectorXd full = expand(step);
-    Eigen::VectorXd correction = Eigen::VectorXd::Zero(full.size());
-    if (!useRest) {
-      Eigen::VectorXd gt;
-      rodPotential(model_, out.state, full, loads, &gt);
-      const Eigen::VectorXd c = tangent.solve(-reduce(gt));
-      if (c.allFinite() && c.norm() < step.norm()) correction = expand(c);
+    const Eigen::VectorXd correction =
+        quasi || !it.haveTangent || !(slope < 0.0) ? Eigen::VectorXd::Zero(full.size())
+                                : secondOrderCorrection(it, out.state, full, ws, step.norm());
+    const double alpha = slope < 0.0 ? lineSearch(it, out.state, full, correction, slope) : 0.0;
+    if (alpha <= kMinStepLength) {  // no descent: try a fresh exact tangent before giving up
+      if (exact) return true;
+      it.quasi = it.haveTangent = false;
+      continue;
     }
-    const auto path = [&](double a) { return Eigen::VectorXd(a * full + a * a * correction); };
-    // Backtracking (Armijo) on the potential; the slack absorbs rounding once converged.
-    const double slack = 1e-13 * (std::abs(pi) + forceScale * full.lpNorm<Eigen::Infinity>());
-    double alpha = 1.0, trial = rodPotential(model_, out.state, path(1.0), loads);
-    while (trial > pi + 1e-4 * alpha * slope + slack && alpha > 1e-10) {
-      alpha *= 0.5;
-      trial = rodPotential(model_, out.state, path(alpha), loads);
-    }
-    if (alpha <= 1e-10) {
-      if (useRest || chord) {  // try a fresh exact tangent before giving up
-        useRest = haveTangent = false;
-        continue;
-      }
-      return true;
-    }
-    const Eigen::VectorXd taken = path(alpha);
-
+    const Eigen::VectorXd taken = alpha * full + alpha * alpha * correction;
     out.state = applyIncrement(model_, out.state, taken);
     for (const NodalLoad& l : loads) {
       const RodNode& node = model_.nodes()[l.node];
       if (node.body >= 0) momentWork += l.moment.dot(taken.segment<3>(model_.bodies()[node.body].dof + 3));
     }
-    const double before = gr.lpNorm<Eigen::Infinity>();
-    pi = rodPotential(model_, out.state, {}, loads, &g);
-    gr = reduce(g);
-    // Modified Newton and chord steps converge linearly; once they slow down, refactorise.
-    // A rest-stiffness step costs a gradient and a back-substitution, an exact tangent some
-    // fifteen times more; so modified Newton goes on until it stalls (less than a halving over
-    // two steps; single steps may not shrink the residual, as each leaves the stretch of its
-    // straight-line motion behind) or takes too long. Chord steps stop at the first slow step.
-    const double now = gr.lpNorm<Eigen::Infinity>();
-    if (useRest) {
-      if ((++restSteps >= 2 && now > 0.5 * twoBefore) || restSteps > 25) useRest = false;
-      twoBefore = before;
-    } else if (chord && now > 0.25 * before) {
-      haveTangent = false;
-    }
+    const double before = it.gr.lpNorm<Eigen::Infinity>();
+    it.pi = rodPotential(model_, out.state, {}, loads, &it.g);
+    Eigen::VectorXd gr = reduce(it.g);
+    if (quasi) it.quasiNewton.update(reduce(taken), gr - it.gr);
+    it.gr = std::move(gr);
+    nextKind(it, out.state, ws, before, it.gr.lpNorm<Eigen::Infinity>());
   }
 }
 

@@ -41,9 +41,9 @@ struct StaticSolution {
 /** Nonlinear static equilibrium of a supported rod model under dead loads. A supported node is
  *  held in place; when it is attached to a junction body, the body is clamped (position and
  *  rotation). The rest stiffness is factorised once, so many load cases (probing) share it. The
- *  load goes on in steps sized from the linear response; each step starts with modified Newton
- *  on the rest stiffness and continues with Newton on the exact Hessian (reused for chord steps
- *  while they converge fast), with a second-order correction against the stretch that
+ *  load goes on in steps sized from the linear response; each step starts with quasi-Newton
+ *  (limited-memory BFGS on top of the rest stiffness) and, should that stall, continues with
+ *  Newton on the exact Hessian (reused for chord steps while they converge fast), with a second-order correction against the stretch that
  *  straight-line steps of turning edges cause, and a backtracking line search on the total
  *  potential. Large deflections of slender rods still take tens of iterations per load step.
  *
@@ -96,13 +96,34 @@ private:
   /** Newton iterations on `out.state` under `loads` until converged or maxIterations; false
    *  when cancelled. Moment work done is added to momentWork. */
   struct Start;
+  struct Iteration;
   bool equilibrate(std::span<const NodalLoad> loads, double tolerance, int maxIterations,
                    const AnalysisProgress& progress, const Start& start, Workspace::State& ws, StaticSolution& out,
                    double& momentWork, int& iterations) const;
+  // The phases of one iteration.
+  /** The step: quasi-Newton on the rest stiffness, a chord step on the last tangent, or the
+   *  exact (shifted if indefinite) tangent, factorised into the workspace. */
+  Eigen::VectorXd direction(Iteration& it, const RodState& state, Workspace::State& ws) const;
+  /** Scales a step down to the largest turn allowed; true when it is below the precision of
+   *  the positions (converged), which `mayConverge` allows. */
+  bool capStep(Eigen::VectorXd& step, bool mayConverge) const;
+  Eigen::VectorXd secondOrderCorrection(const Iteration& it, const RodState& state, const Eigen::VectorXd& full,
+                                        const Workspace::State& ws, double stepNorm) const;
+  /** The step length along full + a correction that the Armijo rule accepts (or one below
+   *  the smallest). */
+  double lineSearch(const Iteration& it, const RodState& state, const Eigen::VectorXd& full,
+                    const Eigen::VectorXd& correction, double slope) const;
+  /** Whether the next iteration stays quasi-Newton (perhaps on a fresh Gauss-Newton tangent), or
+   *  chords on the tangent. */
+  void nextKind(Iteration& it, const RodState& state, Workspace::State& ws, double before, double now) const;
+  /** rodGaussNewtonHessian at `state`, supported and factorised into the workspace; false when
+   *  it is not positive definite. */
+  bool factorizeGaussNewtonTangent(const RodState& state, std::span<const NodalLoad> loads,
+                                   Workspace::State& ws) const;
   Eigen::VectorXd reduce(const Eigen::VectorXd& full) const;
   Eigen::VectorXd expand(const Eigen::VectorXd& reduced) const;
-  /** The supported (reduced) tangent stiffness of `state` under `loads`. */
-  Eigen::SparseMatrix<double> reducedHessian(const RodState& state, std::span<const NodalLoad> loads) const;
+  /** The supported (reduced) part of a full Hessian. */
+  Eigen::SparseMatrix<double> reduceHessian(const Eigen::SparseMatrix<double>& h) const;
 
   const RodModel& model_;
   std::vector<int> supports_;

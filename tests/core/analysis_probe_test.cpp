@@ -98,6 +98,32 @@ TEST(Probe, TheSuggestedConnectionReducesRelativeDisplacements) {
   EXPECT_GT(a->peak, 5.0 * b->peak);
 }
 
+TEST(Probe, PeaksAreThoseOfTightlyConvergedEquilibria) {
+  // Whatever path the iterations take (quasi-Newton, Gauss-Newton and exact tangents), the
+  // report is that of the equilibria: solved again to a residual 1e5 times smaller, each load
+  // case's peak agrees within the solver tolerance.
+  const Hemispheres h = twoHemispheres();
+  const Probed p = prepare(h.input, h.radius);
+  for (double force : {1e-4, 0.002}) {  // linear, and bending visibly
+    SCOPED_TRACE(force);
+    ProbeOptions o;
+    o.loadCount = 6;
+    o.force = force;
+    const auto r = probeNetwork(*p.model, p.edges, o);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->unconverged, 0);
+    const StaticSolver solver(*p.model, r->supports);
+    for (const ProbeSample& s : r->samples) {
+      const std::vector<NodalLoad> loads{{s.node, s.force, Eigen::Vector3d::Zero()}};
+      const auto tight = solver.solve(loads, StaticOptions{.maxIterations = 200, .tolerance = 1e-11});
+      ASSERT_TRUE(tight && tight->converged);
+      double peak = 0.0;
+      for (const VirtualEdge& e : p.edges) peak = std::max(peak, std::abs(edgeStrain(e, tight->state)));
+      EXPECT_NEAR(s.peak, peak, 1e-4 * peak);
+    }
+  }
+}
+
 TEST(Probe, CancellingStopsProbing) {
   const Hemispheres h = twoHemispheres();
   const Probed p = prepare(h.input, h.radius);
