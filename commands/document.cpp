@@ -119,7 +119,7 @@ void Document::replaceSurface(const SurfaceState& state) {
   surface_ = state.surface;
   emit meshChanged();
   emit parametersChanged();
-  emit networkChanged();
+  emit networkChanged(NetworkChange{});
 }
 
 double Document::defaultRodRadius(double diagonal, double modelSizeMm, double printedRadiusMm) {

@@ -6,12 +6,20 @@
 #include <QString>
 #include <QUndoStack>
 #include <memory>
+#include <vector>
 
 namespace cw::core { class LimitSurface; }
 
 namespace cw::commands {
 
 struct SurfaceState;
+
+/** What a network change touched: a solver step or a drag moves some curves and leaves the
+ *  rest of the network as it was (views redraw only those); any other edit changes `whole`. */
+struct NetworkChange {
+  bool whole = true;
+  std::vector<int> moved;  ///< when not whole: the curves whose points or scale changed, ascending
+};
 
 /** Owns everything a project holds and the undo stack that changes it. Views read it through
  *  const accessors and narrow signals; every change a user makes goes through a command.
@@ -144,7 +152,7 @@ public:
 signals:
   void meshChanged();
   /** The network changed (an edit, undo/redo, or a live solver step). */
-  void networkChanged();
+  void networkChanged(const cw::commands::NetworkChange& change);
   void parametersChanged();
   /** One library curve's content changed (points, flags, name); the list is the same. */
   void libraryChanged(int curveIndex);

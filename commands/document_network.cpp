@@ -1,5 +1,6 @@
 #include "commands/document.h"
 #include "commands/network_commands.h"
+#include "core/solver/network_queries.h"
 #include "core/util/input_error.h"
 
 namespace cw::commands {
@@ -32,8 +33,13 @@ bool Document::amendLastNetworkEdit() {
 }
 
 void Document::replaceNetwork(const core::Network& network) {
+  NetworkChange change;
+  if (auto moved = core::movedCurves(project_.network, network)) {
+    change.whole = false;
+    change.moved = std::move(*moved);
+  }
   project_.network = network;
-  emit networkChanged();
+  emit networkChanged(change);
 }
 
 }  // namespace cw::commands

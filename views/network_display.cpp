@@ -15,26 +15,30 @@ std::array<double, 3> curveStateColour(CurveState s) {
   return {0.55, 0.16, 0.12};
 }
 
-NetworkDisplay makeNetworkDisplay(const core::Network& network, const core::LimitSurface& surface,
-                                  const NetworkHighlight& highlight, double radius) {
+std::vector<Eigen::Vector3d> displayPoints(const core::EmbeddedCurve& curve, const core::LimitSurface& surface,
+                                           double radius) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(curve.points.size());
+  for (const auto& p : curve.points) {
+    const core::SurfaceEval e = surface.evaluate(p);
+    out.push_back(e.x + 0.5 * radius * e.normal);
+  }
+  return out;
+}
+
+NetworkDisplay composeNetworkDisplay(const core::Network& network, std::vector<std::vector<Eigen::Vector3d>> points,
+                                     const NetworkHighlight& highlight, double radius) {
   NetworkDisplay d;
   d.radius = radius;
   d.marker = highlight.marker;
-  std::vector<std::vector<Eigen::Vector3d>> raw(network.curveCount());
   for (int c = 0; c < network.curveCount(); ++c) {
-    const core::EmbeddedCurve& curve = network.curve(c);
     NetworkDisplay::Curve out;
-    out.closed = curve.rest.closed;
-    out.state = highlight.selected == c        ? CurveState::Selected
-                : network.isLocked(c)          ? CurveState::Locked
+    out.closed = network.curve(c).rest.closed;
+    out.state = highlight.selected == c          ? CurveState::Selected
+                : network.isLocked(c)            ? CurveState::Locked
                 : highlight.active.count(c) != 0 ? CurveState::Active
                                                  : CurveState::Idle;
-    out.points.reserve(curve.points.size());
-    for (const auto& p : curve.points) {
-      const core::SurfaceEval e = surface.evaluate(p);
-      raw[c].push_back(e.x);
-      out.points.push_back(e.x + 0.5 * radius * e.normal);
-    }
+    out.points = std::move(points[c]);
     d.curves.push_back(std::move(out));
   }
   auto at = [&](int c, double t) {
@@ -48,6 +52,14 @@ NetworkDisplay makeNetworkDisplay(const core::Network& network, const core::Limi
   if (!highlight.preview.empty())
     d.curves.push_back({highlight.preview, highlight.previewClosed, CurveState::Preview});
   return d;
+}
+
+NetworkDisplay makeNetworkDisplay(const core::Network& network, const core::LimitSurface& surface,
+                                  const NetworkHighlight& highlight, double radius) {
+  std::vector<std::vector<Eigen::Vector3d>> points;
+  points.reserve(network.curveCount());
+  for (const core::EmbeddedCurve& curve : network.curves()) points.push_back(displayPoints(curve, surface, radius));
+  return composeNetworkDisplay(network, std::move(points), highlight, radius);
 }
 
 }  // namespace cw::views

@@ -48,9 +48,18 @@ struct NetworkHighlight {
   bool previewClosed = false;
 };
 
-/** Evaluates a network's curves on the limit surface (lifted by half the radius along the
- *  normal, so tubes sit on the surface instead of inside it) with connection and pin markers;
- *  the highlight's preview, if any, comes last. */
+/** A curve's points as the view draws them: evaluated on the limit surface and lifted by half
+ *  the radius along the normal, so tubes sit on the surface instead of inside it. */
+std::vector<Eigen::Vector3d> displayPoints(const core::EmbeddedCurve& curve, const core::LimitSurface& surface,
+                                           double radius);
+
+/** The display of a network whose curves' points (displayPoints, one list per curve) are
+ *  known: each curve's state from the highlight, connection and pin markers, and the
+ *  highlight's preview, if any, last. Cheap: no surface evaluation. */
+NetworkDisplay composeNetworkDisplay(const core::Network& network, std::vector<std::vector<Eigen::Vector3d>> points,
+                                     const NetworkHighlight& highlight, double radius);
+
+/** Evaluates a network's curves on the limit surface (displayPoints) and composes them. */
 NetworkDisplay makeNetworkDisplay(const core::Network& network, const core::LimitSurface& surface,
                                   const NetworkHighlight& highlight, double radius);
 

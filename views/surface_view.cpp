@@ -248,6 +248,8 @@ void SurfaceView::noteMotion() {
   d_->idle->start();
 }
 
+const NetworkDisplay& SurfaceView::network() const { return d_->network; }
+
 void SurfaceView::setNetwork(const NetworkDisplay& network) {
   noteMotion();
   d_->network = network;

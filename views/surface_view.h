@@ -49,6 +49,8 @@ public:
   void setNetwork(const NetworkDisplay& network);
   /** What the last setNetwork did to the curve tubes (for tests and benchmarks). */
   NetworkUpdate lastNetworkUpdate() const;
+  /** The network as last drawn. */
+  const NetworkDisplay& network() const;
   /** While the network moves, full frames slower than `ms` make the view draw the surface one
    *  tessellation level coarser until it has been still for a moment (default 16 ms). */
   void setInteractiveFrameBudget(double ms);

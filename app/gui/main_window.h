@@ -41,6 +41,7 @@ public:
   plugins::ModeRegistry& modes() { return modes_; }
   commands::LiveSolver& solver() { return *solver_; }
   ExportWiring& exportWiring() { return *exportWiring_; }
+  NetworkWiring& networkWiring() { return *networkWiring_; }
   /** Activates a layout mode by id, as its toolbar button does. */
   bool activateMode(const QString& id);
   /** Lets the active mode finish background work before the document is undone or saved. */

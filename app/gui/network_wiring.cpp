@@ -18,7 +18,7 @@ NetworkWiring::NetworkWiring(commands::Document& doc, commands::LiveSolver& solv
   plot_.setAxisLabels(tr("iteration"), tr("energy"));
   plot_.setLogY(true);
   plot_.setSeries({{tr("energy"), QColor(200, 60, 40), views::PlotWidget::Style::Line, {}, {}}});
-  connect(&doc_, &commands::Document::networkChanged, this, &NetworkWiring::refresh);
+  connect(&doc_, &commands::Document::networkChanged, this, &NetworkWiring::onNetworkChanged);
   connect(&doc_, &commands::Document::documentReset, this, &NetworkWiring::refresh);
   connect(&doc_, &commands::Document::parametersChanged, this, &NetworkWiring::refresh);
   connect(&solver_, &commands::LiveSolver::stepped, this, &NetworkWiring::onStepped);
@@ -33,27 +33,52 @@ NetworkWiring::NetworkWiring(commands::Document& doc, commands::LiveSolver& solv
 
 void NetworkWiring::setHighlight(const plugins::NetworkHighlight& highlight) {
   highlight_ = highlight;
-  refresh();
+  draw();
 }
 
 void NetworkWiring::refresh() {
+  points_.clear();
+  draw();
+}
+
+void NetworkWiring::onNetworkChanged(const commands::NetworkChange& change) {
+  if (change.whole) points_.clear();
+  for (int c : change.moved)
+    if (c < static_cast<int>(points_.size())) points_[c].clear();
+  draw();
+}
+
+void NetworkWiring::draw() {
   auto surface = doc_.surface();
-  if (!surface || doc_.network().curveCount() == 0 || doc_.network().faceCount() != surface->faceCount()) {
+  const core::Network& network = doc_.network();
+  lastEvaluated_ = 0;
+  if (!surface || network.curveCount() == 0 || network.faceCount() != surface->faceCount()) {
     views::NetworkDisplay none;
     none.marker = highlight_.marker;
     if (!highlight_.preview.empty())
       none.curves.push_back({highlight_.preview, highlight_.previewClosed, views::CurveState::Preview});
-    if (surface) none.radius = doc_.network().parameters().rodRadius;
+    if (surface) none.radius = network.parameters().rodRadius;
     view_.setNetwork(none);
     return;
   }
+  const double radius = network.parameters().rodRadius;
+  if (surface != pointsSurface_ || radius != pointsRadius_ || static_cast<int>(points_.size()) != network.curveCount()) {
+    points_.assign(network.curveCount(), {});
+    pointsSurface_ = surface;
+    pointsRadius_ = radius;
+  }
+  for (int c = 0; c < network.curveCount(); ++c)
+    if (points_[c].empty()) {
+      points_[c] = views::displayPoints(network.curve(c), *surface, radius);
+      ++lastEvaluated_;
+    }
   views::NetworkHighlight h;
   h.selected = highlight_.selected;
   h.active.insert(highlight_.active.begin(), highlight_.active.end());
   h.marker = highlight_.marker;
   h.preview = highlight_.preview;
   h.previewClosed = highlight_.previewClosed;
-  view_.setNetwork(views::makeNetworkDisplay(doc_.network(), *surface, h, doc_.network().parameters().rodRadius));
+  view_.setNetwork(views::composeNetworkDisplay(network, points_, h, radius));
 }
 
 void NetworkWiring::onStepped() {

@@ -1,11 +1,15 @@
 #pragma once
 #include "plugins/layout_mode.h"
 
+#include <Eigen/Core>
 #include <QObject>
+#include <memory>
+#include <vector>
 
 class QLabel;
 
-namespace cw::commands { class Document; class LiveSolver; }
+namespace cw::core { class LimitSurface; }
+namespace cw::commands { class Document; class LiveSolver; struct NetworkChange; }
 namespace cw::views { class PlotWidget; class SurfaceView; }
 
 namespace cw::app {
@@ -18,12 +22,19 @@ public:
   NetworkWiring(commands::Document& doc, commands::LiveSolver& solver, views::SurfaceView& view,
                 views::PlotWidget& energyPlot, QLabel& solverStatus, QObject* parent = nullptr);
 
+  /** Redraws with another highlight; the curves are not evaluated again. */
   void setHighlight(const plugins::NetworkHighlight& highlight);
-  /** Redraws the network from the document. */
+  /** Redraws the network from the document, every curve evaluated anew. */
   void refresh();
+  /** How many curves the last redraw evaluated on the surface (a solver step: those it moved). */
+  int curvesEvaluatedByLastDraw() const { return lastEvaluated_; }
 
 private:
+  void onNetworkChanged(const commands::NetworkChange& change);
   void onStepped();
+  /** Composes the display from the kept curve points (evaluating those missing) and hands it
+   *  to the view. */
+  void draw();
 
   commands::Document& doc_;
   commands::LiveSolver& solver_;
@@ -32,6 +43,12 @@ private:
   QLabel& status_;
   plugins::NetworkHighlight highlight_;
   int lastIteration_ = -1;
+  // Every curve's display points, kept between changes, and what they were evaluated on; an
+  // empty list is a curve still to evaluate.
+  std::vector<std::vector<Eigen::Vector3d>> points_;
+  std::shared_ptr<const core::LimitSurface> pointsSurface_;
+  double pointsRadius_ = 0.0;
+  int lastEvaluated_ = 0;
 };
 
 }  // namespace cw::app

@@ -71,4 +71,18 @@ std::vector<int> editNeighbourhood(const Network& network, const std::vector<std
   return out;
 }
 
+std::optional<std::vector<int>> movedCurves(const Network& before, const Network& after) {
+  if (before.faceCount() != after.faceCount() || before.curveCount() != after.curveCount() ||
+      !(before.parameters() == after.parameters()) || before.connections() != after.connections() ||
+      before.pins() != after.pins() || before.pulls() != after.pulls() || before.locked() != after.locked())
+    return std::nullopt;
+  std::vector<int> moved;
+  for (int c = 0; c < before.curveCount(); ++c) {
+    const EmbeddedCurve &a = before.curve(c), &b = after.curve(c);
+    if (!(a.rest == b.rest) || a.targetScale != b.targetScale) return std::nullopt;
+    if (a.points != b.points || a.scale != b.scale) moved.push_back(c);
+  }
+  return moved;
+}
+
 }  // namespace cw::core

@@ -3,6 +3,7 @@
 #include "core/solver/network.h"
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 namespace cw::core {
@@ -26,5 +27,11 @@ Eigen::Vector3d pointAtParameter(const EmbeddedCurve& curve, const std::vector<E
  *  vertices; user-locked curves are left out. Sorted. */
 std::vector<int> editNeighbourhood(const Network& network, const std::vector<std::vector<Eigen::Vector3d>>& positions,
                                    int curve, double distance);
+
+/** The curves whose configuration (points or scale) differs between two networks that are
+ *  otherwise the same (surface, parameters, curves' rest shapes and targets, connections,
+ *  pins, pulls and locks), as a solver step changes a network; std::nullopt when anything else
+ *  differs. Ascending. */
+std::optional<std::vector<int>> movedCurves(const Network& before, const Network& after);
 
 }  // namespace cw::core

@@ -1,5 +1,6 @@
 #include "core/solver/curve_model.h"
 #include "core/solver/network.h"
+#include "core/solver/network_queries.h"
 #include "core/util/input_error.h"
 
 #include <cmath>
@@ -177,4 +178,42 @@ TEST(Network, RemovingACurveRenumbersWhatRefersToLaterCurves) {
   EXPECT_EQ(net.pulls()[0].curve, 1);
   EXPECT_TRUE(net.isLocked(1));
   EXPECT_FALSE(net.isLocked(2));
+}
+
+TEST(Network, MovedCurvesAreTheOnesAStepChangedAndOnlyWhenNothingElseDid) {
+  Network before(4);
+  const RestShape rest = makeRestShape(regularPolygon(6, 1.0), true);
+  for (int i = 0; i < 4; ++i) before.addCurve(curveOn(i, rest));
+  before.addConnection({0, 0.1, 1, 0.2});
+  EXPECT_EQ(movedCurves(before, before), std::vector<int>{});
+
+  Network after = before;
+  std::vector<SurfacePoint> points = after.curve(3).points;
+  points[1].u += 0.01;
+  after.setCurveState(3, points, 1.0);
+  after.setCurveState(1, after.curve(1).points, 1.1);  // grown, not moved
+  EXPECT_EQ(movedCurves(before, after), (std::vector<int>{1, 3}));
+
+  // Anything but a curve's configuration: the whole network changed.
+  Network connected = after;
+  connected.addConnection({2, 0.1, 3, 0.2});
+  EXPECT_FALSE(movedCurves(before, connected));
+  Network locked = after;
+  locked.setLocked(2, true);
+  EXPECT_FALSE(movedCurves(before, locked));
+  Network pinned = after;
+  pinned.addPin({0, 2, pinned.curve(0).points[2]});
+  EXPECT_FALSE(movedCurves(before, pinned));
+  Network fewer = after;
+  fewer.removeCurve(2);
+  EXPECT_FALSE(movedCurves(before, fewer));
+  Network reshaped = before;
+  reshaped.removeCurve(3);
+  reshaped.addCurve(curveOn(3, makeRestShape(regularPolygon(6, 1.5), true)));
+  EXPECT_FALSE(movedCurves(before, reshaped));
+  Network thicker = after;
+  NetworkParameters p = thicker.parameters();
+  p.rodRadius *= 2.0;
+  thicker.setParameters(p);
+  EXPECT_FALSE(movedCurves(before, thicker));
 }

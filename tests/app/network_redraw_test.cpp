@@ -1,0 +1,105 @@
+// The 3D view follows network changes by evaluating only what moved: a solver step or drag
+// redraws the curves it moved, a highlight none, any other edit all of them; and what is drawn
+// is always what evaluating every curve would draw.
+#include "app/gui/main_window.h"
+#include "app/gui/network_wiring.h"
+#include "commands/document.h"
+#include "core/surface/limit_surface.h"
+#include "views/network_display.h"
+#include "views/surface_view.h"
+
+#include <QApplication>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+namespace {
+
+/** The display of the document's network with every curve evaluated anew. */
+cw::views::NetworkDisplay evaluatedAnew(const cw::commands::Document& doc, const cw::views::NetworkHighlight& h = {}) {
+  return cw::views::makeNetworkDisplay(doc.network(), *doc.surface(), h, doc.network().parameters().rodRadius);
+}
+
+bool sameDisplay(const cw::views::NetworkDisplay& a, const cw::views::NetworkDisplay& b) {
+  if (a.curves.size() != b.curves.size() || a.connections != b.connections || a.pins != b.pins) return false;
+  for (std::size_t c = 0; c < a.curves.size(); ++c)
+    if (a.curves[c].points != b.curves[c].points || a.curves[c].state != b.curves[c].state) return false;
+  return a.radius == b.radius;
+}
+
+/** The first curve without pins (its points may all move). */
+int unpinnedCurve(const cw::core::Network& n) {
+  for (int c = 0; c < n.curveCount(); ++c) {
+    bool pinned = false;
+    for (const auto& p : n.pins()) pinned = pinned || p.curve == c;
+    if (!pinned) return c;
+  }
+  return -1;
+}
+
+}  // namespace
+
+class NetworkRedrawTest : public QObject {
+  Q_OBJECT
+  QTemporaryDir recovery_;
+
+private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QApplication::setOrganizationName("CurveworkTest");
+  }
+
+  void redrawsOnlyWhatChanged() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QString error;
+    QVERIFY2(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk"), &error),
+             qPrintable(error));
+    cw::commands::Document& doc = w.document();
+    const int curves = doc.network().curveCount();
+    QVERIFY(curves >= 3);
+    QCOMPARE(w.networkWiring().curvesEvaluatedByLastDraw(), curves);
+    QVERIFY(sameDisplay(w.view().network(), evaluatedAnew(doc)));
+
+    // A step that moves one curve's vertices (each toward the middle of its face).
+    const int c = unpinnedCurve(doc.network());
+    QVERIFY(c >= 0);
+    cw::core::Network moved = doc.network();
+    std::vector<cw::core::SurfacePoint> points = moved.curve(c).points;
+    for (auto& p : points) {
+      p.u = 0.9 * p.u + 0.1 / 3.0;
+      p.v = 0.9 * p.v + 0.1 / 3.0;
+    }
+    moved.setCurveState(c, points, moved.curve(c).scale);
+    doc.setNetworkLive(moved);
+    QCOMPARE(w.networkWiring().curvesEvaluatedByLastDraw(), 1);
+    QVERIFY(sameDisplay(w.view().network(), evaluatedAnew(doc)));
+    QCOMPARE(w.view().lastNetworkUpdate().moved, 1);
+    QCOMPARE(w.view().lastNetworkUpdate().rebuilt, 0);
+
+    // A highlight evaluates nothing.
+    cw::plugins::NetworkHighlight h;
+    h.selected = c;
+    w.networkWiring().setHighlight(h);
+    QCOMPARE(w.networkWiring().curvesEvaluatedByLastDraw(), 0);
+    cw::views::NetworkHighlight viewHighlight;
+    viewHighlight.selected = c;
+    QVERIFY(sameDisplay(w.view().network(), evaluatedAnew(doc, viewHighlight)));
+    w.networkWiring().setHighlight({});
+
+    // Anything else (here a lock) evaluates every curve.
+    cw::core::Network locked = doc.network();
+    locked.setLocked((c + 1) % curves, true);
+    doc.setNetworkLive(locked);
+    QCOMPARE(w.networkWiring().curvesEvaluatedByLastDraw(), curves);
+    QVERIFY(sameDisplay(w.view().network(), evaluatedAnew(doc)));
+    QCOMPARE(w.view().network().curves[(c + 1) % curves].state, cw::views::CurveState::Locked);
+
+    doc.undoStack()->clear();
+    doc.newDocument();
+  }
+};
+
+QTEST_MAIN(NetworkRedrawTest)
+#include "network_redraw_test.moc"
