@@ -216,3 +216,44 @@ TEST(Document, UndoAndRedoOfAnImportSwapSurfacesInsteadOfBuildingThem) {
   EXPECT_EQ(doc.surface(), torusSurface);
   EXPECT_EQ(doc.project().meshSource, "torus.obj");
 }
+
+TEST(Document, NetworkChangesSayWhichCurvesMoved) {
+  Document doc;
+  doc.importMesh(QString::fromStdString(cw::test::sampleFile("icosphere.obj")));
+  std::vector<cw::commands::NetworkChange> changes;
+  QObject::connect(&doc, &Document::networkChanged,
+                   [&changes](const cw::commands::NetworkChange& c) { changes.push_back(c); });
+  cw::core::Network net = doc.network();
+  std::vector<Eigen::Vector2d> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (int face = 0; face < 3; ++face) {
+    cw::core::EmbeddedCurve curve;
+    curve.rest = cw::core::makeRestShape(square, true);
+    for (int i = 0; i < 4; ++i) curve.points.push_back({face, 0.2 + 0.05 * i, 0.2});
+    net.addCurve(curve);
+  }
+  doc.setNetworkLive(net);  // three new curves
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_TRUE(changes.back().whole);
+
+  const cw::core::Network before = doc.network();
+  std::vector<cw::core::SurfacePoint> points = net.curve(2).points;
+  points[0].v = 0.25;
+  net.setCurveState(2, points, 1.0);
+  doc.setNetworkLive(net);  // as a solver step moves a curve
+  ASSERT_EQ(changes.size(), 2u);
+  EXPECT_FALSE(changes.back().whole);
+  EXPECT_EQ(changes.back().moved, std::vector<int>{2});
+
+  doc.commitNetworkEdit(before, "Move");  // the network as it already is: nothing moves
+  ASSERT_EQ(changes.size(), 3u);
+  EXPECT_FALSE(changes.back().whole);
+  EXPECT_TRUE(changes.back().moved.empty());
+  doc.undoStack()->undo();  // moves it back
+  ASSERT_EQ(changes.size(), 4u);
+  EXPECT_FALSE(changes.back().whole);
+  EXPECT_EQ(changes.back().moved, std::vector<int>{2});
+
+  net.setLocked(0, true);
+  doc.setNetworkLive(net);
+  EXPECT_TRUE(changes.back().whole);
+}
