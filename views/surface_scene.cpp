@@ -305,7 +305,7 @@ int SurfaceScene::curveOfActor(vtkProp* actor) const {
 namespace {
 
 /** The limit surface tessellated at `level`, with its exact normals (no normals filter). */
-vtkSmartPointer<vtkPolyDataMapper> limitMapper(const core::LimitSurface& surface, int level) {
+vtkSmartPointer<vtkPolyData> limitPolyData(const core::LimitSurface& surface, int level) {
   const core::LimitTessellation& t = *surface.sharedTessellation(level);
   vtkSmartPointer<vtkPolyData> limit = toPolyData(core::ControlMesh{t.positions, t.triangles});
   vtkNew<vtkDoubleArray> normals;
@@ -313,28 +313,47 @@ vtkSmartPointer<vtkPolyDataMapper> limitMapper(const core::LimitSurface& surface
   normals->SetNumberOfTuples(t.normals.rows());
   for (Eigen::Index v = 0; v < t.normals.rows(); ++v) normals->SetTuple3(v, t.normals(v, 0), t.normals(v, 1), t.normals(v, 2));
   limit->GetPointData()->SetNormals(normals);
+  return limit;
+}
+
+vtkSmartPointer<vtkPolyDataMapper> mapperOf(vtkPolyData* data) {
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  mapper->SetInputData(limit);
+  mapper->SetInputData(data);
   return mapper;
 }
 
 }  // namespace
 
-void SurfaceScene::setSurface(const core::LimitSurface* surface, int level) {
+std::shared_ptr<const SurfaceDrawing> SurfaceScene::prepareSurface(const core::LimitSurface& surface, int level) {
+  auto d = std::make_shared<SurfaceDrawing>();
+  d->surface = &surface;
+  d->level = level;
+  d->full = limitPolyData(surface, level);
+  // A lighter stand-in for frames drawn while things move, when full frames are slow.
+  d->coarse = coarseLevelFor(level) != level ? limitPolyData(surface, coarseLevelFor(level)) : d->full;
+  d->control = toPolyData(surface.controlMesh());
+  return d;
+}
+
+bool SurfaceScene::shows(const core::LimitSurface* surface, int level) const {
+  return surface == shownSurface_ && (!surface || level == shownLevel_);
+}
+
+void SurfaceScene::setSurface(const core::LimitSurface* surface, int level, std::shared_ptr<const SurfaceDrawing> prepared) {
+  if (hasSurface_ && shows(surface, level)) return;
   hasSurface_ = surface != nullptr;
+  shownSurface_ = surface;
+  shownLevel_ = surface ? level : -1;
   surface_->SetVisibility(hasSurface_ && !solidShown());
   if (!hasSurface_) {
     wireframe_->VisibilityOff();
     return;
   }
-  const core::ControlMesh& control = surface->controlMesh();
-  fullSurface_ = limitMapper(*surface, level);
-  // A lighter stand-in for frames drawn while things move, when full frames are slow.
-  coarseSurface_ = coarseLevelFor(level) != level ? limitMapper(*surface, coarseLevelFor(level)) : fullSurface_;
+  if (!prepared || prepared->surface != surface || prepared->level != level) prepared = prepareSurface(*surface, level);
+  fullSurface_ = mapperOf(prepared->full);
+  coarseSurface_ = prepared->coarse == prepared->full ? fullSurface_ : mapperOf(prepared->coarse);
   surface_->SetMapper(coarse_ ? coarseSurface_ : fullSurface_);
-
-  vtkNew<vtkPolyDataMapper> wireMapper;
-  wireMapper->SetInputData(toPolyData(control));
+  auto wireMapper = mapperOf(prepared->control);
   wireMapper->SetResolveCoincidentTopologyToPolygonOffset();
   wireframe_->SetMapper(wireMapper);
 }

@@ -10,6 +10,7 @@ namespace cw::views { class SolidPreview; }
 #include <vtkActor.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
+#include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkTubeFilter.h>
 #include <vtkRenderer.h>
@@ -25,6 +26,15 @@ namespace cw::views {
  *  never below level 1. */
 inline int coarseLevelFor(int level) { return level > 1 ? level - 1 : level; }
 
+/** What the view draws of a limit surface at a level: VTK data of its tessellations (at the
+ *  level, and at the coarse level drawn while things move) and of the control mesh. Made on
+ *  any thread, so a worker can prepare it and the GUI thread only swap it in. */
+struct SurfaceDrawing {
+  const core::LimitSurface* surface = nullptr;
+  int level = -1;
+  vtkSmartPointer<vtkPolyData> full, coarse, control;  // coarse == full when no coarser level is drawn
+};
+
 /** The actors that show a project's surface: the smooth refined surface and, optionally, the
  *  control mesh as a wireframe. Shared by the interactive view and the offscreen renderer so
  *  the CLI's render is exactly what the GUI shows. */
@@ -35,8 +45,13 @@ public:
   vtkActor* surfaceActor() { return surface_; }
 
   /** Replaces the shown surface: its limit tessellation at `level` (2^level segments per
-   *  control edge) and the control mesh for the wireframe. Null shows nothing. */
-  void setSurface(const core::LimitSurface* surface, int level);
+   *  control edge) and the control mesh for the wireframe. Null shows nothing. Nothing is
+   *  rebuilt when that surface is shown at that level already; otherwise `prepared` (made by
+   *  prepareSurface for this surface and level) saves making the VTK data here. */
+  void setSurface(const core::LimitSurface* surface, int level, std::shared_ptr<const SurfaceDrawing> prepared = {});
+  static std::shared_ptr<const SurfaceDrawing> prepareSurface(const core::LimitSurface& surface, int level);
+  /** Whether setSurface(surface, level) would change nothing. */
+  bool shows(const core::LimitSurface* surface, int level) const;
   void setControlMeshVisible(bool visible);
   /** Draws the surface one tessellation level coarser (a quarter of the triangles) while
    *  true: the view's stand-in while things move and full frames are slow. */
@@ -94,6 +109,8 @@ private:
   vtkNew<vtkActor> surface_;
   vtkNew<vtkActor> wireframe_;
   bool hasSurface_ = false;
+  const core::LimitSurface* shownSurface_ = nullptr;
+  int shownLevel_ = -1;
   vtkSmartPointer<vtkPolyDataMapper> fullSurface_, coarseSurface_;
   bool coarse_ = false;
   std::vector<vtkSmartPointer<vtkActor>> curveActors_;

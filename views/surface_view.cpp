@@ -224,10 +224,17 @@ void SurfaceView::paintGL() {
   }
 }
 
-void SurfaceView::setSurface(std::shared_ptr<const core::LimitSurface> surface, int subdivisionLevel) {
+std::shared_ptr<const SurfaceDrawing> SurfaceView::prepareSurface(const core::LimitSurface& surface, int level) {
+  return SurfaceScene::prepareSurface(surface, level);
+}
+
+bool SurfaceView::shows(const core::LimitSurface* surface, int level) const { return d_->scene.shows(surface, level); }
+
+void SurfaceView::setSurface(std::shared_ptr<const core::LimitSurface> surface, int subdivisionLevel,
+                             std::shared_ptr<const SurfaceDrawing> prepared) {
   const bool first = !d_->scene.hasSurface();
   d_->surface = std::move(surface);
-  d_->scene.setSurface(d_->surface.get(), subdivisionLevel);
+  d_->scene.setSurface(d_->surface.get(), subdivisionLevel, std::move(prepared));
   if (first) d_->scene.resetCamera();
   update();
 }

@@ -10,7 +10,7 @@
 #include <memory>
 
 namespace cw::core { class LimitSurface; }
-namespace cw::views { class SolidPreview; }
+namespace cw::views { class SolidPreview; struct SurfaceDrawing; }
 
 namespace cw::views {
 
@@ -43,8 +43,15 @@ public:
    *  core, depth buffer, no multisampling). Call before constructing the QApplication. */
   static void useVtkSurfaceFormat();
 
-  /** Shows a limit surface (null: none). The view keeps it alive for picking. */
-  void setSurface(std::shared_ptr<const core::LimitSurface> surface, int subdivisionLevel);
+  /** Shows a limit surface (null: none). The view keeps it alive for picking. `prepared`
+   *  (prepareSurface of this surface and level, made on a worker) leaves the GUI thread only
+   *  the swap; nothing is rebuilt when the surface is shown at that level already. */
+  void setSurface(std::shared_ptr<const core::LimitSurface> surface, int subdivisionLevel,
+                  std::shared_ptr<const SurfaceDrawing> prepared = {});
+  /** What setSurface draws, made on any thread (it builds missing tessellations). */
+  static std::shared_ptr<const SurfaceDrawing> prepareSurface(const core::LimitSurface& surface, int subdivisionLevel);
+  /** Whether this surface is shown at this level. */
+  bool shows(const core::LimitSurface* surface, int subdivisionLevel) const;
   /** Draws the curve network on the surface (replaces the previous one). */
   void setNetwork(const NetworkDisplay& network);
   /** What the last setNetwork did to the curve tubes (for tests and benchmarks). */

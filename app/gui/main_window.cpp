@@ -11,6 +11,7 @@
 #include "app/gui/library_wiring.h"
 
 #include "app/gui/network_wiring.h"
+#include "app/gui/surface_display.h"
 #include "app/gui/preferences.h"
 #include "commands/autosave.h"
 #include "commands/live_solver.h"
@@ -90,6 +91,7 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
   buildActions();
   buildDocks();
   networkWiring_ = new NetworkWiring(*document_, *solver_, *view_, *energyPlot_, *solverStatus_, this);
+  surfaceDisplay_ = new SurfaceDisplay(*document_, *view_, *statusBar(), this);
   menuBar()->addMenu(helpMenu_);
   buildModeToolbar();
   wireDocument();
@@ -348,7 +350,7 @@ void MainWindow::wireDocument() {
 
 void MainWindow::refreshMesh() {
   const core::ControlMesh& mesh = document_->mesh();
-  view_->setSurface(document_->surface(), document_->project().parameters.displaySubdivisionLevel);
+  surfaceDisplay_->refresh();
   if (mesh.empty()) {
     meshStatus_->setText(tr("No mesh: File > Import Mesh (Ctrl+I)"));
     properties_->setMeshSummary(tr("No mesh loaded. Use File > Import Mesh."));

@@ -25,6 +25,7 @@ class AnalysisWiring;
 class EditRelaxation;
 class ExportWiring;
 class NetworkWiring;
+class SurfaceDisplay;
 
 /** The workstation window: wiring only. Document signals go to views, view events go to the
  *  active layout mode, menu actions go to the document (and so through the undo stack). */
@@ -42,6 +43,7 @@ public:
   commands::LiveSolver& solver() { return *solver_; }
   ExportWiring& exportWiring() { return *exportWiring_; }
   NetworkWiring& networkWiring() { return *networkWiring_; }
+  SurfaceDisplay& surfaceDisplay() { return *surfaceDisplay_; }
   /** Activates a layout mode by id, as its toolbar button does. */
   bool activateMode(const QString& id);
   /** Lets the active mode finish background work before the document is undone or saved. */
@@ -118,6 +120,7 @@ private:
   QActionGroup* modeActions_ = nullptr;
   commands::LiveSolver* solver_ = nullptr;
   NetworkWiring* networkWiring_ = nullptr;
+  SurfaceDisplay* surfaceDisplay_ = nullptr;
   EditRelaxation* relaxation_ = nullptr;  ///< relaxes edits made outside Manual Layout
   ExportWiring* exportWiring_ = nullptr;
   AnalysisWiring* analysisWiring_ = nullptr;

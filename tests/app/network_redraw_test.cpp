@@ -3,12 +3,16 @@
 // is always what evaluating every curve would draw.
 #include "app/gui/main_window.h"
 #include "app/gui/network_wiring.h"
+#include "app/gui/surface_display.h"
 #include "commands/document.h"
 #include "core/surface/limit_surface.h"
 #include "views/network_display.h"
 #include "views/surface_view.h"
 
+#include "tests/app/gui_test_support.h"
+
 #include <QApplication>
+#include <QElapsedTimer>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
@@ -96,6 +100,47 @@ private slots:
     QVERIFY(sameDisplay(w.view().network(), evaluatedAnew(doc)));
     QCOMPARE(w.view().network().curves[(c + 1) % curves].state, cw::views::CurveState::Locked);
 
+    doc.undoStack()->clear();
+    doc.newDocument();
+  }
+
+  void aNewDisplayLevelIsBuiltOffTheGuiThread() {
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QString error;
+    QVERIFY2(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny.obj"), &error), qPrintable(error));
+    cw::commands::Document& doc = w.document();
+    const auto surface = doc.surface();
+    const int level = doc.project().parameters.displaySubdivisionLevel;
+    QVERIFY(w.view().shows(surface.get(), level));  // built by the opening worker, shown at once
+    const QImage before = w.view().grabView();
+
+    // One level finer: four times the triangles, never built before.
+    const int finer = level + 1;
+    QVERIFY(!surface->hasSharedTessellation(finer));
+    cw::core::ProjectParameters p = doc.project().parameters;
+    p.displaySubdivisionLevel = finer;
+    doc.setParameters(p);
+    // The change returns to the event loop before the level is built: had the GUI thread
+    // built it, it would be shown by now.
+    QVERIFY(w.surfaceDisplay().preparing());
+    QVERIFY(w.view().shows(surface.get(), level));  // the old level is drawn meanwhile
+    QElapsedTimer clock;
+    clock.start();
+    QTRY_VERIFY_WITH_TIMEOUT(w.view().shows(surface.get(), finer), 60000);
+    qInfo() << "level" << finer << "built and shown after" << clock.elapsed() << "ms";
+    QVERIFY(surface->hasSharedTessellation(finer));
+    QVERIFY(!w.surfaceDisplay().preparing());
+    const QImage after = w.view().grabView();
+    cw::test::saveShot(before, "bunny_display_level.png");
+    cw::test::saveShot(after, "bunny_display_level_up.png");
+    QVERIFY(!after.isNull());
+    // The same bunny, framed the same: only the finer shading and silhouette may differ.
+    QVERIFY(cw::test::differingPixels(before, after) < before.width() * before.height() / 50);
+
+    doc.undoStack()->undo();  // back to a level built already: shown at once
+    QVERIFY(w.view().shows(surface.get(), level));
     doc.undoStack()->clear();
     doc.newDocument();
   }
