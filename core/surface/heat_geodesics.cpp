@@ -64,7 +64,7 @@ std::vector<HeatGeodesics::Query> HeatGeodesics::locate(std::span<const SurfaceP
 }
 
 void HeatGeodesics::solveBlock(const std::vector<Query>& queries, std::span<const int> block,
-                               std::vector<std::vector<double>>& out) const {
+                               HeatSystem::Scratch& scratch, std::vector<std::vector<double>>& out) const {
   const HeatSystem& system = *pieces_[static_cast<std::size_t>(queries[static_cast<std::size_t>(block.front())].piece)];
   std::vector<int> sources, wanted;
   for (int q : block) {
@@ -75,7 +75,7 @@ void HeatGeodesics::solveBlock(const std::vector<Query>& queries, std::span<cons
   }
   std::sort(wanted.begin(), wanted.end());
   wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
-  const HeatSystem::RowMajorMatrix phi = system.potentials(sources, wanted);
+  const HeatSystem::RowMajorMatrix& phi = system.potentials(sources, wanted, scratch);
   for (std::size_t j = 0; j < block.size(); ++j) {
     const Query& q = queries[static_cast<std::size_t>(block[j])];
     const Eigen::Index col = static_cast<Eigen::Index>(j);
@@ -115,13 +115,14 @@ std::vector<std::vector<double>> HeatGeodesics::distancesFromEach(std::span<cons
   std::exception_ptr error;
   auto worker = [&](bool reports) {
     try {
+      HeatSystem::Scratch scratch;  // one per thread, reused by its blocks
       for (std::size_t i; !stop && (i = next++) < blocks.size();) {
         const double share = static_cast<double>(done) / static_cast<double>(std::max<std::size_t>(1, queries.size()));
         if (reports && progress && !progress(share)) {
           cancelled = stop = true;
           break;
         }
-        solveBlock(queries, blocks[i], out);
+        solveBlock(queries, blocks[i], scratch, out);
         done += blocks[i].size();
       }
     } catch (...) {

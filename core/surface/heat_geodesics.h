@@ -52,7 +52,7 @@ public:
 private:
   std::vector<Query> locate(std::span<const SurfacePoint> sources,
                             const std::vector<std::vector<SurfacePoint>>& targets) const;
-  void solveBlock(const std::vector<Query>& queries, std::span<const int> block,
+  void solveBlock(const std::vector<Query>& queries, std::span<const int> block, HeatSystem::Scratch& scratch,
                   std::vector<std::vector<double>>& out) const;
 
   const LimitSurface* surface_;

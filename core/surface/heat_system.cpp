@@ -94,13 +94,22 @@ HeatSystem::HeatSystem(const IntrinsicTriangulation& m, double timeStep, const H
 int HeatSystem::local(int vertex) const { return indexIn(vertices_, vertex); }
 
 HeatSystem::RowMajorMatrix HeatSystem::potentials(std::span<const int> sources, std::span<const int> wanted) const {
+  Scratch scratch;
+  potentials(sources, wanted, scratch);
+  return std::move(scratch.potential);
+}
+
+const HeatSystem::RowMajorMatrix& HeatSystem::potentials(std::span<const int> sources, std::span<const int> wanted,
+                                                          Scratch& scratch) const {
   const int n = size();
   const Eigen::Index k = static_cast<Eigen::Index>(sources.size());
-  RowMajorMatrix u = RowMajorMatrix::Zero(n, k);
+  RowMajorMatrix& u = scratch.heat;
+  u.setZero(n, k);
   for (Eigen::Index j = 0; j < k; ++j) u(sources[static_cast<std::size_t>(j)], j) = 1.0;
   heat_.solveInPlace(u);
   // Per triangle and source: the heat's unit gradient (towards the source), then its divergence.
-  RowMajorMatrix div = RowMajorMatrix::Zero(n, k);
+  RowMajorMatrix& div = scratch.potential;
+  div.setZero(n, k);
   for (const auto& face : faces_) {
     const double* u0 = u.row(face[0].vertex).data();
     const double* u1 = u.row(face[1].vertex).data();

@@ -37,6 +37,13 @@ public:
    *  in one pass; |phi - phi(source)| is the distance (see distance()). With `wanted` local
    *  vertices (which must include the sources), only their rows are computed. */
   RowMajorMatrix potentials(std::span<const int> sources, std::span<const int> wanted = {}) const;
+  /** Buffers for potentials: kept from one block of sources to the next, they save allocating
+   *  and faulting in two matrices of the piece's size per block. */
+  struct Scratch {
+    RowMajorMatrix heat, potential;
+  };
+  /** The same into scratch.potential (returned). */
+  const RowMajorMatrix& potentials(std::span<const int> sources, std::span<const int> wanted, Scratch& scratch) const;
   /** Distances from local vertex `source` to every local vertex. */
   std::vector<double> distances(int source) const;
   /** As CGAL reads a distance off the potential: |phi - phi(source)|, exactly 0 when equal. */
