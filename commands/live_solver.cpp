@@ -41,7 +41,7 @@ void LiveSolver::start(std::shared_ptr<const core::LimitSurface> surface, const 
   // caller, not a silent worker that never runs (it used to be built twice, here to check).
   WorkerState state{surface, std::make_unique<core::LimitSurfaceEmbedding>(*surface), nullptr, activeCurves,
                     interactiveSettings(settings)};
-  state.solver = std::make_unique<core::NetworkSolver>(*state.embedding, network, activeCurves, settings);
+  state.solver = std::make_unique<core::NetworkSolver>(*state.embedding, network, activeCurves, state.settings);
   {
     std::lock_guard lock(mutex_);
     pendingPulls_.reset();
@@ -187,6 +187,7 @@ void LiveSolver::runSteps(WorkerState& state) {
     s.energy = solver->energy().total();
     s.last = report;
     s.converged = converged;
+    s.threads = solver->threads();
     if (recent.size() > 1) {
       const double span = std::chrono::duration<double>(recent.back() - recent.front()).count();
       s.iterationsPerSecond = span > 0 ? (recent.size() - 1) / span : 0.0;

@@ -28,6 +28,7 @@ struct SolverSnapshot {
   double iterationsPerSecond = 0.0;
   core::StepReport last;
   bool converged = false;
+  int threads = 0;  ///< the solver's threads (one core is left to the GUI when settings leave it open)
 };
 
 /** Runs the network solver in a worker thread, step by step, while the GUI stays responsive.

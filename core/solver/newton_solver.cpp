@@ -41,6 +41,8 @@ NetworkSolver::~NetworkSolver() = default;
 
 int NetworkSolver::dofCount() const { return in_->energy.layout().dofCount; }
 
+int NetworkSolver::threads() const { return in_->pool.threads(); }
+
 void NetworkSolver::setPulls(const std::vector<Pull>& pulls) {
   network_.setPulls(pulls);
   energy_ = in_->energy.evaluate(network_, in_->state, in_->frames, in_->pairs, nullptr);

@@ -84,6 +84,8 @@ public:
   void setPulls(const std::vector<Pull>& pulls);
   EnergyBreakdown energy() const { return energy_; }
   int dofCount() const;
+  /** Threads the steps run on, the calling one included. */
+  int threads() const;
   /** Steps the crossing check has shortened so far. */
   int intersectionCuts() const { return cuts_; }
   /** Smallest distance between edges of different curves (closer than d_max) in any accepted

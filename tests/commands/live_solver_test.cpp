@@ -10,6 +10,9 @@
 #include <QThread>
 #include <cmath>
 #include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <thread>
 #include <random>
 
 using namespace cw;
@@ -181,3 +184,23 @@ TEST(LiveSolver, ASettledSolveSleepsUntilTheNextEdit) {
   EXPECT_GT(solver.latestSnapshot()->iteration, settledAt);  // woken by the edit
   solver.stop();
 }
+
+TEST(LiveSolver, LeavesACoreToTheGuiUnlessTheSettingsSayOtherwise) {
+  // From the first step on, before any edit rebuilds the solver.
+  Scene scene;
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  for (int asked : {0, 3}) {
+    SCOPED_TRACE(asked);
+    commands::LiveSolver solver;
+    QSignalSpy stepped(&solver, &commands::LiveSolver::stepped);
+    core::SolverSettings settings;
+    settings.threads = asked;
+    solver.start(scene.surface, scene.network, scene.all(), settings);
+    ASSERT_TRUE(stepped.wait(10000));
+    solver.stop();
+    const int expected = asked > 0 ? asked : std::max(1, cores - 1);
+    if (asked == 0 && std::getenv("CURVEWORK_SOLVER_THREADS")) continue;  // a measurement's override
+    EXPECT_EQ(solver.latestSnapshot()->threads, expected);
+  }
+}
+
