@@ -262,9 +262,10 @@ namespace {
  *  predictor then cannot throw the rods into a tangle, while large overall motions still go in
  *  few steps. */
 constexpr double kMaxTurnPerStep = 0.5;
-/** Quasi-Newton on the rest stiffness goes on while it halves the residual at least every
- *  kQuasiStallSteps steps, and for at most kMaxQuasiSteps: an exact tangent costs about eighteen
- *  gradients (83 against 4.6 ms on pack-sphere 83, bench_analysis BM_Rod*_PackSphere83). */
+/** Quasi-Newton (on the rest stiffness, then on a Gauss-Newton tangent) goes on while it halves
+ *  the residual at least every kQuasiStallSteps steps, and for at most kMaxQuasiSteps: an exact
+ *  tangent costs about eighteen gradients (83 against 4.6 ms on pack-sphere 83, bench_analysis
+ *  BM_Rod*_PackSphere83). */
 constexpr double kQuasiProgress = 0.5;
 constexpr int kQuasiStallSteps = 3;
 constexpr int kMaxQuasiSteps = 30;
@@ -286,7 +287,7 @@ struct StaticSolver::Iteration {
   Eigen::VectorXd g, gr;  // gradient of the potential, in full and reduced
   double pi = 0.0;        // the potential
   double forceScale = 1.0;
-  bool quasi = true;         // quasi-Newton on the rest stiffness, else the exact tangent
+  bool quasi = true;         // quasi-Newton (see RestQuasiNewton), else the exact tangent
   bool haveTangent = false;  // the workspace holds a usable factorised tangent (chord steps)
   RestQuasiNewton<Ldlt> quasiNewton;
   int quasiSteps = 0, sinceProgress = 0, gaussNewtonTangents = 0;
