@@ -1,6 +1,7 @@
 #include "views/surface_view.h"
 
 #include "views/surface_scene.h"
+#include "views/surface_view_internals.h"
 
 #include "core/surface/limit_surface.h"
 
@@ -29,33 +30,9 @@
 
 namespace cw::views {
 
-struct SurfaceView::Internals {
-  SurfaceScene scene;
-  vtkNew<vtkGenericOpenGLRenderWindow> window;
-  vtkNew<vtkGenericRenderWindowInteractor> interactor;
-  vtkNew<vtkInteractorStyleTrackballCamera> style;
-  vtkNew<vtkCellPicker> curvePicker;
-  std::shared_ptr<const core::LimitSurface> surface;
-  NetworkDisplay network;  ///< as drawn: for picks near a curve, not only on it
-  QLabel* legend = nullptr;  ///< what the curve colours mean, over the view's corner
-  PointerHandler handler;
-  KeyHandler keyHandler;
-  bool pointerCaptured = false;  ///< a press went to the handler: its moves and release follow
-  bool hoverPicks = false;       ///< moves without a button get a surface pick too
-  int handlerPicks = 0;
-  bool glReady = false;
-  double fullFrameMs = 0;          ///< the last frame drawn with the full surface
-  double frameBudgetMs = 0;        ///< slower full frames use the coarse surface while things move
-  QTimer* idle = nullptr;          ///< back to the full surface when nothing moved for a while
-};
 
 namespace {
 
-// focusOn frames a sphere this many times the given radius about the spot, and never less than
-// this share of the surface's size: a weak spot's search radius alone filled the view with a
-// few millimetres of rod and nothing to say where on the shape they were.
-constexpr double kFocusContext = 3.0;
-constexpr double kFocusMinimumShare = 0.12;
 // A press within this many pixels of a drawn curve picks it; the curve counts as hidden when
 // the surface under it is nearer the eye by more than this many tube radii.
 constexpr double kCurvePickPixels = 8.0;
@@ -353,22 +330,6 @@ void SurfaceView::setControlMeshVisible(bool visible) {
 
 bool SurfaceView::controlMeshVisible() const { return d_->scene.controlMeshVisible(); }
 
-void SurfaceView::resetCamera() {
-  d_->scene.resetCamera();
-  update();
-  emit cameraChanged();
-}
-
-void SurfaceView::rotateCamera(double azimuthDegrees, double elevationDegrees) {
-  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
-  cam->Azimuth(azimuthDegrees);
-  cam->Elevation(elevationDegrees);
-  cam->OrthogonalizeViewUp();
-  d_->scene.renderer()->ResetCameraClippingRange();
-  update();
-  emit cameraChanged();
-}
-
 QString SurfaceView::scalarBarTitle() const { return QString::fromStdString(d_->scene.scalarBarTitle()); }
 
 void SurfaceView::setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi) {
@@ -399,91 +360,6 @@ bool SurfaceView::solidShown() const { return d_->scene.solidShown(); }
 
 void SurfaceView::setPrintMarkers(const std::vector<Eigen::Vector3d>& at, double radius) {
   d_->scene.setPrintMarkers(at, radius);
-  update();
-}
-
-void SurfaceView::focusOn(const Eigen::Vector3d& point, double radius) {
-  if (!(radius > 0) || !point.allFinite()) return;
-  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
-  double pos[3], focal[3];
-  cam->GetPosition(pos);
-  cam->GetFocalPoint(focal);
-  Eigen::Vector3d dir(pos[0] - focal[0], pos[1] - focal[1], pos[2] - focal[2]);
-  if (dir.norm() == 0) dir = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d target = point;
-  double frame = kFocusContext * radius;
-  if (d_->surface) {
-    // A spot off the surface (a virtual edge's midpoint cuts under a convex surface) would be
-    // hidden behind it: look at the nearest surface point from outside, with some of the
-    // surroundings in view so the designer sees where on the shape it is.
-    const core::ClosestPoint cp = d_->surface->closestPoint(point);
-    target = cp.position;
-    const Eigen::Vector3d normal = d_->surface->evaluate(cp.point).normal;
-    if (normal.allFinite() && normal.norm() > 0) dir = normal;
-    frame = std::max(frame, kFocusMinimumShare * d_->surface->scale());
-  }
-  const double halfAngle = 0.5 * cam->GetViewAngle() * M_PI / 180.0;
-  const Eigen::Vector3d eye = target + dir.normalized() * (frame / std::sin(halfAngle));
-  cam->SetFocalPoint(target.data());
-  cam->SetPosition(eye.data());
-  double up[3];
-  cam->GetViewUp(up);
-  if (std::abs(Eigen::Vector3d(up[0], up[1], up[2]).normalized().dot(dir.normalized())) > 0.99)
-    cam->SetViewUp(dir.unitOrthogonal().data());  // an up along the view direction is no up
-  cam->OrthogonalizeViewUp();
-  d_->scene.renderer()->ResetCameraClippingRange();
-  update();
-  emit cameraChanged();
-}
-
-Eigen::Vector3d SurfaceView::focalPoint() const {
-  double f[3];
-  d_->scene.renderer()->GetActiveCamera()->GetFocalPoint(f);
-  return {f[0], f[1], f[2]};
-}
-
-SurfaceView::CameraPose SurfaceView::camera() const {
-  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
-  CameraPose p;
-  cam->GetPosition(p.position.data());
-  cam->GetFocalPoint(p.focalPoint.data());
-  cam->GetViewUp(p.viewUp.data());
-  p.viewAngle = cam->GetViewAngle();
-  return p;
-}
-
-core::CameraView SurfaceView::cameraView() const {
-  const CameraPose p = camera();
-  core::CameraView v;
-  for (int i = 0; i < 3; ++i) {
-    v.position[i] = p.position[i];
-    v.focalPoint[i] = p.focalPoint[i];
-    v.viewUp[i] = p.viewUp[i];
-  }
-  v.viewAngleDegrees = p.viewAngle;
-  return v;
-}
-
-void SurfaceView::setCameraView(const core::CameraView& v) {
-  CameraPose p;
-  for (int i = 0; i < 3; ++i) {
-    p.position[i] = v.position[i];
-    p.focalPoint[i] = v.focalPoint[i];
-    p.viewUp[i] = v.viewUp[i];
-  }
-  p.viewAngle = v.viewAngleDegrees;
-  setCamera(p);
-  emit cameraChanged();
-}
-
-void SurfaceView::setCamera(const CameraPose& pose) {
-  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
-  cam->SetPosition(pose.position.data());
-  cam->SetFocalPoint(pose.focalPoint.data());
-  cam->SetViewUp(pose.viewUp.data());
-  cam->SetViewAngle(pose.viewAngle);
-  cam->OrthogonalizeViewUp();
-  d_->scene.renderer()->ResetCameraClippingRange();
   update();
 }
 

@@ -1,0 +1,35 @@
+#pragma once
+// Internal to views/: the SurfaceView's private state, shared by its source files.
+#include "views/surface_scene.h"
+#include "views/surface_view.h"
+
+#include <QLabel>
+#include <QTimer>
+#include <vtkCellPicker.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkGenericRenderWindowInteractor.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+
+namespace cw::views {
+
+struct SurfaceView::Internals {
+  SurfaceScene scene;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkGenericRenderWindowInteractor> interactor;
+  vtkNew<vtkInteractorStyleTrackballCamera> style;
+  vtkNew<vtkCellPicker> curvePicker;
+  std::shared_ptr<const core::LimitSurface> surface;
+  NetworkDisplay network;  ///< as drawn: for picks near a curve, not only on it
+  QLabel* legend = nullptr;  ///< what the curve colours mean, over the view's corner
+  PointerHandler handler;
+  KeyHandler keyHandler;
+  bool pointerCaptured = false;  ///< a press went to the handler: its moves and release follow
+  bool hoverPicks = false;       ///< moves without a button get a surface pick too
+  int handlerPicks = 0;
+  bool glReady = false;
+  double fullFrameMs = 0;          ///< the last frame drawn with the full surface
+  double frameBudgetMs = 0;        ///< slower full frames use the coarse surface while things move
+  QTimer* idle = nullptr;          ///< back to the full surface when nothing moved for a while
+};
+
+}  // namespace cw::views
