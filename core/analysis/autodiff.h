@@ -131,6 +131,22 @@ template <class D, EnableDual<D> = 0> D cos(const D& a) {
   const double c = std::cos(a.v);
   return a.chain(c, -std::sin(a.v), -c);
 }
+/** x as a function of the variables first .. first + K - 1 of N: when x was computed in K
+ *  variables standing for those (a frame that depends on a few of an element's inner
+ *  variables), its derivatives are placed into their block. Cheaper than computing x in all N
+ *  variables. */
+template <int N, int K> Dual1<N> lift(const Dual1<K>& x, int first) {
+  Dual1<N> r(x.v);
+  r.g.template segment<K>(first) = x.g;
+  return r;
+}
+template <int N, int K> Dual2<N> lift(const Dual2<K>& x, int first) {
+  Dual2<N> r(x.v);
+  r.g.template segment<K>(first) = x.g;
+  r.h.template block<K, K>(first, first) = x.h;
+  return r;
+}
+
 /** atan2(y, x) with phi_x = -y / s, phi_y = x / s, s = x^2 + y^2. */
 template <int N> Dual1<N> atan2(const Dual1<N>& y, const Dual1<N>& x) {
   const double s = x.v * x.v + y.v * y.v;

@@ -241,7 +241,7 @@ void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::Vector
     };
     if (acc.gaussNewton) {
       const auto strains = [&](const auto* z, auto* e) {
-        rodkernel::bendTwistStrains(rodkernel::innerFrame(a, edgeA, z), rodkernel::innerFrame(b, edgeB, z + ma),
+        rodkernel::bendTwistStrains(rodkernel::innerFrameAt(a, edgeA, z, 0), rodkernel::innerFrameAt(b, edgeB, z, ma),
                                     el.restTwist, e[0], e[1], e[2]);
       };
       gaussNewton(inner, ma + mb, strains, Eigen::Vector3d(ei, ei, gj) / el.length, l, acc);
@@ -251,8 +251,9 @@ void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::Vector
         inner,
         ma + mb,
         [&](const auto* z) {
-          return rodkernel::bendTwistEnergy(rodkernel::innerFrame(a, edgeA, z), rodkernel::innerFrame(b, edgeB, z + ma),
-                                            el.length, el.restCurvature, el.restTwist, ei, gj);
+          return rodkernel::bendTwistEnergy(rodkernel::innerFrameAt(a, edgeA, z, 0),
+                                            rodkernel::innerFrameAt(b, edgeB, z, ma), el.length, el.restCurvature,
+                                            el.restTwist, ei, gj);
         },
         l, delta, acc);
   }
