@@ -17,7 +17,7 @@ set_target_properties(OpenSubdiv::osdCPU PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES ${OPENSUBDIV_INCLUDE_DIR})
 
 # Qt6 only. Never Qt5: Debian's VTK Qt module is built against Qt5, so we do not use it.
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Concurrent Test)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL Concurrent Test)
 
 # VTK without its Qt module. COMPONENTS are required: without them VTK looks for Qt5, MPI, HDF5.
 find_package(VTK 9.1 REQUIRED COMPONENTS

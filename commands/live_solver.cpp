@@ -5,6 +5,7 @@
 #include "core/util/input_error.h"
 
 #include <QMetaObject>
+#include <QTimer>
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -14,6 +15,10 @@ namespace cw::commands {
 namespace {
 constexpr std::size_t kSettleWindow = 30;
 constexpr double kSettleTolerance = 1e-9;
+// The least time between two `stepped` notifications: a display's frame. The 40-circle bunny
+// steps some 160 times a second; every snapshot past the frame rate was evaluated and handed
+// to the view by the GUI thread only to be overwritten before it was drawn.
+constexpr std::chrono::milliseconds kSnapshotInterval{16};
 }  // namespace
 
 namespace {
@@ -95,14 +100,23 @@ void LiveSolver::publish(SolverSnapshot snapshot) {
     notify = !notificationPending_;
     notificationPending_ = true;
   }
-  if (notify)
-    QMetaObject::invokeMethod(this, [this] {
-      {
-        std::lock_guard lock(mutex_);
-        notificationPending_ = false;
-      }
-      emit stepped();
-    }, Qt::QueuedConnection);
+  if (notify) QMetaObject::invokeMethod(this, &LiveSolver::notifyStepped, Qt::QueuedConnection);
+}
+
+void LiveSolver::notifyStepped() {
+  const auto since = std::chrono::steady_clock::now() - lastNotified_;
+  if (since < kSnapshotInterval) {
+    // Later snapshots replace the latest meanwhile; this one notification stands for them all.
+    const auto wait = std::chrono::ceil<std::chrono::milliseconds>(kSnapshotInterval - since);
+    QTimer::singleShot(wait, this, &LiveSolver::notifyStepped);
+    return;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    notificationPending_ = false;
+  }
+  lastNotified_ = std::chrono::steady_clock::now();
+  emit stepped();
 }
 
 void LiveSolver::run(WorkerState state) {

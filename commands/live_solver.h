@@ -7,6 +7,7 @@
 #include <QObject>
 #include <QString>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -87,6 +88,9 @@ private:
   void run(WorkerState state);
   void runSteps(WorkerState& state);
   void publish(SolverSnapshot snapshot);
+  /** On the GUI thread: emits stepped, or waits until kSnapshotInterval has passed since the
+   *  last time it did. */
+  void notifyStepped();
 
   std::thread worker_;
   std::atomic<bool> running_{false};
@@ -98,6 +102,7 @@ private:
   std::deque<std::function<void(core::Network&)>> pendingEdits_;
   std::optional<SolverSnapshot> latest_;
   bool notificationPending_ = false;
+  std::chrono::steady_clock::time_point lastNotified_;  ///< GUI thread only
 };
 
 }  // namespace cw::commands

@@ -5,6 +5,7 @@ add_library(curvework_views STATIC
   network_display.cpp
   surface_view.cpp
   surface_view_camera.cpp
+  surface_view_window.cpp
   offscreen_render.cpp
   length_field.cpp
   preferences_dialog.cpp
@@ -21,6 +22,6 @@ add_library(curvework_views STATIC
 )
 set_target_properties(curvework_views PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_views
-  PUBLIC curvework_core Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets
+  PUBLIC curvework_core Qt6::Widgets Qt6::OpenGL
   PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS curvework_views MODULES ${VTK_LIBRARIES})

@@ -2,6 +2,7 @@
 
 #include "views/surface_scene.h"
 #include "views/surface_view_internals.h"
+#include "views/surface_view_window.h"
 
 #include "core/surface/limit_surface.h"
 
@@ -12,6 +13,9 @@
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLExtraFunctions>
+#include <QOpenGLFramebufferObject>
+#include <QPainter>
+#include <QVBoxLayout>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <QElapsedTimer>
@@ -40,11 +44,16 @@ constexpr double kCurvePickPixels = 8.0;
 // frames a second) makes the view draw the surface one level coarser, until nothing has moved
 // for kInteractiveIdleMs: on a GPU this never happens; with a software renderer it is the
 // difference between a fluid drag and a stuttering one.
+// The same slow frames are also drawn at this fraction of the view's resolution (a quarter of
+// the pixels; the blit scales them up): with the coarse surface, llvmpipe's frames of the
+// 40-circle bunny are then 4 to 5 times shorter (bench_gui_latency: median lateness 58 -> 5 ms).
 constexpr double kInteractiveFrameBudgetMs = 16.0;
+constexpr double kInteractiveResolution = 0.5;
 constexpr int kInteractiveIdleMs = 300;
 constexpr double kCurvePickDepthRadii = 3.0;
 
-/** The curve colours' legend: a small translucent label in the view's top-left corner. */
+/** The curve colours' legend: a small label in the view's top-left corner. A native window of
+ *  its own, so it stays above the view's GL window; opaque, since nothing blends the two. */
 QLabel* makeCurveLegend(QWidget* view) {
   auto swatch = [](CurveState state, const QString& name) {
     const auto c = curveStateColour(state);
@@ -60,7 +69,8 @@ QLabel* makeCurveLegend(QWidget* view) {
                               swatch(CurveState::Locked, QObject::tr("locked")),
                               swatch(CurveState::Preview, QObject::tr("to be placed"))}
                       .join(QStringLiteral("&nbsp;&nbsp; ")));
-  legend->setStyleSheet(QStringLiteral("QLabel { background: rgba(255, 255, 255, 170); border-radius: 4px; "
+  legend->setAttribute(Qt::WA_NativeWindow);
+  legend->setStyleSheet(QStringLiteral("QLabel { background: rgb(236, 238, 241); "
                                        "padding: 2px 6px; color: #202020; }"));
   legend->setAttribute(Qt::WA_TransparentForMouseEvents);  // clicks go to the view under it
   legend->move(8, 8);
@@ -74,15 +84,15 @@ void onWindowEvent(vtkObject*, unsigned long eventId, void* clientData, void* ca
   auto* self = static_cast<SurfaceView*>(clientData);
   switch (eventId) {
     case vtkCommand::WindowMakeCurrentEvent: {
-      // Not QOpenGLWidget::makeCurrent(): that also rebinds the widget's framebuffer behind
-      // VTK's cached GL state, and VTK's next framebuffer calls then land on Qt's.
-      QOpenGLContext* ctx = self->context();
+      // The context alone, not QOpenGLWindow::makeCurrent(), which may also rebind a
+      // framebuffer behind VTK's cached GL state.
+      QOpenGLContext* ctx = self->glContext();
       if (ctx && QOpenGLContext::currentContext() != ctx) ctx->makeCurrent(ctx->surface());
       break;
     }
     case vtkCommand::WindowIsCurrentEvent: {
       auto* current = QOpenGLContext::currentContext();
-      *static_cast<bool*>(callData) = current != nullptr && current == self->context();
+      *static_cast<bool*>(callData) = current != nullptr && current == self->glContext();
       break;
     }
     case vtkCommand::WindowFrameEvent: break;  // NoBlit: paintGL copies the frame itself
@@ -91,7 +101,9 @@ void onWindowEvent(vtkObject*, unsigned long eventId, void* clientData, void* ca
 }
 
 void onInteractorRender(vtkObject*, unsigned long, void* clientData, void*) {
-  static_cast<SurfaceView*>(clientData)->update();
+  auto* self = static_cast<SurfaceView*>(clientData);
+  self->noteMotion();  // the camera turns, pans or zooms
+  self->requestFrame();
 }
 
 }  // namespace
@@ -107,11 +119,20 @@ void SurfaceView::useVtkSurfaceFormat() {
   QSurfaceFormat::setDefaultFormat(format);
 }
 
-SurfaceView::SurfaceView(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_unique<Internals>()) {
+SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), d_(std::make_unique<Internals>()) {
   setFocusPolicy(Qt::StrongFocus);
   setMouseTracking(true);
   setMinimumSize(200, 150);
+  d_->glWindow = new SurfaceViewWindow(this, {[this] { initializeGL(); }, [this] { paintGL(); },
+                                              [this](int w, int h) { resizeGL(w, h); }});
+  auto* container = QWidget::createWindowContainer(d_->glWindow, this);
+  container->setFocusPolicy(Qt::NoFocus);
+  container->setAttribute(Qt::WA_TransparentForMouseEvents);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(container);
   d_->legend = makeCurveLegend(this);
+  d_->legend->raise();
   d_->frameBudgetMs = kInteractiveFrameBudgetMs;
   d_->idle = new QTimer(this);
   d_->idle->setSingleShot(true);
@@ -119,11 +140,13 @@ SurfaceView::SurfaceView(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_
   connect(d_->idle, &QTimer::timeout, this, [this] {
     if (!d_->scene.coarseSurfaceShown()) return;
     d_->scene.setCoarseSurface(false);
-    update();
+    d_->resolution = 1.0;
+    requestFrame();
   });
 
   d_->window->SetOwnContext(false);
   d_->window->SetFrameBlitModeToNoBlit();
+  d_->window->SwapBuffersOff();  // blitFrame copies from the render framebuffer itself
   d_->window->SetMultiSamples(0);
   d_->window->AddRenderer(d_->scene.renderer());
   vtkNew<vtkCallbackCommand> windowCb;
@@ -149,10 +172,16 @@ SurfaceView::SurfaceView(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_
 }
 
 SurfaceView::~SurfaceView() {
-  makeCurrent();
-  d_->window->Finalize();
-  doneCurrent();
+  if (d_->glReady) {
+    d_->glWindow->makeCurrent();
+    d_->window->Finalize();
+    d_->glWindow->doneCurrent();
+  }
 }
+
+QOpenGLContext* SurfaceView::glContext() const { return d_->glWindow->context(); }
+
+void SurfaceView::requestFrame() { d_->glWindow->update(); }
 
 void SurfaceView::initializeGL() {
   d_->window->SetReadyForRendering(true);
@@ -162,43 +191,133 @@ void SurfaceView::initializeGL() {
   d_->glReady = true;
 }
 
-void SurfaceView::resizeGL(int w, int h) {
-  const double dpr = devicePixelRatioF();
-  const int pw = static_cast<int>(w * dpr), ph = static_cast<int>(h * dpr);
-  d_->window->SetSize(pw, ph);
-  d_->interactor->UpdateSize(pw, ph);
+void SurfaceView::resizeGL(int, int) { applyRenderSize(); }
+
+double SurfaceView::renderScale() const { return devicePixelRatioF() * d_->appliedResolution; }
+
+void SurfaceView::applyRenderSize() {
+  // Only here and in resizeGL (the context is current), so that every conversion between
+  // widget and VTK pixels (renderScale) matches what VTK draws. A reduced resolution draws into
+  // the lower-left part of VTK's framebuffer (a smaller viewport), which keeps its size: a
+  // resized framebuffer costs its allocation again, 20 ms of the first frame of every drag.
+  d_->appliedResolution = d_->resolution;
+  const double dpr = devicePixelRatioF(), r = d_->appliedResolution;
+  const int pw = std::max(1, static_cast<int>(width() * dpr)), ph = std::max(1, static_cast<int>(height() * dpr));
+  const int* size = d_->window->GetSize();
+  if (size[0] != pw || size[1] != ph) d_->window->SetSize(pw, ph);
+  d_->scene.renderer()->SetViewport(0, 0, r, r);
+  // The interactor flips y and scales camera motion by its own size: the viewport's.
+  const int vw = std::max(1, static_cast<int>(pw * r)), vh = std::max(1, static_cast<int>(ph * r));
+  d_->interactor->SetSize(vw, vh);
+  d_->interactor->SetEventSize(vw, vh);
 }
 
 void SurfaceView::paintGL() {
   if (!d_->glReady) return;
+  if (d_->resolution != d_->appliedResolution) applyRenderSize();
+  d_->window->GetState()->ResetFramebufferBindings();  // Qt may have bound its own meanwhile
   QElapsedTimer frame;
   frame.start();
   d_->window->Render();
   if (!d_->scene.coarseSurfaceShown()) d_->fullFrameMs = static_cast<double>(frame.nsecsElapsed()) * 1e-6;
-  // Copy VTK's display framebuffer into the widget's framebuffer, then force alpha to 1 so
-  // the compositor does not blend the view with what lies behind it (Mesa keeps VTK's alpha).
-  makeCurrent();
-  auto* f = context()->extraFunctions();
-  const QSize size = QSize(width(), height()) * devicePixelRatioF();
-  f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
-  const GLenum drawBuffer = GL_COLOR_ATTACHMENT0;
+  blitFrame(d_->glWindow->defaultFramebufferObject(), QSize(width(), height()) * devicePixelRatioF());
+  emit frameDrawn();
+  // Slow full frames mean the stand-in will be drawn once things move: prepare it now, while
+  // nothing does, so the first frame of a drag does not also build its GL buffers.
+  if (!d_->standInReady && d_->fullFrameMs > d_->frameBudgetMs && !d_->scene.coarseSurfaceShown())
+    QTimer::singleShot(0, this, &SurfaceView::prepareStandIn);
+}
+
+void SurfaceView::blitFrame(unsigned int framebuffer, const QSize& pixels) {
+  // Copy (and scale) VTK's display framebuffer into `framebuffer`, then force alpha to 1 so a
+  // compositor does not blend the view with what lies behind it (Mesa keeps VTK's alpha).
+  auto* f = glContext()->extraFunctions();
+  vtkOpenGLState* state = d_->window->GetState();
+  f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
+  const GLenum drawBuffer = framebuffer == 0 ? GL_BACK : GL_COLOR_ATTACHMENT0;
   f->glDrawBuffers(1, &drawBuffer);
   const bool scissor = f->glIsEnabled(GL_SCISSOR_TEST);
   if (scissor) {
-    d_->window->GetState()->vtkglDisable(GL_SCISSOR_TEST);
+    state->vtkglDisable(GL_SCISSOR_TEST);
     f->glDisable(GL_SCISSOR_TEST);
   }
-  const int* last = d_->window->GetRenderFramebuffer()->GetLastSize();
-  d_->window->BlitDisplayFramebuffer(0, 0, 0, last[0], last[1], 0, 0, size.width(), size.height(),
-                                     GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  // Straight from VTK's render framebuffer (SwapBuffers is off: VTK does not copy it into its
+  // display framebuffer first), and only the viewport drawn.
+  vtkOpenGLFramebufferObject* rendered = d_->window->GetRenderFramebuffer();
+  rendered->Bind(GL_READ_FRAMEBUFFER);
+  rendered->ActivateReadBuffer(0);
+  const int* size = d_->window->GetSize();
+  const int sw = std::max(1, static_cast<int>(size[0] * d_->appliedResolution));
+  const int sh = std::max(1, static_cast<int>(size[1] * d_->appliedResolution));
+  f->glBlitFramebuffer(0, 0, sw, sh, 0, 0, pixels.width(), pixels.height(), GL_COLOR_BUFFER_BIT,
+                       sw == pixels.width() && sh == pixels.height() ? GL_NEAREST : GL_LINEAR);
   f->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
   f->glClearColor(0, 0, 0, 1);
   f->glClear(GL_COLOR_BUFFER_BIT);
   f->glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   if (scissor) {
-    d_->window->GetState()->vtkglEnable(GL_SCISSOR_TEST);
+    state->vtkglEnable(GL_SCISSOR_TEST);
     f->glEnable(GL_SCISSOR_TEST);
   }
+  // VTK caches its framebuffer bindings; ours went behind its back.
+  state->ResetFramebufferBindings();
+}
+
+void SurfaceView::prepareStandIn() {
+  if (d_->standInReady || !d_->glReady || !d_->glWindow->isExposed() || d_->scene.coarseSurfaceShown()) return;
+  d_->standInReady = true;
+  // One frame of the stand-in, never shown (it goes to the back buffer, which the next frame
+  // draws over before any swap): it builds the coarse surface's GL buffers and makes the
+  // software renderer compile its scaled copy, some 25 ms of the first frame of a drag.
+  d_->glWindow->makeCurrent();
+  d_->scene.setCoarseSurface(true);
+  d_->resolution = kInteractiveResolution;
+  applyRenderSize();
+  d_->window->GetState()->ResetFramebufferBindings();
+  d_->window->Render();
+  blitFrame(d_->glWindow->defaultFramebufferObject(), QSize(width(), height()) * devicePixelRatioF());
+  d_->scene.setCoarseSurface(false);
+  d_->resolution = 1.0;
+  applyRenderSize();
+  d_->glWindow->doneCurrent();
+}
+
+QImage grabWidget(QWidget& widget) {
+  QImage image = widget.grab().toImage();
+  QPainter painter(&image);
+  QList<SurfaceView*> views = widget.findChildren<SurfaceView*>();
+  if (auto* self = qobject_cast<SurfaceView*>(&widget)) views.prepend(self);
+  for (SurfaceView* v : views) {
+    if (!v->isVisible()) continue;
+    const QImage frame = v->grabView();
+    if (frame.isNull()) continue;
+    const QPoint at = v->mapTo(&widget, QPoint(0, 0));
+    painter.drawImage(QRect(at, v->size()), frame);
+    v->render(&painter, at, QRegion(), QWidget::DrawChildren);  // the legend over the frame
+  }
+  return image;
+}
+
+QImage SurfaceView::grabView() {
+  if (!d_->glReady || !d_->glWindow->isExposed()) return {};
+  // What the view shows when still: the full surface at full resolution.
+  d_->idle->stop();
+  d_->scene.setCoarseSurface(false);
+  d_->resolution = 1.0;
+  d_->glWindow->makeCurrent();
+  applyRenderSize();
+  const QSize pixels = QSize(width(), height()) * devicePixelRatioF();
+  QOpenGLFramebufferObject target(pixels);
+  // Making the target rebinds framebuffers behind VTK's cache: VTK would read Qt's instead.
+  d_->window->GetState()->ResetFramebufferBindings();
+  d_->window->Render();
+  blitFrame(target.handle(), pixels);
+  QImage image = target.toImage().convertToFormat(QImage::Format_RGB32);
+  d_->window->GetState()->ResetFramebufferBindings();
+  image.setDevicePixelRatio(devicePixelRatioF());
+  d_->glWindow->doneCurrent();
+  requestFrame();
+  return image;
 }
 
 std::shared_ptr<const SurfaceDrawing> SurfaceView::prepareSurface(const core::LimitSurface& surface, int level) {
@@ -212,8 +331,9 @@ void SurfaceView::setSurface(std::shared_ptr<const core::LimitSurface> surface, 
   const bool first = !d_->scene.hasSurface();
   d_->surface = std::move(surface);
   d_->scene.setSurface(d_->surface.get(), subdivisionLevel, std::move(prepared));
+  d_->standInReady = false;  // maybe another stand-in
   if (first) d_->scene.resetCamera();
-  update();
+  requestFrame();
 }
 
 void SurfaceView::setInteractiveFrameBudget(double ms) { d_->frameBudgetMs = ms; }
@@ -225,10 +345,15 @@ std::vector<int> SurfaceView::drawnLevels(int level) {
 
 bool SurfaceView::drawingCoarseSurface() const { return d_->scene.coarseSurfaceShown(); }
 
+double SurfaceView::drawnResolution() const { return d_->appliedResolution; }
+
 double SurfaceView::lastFullFrameMs() const { return d_->fullFrameMs; }
 
 void SurfaceView::noteMotion() {
-  if (d_->fullFrameMs > d_->frameBudgetMs && !d_->scene.coarseSurfaceShown()) d_->scene.setCoarseSurface(true);
+  if (d_->fullFrameMs > d_->frameBudgetMs && !d_->scene.coarseSurfaceShown()) {
+    d_->scene.setCoarseSurface(true);
+    d_->resolution = kInteractiveResolution;
+  }
   d_->idle->start();
 }
 
@@ -241,14 +366,14 @@ void SurfaceView::setNetwork(const NetworkDisplay& network) {
   d_->scene.setNetwork(network);
   d_->curvePicker->InitializePickList();
   for (const auto& a : d_->scene.curveActors()) d_->curvePicker->AddPickList(a);
-  update();
+  requestFrame();
 }
 
 NetworkUpdate SurfaceView::lastNetworkUpdate() const { return d_->scene.lastNetworkUpdate(); }
 
 int SurfaceView::pickCurve(const QPoint& widgetPos, Eigen::Vector3d* position) const {
   if (d_->scene.curveActors().empty()) return -1;
-  const double dpr = devicePixelRatioF();
+  const double dpr = renderScale();
   if (d_->curvePicker->Pick(widgetPos.x() * dpr, (height() - widgetPos.y() - 1) * dpr, 0, d_->scene.renderer())) {
     const int curve = d_->scene.curveOfActor(d_->curvePicker->GetActor());
     double p[3];
@@ -268,7 +393,7 @@ QPointF SurfaceView::projectF(const Eigen::Vector3d& world) const {
   r->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
   r->WorldToDisplay();
   const double* dp = r->GetDisplayPoint();
-  const double dpr = devicePixelRatioF();
+  const double dpr = renderScale();
   return {dp[0] / dpr, height() - 1 - dp[1] / dpr};
 }
 
@@ -319,13 +444,13 @@ QPoint SurfaceView::project(const Eigen::Vector3d& world) const {
   r->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
   r->WorldToDisplay();
   double* dp = r->GetDisplayPoint();
-  const double dpr = devicePixelRatioF();
+  const double dpr = renderScale();
   return QPoint(static_cast<int>(std::lround(dp[0] / dpr)), static_cast<int>(std::lround(height() - 1 - dp[1] / dpr)));
 }
 
 void SurfaceView::setControlMeshVisible(bool visible) {
   d_->scene.setControlMeshVisible(visible);
-  update();
+  requestFrame();
 }
 
 bool SurfaceView::controlMeshVisible() const { return d_->scene.controlMeshVisible(); }
@@ -334,36 +459,34 @@ QString SurfaceView::scalarBarTitle() const { return QString::fromStdString(d_->
 
 void SurfaceView::setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi) {
   d_->scene.setVirtualEdges(edges, lo, hi);
-  update();
+  requestFrame();
 }
 
 bool SurfaceView::virtualEdgesVisible() const { return d_->scene.virtualEdgesVisible(); }
 
 void SurfaceView::setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines) {
   d_->scene.setModeShape(polylines);
-  update();
+  requestFrame();
 }
 
 bool SurfaceView::modeShapeVisible() const { return d_->scene.modeShapeVisible(); }
 
 void SurfaceView::setSolid(std::shared_ptr<const SolidPreview> solid) {
   d_->scene.setSolid(std::move(solid));
-  update();
+  requestFrame();
 }
 
 void SurfaceView::setSolidShown(bool shown) {
   d_->scene.setSolidShown(shown);
-  update();
+  requestFrame();
 }
 
 bool SurfaceView::solidShown() const { return d_->scene.solidShown(); }
 
 void SurfaceView::setPrintMarkers(const std::vector<Eigen::Vector3d>& at, double radius) {
   d_->scene.setPrintMarkers(at, radius);
-  update();
+  requestFrame();
 }
-
-QImage SurfaceView::grabView() { return grabFramebuffer(); }
 
 void SurfaceView::setPointerHandler(PointerHandler handler) { d_->handler = std::move(handler); }
 
@@ -378,7 +501,7 @@ bool SurfaceView::pickSurface(const QPoint& widgetPos, Eigen::Vector3d* position
   // The ray through the pixel, from the near to the far clipping plane, cast on the limit
   // surface itself (its search tree and Newton): a VTK cell pick tests every triangle of the
   // drawn surface, some 10 ms per mouse move on the bunny, and finds a point of a flat facet.
-  const double dpr = devicePixelRatioF();
+  const double dpr = renderScale();
   const double x = widgetPos.x() * dpr;
   const double y = (height() - widgetPos.y() - 1) * dpr;  // VTK's origin is bottom-left
   vtkRenderer* r = d_->scene.renderer();
@@ -427,9 +550,8 @@ bool SurfaceView::offerToHandler(PointerEvent::Kind kind, QMouseEvent* e) {
 }
 
 namespace {
-void setEventInfo(vtkRenderWindowInteractor* iren, QWidget* w, const QPointF& pos, Qt::KeyboardModifiers mods,
+void setEventInfo(vtkRenderWindowInteractor* iren, double dpr, const QPointF& pos, Qt::KeyboardModifiers mods,
                   int repeat = 0) {
-  const double dpr = w->devicePixelRatioF();
   iren->SetEventInformationFlipY(static_cast<int>(pos.x() * dpr), static_cast<int>(pos.y() * dpr),
                                  (mods & Qt::ControlModifier) ? 1 : 0, (mods & Qt::ShiftModifier) ? 1 : 0, 0,
                                  repeat);
@@ -440,7 +562,7 @@ void setEventInfo(vtkRenderWindowInteractor* iren, QWidget* w, const QPointF& po
 void SurfaceView::mousePressEvent(QMouseEvent* e) {
   setFocus();
   if (offerToHandler(PointerEvent::Kind::Press, e)) return;
-  setEventInfo(d_->interactor, this, e->position(), e->modifiers(), e->type() == QEvent::MouseButtonDblClick);
+  setEventInfo(d_->interactor, renderScale(), e->position(), e->modifiers(), e->type() == QEvent::MouseButtonDblClick);
   switch (e->button()) {
     case Qt::LeftButton: d_->interactor->InvokeEvent(vtkCommand::LeftButtonPressEvent); break;
     case Qt::MiddleButton: d_->interactor->InvokeEvent(vtkCommand::MiddleButtonPressEvent); break;
@@ -450,15 +572,16 @@ void SurfaceView::mousePressEvent(QMouseEvent* e) {
 }
 
 void SurfaceView::mouseMoveEvent(QMouseEvent* e) {
+  if (e->buttons() != Qt::NoButton) noteMotion();  // a drag: keep the stand-in until it ends
   if (offerToHandler(PointerEvent::Kind::Move, e)) return;
-  setEventInfo(d_->interactor, this, e->position(), e->modifiers());
+  setEventInfo(d_->interactor, renderScale(), e->position(), e->modifiers());
   d_->interactor->InvokeEvent(vtkCommand::MouseMoveEvent);
   if (e->buttons() != Qt::NoButton) emit cameraChanged();
 }
 
 void SurfaceView::mouseReleaseEvent(QMouseEvent* e) {
   if (offerToHandler(PointerEvent::Kind::Release, e)) return;
-  setEventInfo(d_->interactor, this, e->position(), e->modifiers());
+  setEventInfo(d_->interactor, renderScale(), e->position(), e->modifiers());
   switch (e->button()) {
     case Qt::LeftButton: d_->interactor->InvokeEvent(vtkCommand::LeftButtonReleaseEvent); break;
     case Qt::MiddleButton: d_->interactor->InvokeEvent(vtkCommand::MiddleButtonReleaseEvent); break;
@@ -468,7 +591,7 @@ void SurfaceView::mouseReleaseEvent(QMouseEvent* e) {
 }
 
 void SurfaceView::wheelEvent(QWheelEvent* e) {
-  setEventInfo(d_->interactor, this, e->position(), e->modifiers());
+  setEventInfo(d_->interactor, renderScale(), e->position(), e->modifiers());
   const int dy = e->angleDelta().y();
   if (dy > 0) d_->interactor->InvokeEvent(vtkCommand::MouseWheelForwardEvent);
   if (dy < 0) d_->interactor->InvokeEvent(vtkCommand::MouseWheelBackwardEvent);
@@ -486,12 +609,12 @@ void SurfaceView::keyPressEvent(QKeyEvent* e) {
   // VTK's default char handling includes 'q'/'e' (exit) and 'w'/'s' (render style): keep only
   // the camera keys a designer expects.
   if (ascii == 'r' || ascii == 'f') d_->interactor->InvokeEvent(vtkCommand::CharEvent);
-  QOpenGLWidget::keyPressEvent(e);
+  QWidget::keyPressEvent(e);
 }
 
 void SurfaceView::keyReleaseEvent(QKeyEvent* e) {
   d_->interactor->InvokeEvent(vtkCommand::KeyReleaseEvent);
-  QOpenGLWidget::keyReleaseEvent(e);
+  QWidget::keyReleaseEvent(e);
 }
 
 }  // namespace cw::views

@@ -5,7 +5,9 @@
 #include "views/scored_segment.h"
 
 #include <Eigen/Core>
-#include <QOpenGLWidget>
+#include <QWidget>
+
+class QOpenGLContext;
 #include <functional>
 #include <memory>
 
@@ -29,11 +31,12 @@ struct PointerEvent {
   Eigen::Vector3d curvePosition{0, 0, 0};  ///< picked point on that curve's tube
 };
 
-/** The central 3D view. A QOpenGLWidget that drives a VTK render window in Qt 6's own GL
- *  context (Debian's VTK Qt module is built against Qt 5 and cannot be used). Mouse and keys go
+/** The central 3D view. A widget holding a native GL window (SurfaceViewWindow) that drives a
+ *  VTK render window in Qt 6's own GL context (Debian's VTK Qt module is built against Qt 5 and
+ *  cannot be used). Mouse and keys go
  *  to a VTK interactor with a trackball camera, unless the pointer handler (the active layout
  *  mode) takes the event first. VTK stays behind the pimpl. */
-class SurfaceView : public QOpenGLWidget {
+class SurfaceView : public QWidget {
   Q_OBJECT
 public:
   explicit SurfaceView(QWidget* parent = nullptr);
@@ -64,7 +67,12 @@ public:
   /** The tessellation levels setSurface(surface, level) draws: building them beforehand
    *  (LimitSurface::sharedTessellation, on a worker) leaves the GUI thread only the drawing. */
   static std::vector<int> drawnLevels(int level);
+  /** Something in view moves (the network, the camera): while full frames are over budget,
+   *  draws the coarse surface at a reduced resolution until nothing has moved for a moment. */
+  void noteMotion();
   bool drawingCoarseSurface() const;
+  /** The fraction of the view's pixels drawn: below 1 while the coarse surface stands in. */
+  double drawnResolution() const;
   double lastFullFrameMs() const;  ///< how long the last frame with the full surface took
   void setControlMeshVisible(bool visible);
   bool controlMeshVisible() const;
@@ -105,8 +113,12 @@ public:
   core::CameraView cameraView() const;
   void setCameraView(const core::CameraView& view);
 
-  /** Renders now and returns the framebuffer as an image (what the user sees). */
+  /** Renders now, in full detail, and returns the frame as an image (what the user sees). */
   QImage grabView();
+  /** Schedules a frame (the view draws in a native window: QWidget::update does not reach it). */
+  void requestFrame();
+  /** The GL context VTK draws with (null until the view is first exposed). */
+  QOpenGLContext* glContext() const;
 
   /** Returns true when the handler consumed the event (the camera then ignores it). */
   using PointerHandler = std::function<bool(const PointerEvent&)>;
@@ -132,11 +144,10 @@ public:
 
 signals:
   void cameraChanged();
+  /** A frame was drawn (for benchmarks: how many of the network's changes reach the screen). */
+  void frameDrawn();
 
 protected:
-  void initializeGL() override;
-  void resizeGL(int w, int h) override;
-  void paintGL() override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
@@ -145,7 +156,13 @@ protected:
   void keyReleaseEvent(QKeyEvent* e) override;
 
 private:
-  void noteMotion();  // the network moved: maybe draw the coarse surface until it rests
+  void initializeGL();
+  void resizeGL(int w, int h);
+  void paintGL();
+  void blitFrame(unsigned int framebuffer, const QSize& pixels);
+  double renderScale() const;  // VTK pixels per widget pixel
+  void applyRenderSize();
+  void prepareStandIn();
   QPointF projectF(const Eigen::Vector3d& world) const;
   int curveNear(const QPoint& widgetPos, Eigen::Vector3d* position) const;
   bool hiddenBySurface(const Eigen::Vector3d& point) const;
@@ -153,5 +170,9 @@ private:
   struct Internals;
   std::unique_ptr<Internals> d_;
 };
+
+/** QWidget::grab with the frame of every SurfaceView in `widget` drawn in: their native GL
+ *  windows are not part of a widget's own rendering. For screenshots of whole windows. */
+QImage grabWidget(QWidget& widget);
 
 }  // namespace cw::views

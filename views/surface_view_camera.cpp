@@ -22,7 +22,7 @@ constexpr double kFocusMinimumShare = 0.12;
 
 void SurfaceView::resetCamera() {
   d_->scene.resetCamera();
-  update();
+  requestFrame();
   emit cameraChanged();
 }
 
@@ -32,7 +32,7 @@ void SurfaceView::rotateCamera(double azimuthDegrees, double elevationDegrees) {
   cam->Elevation(elevationDegrees);
   cam->OrthogonalizeViewUp();
   d_->scene.renderer()->ResetCameraClippingRange();
-  update();
+  requestFrame();
   emit cameraChanged();
 }
 
@@ -66,7 +66,7 @@ void SurfaceView::focusOn(const Eigen::Vector3d& point, double radius) {
     cam->SetViewUp(dir.unitOrthogonal().data());  // an up along the view direction is no up
   cam->OrthogonalizeViewUp();
   d_->scene.renderer()->ResetCameraClippingRange();
-  update();
+  requestFrame();
   emit cameraChanged();
 }
 
@@ -118,7 +118,7 @@ void SurfaceView::setCamera(const CameraPose& pose) {
   cam->SetViewAngle(pose.viewAngle);
   cam->OrthogonalizeViewUp();
   d_->scene.renderer()->ResetCameraClippingRange();
-  update();
+  requestFrame();
 }
 
 }  // namespace cw::views

@@ -20,6 +20,7 @@ struct SurfaceView::Internals {
   vtkNew<vtkCellPicker> curvePicker;
   std::shared_ptr<const core::LimitSurface> surface;
   NetworkDisplay network;  ///< as drawn: for picks near a curve, not only on it
+  class SurfaceViewWindow* glWindow = nullptr;  ///< owned by its container, a child of the view
   QLabel* legend = nullptr;  ///< what the curve colours mean, over the view's corner
   PointerHandler handler;
   KeyHandler keyHandler;
@@ -29,6 +30,9 @@ struct SurfaceView::Internals {
   bool glReady = false;
   double fullFrameMs = 0;          ///< the last frame drawn with the full surface
   double frameBudgetMs = 0;        ///< slower full frames use the coarse surface while things move
+  bool standInReady = false;       ///< the stand-in has been drawn once (its GL buffers exist)
+  double resolution = 1.0;         ///< the fraction of the view's pixels to draw (below 1 while things move)
+  double appliedResolution = 1.0;  ///< the fraction VTK's window has now (set when the context is current)
   QTimer* idle = nullptr;          ///< back to the full surface when nothing moved for a while
 };
 

@@ -290,7 +290,7 @@ void MainWindow::buildModeToolbar() {
   modeActions_->setExclusive(true);
   modeContext_.document = document_.get();
   modeContext_.showStatus = [this](const QString& s) { statusBar()->showMessage(s, 10000); };
-  modeContext_.requestRedraw = [this] { view_->update(); };
+  modeContext_.requestRedraw = [this] { view_->requestFrame(); };
   modeContext_.solver = solver_;
   modeContext_.setHighlight = [this](const plugins::NetworkHighlight& h) { networkWiring_->setHighlight(h); };
   for (const auto& mode : modes_.modes()) {

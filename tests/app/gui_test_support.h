@@ -3,6 +3,7 @@
 // screenshots (saved under the build's test-screenshots folder, to be looked at).
 #include "core/solver/network.h"
 #include "core/surface/limit_surface.h"
+#include "views/surface_view.h"
 
 #include <QDir>
 #include <QImage>
@@ -71,7 +72,7 @@ inline void saveShot(const QImage& image, const QString& name) {
 
 inline void saveShot(QWidget& w, const QString& name) {
   QTest::qWait(50);
-  saveShot(w.grab().toImage(), name);
+  saveShot(views::grabWidget(w), name);
 }
 
 }  // namespace cw::test

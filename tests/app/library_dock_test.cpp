@@ -295,7 +295,7 @@ private slots:
     dock->setCurrentCurve(4);  // the rose
     QTest::qWait(50);
     saveShot(dock->grab().toImage(), "library_dock_rose.png");
-    saveShot(w.grab().toImage(), "main_window_library.png");
+    saveShot(cw::views::grabWidget(w), "main_window_library.png");
     w.document().undoStack()->clear();
     w.document().newDocument();
   }

@@ -26,6 +26,8 @@
 #include <QDockWidget>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPainter>
+#include <QScreen>
 #include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
@@ -95,7 +97,7 @@ private slots:
     QTest::qWait(100);
     const QImage front = w.view().grabView();
     saveShot(front, "bunny_view.png");
-    saveShot(w.grab().toImage(), "main_window_bunny.png");
+    saveShot(cw::views::grabWidget(w), "main_window_bunny.png");
     const double covered = differingShare(background, front);
     QVERIFY2(covered > 0.10, qPrintable(QString("only %1 of pixels show the surface").arg(covered)));
     QVERIFY2(covered < 0.90, qPrintable(QString("%1 of pixels changed: the view is not framed").arg(covered)));
@@ -166,7 +168,7 @@ private slots:
     check("manual with a full library");
     auto* analysis = w.findChild<QDockWidget*>("analysisDock");
     QVERIFY2(analysis->height() > 250, qPrintable(QString::number(analysis->height())));
-    saveShot(w.grab().toImage(), "main_window_1280x800.png");
+    saveShot(cw::views::grabWidget(w), "main_window_1280x800.png");
 
     // View > Reset Layout brings a closed and a floated dock back where they started.
     auto* library = w.findChild<QDockWidget*>("curveLibraryDock");
@@ -213,7 +215,7 @@ private slots:
     QVERIFY(w.document().network().curveCount() >= 20);
     QCOMPARE(w.document().library().curves, cw::core::allPresets());
     QTest::qWait(100);
-    const QImage shot = w.grab().toImage();
+    const QImage shot = cw::views::grabWidget(w);
     saveShot(shot, "main_window_sample_project.png");
     // The tubes are drawn: a curve point of the network picks its curve.
     const auto surface = w.document().surface();
@@ -373,7 +375,27 @@ private slots:
     QVERIFY2((w.view().camera().position - w.view().focalPoint()).norm() > surface->scale(),
              "the camera is still as close as it was on the small sphere");
     for (const char* name : {"curve", "selected", "moving", "locked"}) QVERIFY2(legend->text().contains(name), name);
-    saveShot(w.grab().toImage(), "main_window_legend.png");
+    saveShot(cw::views::grabWidget(w), "main_window_legend.png");
+
+    // On the screen itself (the X server's pixels, not a rendering of the widgets): the view's
+    // native GL window shows its frame, and the legend stays above it.
+    QTest::qWait(500);  // the full-detail frame after the open
+    const QImage frame = w.view().grabView().convertToFormat(QImage::Format_RGB32);
+    QTest::qWait(200);
+    const QRect viewRect(w.view().mapToGlobal(QPoint(0, 0)), w.view().size());
+    QImage screen = w.screen()->grabWindow(0, viewRect.x(), viewRect.y(), viewRect.width(), viewRect.height())
+                        .toImage().convertToFormat(QImage::Format_RGB32);
+    saveShot(screen, "main_window_view_on_screen.png");
+    const QRect legendRect(legend->mapTo(&w.view(), QPoint(0, 0)), legend->size());
+    const QColor legendBackground = screen.pixelColor(legendRect.left() + 2, legendRect.center().y());
+    QVERIFY2(std::abs(legendBackground.red() - 236) + std::abs(legendBackground.blue() - 241) < 12,
+             qPrintable(legendBackground.name()));
+    QImage scaledFrame = frame.scaled(screen.size());
+    for (QImage* image : {&screen, &scaledFrame}) {
+      QPainter blank(image);
+      blank.fillRect(legendRect, Qt::black);
+    }
+    QVERIFY2(differingShare(screen, scaledFrame) < 0.02, qPrintable(QString::number(differingShare(screen, scaledFrame))));
     w.document().undoStack()->clear();
     w.document().newDocument();
   }
@@ -511,7 +533,7 @@ private slots:
     QCOMPARE(next.document().mesh().vertexCount(), 24 * 12);
     QVERIFY(next.isWindowModified());
     QTest::qWait(50);  // let the docks lay out the new summary before the picture
-    saveShot(next.grab().toImage(), "restored_torus.png");
+    saveShot(cw::views::grabWidget(next), "restored_torus.png");
     answerNextMessageBox("Discard");
     QVERIFY(next.close());  // clean exit removes the recovery file
     QVERIFY(!next.autosave().recoveryAvailable());

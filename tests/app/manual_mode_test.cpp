@@ -29,7 +29,7 @@ namespace {
 void saveShot(cw::app::MainWindow& w, const QString& name) {
   QDir().mkpath(CURVEWORK_SCREENSHOT_DIR);
   QTest::qWait(30);
-  w.grab().toImage().save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/") + name);
+  cw::views::grabWidget(w).save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/") + name);
 }
 
 void moveTo(QWidget* view, const QPoint& p, Qt::MouseButtons buttons) {

@@ -2,7 +2,8 @@
 // network, or argv[1]) in the main window, drags a curve with the Select tool for a few seconds
 // (a pointer move every 16 ms, as a hand makes them) and prints JSON: the event loop's lateness
 // (a 5 ms timer's ticks against when they were due: median and maximum, ms) and the solver
-// snapshots drawn per second. A benchmark, not a test: run it under a display
+// snapshots received and drawn per second (a snapshot is drawn when a frame follows it). A
+// benchmark, not a test: run it under a display
 // (`xvfb-run -a ./build/tests/benchmarks/bench_gui_latency`).
 #include "app/gui/main_window.h"
 #include "commands/document.h"
@@ -60,14 +61,21 @@ int main(int argc, char** argv) {
   cw::views::SurfaceView::useVtkSurfaceFormat();
   QApplication app(argc, argv);
   QStandardPaths::setTestModeEnabled(true);
-  // Arguments: [--full-detail] [project.cwk]; --full-detail keeps the full surface while the
-  // network moves (no coarse stand-in for slow frames), for comparison.
+  // Arguments: [--full-detail] [--window WxH] [project.cwk]; --full-detail keeps the full
+  // surface while the network moves (no coarse stand-in for slow frames), for comparison;
+  // --window sets the main window's size (default 1600x1000).
   QStringList args = app.arguments().mid(1);
   const bool fullDetail = args.removeAll("--full-detail") > 0;
+  QSize windowSize(1600, 1000);
+  if (const int at = args.indexOf("--window"); at >= 0 && at + 1 < args.size()) {
+    const QStringList wh = args[at + 1].split('x');
+    if (wh.size() == 2) windowSize = QSize(wh[0].toInt(), wh[1].toInt());
+    args.remove(at, 2);
+  }
   const QString path = !args.isEmpty() ? args.front() : QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk");
   QTemporaryDir recovery;
   cw::app::MainWindow w(recovery.path());
-  w.resize(1600, 1000);
+  w.resize(windowSize);
   w.show();
   if (!QTest::qWaitForWindowExposed(&w)) return 1;
   QString error;
@@ -86,14 +94,20 @@ int main(int argc, char** argv) {
   // the view times its own frames: the median of a few.
   std::vector<double> frames;
   for (int k = 0; k < kFrames; ++k) {
-    w.view().update();
+    w.view().requestFrame();
     QTest::qWait(kMoveMs);
     frames.push_back(w.view().lastFullFrameMs());
   }
   std::sort(frames.begin(), frames.end());
 
-  int drawn = 0;
-  QObject::connect(&w.document(), &cw::commands::Document::networkChanged, [&drawn] { ++drawn; });
+  // A snapshot counts as drawn when a frame follows it; several between two frames count once.
+  int received = 0, drawn = 0;
+  bool fresh = false;
+  QObject::connect(&w.document(), &cw::commands::Document::networkChanged, [&] { ++received, fresh = true; });
+  QObject::connect(&w.view(), &cw::views::SurfaceView::frameDrawn, [&] {
+    if (fresh) ++drawn;
+    fresh = false;
+  });
   std::vector<double> lateness;
   QElapsedTimer clock;
   clock.start();
@@ -119,7 +133,7 @@ int main(int argc, char** argv) {
     at += QPoint(0, kDragPixelsPerMove);
     moveTo(view, at);
   });
-  drawn = 0;
+  drawn = received = 0;
   probe.start(kProbeMs);
   hand.start(kMoveMs);
   QTest::qWait(kDragMs);
@@ -137,8 +151,9 @@ int main(int argc, char** argv) {
   const double worst = lateness.empty() ? 0.0 : lateness.back();
   std::printf("{\n \"project\": \"%s\",\n \"full_detail\": %s,\n \"curves\": %d,\n \"drag_seconds\": %.1f,\n"
               " \"event_loop_lateness_median_ms\": %.1f,\n \"event_loop_lateness_max_ms\": %.1f,\n"
-              " \"snapshots_drawn_per_second\": %.1f,\n \"full_frame_ms_median\": %.1f\n}\n",
+              " \"snapshots_received_per_second\": %.1f,\n \"snapshots_drawn_per_second\": %.1f,\n"
+              " \"full_frame_ms_median\": %.1f\n}\n",
               qPrintable(QFileInfo(path).fileName()), fullDetail ? "true" : "false", w.document().network().curveCount(), kDragMs / 1000.0, median,
-              worst, drawn / (kDragMs / 1000.0), frames[frames.size() / 2]);
+              worst, received / (kDragMs / 1000.0), drawn / (kDragMs / 1000.0), frames[frames.size() / 2]);
   return 0;
 }

@@ -204,3 +204,30 @@ TEST(LiveSolver, LeavesACoreToTheGuiUnlessTheSettingsSayOtherwise) {
   }
 }
 
+
+TEST(LiveSolver, NotifiesAtMostOncePerFrameAndTheLastSnapshotStillArrives) {
+  // Three small circles step far faster than a display draws: the notifications are paced to
+  // one per frame (16 ms), each standing for every snapshot since the one before.
+  Scene scene;
+  commands::LiveSolver solver;
+  int notifications = 0, lastSeen = -1;
+  QObject::connect(&solver, &commands::LiveSolver::stepped, [&] {
+    ++notifications;
+    lastSeen = solver.latestSnapshot()->iteration;
+  });
+  solver.start(scene.surface, scene.network, scene.all());
+  QElapsedTimer t;
+  t.start();
+  while (t.elapsed() < 1000) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+  const qint64 elapsed = t.elapsed();
+  const int steps = solver.latestSnapshot()->iteration;
+  ASSERT_GT(steps, 0);
+  EXPECT_LE(notifications, elapsed / 16 + 2) << steps << " steps";
+  EXPECT_GT(notifications, 0);
+  // However many steps were coalesced, a notification follows the latest snapshot.
+  solver.stop();
+  QElapsedTimer drain;
+  drain.start();
+  while (drain.elapsed() < 100) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+  EXPECT_EQ(lastSeen, solver.latestSnapshot()->iteration);
+}

@@ -3,12 +3,30 @@
 #include "views/network_display.h"
 #include "views/surface_view.h"
 
+#include "tests/app/gui_test_support.h"
+
 #include <QApplication>
+#include <QScreen>
+#include <QSignalSpy>
 #include <QMouseEvent>
 #include <QSurfaceFormat>
 #include <QTest>
 
 namespace {
+
+/** Asks `v` for a frame and waits until it is drawn. */
+bool drawOneFrame(cw::views::SurfaceView& v) {
+  QSignalSpy drawn(&v, &cw::views::SurfaceView::frameDrawn);
+  v.requestFrame();
+  return drawn.wait(5000);
+}
+
+/** The view's pixels as the X server has them (its native GL window included). */
+QImage onScreen(QWidget& v) {
+  QTest::qWait(50);  // the swap reaches the server
+  const QPoint at = v.mapToGlobal(QPoint(0, 0));
+  return v.screen()->grabWindow(0, at.x(), at.y(), v.width(), v.height()).toImage().convertToFormat(QImage::Format_RGB32);
+}
 
 /** Shows `v` at 400 x 300 and waits until it is on screen. */
 bool showView(cw::views::SurfaceView& v) {
@@ -83,8 +101,10 @@ private slots:
     QVERIFY(seen.back().hit);
     // A mode that shows something under the pointer asks for hovering picks.
     v.setHoverPicks(true);
-    QTest::mouseMove(&v, c);
-    QCOMPARE(v.handlerPickCount(), 4);
+    // A hover move is the window system's (QTest moves the real pointer): it arrives through
+    // the view's native GL window, a moment later.
+    QTest::mouseMove(&v, c + QPoint(2, 0));
+    QTRY_COMPARE(v.handlerPickCount(), 4);
     QVERIFY(seen.back().hit);
   }
 
@@ -167,7 +187,7 @@ private slots:
     cw::views::SurfaceView v;
     const auto surface = showSphere(v, 3);
     QVERIFY(surface);
-    v.repaint();
+    QVERIFY(drawOneFrame(v));
     QVERIFY(v.lastFullFrameMs() > 0);
     cw::views::NetworkDisplay d;
     d.radius = 0.01;
@@ -187,6 +207,40 @@ private slots:
     Eigen::Vector3d at;
     QVERIFY(v.pickSurface(v.rect().center(), &at));
     QVERIFY(surface->closestPoint(at).distance < 1e-9 * surface->scale());
+  }
+
+  // The stand-in is also drawn at half the resolution and scaled up: on the screen itself (the
+  // view draws in a native window) it fills the view as the full frame does, and pointer
+  // positions still name the same places.
+  void theStandInFillsTheViewAtReducedResolution() {
+    cw::views::SurfaceView v;
+    const auto surface = showSphere(v, 3);
+    QVERIFY(surface);
+    QVERIFY(drawOneFrame(v));
+    const QImage still = onScreen(v);
+    const QPoint c = v.rect().center() + QPoint(20, -10);
+    Eigen::Vector3d atFull;
+    QVERIFY(v.pickSurface(c, &atFull));
+    const QPoint projected = v.project(atFull);
+
+    v.setInteractiveFrameBudget(0.0);  // every full frame is too slow
+    v.noteMotion();
+    QVERIFY(drawOneFrame(v));
+    QVERIFY(v.drawingCoarseSurface());
+    QCOMPARE(v.drawnResolution(), 0.5);
+    const QImage moving = onScreen(v);
+    cw::test::saveShot(still, "view_still.png");
+    cw::test::saveShot(moving, "view_stand_in.png");
+    // The same sphere in the same place: only shading and edges differ (a stand-in drawn into
+    // a quarter of the view, or upside down, would differ over a large share of it).
+    QVERIFY2(cw::test::differingPixels(still, moving) < still.width() * still.height() / 20,
+             qPrintable(QString::number(cw::test::differingPixels(still, moving))));
+    Eigen::Vector3d atReduced;
+    QVERIFY(v.pickSurface(c, &atReduced));
+    QVERIFY2((atReduced - atFull).norm() < 0.02 * surface->scale(), "a pick at half resolution hit elsewhere");
+    QVERIFY((v.project(atFull) - projected).manhattanLength() <= 2);
+
+    QTRY_VERIFY_WITH_TIMEOUT(v.drawnResolution() == 1.0, 2000);  // at rest: full resolution again
   }
 };
 
