@@ -44,8 +44,7 @@ vtkSmartPointer<vtkPolyData> toPolyData(const core::ControlMesh& m) {
 }
 
 constexpr int kScalarBarTitlePoints = 15;
-constexpr double kPreviewOpacity = 0.65;
-constexpr int kCoarsestInteractiveLevel = 1;  // the stand-in is one level coarser, never below this  // a curve about to be placed shows the surface through it
+constexpr double kPreviewOpacity = 0.65;  // a curve about to be placed shows the surface through it
 constexpr int kScalarBarLabelPoints = 13;
 
 std::string formatScore(double v) {
