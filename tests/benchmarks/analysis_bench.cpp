@@ -4,6 +4,7 @@
 // virtual edges, the whole stability analysis, and probing loads. Also the eigenanalysis of the
 // 83-circle pack-sphere result (section 6.1, grown by the network solver; set-up ~20 s) and of
 // 100 circles packed on the bunny until they touch (section 4.3; set-up ~30 s).
+#include "core/analysis/network_analysis.h"
 #include "core/analysis/network_to_rods.h"
 #include "core/analysis/probe.h"
 #include "core/analysis/rod_energy.h"
@@ -229,6 +230,7 @@ struct PackedBunny {
   std::unique_ptr<LimitSurfaceEmbedding> embedding;
   NetworkRods rods;
   std::unique_ptr<RodModel> model;
+  Network network{0};
 };
 
 const PackedBunny& packedBunny() {
@@ -239,6 +241,7 @@ const PackedBunny& packedBunny() {
     o.curves = 100;
     o.iterations = kBunnyIterations;
     const PackSurfaceResult r = packSurface(out.mesh, o);
+    out.network = r.network;
     out.surface = std::make_unique<LimitSurface>(out.mesh);
     out.embedding = std::make_unique<LimitSurfaceEmbedding>(*out.surface);
     NetworkRodOptions no;
@@ -323,5 +326,25 @@ void BM_Modes20_PackBunny100(benchmark::State& state) {
   state.counters["fused"] = static_cast<double>(m.junctions().size());
 }
 BENCHMARK(BM_Modes20_PackBunny100)->Unit(benchmark::kMillisecond);
+
+/** What the designer waits for after Run in the Analysis dock: the whole analysis of the packed
+ *  bunny on its built surface (rods, geodesics, model, 20 modes, virtual edges, scores, weak
+ *  spots) at the dock's defaults for a 100 mm print, on every hardware thread. */
+void BM_AnalyzeNetwork_PackBunny100(benchmark::State& state) {
+  const PackedBunny& b = packedBunny();
+  const ProjectParameters parameters;
+  NetworkAnalysisSetup setup;
+  setup.rods.millimetresPerUnit = millimetresPerUnit(parameters.modelSizeMm, *b.surface);
+  setup.rods.rodRadius = b.network.parameters().rodRadius * setup.rods.millimetresPerUnit;  // the packing's
+  setup.searchRadiusMm = defaultAnalysisParameters(parameters.modelSizeMm, setup.rods.rodRadius).searchRadiusMm;
+  std::optional<StabilityReport> report;
+  for (auto _ : state) {
+    const PreparedNetwork prepared(b.network, *b.surface, setup);
+    report = analyzeNetwork(prepared, ModalOptions{}, StabilityOptions{}.weakSpotCount);
+  }
+  state.counters["virtual_edges"] = static_cast<double>(report->virtualEdges.size());
+  state.counters["analysed_curves"] = static_cast<double>(report->model->curves().size());
+}
+BENCHMARK(BM_AnalyzeNetwork_PackBunny100)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
