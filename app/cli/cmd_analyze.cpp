@@ -47,9 +47,9 @@ struct Common {
                                        "scaled).", "MM"};
   QCommandLineOption segment{"segment", "Rod edge length in mm after down-sampling (default 4 rod radii).", "MM"};
   QCommandLineOption noFuse{"no-fuse", "Do not join curves where they touch."};
-  QCommandLineOption geodesics{"geodesics", "'heat' (heat method on patches of the limit surface around each "
-                               "source, default), 'heat-global' (on the whole surface per source: the reference, "
-                               "slower) or 'euclidean'.",
+  QCommandLineOption geodesics{"geodesics", "'heat' (heat method on the whole limit surface, the sources "
+                               "solved 32 at a time, default), 'heat-global' (CGAL's, one solve per source: the "
+                               "reference, slower) or 'euclidean'.",
                                "KIND", "heat"};
   QCommandLineOption level{"geodesic-level", "Tessellation level of the heat method (default 2).", "L", "2"};
   QCommandLineOption out{"out", "Write the JSON report here instead of printing it.", "FILE"};
