@@ -298,14 +298,17 @@ struct Meshed {
   SolidCheck check;
   int attempts = 0, voidsFilled = 0;
   double adaptivity = 0.0;
+  bool projected = true;
 };
 
 /** Meshes and checks; if the check fails, tries again on a lattice shifted by half a voxel
  *  (and without adaptivity: OpenVDB's adaptive merging can make the surface cross itself where
- *  tubes meet). Nothing when cancelled; InputError when every try fails. */
+ *  tubes meet), then once more without projecting the vertices onto the exact tubes (moved
+ *  onto the tubes, vertices where two tubes nearly touch can cross; the contour alone is a
+ *  little thin but does not). Nothing when cancelled; InputError when every try fails. */
 std::optional<Meshed> meshAndCheck(const std::vector<Capsule>& caps, const Resolved& res, const FabricationOptions& o,
                                    const std::function<bool(double)>& progress) {
-  constexpr int kAttempts = 2;
+  constexpr int kAttempts = 3;
   std::string problem;
   Meshed m;
   for (m.attempts = 1; m.attempts <= kAttempts; ++m.attempts) {
@@ -313,19 +316,21 @@ std::optional<Meshed> meshAndCheck(const std::vector<Capsule>& caps, const Resol
     vo.voxelSize = res.voxel;
     vo.adaptivity = m.attempts == 1 ? o.adaptivity : 0.0;
     vo.threads = o.threads;
-    vo.gridOffset = Vector3d::Constant(m.attempts == 1 ? 0.0 : 0.5);
+    vo.gridOffset = Vector3d::Constant(m.attempts == 2 ? 0.5 : 0.0);
+    vo.projectToSurface = m.attempts < 3;
     auto solid = meshCapsuleUnion(caps, vo, [&](double f) { return !progress || progress(kMeshShare * f); });
     if (!solid) return std::nullopt;
     m.voidsFilled = fillVoids(*solid);
     m.check = checkSolid(*solid, o.threads);
     problem = m.check.problem();
     m.adaptivity = vo.adaptivity;
+    m.projected = vo.projectToSurface;
     if (problem.empty()) {
       m.solid = std::move(*solid);
       return m;
     }
   }
-  throw InputError("the solid failed its check: " + problem + " (tried two voxel lattices); try another voxel size");
+  throw InputError("the solid failed its check: " + problem + " (tried two voxel lattices, and without projection); try another voxel size");
 }
 
 }  // namespace
@@ -368,6 +373,11 @@ std::optional<FabricationResult> fabricateSolid(const Network& network, const Em
   out.report.attempts = meshed->attempts;
   out.report.voidsFilled = meshed->voidsFilled;
   out.report.adaptivity = meshed->adaptivity;
+  out.report.projected = meshed->projected;
+  if (!meshed->projected)
+    out.report.warnings.push_back("the solid's surface was left where the voxel contour put it (moved onto the exact tubes "
+                                  "it crossed itself): rods are slightly thinner than designed (about 0.75% of the radius "
+                                  "at a voxel of a fifth of it); a finer voxel brings them closer");
   if (out.report.looseDropped) keepMainPart(out);
   if (progress && !progress(1.0)) return std::nullopt;
   return out;

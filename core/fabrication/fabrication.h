@@ -57,6 +57,7 @@ struct PrintabilityReport {
   int attempts = 1;     ///< meshing tries until the checks passed
   int voidsFilled = 0;  ///< closed voids inside the solid, made solid
   double adaptivity = 0.0;  ///< what the accepted mesh was made with
+  bool projected = true;    ///< its vertices were moved onto the exact tubes
   bool looseDropped = false;  ///< the solid holds the main part only
   std::vector<std::string> warnings;
 };

@@ -59,6 +59,7 @@ nlohmann::json printabilityJson(const PrintabilityReport& r, const SolidCheck& c
           {"attempts", r.attempts},
           {"voids_filled", r.voidsFilled},
           {"adaptivity", r.adaptivity},
+          {"projected", r.projected},
           {"model_size_mm", r.modelSize},
           {"millimetres_per_unit", r.millimetresPerUnit},
           {"curves", r.curves},

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <numeric>
 
 namespace cw::core {
@@ -136,6 +138,11 @@ TEST(NetworkSolid, ConnectingEveryTouchingPairLeavesOnePartPerGroup) {
   const auto after = fabricateSolid(connected, surface, params, f);
   ASSERT_TRUE(after.has_value());
   EXPECT_EQ(after->check.problem(), "");
+  // Only the last try leaves the contour unprojected, and then the report says so.
+  EXPECT_EQ(after->report.projected, after->report.attempts < 3);
+  const bool warned = std::any_of(after->report.warnings.begin(), after->report.warnings.end(),
+                                  [](const std::string& w) { return w.find("thinner than designed") != std::string::npos; });
+  EXPECT_EQ(warned, !after->report.projected);
   EXPECT_LT(after->report.nearMisses.size(), before->report.nearMisses.size());
   EXPECT_LE(after->report.parts.size(), before->report.parts.size());
 }
