@@ -35,6 +35,7 @@
 #include "core/util/input_error.h"
 
 #include <opensubdiv/far/patchTableFactory.h>
+#include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/stencilTableFactory.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
@@ -79,7 +80,79 @@ std::unique_ptr<Far::TopologyRefiner> makeRefiner(const ControlMesh& mesh) {
   return refiner;
 }
 
+/** A point for OpenSubdiv's primvar refinement. */
+struct RefinedPoint {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  void Clear(void* = nullptr) { x.setZero(); }
+  void AddWithWeight(const RefinedPoint& p, double w) { x += w * p.x; }
+};
+
+/** Every patch point's position (relative to the origin): the control vertices, the refined
+ *  vertices level by level, then the end-cap points from their stencils over those. Refining
+ *  the points themselves costs a fraction of factorising stencils over the control vertices
+ *  first (bunny: about 40% of the whole construction), which only basisWeights needs. */
+std::vector<Eigen::Vector3d> patchPointPositions(const LimitSurface::Impl& s, const Far::TopologyRefiner& refiner) {
+  const int n = s.mesh.vertexCount();
+  std::vector<RefinedPoint> refined(static_cast<std::size_t>(refiner.GetNumVerticesTotal()));
+  for (int i = 0; i < n; ++i) refined[static_cast<std::size_t>(i)].x = s.mesh.vertices.row(i).transpose() - s.origin;
+  Far::PrimvarRefinerReal<double> primvar(refiner);
+  RefinedPoint* src = refined.data();
+  for (int level = 1; level <= refiner.GetMaxLevel(); ++level) {
+    RefinedPoint* dst = src + refiner.GetLevel(level - 1).GetNumVertices();
+    primvar.Interpolate(level, src, dst);
+    src = dst;
+  }
+  std::vector<Eigen::Vector3d> points(refined.size() + static_cast<std::size_t>(s.patchTable->GetNumLocalPoints()));
+  for (std::size_t i = 0; i < refined.size(); ++i) points[i] = refined[i].x;
+  const Far::StencilTableReal<double>* local = s.patchTable->GetLocalPointStencilTable<double>();
+  for (int r = 0; local && r < local->GetNumStencils(); ++r) {
+    // Renormalised to sum to 1, as the control-vertex stencils are (see controlStencils).
+    const Far::StencilReal<double> st = local->GetStencil(r);
+    double sum = 0;
+    for (int k = 0; k < st.GetSize(); ++k) sum += st.GetWeights()[k];
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int k = 0; k < st.GetSize(); ++k) p += (st.GetWeights()[k] / sum) * points[static_cast<std::size_t>(st.GetVertexIndices()[k])];
+    points[refined.size() + static_cast<std::size_t>(r)] = p;
+  }
+  return points;
+}
+
 }  // namespace
+
+void LimitSurface::Impl::buildControlStencils() const {
+  // Stencils of every patch point over the control vertices, in double precision: the
+  // PatchTable's own ComputeLocalPointValues silently uses its float table.
+  Far::StencilTableFactoryReal<double>::Options so;
+  so.generateOffsets = true;
+  so.generateIntermediateLevels = true;
+  so.factorizeIntermediateLevels = true;
+  std::unique_ptr<const Far::StencilTableReal<double>> refined(
+      Far::StencilTableFactoryReal<double>::Create(*refiner, so));
+  std::unique_ptr<const Far::StencilTableReal<double>> combined;
+  const Far::StencilTableReal<double>* local = patchTable->GetLocalPointStencilTable<double>();
+  if (local && local->GetNumStencils() > 0)
+    combined.reset(Far::StencilTableFactoryReal<double>::AppendLocalPointStencilTable(
+        *refiner, refined.get(), local, true));
+  const Far::StencilTableReal<double>& stencils = combined ? *combined : *refined;
+
+  const int n = mesh.vertexCount();
+  const int rows = stencils.GetNumStencils();
+  if (n + rows != refiner->GetNumVerticesTotal() + patchTable->GetNumLocalPoints())
+    throw std::logic_error("OpenSubdiv stencil table does not cover every patch point");
+  stencilOffsets.resize(rows + 1);
+  stencilOffsets[0] = 0;
+  for (int r = 0; r < rows; ++r) stencilOffsets[r + 1] = stencilOffsets[r] + stencils.GetSizes()[r];
+  stencilIndices.assign(stencils.GetControlIndices().begin(), stencils.GetControlIndices().begin() + stencilOffsets[rows]);
+  stencilWeights.assign(stencils.GetWeights().begin(), stencils.GetWeights().begin() + stencilOffsets[rows]);
+  // Every row must be an affine combination, or the surface does not move rigidly with the
+  // mesh. Gregory end-cap rows sum to 1 to rounding; OpenSubdiv's B-spline end-cap rows are off
+  // by 2e-6, so renormalise whatever the end-cap type.
+  for (int r = 0; r < rows; ++r) {
+    double sum = 0;
+    for (int k = stencilOffsets[r]; k < stencilOffsets[r + 1]; ++k) sum += stencilWeights[k];
+    for (int k = stencilOffsets[r]; k < stencilOffsets[r + 1]; ++k) stencilWeights[k] /= sum;
+  }
+}
 
 LimitSurface::LimitSurface(const ControlMesh& mesh) : LimitSurface(mesh, Options{}) {}
 
@@ -110,47 +183,8 @@ LimitSurface::LimitSurface(const ControlMesh& mesh, const Options& options)
   s.patchTable.reset(Far::PatchTableFactory::Create(*refiner, po));
   s.patchMap = std::make_unique<Far::PatchMap>(*s.patchTable);
 
-  // Stencils of every patch point over the control vertices, in double precision: the
-  // PatchTable's own ComputeLocalPointValues silently uses its float table.
-  Far::StencilTableFactoryReal<double>::Options so;
-  so.generateOffsets = true;
-  so.generateIntermediateLevels = true;
-  so.factorizeIntermediateLevels = true;
-  std::unique_ptr<const Far::StencilTableReal<double>> refined(
-      Far::StencilTableFactoryReal<double>::Create(*refiner, so));
-  std::unique_ptr<const Far::StencilTableReal<double>> combined;
-  const Far::StencilTableReal<double>* local = s.patchTable->GetLocalPointStencilTable<double>();
-  if (local && local->GetNumStencils() > 0)
-    combined.reset(Far::StencilTableFactoryReal<double>::AppendLocalPointStencilTable(
-        *refiner, refined.get(), local, true));
-  const Far::StencilTableReal<double>& stencils = combined ? *combined : *refined;
-
-  const int n = mesh.vertexCount();
-  const int rows = stencils.GetNumStencils();
-  if (n + rows != refiner->GetNumVerticesTotal() + s.patchTable->GetNumLocalPoints())
-    throw std::logic_error("OpenSubdiv stencil table does not cover every patch point");
-  s.stencilOffsets.resize(rows + 1);
-  s.stencilOffsets[0] = 0;
-  for (int r = 0; r < rows; ++r) s.stencilOffsets[r + 1] = s.stencilOffsets[r] + stencils.GetSizes()[r];
-  s.stencilIndices.assign(stencils.GetControlIndices().begin(),
-                          stencils.GetControlIndices().begin() + s.stencilOffsets[rows]);
-  s.stencilWeights.assign(stencils.GetWeights().begin(), stencils.GetWeights().begin() + s.stencilOffsets[rows]);
-  // Every row must be an affine combination, or the surface does not move rigidly with the
-  // mesh. Gregory end-cap rows sum to 1 to rounding; OpenSubdiv's B-spline end-cap rows are off
-  // by 2e-6, so renormalise whatever the end-cap type.
-  for (int r = 0; r < rows; ++r) {
-    double sum = 0;
-    for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k) sum += s.stencilWeights[k];
-    for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k) s.stencilWeights[k] /= sum;
-  }
-  std::vector<Eigen::Vector3d> points(n + rows);
-  for (int i = 0; i < n; ++i) points[i] = mesh.vertices.row(i).transpose() - s.origin;
-  for (int r = 0; r < rows; ++r) {
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k)
-      p += s.stencilWeights[k] * points[s.stencilIndices[k]];
-    points[n + r] = p;
-  }
+  const std::vector<Eigen::Vector3d> points = patchPointPositions(s, *refiner);
+  s.refiner = std::move(refiner);  // kept for the control-vertex stencils, built when first asked
 
   const Far::PatchTable& table = *s.patchTable;
   s.patches.reserve(table.GetNumPatchesTotal());
@@ -362,6 +396,7 @@ Eigen::Vector3d LimitSurface::position(const SurfacePoint& p) const {
 
 BasisWeights LimitSurface::basisWeights(const SurfacePoint& p) const {
   const Impl& s = *impl_;
+  std::call_once(s.stencilsOnce, [&s] { s.buildControlStencils(); });
   PatchWeights pw;
   s.patchWeights(checkedPoint(p), pw);
   // Expand each patch point into control vertices, then merge repeats.

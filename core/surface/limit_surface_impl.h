@@ -5,6 +5,7 @@
 
 #include <opensubdiv/far/patchMap.h>
 #include <opensubdiv/far/patchTable.h>
+#include <opensubdiv/far/topologyRefiner.h>
 
 #include <array>
 #include <cstdint>
@@ -55,9 +56,14 @@ struct LimitSurface::Impl {
   std::vector<int> patchPointIndex;        // each patch's points as patch point indices
 
   const Eigen::Vector3d* data(int patch) const { return &patchData[static_cast<std::size_t>(patch) * kPatchStride]; }
-  std::vector<int> stencilOffsets;              // size rows + 1
-  std::vector<int> stencilIndices;
-  std::vector<double> stencilWeights;
+  // Each patch point beyond the control vertices as a stencil over them, built on the first
+  // basisWeights (buildControlStencils, from the kept refiner): nothing else needs them.
+  std::unique_ptr<const OpenSubdiv::Far::TopologyRefiner> refiner;
+  mutable std::once_flag stencilsOnce;
+  mutable std::vector<int> stencilOffsets;  // size rows + 1
+  mutable std::vector<int> stencilIndices;
+  mutable std::vector<double> stencilWeights;
+  void buildControlStencils() const;
 
   static constexpr int kTessellationLevels = 9;  // 0..8, as tessellate() takes them
   mutable std::array<std::once_flag, kTessellationLevels> tessellationOnce;

@@ -205,6 +205,31 @@ TEST(LimitSurface, IsContinuousAcrossEdges) {
   }
 }
 
+// The control-vertex stencils behind basisWeights are built on its first call: several threads
+// asking at once on a fresh surface all get what one thread alone gets.
+TEST(LimitSurface, BasisWeightsBuiltOnFirstUseAreTheSameFromManyThreads) {
+  const ControlMesh mesh = makeIcosphere(1);  // valence-5 vertices: end caps
+  const std::vector<SurfacePoint> points = pointsNearIrregularVertices(mesh, 8);
+  const LimitSurface alone(mesh);
+  std::vector<BasisWeights> expected;
+  for (const SurfacePoint& p : points) expected.push_back(alone.basisWeights(p));
+  const LimitSurface shared(mesh);
+  constexpr int kThreads = 4;
+  std::vector<std::vector<BasisWeights>> got(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      for (const SurfacePoint& p : points) got[t].push_back(shared.basisWeights(p));
+    });
+  for (auto& t : threads) t.join();
+  for (int t = 0; t < kThreads; ++t)
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      EXPECT_EQ(got[t][i].vertices, expected[i].vertices);
+      EXPECT_EQ(got[t][i].w, expected[i].w);
+      EXPECT_EQ(got[t][i].wuu, expected[i].wuu);
+    }
+}
+
 // The basis weights are the surface: applied to the control vertices they give the evaluation,
 // they are affine (sum to 1, derivatives sum to 0: OpenSubdiv's raw end-cap stencils do not)
 // and a per-vertex field that is a linear function of position interpolates to that function.
