@@ -21,8 +21,9 @@
 // end caps with our own exact basis (gregory_triangle.cpp), which gives both.
 //
 // Other OpenSubdiv 3.5 defects repaired here: the PatchTable's ComputeLocalPointValues uses the
-// float stencils even at double precision (we build double stencils of every patch point over
-// the control vertices), end-cap stencils are renormalised to sum to 1 (the B-spline end-cap
+// float stencils even at double precision (we apply the double end-cap stencils to the refined
+// points ourselves, and build double stencils over the control vertices for basisWeights),
+// end-cap stencils are renormalised to sum to 1 (the B-spline end-cap
 // conversion matrix is not affine; renormalising costs nothing and keeps any end-cap type
 // translation invariant), and the second-derivative weights of box-spline patches have the
 // wrong sign in rotated sub-triangles (repaired in patchWeights; evaluation in Bezier form

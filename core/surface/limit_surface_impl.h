@@ -44,8 +44,8 @@ struct LimitSurface::Impl {
   std::unique_ptr<const OpenSubdiv::Far::PatchTable> patchTable;
   std::unique_ptr<const OpenSubdiv::Far::PatchMap> patchMap;
   // Patch points are the control vertices, then refined vertices and end-cap points, whose
-  // positions come from stencils over the control vertices (CSR rows, one per point beyond
-  // the control vertices, each renormalised to sum to 1). Positions are stored relative to
+  // positions come from refining the control vertices and the end-cap stencils over the
+  // refined ones (each renormalised to sum to 1). Positions are stored relative to
   // `origin` (the bounding-box centre) so that a mesh far from the world origin loses no
   // precision in the derivatives, whose weights are large and of both signs.
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
