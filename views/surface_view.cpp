@@ -44,9 +44,9 @@ constexpr double kCurvePickPixels = 8.0;
 // frames a second) makes the view draw the surface one level coarser, until nothing has moved
 // for kInteractiveIdleMs: on a GPU this never happens; with a software renderer it is the
 // difference between a fluid drag and a stuttering one.
-// The same slow frames are also drawn at this fraction of the view's resolution (a quarter of
-// the pixels; the blit scales them up): with the coarse surface, llvmpipe's frames of the
-// 40-circle bunny are then 4 to 5 times shorter (bench_gui_latency: median lateness 58 -> 5 ms).
+// The stand-in is also drawn at this fraction of the view's resolution (a quarter of the pixels
+// to shade; the copy to the screen scales them up): in bench_gui_latency a coarse frame at full
+// resolution took about 19 ms in llvmpipe and the stand-in 14.
 constexpr double kInteractiveFrameBudgetMs = 16.0;
 constexpr double kInteractiveResolution = 0.5;
 constexpr int kInteractiveIdleMs = 300;
@@ -198,8 +198,8 @@ double SurfaceView::renderScale() const { return devicePixelRatioF() * d_->appli
 void SurfaceView::applyRenderSize() {
   // Only here and in resizeGL (the context is current), so that every conversion between
   // widget and VTK pixels (renderScale) matches what VTK draws. A reduced resolution draws into
-  // the lower-left part of VTK's framebuffer (a smaller viewport), which keeps its size: a
-  // resized framebuffer costs its allocation again, 20 ms of the first frame of every drag.
+  // the lower-left part of VTK's framebuffer (a smaller viewport), which keeps its size, so
+  // switching allocates nothing.
   d_->appliedResolution = d_->resolution;
   const double dpr = devicePixelRatioF(), r = d_->appliedResolution;
   const int pw = std::max(1, static_cast<int>(width() * dpr)), ph = std::max(1, static_cast<int>(height() * dpr));
@@ -229,8 +229,8 @@ void SurfaceView::paintGL() {
 }
 
 void SurfaceView::blitFrame(unsigned int framebuffer, const QSize& pixels) {
-  // Copy (and scale) VTK's display framebuffer into `framebuffer`, then force alpha to 1 so a
-  // compositor does not blend the view with what lies behind it (Mesa keeps VTK's alpha).
+  // Copy (and scale) what VTK drew into `framebuffer`, then force alpha to 1 so a compositor
+  // does not blend the view with what lies behind it (Mesa keeps VTK's alpha).
   auto* f = glContext()->extraFunctions();
   vtkOpenGLState* state = d_->window->GetState();
   f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
