@@ -46,7 +46,7 @@ constexpr double kCurvePickPixels = 8.0;
 // difference between a fluid drag and a stuttering one.
 // The stand-in is also drawn at this fraction of the view's resolution (a quarter of the pixels
 // to shade; the copy to the screen scales them up): in bench_gui_latency a coarse frame at full
-// resolution took about 19 ms in llvmpipe and the stand-in 14.
+// resolution took 19 to 27 ms in llvmpipe and the stand-in 14 to 16.
 constexpr double kInteractiveFrameBudgetMs = 16.0;
 constexpr double kInteractiveResolution = 0.5;
 constexpr int kInteractiveIdleMs = 300;
