@@ -15,9 +15,10 @@ namespace cw::commands {
 namespace {
 constexpr std::size_t kSettleWindow = 30;
 constexpr double kSettleTolerance = 1e-9;
-// The least time between two `stepped` notifications: a display's frame. The 40-circle bunny
-// steps some 160 times a second; every snapshot past the frame rate was evaluated and handed
-// to the view by the GUI thread only to be overwritten before it was drawn.
+// The least time between two `stepped` notifications: a display's frame. Dragging a curve of
+// the 40-circle bunny, the solver steps some 800 times a second and the GUI thread took about
+// 160 snapshots a second, evaluating each and handing it to the view, most to be overwritten
+// before they were drawn.
 constexpr std::chrono::milliseconds kSnapshotInterval{16};
 }  // namespace
 

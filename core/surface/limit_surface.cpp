@@ -107,12 +107,13 @@ std::vector<Eigen::Vector3d> patchPointPositions(const LimitSurface::Impl& s, co
   for (std::size_t i = 0; i < refined.size(); ++i) points[i] = refined[i].x;
   const Far::StencilTableReal<double>* local = s.patchTable->GetLocalPointStencilTable<double>();
   for (int r = 0; local && r < local->GetNumStencils(); ++r) {
-    // Renormalised to sum to 1, as the control-vertex stencils are (see controlStencils).
+    // Renormalised to sum to 1, as the control-vertex stencils are (see buildControlStencils).
     const Far::StencilReal<double> st = local->GetStencil(r);
     double sum = 0;
     for (int k = 0; k < st.GetSize(); ++k) sum += st.GetWeights()[k];
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    for (int k = 0; k < st.GetSize(); ++k) p += (st.GetWeights()[k] / sum) * points[static_cast<std::size_t>(st.GetVertexIndices()[k])];
+    for (int k = 0; k < st.GetSize(); ++k)
+      p += (st.GetWeights()[k] / sum) * points[static_cast<std::size_t>(st.GetVertexIndices()[k])];
     points[refined.size() + static_cast<std::size_t>(r)] = p;
   }
   return points;
