@@ -35,10 +35,18 @@ PreparedNetwork::PreparedNetwork(const Network& network, const LimitSurface& sur
     throw InputError("the geodesic tessellation level must lie in [0, 5], not " + std::to_string(setup.geodesicLevel));
   rods_ = networkToRods(network, *embedding_, setup.rods);
   switch (setup.geodesics) {
-    case GeodesicMethod::Heat:
-      blocked_ = std::make_unique<HeatGeodesics>(surface, setup.geodesicLevel);
-      geodesics_ = surfaceGeodesics(rods_, *blocked_, setup.threads);
+    case GeodesicMethod::Heat: {
+      // The heat method's set-up (tessellation, intrinsic Delaunay flips, two factorisations:
+      // single-threaded) runs beside the rod model and its modes, which do not need it; the
+      // first distance query waits for it. An error in it is thrown there.
+      blocked_ = std::async(std::launch::async, [&surface, level = setup.geodesicLevel] {
+                   return std::make_shared<const HeatGeodesics>(surface, level);
+                 }).share();
+      geodesics_ = [this](std::vector<GeodesicQuery>& queries, const AnalysisProgress& progress) {
+        return surfaceGeodesics(rods_, *blocked_.get(), setup_.threads)(queries, progress);
+      };
       break;
+    }
     case GeodesicMethod::CgalHeat:
       global_ = std::make_unique<GeodesicDistance>(surface, setup.geodesicLevel);
       geodesics_ = surfaceGeodesics(rods_, *global_, setup.threads);

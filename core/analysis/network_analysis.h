@@ -3,6 +3,7 @@
 #include "core/analysis/stability_analysis.h"
 #include "core/surface/heat_geodesics.h"
 
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,7 +61,7 @@ private:
   std::unique_ptr<LimitSurfaceEmbedding> embedding_;
   NetworkRods rods_;
   std::unique_ptr<GeodesicDistance> global_;
-  std::unique_ptr<HeatGeodesics> blocked_;
+  std::shared_future<std::shared_ptr<const HeatGeodesics>> blocked_;  ///< being set up meanwhile
   GeodesicDistances geodesics_;
 };
 
