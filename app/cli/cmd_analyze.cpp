@@ -71,37 +71,38 @@ struct Prepared {
  *  with "usage: "). `threads` for the geodesics. */
 std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out, int threads) {
   std::string error;
-  core::NetworkAnalysisSetup setup;
-  setup.threads = threads;
-  core::NetworkRodOptions& no = setup.rods;
-  double radius = 0.0, density = no.material.density / core::kTonnesPerMm3PerGPerCm3;
-  if (!number(p, c.youngs, no.material.youngsModulus, error) || !number(p, c.poisson, no.material.poissonRatio, error) ||
-      !number(p, c.density, density, error) || !number(p, c.rod, no.rodRadius, error) ||
-      !number(p, c.segment, setup.model.segmentLength, error) || !number(p, c.radius, radius, error) ||
-      !integer(p, c.level, setup.geodesicLevel, error))
+  core::AnalysisParameters given;   // the options' values, where set
+  core::NetworkAnalysisSetup extras;  // discretisation and geodesics: options only
+  if (!number(p, c.youngs, given.youngsModulusMpa, error) || !number(p, c.poisson, given.poissonRatio, error) ||
+      !number(p, c.density, given.densityGPerCm3, error) || !number(p, c.rod, given.rodRadiusMm, error) ||
+      !number(p, c.radius, given.searchRadiusMm, error) || !number(p, c.segment, extras.model.segmentLength, error) ||
+      !integer(p, c.level, extras.geodesicLevel, error))
     return "usage: " + error;
   const auto method = core::geodesicMethodNamed(p.value(c.geodesics).toStdString());
   if (!method) return "usage: --geodesics must be 'heat', 'heat-global' or 'euclidean'";
-  setup.geodesics = *method;
-  setup.model.fuseContacts = !p.isSet(c.noFuse);
 
   out.loaded = loadSurface(p.positionalArguments().first().toStdString(), p.isSet(c.repair));
-  if (const auto& last = out.loaded.settings.analysis) {  // what no option says
-    if (!p.isSet(c.youngs)) no.material.youngsModulus = last->youngsModulusMpa;
-    if (!p.isSet(c.poisson)) no.material.poissonRatio = last->poissonRatio;
-    if (!p.isSet(c.density)) density = last->densityGPerCm3;
-    if (!p.isSet(c.rod)) no.rodRadius = last->rodRadiusMm;
-    if (!p.isSet(c.radius)) radius = last->searchRadiusMm;
-  }
-  no.material.density = density * core::kTonnesPerMm3PerGPerCm3;
   if (out.loaded.network.curveCount() == 0) throw core::InputError("the project has no curves to analyse");
   out.surface = std::make_unique<core::LimitSurface>(out.loaded.mesh);
   core::validateParameters(out.loaded.parameters);
-  no.millimetresPerUnit = core::millimetresPerUnit(out.loaded.parameters.modelSizeMm, *out.surface);
-  if (!p.isSet(c.rod) && !out.loaded.settings.analysis) no.rodRadius = out.loaded.parameters.rodRadius * no.millimetresPerUnit;
-  const bool radiusKnown = p.isSet(c.radius) || out.loaded.settings.analysis;
-  setup.searchRadiusMm =
-      radiusKnown ? radius : core::defaultAnalysisParameters(out.loaded.parameters.modelSizeMm, no.rodRadius).searchRadiusMm;
+  const double modelSize = out.loaded.parameters.modelSizeMm;
+  // What no option says: the project's last analysis, else what the workstation starts from.
+  core::AnalysisParameters a =
+      out.loaded.settings.analysis
+          ? *out.loaded.settings.analysis
+          : core::defaultAnalysisParameters(
+                modelSize, out.loaded.parameters.rodRadius * core::millimetresPerUnit(modelSize, *out.surface));
+  if (p.isSet(c.youngs)) a.youngsModulusMpa = given.youngsModulusMpa;
+  if (p.isSet(c.poisson)) a.poissonRatio = given.poissonRatio;
+  if (p.isSet(c.density)) a.densityGPerCm3 = given.densityGPerCm3;
+  if (p.isSet(c.rod)) a.rodRadiusMm = given.rodRadiusMm;
+  if (p.isSet(c.radius)) a.searchRadiusMm = given.searchRadiusMm;
+  core::NetworkAnalysisSetup setup = core::analysisSetup(a, modelSize, *out.surface);
+  setup.threads = threads;
+  setup.model = extras.model;
+  setup.model.fuseContacts = !p.isSet(c.noFuse);
+  setup.geodesicLevel = extras.geodesicLevel;
+  setup.geodesics = *method;
   out.network = std::make_unique<core::PreparedNetwork>(out.loaded.network, *out.surface, setup);
   return "";
 }

@@ -59,13 +59,7 @@ std::optional<AnalysisOutcome> runStabilityAnalysis(const core::Network& network
                                                     const std::function<bool(double)>& progress) {
   if (!surface) throw core::InputError("there is no surface to analyse on");
   if (network.curveCount() == 0) throw core::InputError("the network has no curves to analyse");
-  core::NetworkAnalysisSetup setup;
-  setup.rods.millimetresPerUnit = core::millimetresPerUnit(parameters.modelSizeMm, *surface);
-  setup.rods.material.youngsModulus = settings.youngsModulusMpa;
-  setup.rods.material.poissonRatio = settings.poissonRatio;
-  setup.rods.material.density = settings.densityGPerCm3 * core::kTonnesPerMm3PerGPerCm3;
-  setup.rods.rodRadius = settings.rodRadiusMm;
-  setup.searchRadiusMm = settings.searchRadiusMm;
+  const core::NetworkAnalysisSetup setup = core::analysisSetup(settings, parameters.modelSizeMm, *surface);
   if (progress && !progress(0.0)) return std::nullopt;
   const core::PreparedNetwork prepared(network, *surface, setup);  // not cancellable: check after
   if (progress && !progress(0.0)) return std::nullopt;

@@ -26,6 +26,17 @@ double millimetresPerUnit(double modelSizeMm, const LimitSurface& surface) {
   return modelSizeMm / surface.scale();
 }
 
+NetworkAnalysisSetup analysisSetup(const AnalysisParameters& parameters, double modelSizeMm, const LimitSurface& surface) {
+  NetworkAnalysisSetup setup;
+  setup.rods.millimetresPerUnit = millimetresPerUnit(modelSizeMm, surface);
+  setup.rods.material.youngsModulus = parameters.youngsModulusMpa;
+  setup.rods.material.poissonRatio = parameters.poissonRatio;
+  setup.rods.material.density = parameters.densityGPerCm3 * kTonnesPerMm3PerGPerCm3;
+  setup.rods.rodRadius = parameters.rodRadiusMm;
+  setup.searchRadiusMm = parameters.searchRadiusMm;
+  return setup;
+}
+
 PreparedNetwork::PreparedNetwork(const Network& network, const LimitSurface& surface, const NetworkAnalysisSetup& setup)
     : setup_(setup), embedding_(std::make_unique<LimitSurfaceEmbedding>(surface)) {
   if (network.curveCount() == 0) throw InputError("the network has no curves to analyse");

@@ -1,6 +1,7 @@
 #pragma once
 #include "core/analysis/network_to_rods.h"
 #include "core/analysis/stability_analysis.h"
+#include "core/project/project_settings.h"
 #include "core/surface/heat_geodesics.h"
 
 #include <future>
@@ -39,6 +40,12 @@ struct NetworkAnalysisSetup {
 
 /** Millimetres per model unit: the printed size over the surface's size. */
 double millimetresPerUnit(double modelSizeMm, const LimitSurface& surface);
+
+/** The set-up of an analysis with these parameters (the Analysis dock's fields, or the CLI's
+ *  options over the project's remembered ones) of a print `modelSizeMm` across, on `surface`:
+ *  scale, material, rod radius and search radius; the rest at its defaults. The workstation and
+ *  the CLI both start from it. */
+NetworkAnalysisSetup analysisSetup(const AnalysisParameters& parameters, double modelSizeMm, const LimitSurface& surface);
 
 /** A network as rods on its surface, with the geodesics for its virtual edges: what analysis
  *  and probing both start from. Keeps a reference to `surface`. Throws InputError for a bad

@@ -1,3 +1,4 @@
+#include "core/analysis/network_analysis.h"
 #include "core/analysis/network_to_rods.h"
 #include "core/analysis/stability_analysis.h"
 #include "core/mesh/sample_meshes.h"
@@ -210,4 +211,25 @@ TEST(NetworkToRods, AnalysisRunsOnTheConvertedNetwork) {
   EXPECT_EQ(r->modal.mechanismCount, 0);
   EXPECT_FALSE(r->virtualEdges.empty());
   EXPECT_FALSE(r->weakSpots.empty());
+}
+
+// The one set-up the Analysis dock and `curvework-cli analyze` both start from: the dock's
+// fields in their units, scaled by the print's size over the surface's.
+TEST(AnalysisSetup, TakesTheParametersInTheirUnitsAndScalesByThePrintedSize) {
+  const LimitSurface surface(makeIcosphere(1));
+  AnalysisParameters a;
+  a.youngsModulusMpa = 2500;
+  a.poissonRatio = 0.3;
+  a.densityGPerCm3 = 1.2;
+  a.rodRadiusMm = 0.6;
+  a.searchRadiusMm = 7;
+  const NetworkAnalysisSetup s = analysisSetup(a, 80.0, surface);
+  EXPECT_DOUBLE_EQ(s.rods.millimetresPerUnit, 80.0 / surface.scale());
+  EXPECT_EQ(s.rods.material.youngsModulus, 2500);
+  EXPECT_EQ(s.rods.material.poissonRatio, 0.3);
+  EXPECT_DOUBLE_EQ(s.rods.material.density, 1.2e-9);  // t/mm^3
+  EXPECT_EQ(s.rods.rodRadius, 0.6);
+  EXPECT_EQ(s.searchRadiusMm, 7);
+  EXPECT_EQ(s.geodesics, NetworkAnalysisSetup{}.geodesics);
+  EXPECT_THROW((void)analysisSetup(a, 0.0, surface), InputError);
 }
