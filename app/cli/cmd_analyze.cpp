@@ -71,12 +71,13 @@ struct Prepared {
  *  with "usage: "). `threads` for the geodesics. */
 std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out, int threads) {
   std::string error;
-  core::AnalysisParameters given;   // the options' values, where set
-  core::NetworkAnalysisSetup extras;  // discretisation and geodesics: options only
+  core::AnalysisParameters given;  // the options' values, where set
+  core::RodModelOptions model;     // discretisation and geodesics: options only
+  int geodesicLevel = core::kDefaultGeodesicLevel;
   if (!number(p, c.youngs, given.youngsModulusMpa, error) || !number(p, c.poisson, given.poissonRatio, error) ||
       !number(p, c.density, given.densityGPerCm3, error) || !number(p, c.rod, given.rodRadiusMm, error) ||
-      !number(p, c.radius, given.searchRadiusMm, error) || !number(p, c.segment, extras.model.segmentLength, error) ||
-      !integer(p, c.level, extras.geodesicLevel, error))
+      !number(p, c.radius, given.searchRadiusMm, error) || !number(p, c.segment, model.segmentLength, error) ||
+      !integer(p, c.level, geodesicLevel, error))
     return "usage: " + error;
   const auto method = core::geodesicMethodNamed(p.value(c.geodesics).toStdString());
   if (!method) return "usage: --geodesics must be 'heat', 'heat-global' or 'euclidean'";
@@ -99,9 +100,9 @@ std::string prepare(const QCommandLineParser& p, const Common& c, Prepared& out,
   if (p.isSet(c.radius)) a.searchRadiusMm = given.searchRadiusMm;
   core::NetworkAnalysisSetup setup = core::analysisSetup(a, modelSize, *out.surface);
   setup.threads = threads;
-  setup.model = extras.model;
+  setup.model = model;
   setup.model.fuseContacts = !p.isSet(c.noFuse);
-  setup.geodesicLevel = extras.geodesicLevel;
+  setup.geodesicLevel = geodesicLevel;
   setup.geodesics = *method;
   out.network = std::make_unique<core::PreparedNetwork>(out.loaded.network, *out.surface, setup);
   return "";
