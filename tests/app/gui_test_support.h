@@ -7,6 +7,7 @@
 
 #include <QDir>
 #include <QImage>
+#include <QScreen>
 #include <QTest>
 #include <QWidget>
 
@@ -63,6 +64,14 @@ inline int differingPixels(const QImage& a, const QImage& b) {
       if (std::abs(p.red() - q.red()) + std::abs(p.green() - q.green()) + std::abs(p.blue() - q.blue()) > 30) ++n;
     }
   return n;
+}
+
+/** A widget's pixels as the X server has them (a SurfaceView's native GL window included, which
+ *  QWidget::grab leaves out). */
+inline QImage onScreen(QWidget& w) {
+  QTest::qWait(50);  // the last swap reaches the server
+  const QPoint at = w.mapToGlobal(QPoint(0, 0));
+  return w.screen()->grabWindow(0, at.x(), at.y(), w.width(), w.height()).toImage().convertToFormat(QImage::Format_RGB32);
 }
 
 inline void saveShot(const QImage& image, const QString& name) {

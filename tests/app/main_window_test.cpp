@@ -10,6 +10,7 @@
 #include "plugins/layout_mode.h"
 #include "plugins/inspect/inspect_mode.h"
 #include "views/surface_view.h"
+#include "tests/app/gui_test_support.h"
 
 #include <QAbstractButton>
 #include <QApplication>
@@ -27,7 +28,6 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPainter>
-#include <QScreen>
 #include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
@@ -40,10 +40,7 @@ namespace {
 
 QString sample(const char* name) { return QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/") + name; }
 
-void saveShot(const QImage& image, const QString& name) {
-  QDir().mkpath(CURVEWORK_SCREENSHOT_DIR);
-  image.save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/") + name);
-}
+using cw::test::saveShot;
 
 /** Share of pixels whose colour differs noticeably between two same-sized images. */
 double differingShare(const QImage& a, const QImage& b) {
@@ -381,10 +378,8 @@ private slots:
     // native GL window shows its frame, and the legend stays above it.
     QTest::qWait(500);  // the full-detail frame after the open
     const QImage frame = w.view().grabView().convertToFormat(QImage::Format_RGB32);
-    QTest::qWait(200);
-    const QRect viewRect(w.view().mapToGlobal(QPoint(0, 0)), w.view().size());
-    QImage screen = w.screen()->grabWindow(0, viewRect.x(), viewRect.y(), viewRect.width(), viewRect.height())
-                        .toImage().convertToFormat(QImage::Format_RGB32);
+    QTest::qWait(150);
+    QImage screen = cw::test::onScreen(w.view());
     saveShot(screen, "main_window_view_on_screen.png");
     const QRect legendRect(legend->mapTo(&w.view(), QPoint(0, 0)), legend->size());
     const QColor legendBackground = screen.pixelColor(legendRect.left() + 2, legendRect.center().y());

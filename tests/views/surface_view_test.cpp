@@ -6,7 +6,6 @@
 #include "tests/app/gui_test_support.h"
 
 #include <QApplication>
-#include <QScreen>
 #include <QSignalSpy>
 #include <QMouseEvent>
 #include <QSurfaceFormat>
@@ -21,12 +20,6 @@ bool drawOneFrame(cw::views::SurfaceView& v) {
   return drawn.wait(5000);
 }
 
-/** The view's pixels as the X server has them (its native GL window included). */
-QImage onScreen(QWidget& v) {
-  QTest::qWait(50);  // the swap reaches the server
-  const QPoint at = v.mapToGlobal(QPoint(0, 0));
-  return v.screen()->grabWindow(0, at.x(), at.y(), v.width(), v.height()).toImage().convertToFormat(QImage::Format_RGB32);
-}
 
 /** Shows `v` at 400 x 300 and waits until it is on screen. */
 bool showView(cw::views::SurfaceView& v) {
@@ -217,7 +210,7 @@ private slots:
     const auto surface = showSphere(v, 3);
     QVERIFY(surface);
     QVERIFY(drawOneFrame(v));
-    const QImage still = onScreen(v);
+    const QImage still = cw::test::onScreen(v);
     const QPoint c = v.rect().center() + QPoint(20, -10);
     Eigen::Vector3d atFull;
     QVERIFY(v.pickSurface(c, &atFull));
@@ -228,7 +221,7 @@ private slots:
     QVERIFY(drawOneFrame(v));
     QVERIFY(v.drawingCoarseSurface());
     QCOMPARE(v.drawnResolution(), 0.5);
-    const QImage moving = onScreen(v);
+    const QImage moving = cw::test::onScreen(v);
     cw::test::saveShot(still, "view_still.png");
     cw::test::saveShot(moving, "view_stand_in.png");
     // The same sphere in the same place: only shading and edges differ (a stand-in drawn into
