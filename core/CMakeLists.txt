@@ -15,6 +15,7 @@ set(CURVEWORK_CORE_IO_SOURCES
   solver/curve_model.cpp
   solver/network.cpp
   solver/network_json.cpp
+  solver/sizing_field.cpp
   project/project.cpp project/project_settings.cpp project/starting_project.cpp
   util/atomic_file.cpp
   util/json_text.cpp
@@ -76,6 +77,9 @@ add_library(curvework_core STATIC
   solver/network_queries.cpp
   solver/pack_sphere.cpp
   solver/pack_surface.cpp
+  solver/pack_seeding.cpp
+  solver/pack_shapes.cpp
+  solver/dart_throwing.cpp
   fabrication/space_curves.cpp
   fabrication/solid_mesh.cpp
   fabrication/capsule_union.cpp

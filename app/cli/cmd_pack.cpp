@@ -6,29 +6,146 @@
 #include "core/mesh/mesh_import.h"
 #include "core/project/starting_project.h"
 #include "core/solver/pack_surface.h"
+#include "core/solver/sizing_field.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 namespace cw::app::cli {
 
 namespace {
 
-/** The packed circles go into the project's library (as the Circle preset sampled with the
- *  packing's vertex count), so the designer who opens the project can place more like them;
- *  not twice when a packed project is packed again. */
-void addPackedCurveToLibrary(core::CurveLibrary& library, int vertices) {
-  core::LibraryCurve circle = core::makePreset("Circle");
-  circle.sampleCount = vertices;
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/** The packed curves' kinds go into the project's library (circles as the Circle preset sampled
+ *  with the packing's vertex count, presets as they are), so the designer who opens the project
+ *  can place more like them; not twice when a packed project is packed again. */
+void addToLibrary(core::CurveLibrary& library, core::LibraryCurve curve) {
   for (const core::LibraryCurve& c : library.curves)
-    if (c.closed == circle.closed && c.spline == circle.spline && c.controlPoints == circle.controlPoints &&
-        c.sampleCount == circle.sampleCount)
+    if (c.closed == curve.closed && c.spline == curve.spline && c.controlPoints == curve.controlPoints &&
+        c.sampleCount == curve.sampleCount)
       return;
-  circle.name = library.uniqueName(circle.name);
-  core::validateCurve(circle);  // the vertex count was checked by the packing: this cannot throw
-  library.curves.push_back(std::move(circle));
+  curve.name = library.uniqueName(curve.name);
+  core::validateCurve(curve);  // a preset, with a vertex count the packing accepted: cannot throw
+  library.curves.push_back(std::move(curve));
+}
+
+void addPackedCurvesToLibrary(core::CurveLibrary& library, const core::PackSurfaceOptions& o) {
+  if (o.shapes.empty()) {
+    core::LibraryCurve circle = core::makePreset("Circle");
+    circle.sampleCount = o.vertices;
+    addToLibrary(library, std::move(circle));
+    return;
+  }
+  for (const core::PackShape& s : o.shapes) {
+    bool inLibrary = false;
+    for (const core::LibraryCurve& c : library.curves) inLibrary = inLibrary || c.name == s.name;
+    for (const std::string& p : core::presetNames())
+      if (!inLibrary && lower(p) == lower(s.name)) {
+        core::LibraryCurve preset = core::makePreset(p);
+        preset.sampleCount = int(s.polygon.size());
+        addToLibrary(library, std::move(preset));
+      }
+  }
+}
+
+/** The options that are numbers, read into `o`; false and a message on a bad one. */
+struct NumberOptions {
+  QCommandLineOption curves{"curves", "Number of curves N (or --density with --sizing).", "N"};
+  QCommandLineOption iterations{"iterations", "Largest number of Newton steps (default 500).", "K", "500"};
+  QCommandLineOption coverage{"coverage",
+                              "Without --sizing: the curves' flat area at their target size over the surface area "
+                              "(default 1.5).",
+                              "C", "1.5"};
+  QCommandLineOption vertices{"vertices", "Vertices per circle and per preset curve (default 39: 79 DOFs).", "V", "39"};
+  QCommandLineOption rod{"rod-radius", "Printed rod radius over the bounding-box diagonal; d_min is half of it.", "F"};
+  QCommandLineOption dmax{"d-max", "Barrier range over the bounding-box diagonal.", "F"};
+  QCommandLineOption density{"density",
+                             "With --sizing, instead of --curves: this fraction in (0, 1] of as many curves as fit "
+                             "at the painted sizes.",
+                             "D"};
+  QCommandLineOption seed{"seed", "Seed of the dart throwing, the mix and random orientations (default 1).", "S", "1"};
+  QCommandLineOption until{"until",
+                           "Stop once the energy falls by less than this fraction of itself over 10 iterations.",
+                           "REL"};
+  QCommandLineOption threads{"threads", "Solver threads (default: all; the result does not depend on it).", "T"};
+
+  QList<QCommandLineOption> all() const {
+    return {curves, iterations, coverage, vertices, rod, dmax, density, seed, until, threads};
+  }
+
+  bool read(const QCommandLineParser& p, core::PackSurfaceOptions& o, std::string& error) const {
+    double n = o.curves, it = o.iterations, v = o.vertices, s = 1, t = o.threads;
+    if (!readNumber(p, curves, n, true, error) || !readNumber(p, iterations, it, true, error) ||
+        !readNumber(p, coverage, o.coverage, false, error) || !readNumber(p, vertices, v, true, error) ||
+        !readNumber(p, rod, o.rodRadius, false, error) || !readNumber(p, dmax, o.dMax, false, error) ||
+        !readNumber(p, density, o.density, false, error) || !readNumber(p, seed, s, false, error) ||
+        !readNumber(p, until, o.untilRelativeChange, false, error) || !readNumber(p, threads, t, true, error))
+      return false;
+    if (!(s >= 0 && s < 1.8e19 && s == std::floor(s))) {
+      error = "--seed must be a whole number of 0 or more";
+      return false;
+    }
+    if (p.isSet(density) && !(o.density > 0 && o.density <= 1)) {
+      error = "--density must be a number in (0, 1]";
+      return false;
+    }
+    o.curves = int(n);
+    o.iterations = int(it);
+    o.vertices = int(v);
+    o.seed = std::uint64_t(s);
+    o.threads = int(t);
+    return true;
+  }
+};
+
+/** The input as a project: a mesh starts a new one, with the presets in its library. */
+core::Project readInput(const std::string& input, bool repair) {
+  if (std::filesystem::path(input).extension() == ".cwk") return core::loadProject(input);
+  core::Project project = core::startingProject();
+  core::MeshImportOptions options;
+  options.repair = repair;
+  project.mesh = core::importMesh(input, options).mesh;
+  project.meshSource = std::filesystem::path(input).filename().string();
+  project.network = core::Network(project.mesh.faceCount());
+  return project;
+}
+
+/** The project's curves that stay: all, the locked ones, or none. */
+core::Network keptCurves(const core::Network& net, const std::string& keep) {
+  core::Network kept = net;
+  for (int i = kept.curveCount() - 1; i >= 0; --i)
+    if (keep == "none" || (keep == "locked" && !kept.isLocked(i))) kept.removeCurve(i);
+  kept.setPulls({});
+  return kept;
+}
+
+nlohmann::json statistics(const core::PackSurfaceResult& r, const core::PackSurfaceOptions& o) {
+  const int packed = r.network.curveCount() - r.keptCurves;
+  nlohmann::json j = packStatistics(r, packed);
+  j["rejected_steps"] = r.rejectedSteps;
+  j["converged"] = r.converged;
+  j["settled"] = r.settled;
+  j["kept_curves"] = r.keptCurves;
+  j["target_scale"] = r.targetScale;
+  j["surface_area"] = r.surfaceArea;
+  j["rod_radius"] = r.network.parameters().rodRadius;
+  j["d_max"] = r.network.parameters().dMax;
+  j["seed"] = o.seed;
+  j["orientation"] = core::packOrientationName(o.orientation);
+  j["coverage"] = r.coverage;
+  std::map<std::string, int> counts;
+  const std::vector<core::PackShape> shapes = o.shapes.empty() ? std::vector{core::circleShape(o.vertices)} : o.shapes;
+  for (int k : r.shapeOf) ++counts[shapes[k].name];
+  j["curve_counts"] = counts;
+  return j;
 }
 
 }  // namespace
@@ -36,76 +153,75 @@ void addPackedCurveToLibrary(core::CurveLibrary& library, int vertices) {
 int runPack(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
-      "Deformable packing (seed paper, section 4.3) on the Loop limit surface of a mesh or a project's mesh: N "
-      "circles, centred at points spread by farthest-point sampling with geodesic distances, started small and "
-      "grown by the scale energy toward a target scale at which their flat areas sum to COVERAGE times the surface "
-      "area, for ITERATIONS Newton steps. Lengths are fractions of the mesh's bounding-box diagonal. Writes a "
-      "project with the mesh embedded and the packed network (a project's own curves are replaced; its library and "
-      "parameters are kept), and the run's statistics as JSON.");
+      "Deformable packing (seed paper, section 4.3) on the Loop limit surface of a mesh or a project's mesh: "
+      "curves from the library (circles unless --curve names others), centred at Poisson-disk samples thrown as "
+      "darts with geodesic distances and spaced by their sizes, started small and grown by the scale energy toward "
+      "their target sizes: one size at which their flat areas sum to COVERAGE times the surface area, or the sizing "
+      "field's average over each curve as it moves. A project's locked curves stay where they are and are packed "
+      "around (see --keep). Lengths are fractions of the mesh's bounding-box diagonal unless named. Writes a "
+      "project with the mesh embedded and the packed network, and the run's statistics as JSON.");
   parser.addPositionalArgument("input", "Mesh (.obj .off .ply .stl) or project (.cwk).");
-  const core::PackSurfaceOptions defaults;
-  const QCommandLineOption curves("curves", "Number of circles N (required).", "N");
-  const QCommandLineOption iterations("iterations", "Newton steps (default 500).", "K", "500");
-  const QCommandLineOption coverage("coverage", "Flat area of all circles over the surface area (default 1.5).", "C",
-                                    "1.5");
-  const QCommandLineOption vertices("vertices", "Vertices per circle (default 39: 79 DOFs).", "V", "39");
-  const QCommandLineOption rod("rod-radius",
-                               QString("Printed rod radius over the bounding-box diagonal; d_min is half of it "
-                                       "(default %1).")
-                                   .arg(defaults.rodRadius, 0, 'g', 4),
-                               "F");
-  const QCommandLineOption dmax(
-      "d-max", QString("Barrier range over the bounding-box diagonal (default %1).").arg(defaults.dMax, 0, 'g', 4), "F");
+  const NumberOptions numbers;
+  const QCommandLineOption curve("curve",
+                                 "A kind of curve NAME[:WEIGHT] from the project's library, else the presets (any "
+                                 "case); repeat for a mix in proportion to the weights (default: circles).",
+                                 "NAME[:W]");
+  const QCommandLineOption sizing("sizing",
+                                  "Sizing field: a target size (model units) per control vertex, as text or JSON "
+                                  "(default: the project's painted field, if any).",
+                                  "FILE");
+  const QCommandLineOption orientation("orientation", "random, fixed (along world z) or curvature (default fixed).",
+                                       "O", "fixed");
+  const QCommandLineOption seeding("seeding", "darts (Poisson disk) or farthest (farthest-point; default darts).", "S",
+                                   "darts");
+  const QCommandLineOption keep("keep", "A project's curves that stay: locked, all or none (default locked).", "K",
+                                "locked");
   const QCommandLineOption out("out", "Project file to write (.cwk).", "result.cwk");
   const QCommandLineOption stats("stats", "Statistics file to write (JSON).", "stats.json");
   const QCommandLineOption repair = repairOption();
-  parser.addOptions({curves, iterations, coverage, vertices, rod, dmax, out, stats, repair});
+  parser.addOptions(numbers.all());
+  parser.addOptions({curve, sizing, orientation, seeding, keep, out, stats, repair});
   if (int rc = parseOrExit(parser, "pack", args, 1, 1); rc >= 0) return rc;
-  if (!parser.isSet(curves)) {
-    std::fprintf(stderr, "curvework-cli pack: --curves N is required (see --help)\n");
-    return 2;
-  }
+  if (parser.isSet(numbers.curves) == parser.isSet(numbers.density))
+    return usageError("pack", "give either --curves N or --density D (see --help)");
   core::PackSurfaceOptions o;
-  double n = 0, it = o.iterations, v = o.vertices;
   std::string error;
-  if (!readNumber(parser, curves, n, true, error) || !readNumber(parser, iterations, it, true, error) ||
-      !readNumber(parser, coverage, o.coverage, false, error) || !readNumber(parser, vertices, v, true, error) ||
-      !readNumber(parser, rod, o.rodRadius, false, error) || !readNumber(parser, dmax, o.dMax, false, error)) {
-    std::fprintf(stderr, "curvework-cli pack: %s\n", error.c_str());
-    return 2;
-  }
-  o.curves = int(n);
-  o.iterations = int(it);
-  o.vertices = int(v);
+  if (!numbers.read(parser, o, error)) return usageError("pack", error);
+  const std::string keepWhat = lower(parser.value(keep).toStdString());
+  if (keepWhat != "locked" && keepWhat != "all" && keepWhat != "none")
+    return usageError("pack", "--keep must be locked, all or none");
+  const std::string seedWith = lower(parser.value(seeding).toStdString());
+  if (seedWith != "darts" && seedWith != "farthest") return usageError("pack", "--seeding must be darts or farthest");
   try {
-    const std::string input = parser.positionalArguments().first().toStdString();
-    core::Project project = core::startingProject();  // a mesh starts a new project, with the presets
-    if (std::filesystem::path(input).extension() == ".cwk") {
-      project = core::loadProject(input);
-    } else {
-      core::MeshImportOptions options;
-      options.repair = parser.isSet(repair);
-      project.mesh = core::importMesh(input, options).mesh;
-      project.meshSource = std::filesystem::path(input).filename().string();
-    }
-    const core::PackSurfaceResult r = core::packSurface(project.mesh, o);
+    o.orientation = core::packOrientationFromName(parser.value(orientation).toStdString());
+    o.seeding = seedWith == "darts" ? core::PackSeeding::DartThrowing : core::PackSeeding::FarthestPoint;
+    core::Project project = readInput(parser.positionalArguments().first().toStdString(), parser.isSet(repair));
+    std::vector<std::pair<std::string, double>> mix;
+    for (const QString& m : parser.values(curve)) mix.push_back(core::parseMixEntry(m.toStdString()));
+    if (!mix.empty()) o.shapes = core::packShapesByName(project.library, mix, o.vertices);
+    if (parser.isSet(sizing))
+      o.sizing = core::loadSizingFile(parser.value(sizing).toStdString(), project.mesh.vertexCount());
+    else
+      o.sizing = project.sizing;
+    if (o.density > 0 && o.sizing.empty())
+      return fail("pack", "--density needs a sizing field (--sizing FILE, or one painted in the project)");
+    const core::Network kept = keptCurves(project.network, keepWhat);
+    if (kept.curveCount() > 0) o.keepOuts = kept;
 
+    const core::PackSurfaceResult r = core::packSurface(project.mesh, o);
     project.network = r.network;
     project.parameters.rodRadius = r.network.parameters().rodRadius;
-    addPackedCurveToLibrary(project.library, o.vertices);
+    project.sizing = o.sizing;
+    addPackedCurvesToLibrary(project.library, o);
     if (parser.isSet(out)) core::saveProject(project, parser.value(out).toStdString());
-    nlohmann::json j = packStatistics(r, o.curves);
-    j["rejected_steps"] = r.rejectedSteps;
-    j["converged"] = r.converged;
-    j["target_scale"] = r.targetScale;
-    j["surface_area"] = r.surfaceArea;
-    j["rod_radius"] = r.network.parameters().rodRadius;
-    j["d_max"] = r.network.parameters().dMax;
-    if (parser.isSet(stats)) core::writeFileAtomically(parser.value(stats).toStdString(), j.dump(1) + "\n");
-    printPackSummary("pack", r, o.curves);
+    if (parser.isSet(stats))
+      core::writeFileAtomically(parser.value(stats).toStdString(), statistics(r, o).dump(1) + "\n");
+    printPackSummary("pack", r, r.network.curveCount() - r.keptCurves);
     return 0;
   } catch (const core::InputError& e) {
     return fail("pack", e.what());
+  } catch (const std::exception& e) {
+    return fail("pack", std::string("unexpected error: ") + e.what());
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include "core/mesh/mesh_validation.h"
 #include "core/solver/network_json.h"
+#include "core/solver/sizing_field.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
 #include "core/util/json_text.h"
@@ -107,6 +108,14 @@ Project projectFromDocument(const json& j) {
     }
   }
   // Added within version 1, optional: older readers ignore it, older files have none.
+  if (auto sizing = j.find("sizing"); sizing != j.end()) {
+    if (!sizing->is_array()) throw InputError("project.sizing must be an array of numbers");
+    for (std::size_t i = 0; i < sizing->size(); ++i) {
+      if (!(*sizing)[i].is_number()) throw InputError("project.sizing[" + std::to_string(i) + "] is not a number");
+      p.sizing.push_back((*sizing)[i].get<double>());
+    }
+    validateSizing(p.sizing, p.mesh.vertexCount(), "project.sizing");
+  }
   if (auto settings = j.find("settings"); settings != j.end()) p.settings = projectSettingsFromJson(*settings);
   return p;
 }
@@ -140,6 +149,7 @@ std::string projectToJson(const Project& project) {
   };
   j["library"] = libraryToJson(project.library);
   j["network"] = networkToJson(project.network);
+  if (!project.sizing.empty()) j["sizing"] = project.sizing;
   if (project.settings != ProjectSettings{}) j["settings"] = projectSettingsToJson(project.settings);
   return j.dump(1) + "\n";
 }

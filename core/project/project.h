@@ -5,6 +5,7 @@
 #include "core/solver/network.h"
 
 #include <string>
+#include <vector>
 
 namespace cw::core {
 
@@ -29,6 +30,9 @@ struct Project {
   /** The curves laid out on the surface. Its face count is the mesh's; a version 1 file
    *  without one has an empty network. */
   Network network{0};
+  /** The packing's sizing field: a target size per control vertex in model units (see
+   *  PackSurfaceOptions::sizing); empty when none was painted. Optional in the file. */
+  std::vector<double> sizing;
   /** How the project was last worked on (analysis parameters, camera); optional parts. */
   ProjectSettings settings;
   bool operator==(const Project&) const = default;

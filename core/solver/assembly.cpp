@@ -1,5 +1,6 @@
 #include "core/solver/assembly.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <numeric>
 
@@ -9,7 +10,7 @@ namespace {
 using Mat32 = Eigen::Matrix<double, 3, 2>;
 
 // [g . x_uu, g . x_uv; g . x_uv, g . x_vv]: the surface's second derivatives weighted by dE/dx.
-Eigen::Matrix2d surfaceTerm(const Eigen::Vector3d& g, const VertexFrame& f) {
+Eigen::Matrix2d exactSurfaceTerm(const Eigen::Vector3d& g, const VertexFrame& f) {
   const double uv = g.dot(f.xuv);
   Eigen::Matrix2d S;
   S << g.dot(f.xuu), uv, uv, g.dot(f.xvv);
@@ -18,11 +19,31 @@ Eigen::Matrix2d surfaceTerm(const Eigen::Vector3d& g, const VertexFrame& f) {
 
 }  // namespace
 
+Eigen::Matrix2d HessianAssembler::surfaceTerm(int vertex, const Eigen::Vector3d& g, const VertexFrame& f) {
+  if (model_ != HessianModel::ProjectedSurface) return exactSurfaceTerm(g, f);
+  surfaceGradient_[vertex] += g;  // lanes touch disjoint DOFs, so disjoint free vertices
+  return Eigen::Matrix2d::Zero();
+}
+
+void HessianAssembler::addProjectedSurfaceTerms() {
+  for (std::size_t v = 0; v < surfaceGradient_.size(); ++v) {
+    const int dof = layout_->vertexDof[v];
+    if (dof < 0) continue;
+    const Eigen::Matrix2d S = exactSurfaceTerm(surfaceGradient_[v], (*frames_)[v]);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(S);
+    const Eigen::Vector2d kept = eig.eigenvalues().cwiseMax(0.0);
+    if (kept.isZero()) continue;
+    addBlockTo(dof, dof, eig.eigenvectors() * kept.asDiagonal() * eig.eigenvectors().transpose(), lanes_[0]);
+  }
+}
+
 void HessianAssembler::begin(const DofLayout& layout, const std::vector<VertexFrame>& frames, HessianModel model) {
   layout_ = &layout;
   frames_ = &frames;
   model_ = model;
   gradient_.setZero(layout.dofCount);
+  if (model == HessianModel::ProjectedSurface)
+    surfaceGradient_.assign(layout.vertexDof.size(), Eigen::Vector3d::Zero());
   if (matrix_.rows() != layout.dofCount) {
     matrix_.resize(layout.dofCount, layout.dofCount);
     matrix_.makeCompressed();
@@ -169,7 +190,7 @@ void HessianAssembler::addLocal(const Slot* slots, int slotCount, const double* 
   }
   if (q == 0) return;
   // The surface's second derivatives, (dE/dx) . d2x/dp2, join the vertex's own 2 x 2 block.
-  const bool surface = !(spring && model_ == HessianModel::SpringsGaussNewton);
+  const bool surface = !(spring && springsGaussNewton(model_));
   const Eigen::Map<const Eigen::MatrixXd> Hl(H, n, n);
   for (int a = 0; a < q; ++a) {
     const Group& A = grp[a];
@@ -196,7 +217,8 @@ void HessianAssembler::addLocal(const Slot* slots, int slotCount, const double* 
         if (a == b && surface)
           for (int i = 0; i < A.parts; ++i)
             if (A.part[i].position)
-              block += surfaceTerm(Eigen::Map<const Eigen::Vector3d>(g + A.part[i].offset), (*frames_)[A.vertexId]);
+              block += surfaceTerm(A.vertexId, Eigen::Map<const Eigen::Vector3d>(g + A.part[i].offset),
+                                   (*frames_)[A.vertexId]);
         addBlockTo(R.dof, C.dof, block, L);
       } else if (R.vertex) {
         Eigen::Vector2d v = Eigen::Vector2d::Zero();
@@ -240,21 +262,21 @@ void HessianAssembler::addBending(int a, int m, int b, const energy::Derivatives
     const Eigen::Vector3d gx = -ge0;
     const Eigen::Vector2d G = fa.J.transpose() * gx;
     gradient_(da) += G(0), gradient_(da + 1) += G(1);
-    addBlockTo(da, da, rowA(Ta) + surfaceTerm(gx, fa), L);
+    addBlockTo(da, da, rowA(Ta) + surfaceTerm(a, gx, fa), L);
   }
   if (dm >= 0) {
     const Eigen::Vector3d gx = ge0 - ge1;
     const Eigen::Vector2d G = fm.J.transpose() * gx + fm.N.transpose() * gn;
     gradient_(dm) += G(0), gradient_(dm + 1) += G(1);
     if (da >= 0) addPair(dm, da, rowM(Ta), L);
-    addBlockTo(dm, dm, rowM(Tm) + surfaceTerm(gx, fm), L);
+    addBlockTo(dm, dm, rowM(Tm) + surfaceTerm(m, gx, fm), L);
   }
   if (db >= 0) {
     const Eigen::Vector2d G = fb.J.transpose() * ge1;
     gradient_(db) += G(0), gradient_(db + 1) += G(1);
     if (da >= 0) addPair(db, da, rowB(Ta), L);
     if (dm >= 0) addPair(db, dm, rowB(Tm), L);
-    addBlockTo(db, db, rowB(Tb) + surfaceTerm(ge1, fb), L);
+    addBlockTo(db, db, rowB(Tb) + surfaceTerm(b, ge1, fb), L);
   }
 }
 
@@ -270,13 +292,13 @@ void HessianAssembler::addStretching(int a, int b, int scale, const energy::Stre
   if (da >= 0) {
     const Eigen::Vector2d G = -d.fr * ua;
     gradient_(da) += G(0), gradient_(da + 1) += G(1);
-    addBlockTo(da, da, k * ua * ua.transpose() + c * fa.J.transpose() * fa.J + surfaceTerm(ga, fa), L);
+    addBlockTo(da, da, k * ua * ua.transpose() + c * fa.J.transpose() * fa.J + surfaceTerm(a, ga, fa), L);
   }
   if (db >= 0) {
     const Eigen::Vector2d G = d.fr * ub;
     gradient_(db) += G(0), gradient_(db + 1) += G(1);
     if (da >= 0) addPair(db, da, -(k * ub * ua.transpose() + c * fb.J.transpose() * fa.J), L);
-    addBlockTo(db, db, k * ub * ub.transpose() + c * fb.J.transpose() * fb.J + surfaceTerm(gb, fb), L);
+    addBlockTo(db, db, k * ub * ub.transpose() + c * fb.J.transpose() * fb.J + surfaceTerm(b, gb, fb), L);
   }
   if (ds >= 0) {
     gradient_(ds) += d.fs;
@@ -291,6 +313,7 @@ void HessianAssembler::addStretching(int a, int b, int scale, const energy::Stre
 }
 
 bool HessianAssembler::finish() {
+  if (model_ == HessianModel::ProjectedSurface) addProjectedSurfaceTerms();
   const long used = std::count(touched_.begin(), touched_.end(), char(1));
   const long nnz = matrix_.nonZeros();
   // Rebuild when entries are missing, or when over half the pattern went unused (pairs that

@@ -281,7 +281,7 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
         energy::Derivatives<14> d;
         const double v = energy::contact(x(a0), x(a1), la.weight, ra.edgeLengths[la.edge], x(b0), x(b1), lb.weight,
                                          rb.edgeLengths[lb.edge], mu.contact, assembler ? &d : nullptr,
-                                         assembler && assembler->model() == HessianModel::SpringsGaussNewton);
+                                         assembler && springsGaussNewton(assembler->model()));
         term(out.contact, v, slots, 6, d, true);
       }
     }

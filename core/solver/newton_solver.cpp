@@ -48,6 +48,16 @@ void NetworkSolver::setPulls(const std::vector<Pull>& pulls) {
   energy_ = in_->energy.evaluate(network_, in_->state, in_->frames, in_->pairs, nullptr);
 }
 
+void NetworkSolver::setTargetScales(const std::vector<std::optional<double>>& targets) {
+  if (int(targets.size()) != network_.curveCount())
+    throw InputError("target scales: " + std::to_string(targets.size()) + " values for " +
+                     std::to_string(network_.curveCount()) + " curves");
+  Network next = network_;
+  for (int i = 0; i < next.curveCount(); ++i) next.setTargetScale(i, targets[i]);
+  network_ = std::move(next);
+  energy_ = in_->energy.evaluate(network_, in_->state, in_->frames, in_->pairs, nullptr);
+}
+
 std::vector<Eigen::Vector3d> NetworkSolver::curvePositions(int curve) const {
   network_.curve(curve);  // validates the index
   return {in_->positions.begin() + in_->energy.vertexBase(curve), in_->positions.begin() + in_->energy.vertexBase(curve + 1)};

@@ -26,9 +26,10 @@ struct SolverSettings {
   /** A step may close at most this fraction of the gap between a pair of edges and d_min (the
    *  rest is left for later steps, where the barrier sees the pair). */
   double approachFraction = 0.9;
-  /** SpringsGaussNewton by default: see HessianModel for why the exact spring Hessian fails
-   *  when a connection joins far-apart points. */
-  HessianModel hessianModel = HessianModel::SpringsGaussNewton;
+  /** ProjectedSurface by default: see HessianModel for why the exact spring Hessian fails when
+   *  a connection joins far-apart points, and why the exact surface term slows growth on
+   *  curved surfaces. */
+  HessianModel hessianModel = HessianModel::ProjectedSurface;
   /** Threads in all, the calling one included (1: everything on it); helper threads share the
    *  work that splits (see WorkPool). The results do not depend on it. 0 (the default) leaves
    *  it to the environment (CURVEWORK_SOLVER_THREADS), else every hardware thread. */
@@ -82,6 +83,10 @@ public:
   const Network& network() const { return network_; }
   /** Replaces the pulls (e.g. while a user drags); validated like Network::setPulls. */
   void setPulls(const std::vector<Pull>& pulls);
+  /** Replaces every curve's target scale (one entry per curve; nullopt: none), as a packing
+   *  does after each step when the targets follow a sizing field; validated like
+   *  Network::setTargetScale, all or nothing. */
+  void setTargetScales(const std::vector<std::optional<double>>& targets);
   EnergyBreakdown energy() const { return energy_; }
   int dofCount() const;
   /** Threads the steps run on, the calling one included. */

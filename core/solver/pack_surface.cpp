@@ -1,77 +1,21 @@
 #include "core/solver/pack_surface.h"
 
 #include "core/mesh/mesh_validation.h"
-#include "core/solver/curve_placement.h"
-#include "core/solver/energies/segment_distance.h"
-#include "core/solver/pack_sphere.h"
+#include "core/solver/dart_throwing.h"
+#include "core/solver/pack_surface_internals.h"
+#include "core/solver/sizing_field.h"
 #include "core/util/input_error.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <limits>
 #include <memory>
 #include <string>
-#include <unordered_map>
 
 namespace cw::core {
-namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-/** A circle whose target radius is below this many rod radii is mostly rod: it does not fit. */
-constexpr double kMinTargetInRods = 3.0;
-/** A start circle too close to another curve is halved at most this many times. */
-constexpr int kMaxShrinks = 6;
-/** A start circle whose edges, laid on the surface, are longer or shorter than their scaled
- *  rest length by more than this fraction is too large for the surface's curvature there. */
-constexpr double kMaxStartStrain = 0.2;
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
-// Vertices of the tessellation on its boundary (edges used by one triangle).
-std::vector<int> boundaryVertices(const LimitTessellation& t) {
-  std::unordered_map<std::uint64_t, int> uses;
-  auto key = [](int a, int b) { return (std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)); };
-  for (Eigen::Index f = 0; f < t.triangles.rows(); ++f)
-    for (int k = 0; k < 3; ++k) ++uses[key(t.triangles(f, k), t.triangles(f, (k + 1) % 3))];
-  std::vector<char> on(t.positions.rows(), 0);
-  for (const auto& [k, n] : uses)
-    if (n == 1) on[k >> 32] = on[k & 0xffffffffu] = 1;
-  std::vector<int> out;
-  for (std::size_t v = 0; v < on.size(); ++v)
-    if (on[v]) out.push_back(int(v));
-  return out;
-}
-
-// Smallest 3D distance between the edges of two closed polylines (+inf when their bounding
-// spheres are more than `reach` apart).
-double polylineDistance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b, double reach) {
-  auto sphere = [](const std::vector<Eigen::Vector3d>& x) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (const auto& p : x) c += p;
-    c /= double(x.size());
-    double r = 0;
-    for (const auto& p : x) r = std::max(r, (p - c).norm());
-    return std::pair{c, r};
-  };
-  const auto [ca, ra] = sphere(a);
-  const auto [cb, rb] = sphere(b);
-  if ((ca - cb).norm() > ra + rb + reach) return kInf;
-  double best = kInf;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    for (std::size_t j = 0; j < b.size(); ++j)
-      best = std::min(best, energy::segmentDistanceSquared(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()],
-                                                           nullptr));
-  return std::sqrt(best);
-}
-
-}  // namespace
+using pack::kInf;
 
 NetworkParameters packParameters(double scale, const PackSurfaceOptions& o) {
   if (!std::isfinite(o.rodRadius) || o.rodRadius <= 0) throw InputError("the rod radius must be a positive number");
@@ -142,23 +86,85 @@ std::vector<SurfacePoint> farthestPointSamples(const GeodesicDistance& geodesics
   return samples;
 }
 
-namespace {
+double sizingAt(const LimitSurface& surface, std::span<const double> sizing, const SurfacePoint& p) {
+  // Loop's basis functions are non-negative, so a positive field stays positive; the floor
+  // only guards rounding.
+  return std::max(surface.evaluateField(sizing, p).value, 1e-300);
+}
 
-void checkOptions(const PackSurfaceOptions& o) {
-  if (o.curves < 1) throw InputError("packing needs at least one curve");
+double curveSizing(const LimitSurface& surface, std::span<const double> sizing, const EmbeddedCurve& curve) {
+  const int n = curve.rest.vertexCount();
+  std::vector<Eigen::Vector3d> x(n);
+  for (int i = 0; i < n; ++i) x[i] = surface.position(curve.points[i]);
+  std::vector<double> voronoi(n, 0.0);
+  for (int e = 0; e < curve.rest.edgeCount(); ++e) {
+    const int a = curve.rest.edgeStart(e), b = curve.rest.edgeEnd(e);
+    const double half = 0.5 * (x[b] - x[a]).norm();
+    voronoi[a] += half;
+    voronoi[b] += half;
+  }
+  double sum = 0, length = 0;
+  for (int i = 0; i < n; ++i) sum += voronoi[i] * sizingAt(surface, sizing, curve.points[i]), length += voronoi[i];
+  return length > 0 ? sum / length : sizingAt(surface, sizing, curve.points[0]);
+}
+
+double packCoverage(const Network& net, int first, double surfaceArea) {
+  double flat = 0;
+  for (int i = first; i < net.curveCount(); ++i) {
+    const EmbeddedCurve& c = net.curve(i);
+    // The rest polygon's area from its edge lengths and turning is not at hand: rebuild it.
+    std::vector<Eigen::Vector2d> p(c.rest.vertexCount());
+    double heading = 0;
+    Eigen::Vector2d at = Eigen::Vector2d::Zero();
+    for (int e = 0; e < c.rest.edgeCount(); ++e) {
+      p[e] = at;
+      if (e > 0) heading += 2 * std::atan(0.5 * c.rest.curvatures[e]);
+      at += c.rest.edgeLengths[e] * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    }
+    double a = 0;
+    for (std::size_t k = 0; k < p.size(); ++k) a += p[k].x() * p[(k + 1) % p.size()].y() - p[(k + 1) % p.size()].x() * p[k].y();
+    flat += 0.5 * std::abs(a) * c.scale * c.scale;
+  }
+  return flat / surfaceArea;
+}
+
+namespace pack {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::vector<PackShape> shapesOf(const PackSurfaceOptions& o) {
+  return o.shapes.empty() ? std::vector<PackShape>{circleShape(o.vertices)} : o.shapes;
+}
+
+void checkOptions(const PackSurfaceOptions& o, int controlVertices) {
+  if (o.density == 0 && o.curves < 1) throw InputError("packing needs at least one curve");
+  if (!(o.density >= 0 && o.density <= 1)) throw InputError("the density must be a number in (0, 1]");
+  if (o.density > 0 && o.sizing.empty())
+    throw InputError("a density needs a sizing field (the sizes say how many fit); without one, give a count");
+  if (o.density > 0 && o.seeding != PackSeeding::DartThrowing)
+    throw InputError("a density needs dart throwing (farthest-point sampling places a count)");
   if (o.iterations < 0) throw InputError("the number of iterations cannot be negative");
   if (!std::isfinite(o.coverage) || o.coverage <= 0) throw InputError("coverage must be a positive number");
   if (o.vertices < 3) throw InputError("a circle needs at least 3 vertices");
   if (!(o.startFraction > 0 && o.startFraction < 1)) throw InputError("start fraction must be in (0, 1)");
   if (o.sampleLevel < -1 || o.sampleLevel > 6) throw InputError("sample level must be between 0 and 6 (or -1)");
+  if (!(o.untilRelativeChange >= 0 && std::isfinite(o.untilRelativeChange)))
+    throw InputError("the stop criterion (relative energy change) must be a number of 0 or more");
+  if (o.threads < 0) throw InputError("the number of threads cannot be negative");
+  if (!(o.fixedDirection.allFinite() && o.fixedDirection.norm() > 0))
+    throw InputError("the fixed orientation needs a direction that is not zero");
+  for (const PackShape& s : o.shapes) {
+    if (!(std::isfinite(s.weight) && s.weight > 0))
+      throw InputError("the weight of curve \"" + s.name + "\" must be a positive number");
+    if (s.polygon.size() < 3) throw InputError("curve \"" + s.name + "\" has fewer than 3 vertices");
+  }
+  if (!o.sizing.empty()) validateSizing(o.sizing, controlVertices);
   packParameters(kPackReferenceScale, o);
 }
-
-/** The mesh's limit surface scaled to the reference size, and the factor back. */
-struct Reference {
-  double lambda = 1.0;  ///< model units per reference unit
-  std::unique_ptr<LimitSurface> surface;
-};
 
 Reference atReferenceSize(const ControlMesh& mesh) {
   validateControlMesh(mesh);
@@ -171,111 +177,74 @@ Reference atReferenceSize(const ControlMesh& mesh) {
   return r;
 }
 
-/** The start of the packing on the reference-size surface, in its units. */
-PackSurfaceSetup start(const LimitSurface& surface, const PackSurfaceOptions& o) {
-  const NetworkParameters params = packParameters(kPackReferenceScale, o);
-  const LimitSurfaceEmbedding embedding(surface);
-
-  PackSurfaceSetup set;
-  set.surfaceArea = surfaceArea(embedding);
-  set.targetScale = coverageTargetScale(o.coverage, set.surfaceArea, o.curves, o.vertices);
-  if (set.targetScale < kMinTargetInRods * params.rodRadius)
-    throw InputError("too many curves to fit: " + std::to_string(o.curves) + " circles at coverage " + num(o.coverage) +
-                     " would have a radius of " + num(set.targetScale / params.rodRadius) + " rod radii, less than " +
-                     num(kMinTargetInRods) + "; use fewer curves, a higher coverage or a thinner rod");
-  const GeodesicDistance geodesics(surface, o.sampleLevel < 0 ? packSampleLevel(surface, o.curves) : o.sampleLevel);
-  if (o.curves > geodesics.tessellation().triangles.rows() / 4)
-    throw InputError("too many curves to fit: " + std::to_string(o.curves) + " curves for a sampling of " +
-                     std::to_string(geodesics.tessellation().triangles.rows()) + " triangles");
-  set.centres = farthestPointSamples(geodesics, o.curves);
-
-  std::vector<Eigen::Vector3d> centre;
-  for (const SurfacePoint& c : set.centres) centre.push_back(surface.position(c));
-  std::vector<double> nearest(o.curves, kInf);  // from each centre to the nearest other one
-  for (int i = 0; i < o.curves; ++i)
-    for (int j = 0; j < i; ++j) {
-      const double d = (centre[i] - centre[j]).norm();
-      nearest[i] = std::min(nearest[i], d);
-      nearest[j] = std::min(nearest[j], d);
-    }
-  set.minCentreDistance = *std::min_element(nearest.begin(), nearest.end());
-  std::vector<double> startScale(o.curves);
-  for (int i = 0; i < o.curves; ++i) startScale[i] = std::min(0.5 * set.targetScale, o.startFraction * 0.5 * nearest[i]);
-
-  // Each circle flat in the tangent plane, its x axis along the world axis farthest from the
-  // normal (circles are symmetric, so any direction will do). A placement that crosses the
-  // boundary, or that the surface's curvature distorts (an edge off its scaled rest length by
-  // more than kMaxStartStrain: the projection folded it over a ridge), is refused.
-  const std::vector<Eigen::Vector2d> polygon = regularPolygon(o.vertices);
-  std::vector<EmbeddedCurve> curves(o.curves);
-  std::vector<std::vector<Eigen::Vector3d>> x(o.curves);
-  auto place = [&](int i, double scale) {
-    const Eigen::Vector3d n = surface.evaluate(set.centres[i]).normal;
-    int axis = 0;
-    n.cwiseAbs().minCoeff(&axis);
-    EmbeddedCurve c;
-    try {
-      c = makeEmbeddedCurve(embedding, set.centres[i], Eigen::Vector3d::Unit(axis), polygon, true, scale);
-    } catch (const InputError&) {
-      return false;
-    }
-    std::vector<Eigen::Vector3d> p;
-    for (const SurfacePoint& q : c.points) p.push_back(surface.position(q));
-    for (int e = 0; e < c.rest.edgeCount(); ++e) {
-      const double strain = (p[c.rest.edgeEnd(e)] - p[e]).norm() / (scale * c.rest.edgeLengths[e]) - 1;
-      if (!(std::abs(strain) <= kMaxStartStrain)) return false;
-    }
-    curves[i] = std::move(c);
-    x[i] = std::move(p);
-    return true;
-  };
-  std::vector<int> shrinks(o.curves, -1);
-  std::vector<char> redo(o.curves, 1);
-  const double clearance = params.dMax;
-  for (;;) {
-    for (int i = 0; i < o.curves; ++i) {
-      if (!redo[i]) continue;
-      do {
-        if (++shrinks[i] > kMaxShrinks)
-          throw InputError("curve " + std::to_string(i) + " cannot be started on the surface: at 1/" +
-                           std::to_string(1 << kMaxShrinks) + " of the start size it still crosses the boundary " +
-                           "or folds over the surface");
-      } while (!place(i, startScale[i] * std::pow(0.5, shrinks[i])));
-      redo[i] = 0;
-    }
-    // Pairs within d_max of each other: both start smaller.
-    bool clash = false;
-    for (int i = 0; i < o.curves; ++i)
-      for (int j = 0; j < i; ++j) {
-        if (polylineDistance(x[i], x[j], clearance) > clearance) continue;
-        if (shrinks[i] >= kMaxShrinks && shrinks[j] >= kMaxShrinks)
-          throw InputError("too many curves to fit: curves " + std::to_string(j) + " and " + std::to_string(i) +
-                           " cannot be started apart (they stay within d_max = " + num(clearance) +
-                           " of each other at 1/" + std::to_string(1 << kMaxShrinks) +
-                           " of the start size); use fewer curves or a thinner rod");
-        redo[i] = shrinks[i] < kMaxShrinks;
-        redo[j] = shrinks[j] < kMaxShrinks;
-        clash = true;
-      }
-    if (!clash) break;
+PackSurfaceOptions atReference(const PackSurfaceOptions& o, double lambda) {
+  PackSurfaceOptions r = o;
+  for (double& s : r.sizing) s /= lambda;
+  if (o.keepOuts) {
+    r.keepOuts = rescaled(*o.keepOuts, 1.0 / lambda, o.keepOuts->parameters());
   }
-
-  Network net(surface.faceCount());
-  net.setParameters(params);
-  for (int i = 0; i < o.curves; ++i) {
-    if (shrinks[i] > 0) ++set.shrunkCurves;
-    curves[i].targetScale = set.targetScale;
-    net.addCurve(std::move(curves[i]));
-  }
-  set.network = std::move(net);
-  return set;
+  return r;
 }
 
-/** A network of the packing (no connections, pins or pulls) scaled by lambda. */
 Network rescaled(const Network& net, double lambda, const NetworkParameters& params) {
   Network out(net.faceCount());
   out.setParameters(params);
   for (EmbeddedCurve c : net.curves()) {
+    c.scale *= lambda;
+    if (c.targetScale) *c.targetScale *= lambda;
+    out.addCurve(std::move(c));
+  }
+  for (const Connection& c : net.connections()) out.addConnection(c);
+  for (const Pin& p : net.pins()) out.addPin(p);
+  for (int c : net.locked()) out.setLocked(c, true);
+  return out;
+}
+
+}  // namespace pack
+
+namespace {
+
+/** Checks the options against the mesh and brings them to the reference size. */
+struct Prepared {
+  pack::Reference ref;
+  PackSurfaceOptions options;  ///< in reference units
+};
+
+Prepared prepare(const ControlMesh& mesh, const PackSurfaceOptions& o) {
+  validateControlMesh(mesh);
+  pack::checkOptions(o, int(mesh.vertices.rows()));
+  if (o.keepOuts && o.keepOuts->curveCount() > 0 && o.keepOuts->faceCount() != int(mesh.faces.rows()))
+    throw InputError("the kept curves lie on a mesh of " + std::to_string(o.keepOuts->faceCount()) +
+                     " faces, not on this one of " + std::to_string(mesh.faces.rows()));
+  Prepared p{pack::atReferenceSize(mesh), {}};
+  p.options = pack::atReference(o, p.ref.lambda);
+  return p;
+}
+
+/** Whether the energy fell by less than `rel` of itself over the last kPackSettleWindow steps. */
+bool settled(const std::vector<double>& energy, double rel) {
+  if (rel <= 0 || int(energy.size()) <= kPackSettleWindow) return false;
+  const double now = energy.back(), before = energy[energy.size() - 1 - kPackSettleWindow];
+  return before - now < rel * std::abs(now);
+}
+
+/** The packed curves' targets from the sizing field where they are now. */
+void retarget(NetworkSolver& solver, const LimitSurface& surface, const PackSurfaceOptions& o, int kept) {
+  const Network& net = solver.network();
+  std::vector<std::optional<double>> targets(net.curveCount());
+  for (int i = 0; i < net.curveCount(); ++i)
+    targets[i] = i < kept ? net.curve(i).targetScale : curveSizing(surface, o.sizing, net.curve(i));
+  solver.setTargetScales(targets);
+}
+
+/** The solved network in the model's units: the kept curves exactly as given (no round trip
+ *  through the reference size), then the packed ones scaled back. */
+Network inModelUnits(const Network& solved, int kept, double lambda, const PackSurfaceOptions& model) {
+  const NetworkParameters params = packParameters(lambda * kPackReferenceScale, model);
+  if (kept == 0) return pack::rescaled(solved, lambda, params);
+  Network out = pack::rescaled(*model.keepOuts, 1.0, params);
+  for (int i = kept; i < solved.curveCount(); ++i) {
+    EmbeddedCurve c = solved.curve(i);
     c.scale *= lambda;
     if (c.targetScale) *c.targetScale *= lambda;
     out.addCurve(std::move(c));
@@ -286,31 +255,33 @@ Network rescaled(const Network& net, double lambda, const NetworkParameters& par
 }  // namespace
 
 PackSurfaceSetup makePackSurface(const ControlMesh& mesh, const PackSurfaceOptions& o) {
-  checkOptions(o);
-  const Reference ref = atReferenceSize(mesh);
-  PackSurfaceSetup set = start(*ref.surface, o);
-  const double l = ref.lambda;
-  set.network = rescaled(set.network, l, packParameters(l * kPackReferenceScale, o));
+  const Prepared p = prepare(mesh, o);
+  PackSurfaceSetup set = pack::start(*p.ref.surface, p.options);
+  const double l = p.ref.lambda;
+  set.network = inModelUnits(set.network, set.keptCurves, l, o);
   set.targetScale *= l;
   set.surfaceArea *= l * l;
   set.minCentreDistance *= l;
   return set;
 }
 
-PackSurfaceResult packSurface(const ControlMesh& mesh, const PackSurfaceOptions& o,
-                              const std::function<bool(int, const StepReport&)>& progress) {
+PackSurfaceResult packSurface(const ControlMesh& mesh, const PackSurfaceOptions& options, const PackProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  checkOptions(o);
-  const Reference ref = atReferenceSize(mesh);
-  const PackSurfaceSetup set = start(*ref.surface, o);
-  const LimitSurfaceEmbedding embedding(*ref.surface);
-  std::vector<int> all(o.curves);
-  for (int i = 0; i < o.curves; ++i) all[i] = i;
-  NetworkSolver solver(embedding, set.network, all);
+  const Prepared p = prepare(mesh, options);
+  const PackSurfaceOptions& o = p.options;
+  const PackSurfaceSetup set = pack::start(*p.ref.surface, o);
+  const LimitSurfaceEmbedding embedding(*p.ref.surface);
+  std::vector<int> packed;
+  for (int i = set.keptCurves; i < set.network.curveCount(); ++i) packed.push_back(i);
+  SolverSettings settings;
+  settings.threads = o.threads;
+  NetworkSolver solver(embedding, set.network, packed, settings);
 
-  const double l = ref.lambda;
+  const double l = p.ref.lambda;
   PackSurfaceResult res;
+  res.keptCurves = set.keptCurves;
   res.centres = set.centres;
+  res.shapeOf = set.shapeOf;
   res.surfaceArea = set.surfaceArea * l * l;
   res.targetScale = set.targetScale * l;
   res.shrunkCurves = set.shrunkCurves;
@@ -318,10 +289,12 @@ PackSurfaceResult packSurface(const ControlMesh& mesh, const PackSurfaceOptions&
   for (int it = 0; it < o.iterations; ++it) {
     const auto s0 = std::chrono::steady_clock::now();
     const StepReport r = solver.step();
+    if (!o.sizing.empty() && r.status == StepReport::Status::Accepted) retarget(solver, *p.ref.surface, o, set.keptCurves);
     res.secondsPerIteration.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count());
     res.energy.push_back(solver.energy().total());
+    res.coverage.push_back(packCoverage(solver.network(), set.keptCurves, set.surfaceArea));
     if (r.status == StepReport::Status::Rejected) ++res.rejectedSteps;
-    if (progress && !progress(it, r)) {
+    if (progress && !progress(PackStep{it, r, solver.network(), *p.ref.surface, res.coverage.back()})) {
       res.cancelled = true;
       break;
     }
@@ -329,8 +302,12 @@ PackSurfaceResult packSurface(const ControlMesh& mesh, const PackSurfaceOptions&
       res.converged = true;
       break;
     }
+    if (settled(res.energy, o.untilRelativeChange)) {
+      res.settled = true;
+      break;
+    }
   }
-  res.network = rescaled(solver.network(), l, packParameters(l * kPackReferenceScale, o));
+  res.network = inModelUnits(solver.network(), set.keptCurves, l, options);
   res.dMin = res.network.parameters().dMin();
   res.minCurveDistance = solver.minCurveDistance() * l;
   res.intersectionCuts = solver.intersectionCuts();

@@ -22,6 +22,16 @@ Run cli(const QStringList& args) { return cw::test::runCli(args); }
 
 QString sample(const char* name) { return QString(CURVEWORK_RESOURCES_DIR) + "/samples/" + name; }
 
+void writeText(const QString& path, const QString& text) {
+  QFile f(path);
+  if (f.open(QIODevice::WriteOnly)) f.write(text.toUtf8());
+}
+
+QByteArray readBytes(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
 QJsonObject readJson(const QString& path) {
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly)) return {};
@@ -126,6 +136,57 @@ private slots:
     QCOMPARE(q.library.curves.back().sampleCount, 24);
   }
 
+  void packsAMixOfLibraryCurvesAtPaintedSizesTheSameOnAnyThreadCount() {
+    // Sizes from a file, larger on one half of the bunny (its control vertices' x above 0).
+    const cw::core::Project bunny = cw::core::loadProject(project_.toStdString());
+    QString sizing = "# one size per control vertex\n";
+    for (int v = 0; v < bunny.mesh.vertexCount(); ++v) sizing += bunny.mesh.vertices(v, 0) > 0 ? "1.0\n" : "0.6\n";
+    const QString sizes = dir_.filePath("sizes.txt");
+    writeText(sizes, sizing);
+    QStringList args{"pack", sample("bunny.obj"), "--curves", "16", "--curve", "heart:3", "--curve", "CIRCLE:1",
+                     "--sizing", sizes, "--orientation", "random", "--seed", "7", "--iterations", "15"};
+    const QString one = dir_.filePath("one.cwk"), two = dir_.filePath("two.cwk"), stats = dir_.filePath("mix.json");
+    QCOMPARE(cli(args + QStringList{"--threads", "1", "--out", one, "--stats", stats}).exitCode, 0);
+    QCOMPARE(cli(args + QStringList{"--threads", "2", "--out", two}).exitCode, 0);
+    QVERIFY(!readBytes(one).isEmpty());
+    QCOMPARE(readBytes(one), readBytes(two));  // byte for byte
+    const QJsonObject j = readJson(stats);
+    QCOMPARE(j["curve_counts"].toObject()["Heart"].toInt(), 12);
+    QCOMPARE(j["curve_counts"].toObject()["Circle"].toInt(), 4);
+    QCOMPARE(j["seed"].toInt(), 7);
+    QCOMPARE(j["orientation"].toString(), QString("random"));
+    QCOMPARE(j["coverage"].toArray().size(), 15);
+    const cw::core::Project p = cw::core::loadProject(one.toStdString());
+    QCOMPARE(p.network.curveCount(), 16);
+    QCOMPARE(int(p.sizing.size()), bunny.mesh.vertexCount());  // the field travels with the project
+    // Another seed, another packing.
+    const QString other = dir_.filePath("other.cwk");
+    args[args.indexOf("7")] = "8";
+    QCOMPARE(cli(args + QStringList{"--out", other}).exitCode, 0);
+    QVERIFY(readBytes(other) != readBytes(one));
+  }
+
+  void keepsTheLockedCurvesOfAProjectAndStopsWhenSettled() {
+    cw::core::Project p = cw::core::loadProject(project_.toStdString());
+    p.network.setLocked(2, true);
+    const cw::core::EmbeddedCurve kept = p.network.curve(2);
+    const QString locked = dir_.filePath("locked.cwk"), out = dir_.filePath("around.cwk");
+    cw::core::saveProject(p, locked.toStdString());
+    const QString stats = dir_.filePath("around.json");
+    QCOMPARE(cli({"pack", locked, "--curves", "6", "--iterations", "400", "--until", "0.01", "--out", out, "--stats",
+                  stats})
+                 .exitCode,
+             0);
+    const cw::core::Project q = cw::core::loadProject(out.toStdString());
+    QCOMPARE(q.network.curveCount(), 7);
+    QVERIFY(q.network.curve(0) == kept);
+    QVERIFY(q.network.isLocked(0));
+    const QJsonObject j = readJson(stats);
+    QCOMPARE(j["kept_curves"].toInt(), 1);
+    QVERIFY(j["settled"].toBool() || j["converged"].toBool());
+    QVERIFY(j["iterations"].toInt() < 400);
+  }
+
   void refusesBadInputAndWritesNothing() {
     const QString out = dir_.filePath("bad.cwk"), stats = dir_.filePath("bad.json");
     auto refused = [&](QStringList args, int code, const char* says) {
@@ -137,7 +198,26 @@ private slots:
       return ok;
     };
     const QString bunny = sample("bunny.obj");
-    QVERIFY(refused({"pack", bunny}, 2, "--curves N is required"));
+    QVERIFY(refused({"pack", bunny}, 2, "give either --curves N or --density D"));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--density", "0.5"}, 2, "either --curves N or --density D"));
+    QVERIFY(refused({"pack", bunny, "--density", "0.5"}, 1, "--density needs a sizing field"));
+    QVERIFY(refused({"pack", bunny, "--density", "2"}, 2, "--density must be a number in (0, 1]"));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--curve", "hexagon"}, 1, "unknown curve \"hexagon\""));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--curve", "heart:0"}, 1, "positive number"));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--curve", "heart:-1"}, 1, "positive number"));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--curve", "wave"}, 1, "is open"));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--orientation", "sideways"}, 1, "unknown orientation"));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--keep", "some"}, 2, "--keep must be"));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--seed", "-4"}, 2, "--seed must be"));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--until", "x"}, 2, "--until must be a number"));
+    const QString shortSizing = dir_.filePath("short.txt"), badSizing = dir_.filePath("bad-sizing.txt");
+    writeText(shortSizing, "1 2 3\n");
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--sizing", shortSizing}, 1, "has 3 values, but the mesh has"));
+    writeText(badSizing, QString("0.5 ").repeated(1838) + "nan\n");
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--sizing", badSizing}, 1, "the size at vertex 1838 is nan"));
+    QVERIFY(refused({"pack", bunny, "--curves", "3", "--sizing", dir_.filePath("none.txt")}, 1, "cannot read"));
+    writeText(badSizing, QString("0.9 ").repeated(1839));
+    QVERIFY(refused({"pack", bunny, "--curves", "2000", "--sizing", badSizing}, 1, "the surface holds about"));
     QVERIFY(refused({"pack", bunny, "--curves", "many"}, 2, "--curves must be an integer"));
     QVERIFY(refused({"pack", "--curves", "3"}, 2, "wrong number of arguments"));
     QVERIFY(refused({"pack", bunny, "--curves", "0"}, 1, "at least one curve"));

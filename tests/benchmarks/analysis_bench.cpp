@@ -240,6 +240,7 @@ const PackedBunny& packedBunny() {
     PackSurfaceOptions o;
     o.curves = 100;
     o.iterations = kBunnyIterations;
+    o.seeding = PackSeeding::FarthestPoint; // as docs/benchmarks.md measured it
     const PackSurfaceResult r = packSurface(out.mesh, o);
     out.network = r.network;
     out.surface = std::make_unique<LimitSurface>(out.mesh);

@@ -65,6 +65,7 @@ const Bunny& packedBunny() {
     PackSurfaceOptions o;
     o.curves = 100;
     o.iterations = 1000;
+    o.seeding = PackSeeding::FarthestPoint; // as docs/benchmarks.md measured it
     out.network = packSurface(out.mesh, o).network;
     out.limit = std::make_unique<LimitSurface>(out.mesh);
     out.surface = std::make_unique<LimitSurfaceEmbedding>(*out.limit);

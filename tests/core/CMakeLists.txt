@@ -36,7 +36,7 @@ curvework_test(test_core_solver core LIBS curvework_core CGAL::CGAL GTest::gtest
 curvework_test(test_core_geodesic core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
   geodesic_test.cpp heat_geodesics_test.cpp)
 curvework_test(test_core_pack core LIBS curvework_core CGAL::CGAL GTest::gtest_main SOURCES
-  solver_pack_surface_test.cpp)
+  solver_pack_surface_test.cpp solver_pack_mode_test.cpp)
 curvework_test(test_core_fabrication core LIBS curvework_core OpenMeshCore GTest::gtest_main SOURCES
   fabrication_solid_test.cpp
   fabrication_io_test.cpp

@@ -96,6 +96,7 @@ TEST(NetworkSolid, APackedBunnyIsPrintable) {
   PackSurfaceOptions o;
   o.curves = 30;
   o.iterations = 400;
+  o.seeding = PackSeeding::FarthestPoint; // the networks these cases were chosen on
   const PackSurfaceResult packed = packSurface(bunny, o);
   const LimitSurface limit(bunny);
   FabricationOptions f;

@@ -350,6 +350,52 @@ TEST(SolverChainRule, GaussNewtonSpringsDropOnlyTheSpringsSurfaceTermAndArePosit
   }
 }
 
+TEST(SolverChainRule, TheProjectedSurfaceTermOnlyAddsAPositiveSemidefinitePartToEachVertexBlock) {
+  // ProjectedSurface = SpringsGaussNewton with each vertex's surface term S_v replaced by its
+  // positive semidefinite part: the difference is psd(S_v) - S_v, the negated negative part,
+  // on the vertex's own 2 x 2 block only. On the bunny (saddles and hollows) some S_v are
+  // indefinite, so the difference is there, and it only raises the lowest eigenvalue.
+  const Fixture f = bunnyFixture();
+  for (const TermCase t : {TermCase{"stretching", &Stiffness::stretching, 1e3},
+                           TermCase{"bending", &Stiffness::bending, 5.0}}) {
+    const ChainRule c(f, only(t.term, t.mu));
+    NetworkEnergy E(c.network(), {0, 1});
+    const NetworkState s = c.base();
+    const auto frames = c.frames(s);
+    auto assemble = [&](HessianModel model, Eigen::VectorXd& g) {
+      HessianAssembler A;
+      A.begin(E.layout(), frames, model);
+      E.evaluate(c.network(), s, frames, c.pairs(), &A);
+      A.finish();
+      g = A.gradient();
+      const Eigen::MatrixXd lower = Eigen::MatrixXd(A.lower());
+      Eigen::MatrixXd full = lower + lower.transpose();
+      full.diagonal() = lower.diagonal();
+      return full;
+    };
+    Eigen::VectorXd gg, gp;
+    const Eigen::MatrixXd gn = assemble(HessianModel::SpringsGaussNewton, gg);
+    const Eigen::MatrixXd projected = assemble(HessianModel::ProjectedSurface, gp);
+    EXPECT_EQ((gg - gp).norm(), 0.0) << t.name;
+    Eigen::MatrixXd rest = projected - gn;
+    int raised = 0;
+    for (int v = 0; v < E.vertexCount(); ++v) {
+      const int d = E.layout().vertexDof[v];
+      if (d < 0) continue;
+      const Eigen::Matrix2d D = rest.block<2, 2>(d, d);
+      const double lowest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(D).eigenvalues().minCoeff();
+      EXPECT_GT(lowest, -1e-9 * gn.norm()) << t.name << " vertex " << v;
+      raised += D.norm() > 1e-9 * gn.norm();
+      rest.block<2, 2>(d, d).setZero();
+    }
+    EXPECT_LT(rest.norm(), 1e-9 * gn.norm()) << t.name;
+    EXPECT_GT(raised, 0) << t.name;
+    const double minGn = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(gn).eigenvalues().minCoeff();
+    const double minProjected = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(projected).eigenvalues().minCoeff();
+    EXPECT_GE(minProjected, minGn - 1e-9 * gn.norm()) << t.name;
+  }
+}
+
 TEST(SolverChainRule, DroppedNormalCurvatureTermIsSmallAgainstTheBendingHessian) {
   // What leaving out dE/dn . d2n/dp2 costs, measured: the assembled bending Hessian against
   // finite differences of the exact gradient with the true normal.

@@ -8,9 +8,9 @@
 #include "core/surface/geodesic_distance.h"
 #include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
+#include "tests/core/pack_test_support.h"
 #include "tests/test_paths.h"
 
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,51 +21,7 @@ using Eigen::Vector3d;
 
 namespace {
 
-using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
-
-std::vector<std::vector<Vector3d>> positions(const LimitSurface& surface, const Network& net) {
-  const LimitSurfaceEmbedding e(surface);
-  std::vector<std::vector<Vector3d>> x;
-  for (const EmbeddedCurve& c : net.curves()) x.push_back(curvePositions(e, c));
-  return x;
-}
-
-// Independent of the solver's distance code: exact squared distances between the edges of
-// different closed curves. Counts the pairs of curves with some edge pair closer than dMin.
-int pairsCloserThan(const std::vector<std::vector<Vector3d>>& x, double dMin) {
-  auto seg = [](const Vector3d& p, const Vector3d& q) {
-    return Epeck::Segment_3({p.x(), p.y(), p.z()}, {q.x(), q.y(), q.z()});
-  };
-  const Epeck::FT dMin2 = Epeck::FT(dMin) * Epeck::FT(dMin);
-  int close = 0;
-  for (std::size_t a = 0; a < x.size(); ++a)
-    for (std::size_t b = 0; b < a; ++b) {
-      bool tooClose = false;
-      for (std::size_t i = 0; i < x[a].size() && !tooClose; ++i)
-        for (std::size_t j = 0; j < x[b].size() && !tooClose; ++j) {
-          const Vector3d &a0 = x[a][i], &a1 = x[a][(i + 1) % x[a].size()];
-          const Vector3d &b0 = x[b][j], &b1 = x[b][(j + 1) % x[b].size()];
-          if ((a0 - b0).norm() > 4 * dMin + (a1 - a0).norm() + (b1 - b0).norm()) continue;
-          tooClose = CGAL::squared_distance(seg(a0, a1), seg(b0, b1)) < dMin2;
-        }
-      close += tooClose;
-    }
-  return close;
-}
-
-bool allFinite(const std::vector<std::vector<Vector3d>>& x) {
-  for (const auto& c : x)
-    for (const Vector3d& p : c)
-      if (!p.allFinite()) return false;
-  return true;
-}
-
-double minPairDistance(const std::vector<Vector3d>& x) {
-  double d = INFINITY;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j) d = std::min(d, (x[i] - x[j]).norm());
-  return d;
-}
+using namespace cw::test;
 
 const ControlMesh& bunnyMesh() {
   static const ControlMesh m = importMesh(cw::test::sampleFile("bunny.obj")).mesh;
@@ -90,6 +46,7 @@ TEST(PackSurface, OnTheIcosphereItGrowsLikePackSphere) {
   PackSurfaceOptions o;
   o.curves = so.curves;
   o.iterations = so.iterations;
+  o.seeding = PackSeeding::FarthestPoint;  // spread evenly, as pack-sphere's are
   const PackSurfaceSetup start = makePackSurface(mesh, o);
   const PackSurfaceResult r = packSurface(mesh, o);
 
@@ -133,7 +90,7 @@ TEST(PackSurface, OnTheBunnyCirclesGrowAndNeverComeWithinDMin) {
   EXPECT_EQ(pairsCloserThan(positions(bunny(), start.network), start.network.parameters().dMax), 0);
 
   int steps = 0;
-  const PackSurfaceResult r = packSurface(bunnyMesh(), o, [&](int, const StepReport&) { return ++steps, true; });
+  const PackSurfaceResult r = packSurface(bunnyMesh(), o, [&](const PackStep&) { return ++steps, true; });
   EXPECT_EQ(steps, 40);
   EXPECT_FALSE(r.cancelled);
   ASSERT_EQ(r.network.curveCount(), 20);
@@ -223,7 +180,7 @@ TEST(PackSurface, CancelsFromTheProgressCallback) {
   PackSurfaceOptions o;
   o.curves = 5;
   o.iterations = 50;
-  const PackSurfaceResult r = packSurface(makeIcosphere(2), o, [](int it, const StepReport&) { return it < 2; });
+  const PackSurfaceResult r = packSurface(makeIcosphere(2), o, [](const PackStep& s) { return s.iteration < 2; });
   EXPECT_TRUE(r.cancelled);
   EXPECT_EQ(r.energy.size(), 3u);
 }
