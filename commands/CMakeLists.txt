@@ -9,6 +9,7 @@ add_library(curvework_commands STATIC
   live_solver.cpp
   network_commands.cpp
   document_network.cpp
+  document_sizing.cpp
 )
 set_target_properties(curvework_commands PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_commands PUBLIC curvework_core Qt6::Core Qt6::Gui)

@@ -38,7 +38,8 @@ QStringList Document::importMeshResult(core::MeshImportResult r, const QString& 
                                        std::shared_ptr<const core::LimitSurface> surface, bool repaired) {
   if (surface && surface->faceCount() != r.mesh.faceCount())
     throw core::InputError("the surface given does not belong to the imported mesh");
-  SurfaceState before{project_.mesh, project_.meshSource, project_.network, project_.parameters, surface_};
+  SurfaceState before{project_.mesh, project_.meshSource, project_.network, project_.parameters, surface_,
+                      project_.sizing};
   SurfaceState after{std::move(r.mesh), QFileInfo(path).fileName().toStdString(), core::Network(0),
                      project_.parameters, std::move(surface)};
   // A new surface gets a rod radius in proportion to its size (a designer adjusts it later).
@@ -116,8 +117,10 @@ void Document::replaceSurface(const SurfaceState& state) {
   project_.meshSource = state.source;
   project_.network = state.network;
   project_.parameters = state.parameters;
+  project_.sizing = state.sizing;
   surface_ = state.surface;
   emit meshChanged();
+  emit sizingChanged();
   emit parametersChanged();
   emit networkChanged(NetworkChange{});
 }

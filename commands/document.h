@@ -36,6 +36,8 @@ public:
   const core::ControlMesh& mesh() const { return project_.mesh; }
   const core::CurveLibrary& library() const { return project_.library; }
   const core::Network& network() const { return project_.network; }
+  /** The packing's sizing field, one target size per control vertex (empty: none painted). */
+  const std::vector<double>& sizing() const { return project_.sizing; }
   /** The Loop limit surface of the current mesh, built on first use; null without a mesh.
    *  Shared, so a worker keeps using it safely after the mesh is replaced. */
   std::shared_ptr<const core::LimitSurface> surface() const;
@@ -106,6 +108,15 @@ public:
    *  the current network, if it is still the newest step (not undone). Returns whether it did. */
   bool amendLastNetworkEdit();
 
+  // The sizing field (document_sizing.cpp). A brush stroke changes it live, then becomes one
+  // undo step holding the field before and after it.
+  /** Live, not undoable (a stroke in progress): validated (one positive size per control
+   *  vertex, or empty); emits sizingChanged. */
+  void setSizingLive(std::vector<double> sizing);
+  /** Ends a stroke: one undo step from `before` to the current field (none when unchanged). */
+  void commitSizingEdit(const std::vector<double>& before, const QString& text);
+  /** An undoable change of the whole field (a fill, a file, clearing it). */
+  void setSizing(std::vector<double> sizing, const QString& text);
   // How the project was last worked on (core::ProjectSettings): saved with it, not undoable.
   const core::ProjectSettings& settings() const { return project_.settings; }
   /** The analysis parameters last used; a change marks the document modified. Throws
@@ -132,6 +143,7 @@ public:
   // Mutators for commands only (called from redo()/undo()); each emits its narrow signal.
   void replaceSurface(const SurfaceState& state);
   void replaceNetwork(const core::Network& network);
+  void replaceSizing(const std::vector<double>& sizing);
   void replaceParameters(const core::ProjectParameters& parameters);
   void replaceLibraryCurve(int index, const core::LibraryCurve& curve);
   void insertLibraryCurves(int index, const std::vector<core::LibraryCurve>& curves);
@@ -154,6 +166,8 @@ signals:
   /** The network changed (an edit, undo/redo, or a live solver step). */
   void networkChanged(const cw::commands::NetworkChange& change);
   void parametersChanged();
+  /** The sizing field changed (a stroke, undo/redo, a new mesh). */
+  void sizingChanged();
   /** One library curve's content changed (points, flags, name); the list is the same. */
   void libraryChanged(int curveIndex);
   /** Library curves were added, removed or reordered: views reload the whole library. */

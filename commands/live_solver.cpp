@@ -41,12 +41,13 @@ LiveSolver::LiveSolver(QObject* parent) : QObject(parent) {}
 LiveSolver::~LiveSolver() { stop(); }
 
 void LiveSolver::start(std::shared_ptr<const core::LimitSurface> surface, const core::Network& network,
-                       const std::vector<int>& activeCurves, const core::SolverSettings& settings) {
+                       const std::vector<int>& activeCurves, const core::SolverSettings& settings,
+                       StepHook afterStep) {
   stop();
   // Built here, once, and handed to the worker: a bad start state is then an exception to the
   // caller, not a silent worker that never runs (it used to be built twice, here to check).
   WorkerState state{surface, std::make_unique<core::LimitSurfaceEmbedding>(*surface), nullptr, activeCurves,
-                    interactiveSettings(settings)};
+                    interactiveSettings(settings), std::move(afterStep)};
   state.solver = std::make_unique<core::NetworkSolver>(*state.embedding, network, activeCurves, state.settings);
   {
     std::lock_guard lock(mutex_);
@@ -195,6 +196,7 @@ void LiveSolver::runSteps(WorkerState& state) {
       ++iteration;
       recent.push_back(Clock::now());
       if (recent.size() > 20) recent.pop_front();
+      if (state.afterStep && !state.afterStep(*solver, report, iteration)) converged = true;
     }
     SolverSnapshot s;
     s.network = solver->network();

@@ -46,11 +46,17 @@ public:
   explicit LiveSolver(QObject* parent = nullptr);
   ~LiveSolver() override;
 
+  /** Called on the worker after every step that was not rejected, with the solver (which it
+   *  may change between steps, e.g. its target scales) and the number of steps taken; false
+   *  means done: the worker then sleeps as when converged. */
+  using StepHook = std::function<bool(core::NetworkSolver&, const core::StepReport&, int iteration)>;
+
   /** Stops any running solve and starts a new one on `network` (the active curves move). The
    *  surface must be the one the network lives on; the worker keeps it alive. Throws
    *  core::InputError (from the solver) when the start state is invalid; nothing then runs. */
   void start(std::shared_ptr<const core::LimitSurface> surface, const core::Network& network,
-             const std::vector<int>& activeCurves, const core::SolverSettings& settings = {});
+             const std::vector<int>& activeCurves, const core::SolverSettings& settings = {},
+             StepHook afterStep = {});
   /** Waits for the current step, then ends the worker. Safe to call when idle. */
   void stop();
   bool isRunning() const { return running_.load(); }
@@ -84,6 +90,7 @@ private:
     std::unique_ptr<core::NetworkSolver> solver;
     std::vector<int> active;
     core::SolverSettings settings;
+    StepHook afterStep;
   };
   void run(WorkerState state);
   void runSteps(WorkerState& state);

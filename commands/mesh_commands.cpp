@@ -20,4 +20,13 @@ SetParametersCommand::SetParametersCommand(Document& doc, core::ProjectParameter
 void SetParametersCommand::redo() { doc_.replaceParameters(after_); }
 void SetParametersCommand::undo() { doc_.replaceParameters(before_); }
 
+SizingEditCommand::SizingEditCommand(Document& doc, std::vector<double> before, std::vector<double> after,
+                                     const QString& text)
+    : doc_(doc), before_(std::move(before)), after_(std::move(after)) {
+  setText(text);
+}
+
+void SizingEditCommand::redo() { doc_.replaceSizing(after_); }
+void SizingEditCommand::undo() { doc_.replaceSizing(before_); }
+
 }  // namespace cw::commands

@@ -5,6 +5,7 @@
 
 #include <QUndoCommand>
 #include <string>
+#include <vector>
 
 namespace cw::core { class LimitSurface; }
 
@@ -22,6 +23,19 @@ struct SurfaceState {
   /** The mesh's limit surface if it was built (null: built on first use), so undo and redo
    *  swap surfaces instead of building them again. */
   std::shared_ptr<const core::LimitSurface> surface;
+  std::vector<double> sizing;  ///< per control vertex of this mesh (empty: none)
+};
+
+/** A change of the sizing field (a brush stroke, a fill): the whole field before and after. */
+class SizingEditCommand : public QUndoCommand {
+public:
+  SizingEditCommand(Document& doc, std::vector<double> before, std::vector<double> after, const QString& text);
+  void redo() override;
+  void undo() override;
+
+private:
+  Document& doc_;
+  std::vector<double> before_, after_;
 };
 
 /** Replaces the control mesh; keeps both states so undo never re-reads a file. */

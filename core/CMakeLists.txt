@@ -80,6 +80,7 @@ add_library(curvework_core STATIC
   solver/pack_seeding.cpp
   solver/pack_shapes.cpp
   solver/dart_throwing.cpp
+  solver/contact_connections.cpp
   fabrication/space_curves.cpp
   fabrication/solid_mesh.cpp
   fabrication/capsule_union.cpp

@@ -6,6 +6,9 @@ add_library(curvework_plugins STATIC
   manual/manual_mode_edits.cpp
   manual/manual_mode_place.cpp
   manual/manual_panel.cpp
+  packing/packing_mode.cpp
+  packing/packing_growth.cpp
+  packing/packing_panel.cpp
 )
 set_target_properties(curvework_plugins PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_plugins PUBLIC curvework_core curvework_commands Qt6::Widgets)

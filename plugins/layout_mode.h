@@ -46,6 +46,8 @@ struct ModeContext {
   std::function<void(const QString&)> showStatus;  ///< a line in the status bar
   std::function<void()> requestRedraw;
   std::function<void(const NetworkHighlight&)> setHighlight;
+  /** Colours the surface by the document's sizing field while true (the packing's brush). */
+  std::function<void(bool)> showSizing;
 };
 
 /** An interactive layout mode (manual, packing, sketching, slicing, ...). Exclusive: one is

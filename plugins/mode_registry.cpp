@@ -2,6 +2,7 @@
 
 #include "plugins/inspect/inspect_mode.h"
 #include "plugins/manual/manual_mode.h"
+#include "plugins/packing/packing_mode.h"
 
 namespace cw::plugins {
 
@@ -9,6 +10,7 @@ std::vector<ModeRegistry::Factory> ModeRegistry::builtInFactories() {
   return {
       [] { return std::make_unique<InspectMode>(); },
       [] { return std::make_unique<ManualMode>(); },
+      [] { return std::make_unique<PackingMode>(); },
   };
 }
 

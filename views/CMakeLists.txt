@@ -4,6 +4,7 @@ add_library(curvework_views STATIC
   surface_scene.cpp
   network_display.cpp
   surface_view.cpp
+  surface_view_overlays.cpp
   surface_view_camera.cpp
   surface_view_window.cpp
   offscreen_render.cpp

@@ -97,6 +97,16 @@ SurfaceScene::SurfaceScene() {
   scalarBar_->GetAnnotationTextProperty()->SetFontSize(kScalarBarLabelPoints);
   scalarBar_->VisibilityOff();
   renderer_->AddActor2D(scalarBar_);
+  fieldBar_->SetNumberOfLabels(5);
+  fieldBar_->SetMaximumWidthInPixels(90);
+  fieldBar_->SetPosition(0.02, 0.1);
+  fieldBar_->SetWidth(0.1);
+  fieldBar_->SetHeight(0.8);
+  fieldBar_->UnconstrainedFontSizeOn();
+  fieldBar_->GetTitleTextProperty()->SetFontSize(kScalarBarTitlePoints);
+  fieldBar_->GetLabelTextProperty()->SetFontSize(kScalarBarLabelPoints);
+  fieldBar_->VisibilityOff();
+  renderer_->AddActor2D(fieldBar_);
   modeShape_->PickableOff();
   modeShape_->VisibilityOff();
   modeShape_->GetProperty()->SetColor(0.10, 0.85, 0.35);
@@ -352,6 +362,7 @@ void SurfaceScene::setSurface(const core::LimitSurface* surface, int level, std:
   fullSurface_ = mapperOf(prepared->full);
   coarseSurface_ = prepared->coarse == prepared->full ? fullSurface_ : mapperOf(prepared->coarse);
   surface_->SetMapper(coarse_ ? coarseSurface_ : fullSurface_);
+  applySurfaceField();
   auto wireMapper = mapperOf(prepared->control);
   wireMapper->SetResolveCoincidentTopologyToPolygonOffset();
   wireframe_->SetMapper(wireMapper);
@@ -377,6 +388,51 @@ void SurfaceScene::resetCamera() {
   cam->SetViewUp(0, 1, 0);
   renderer_->ResetCamera();
   cam->Zoom(1.15);
+}
+
+void SurfaceScene::setSurfaceField(const std::vector<double>& perControlVertex, double lo, double hi,
+                                   const std::string& title) {
+  field_ = perControlVertex;
+  fieldLo_ = lo;
+  fieldHi_ = hi > lo ? hi : lo + 1e-12;
+  fieldBar_->SetTitle(title.c_str());
+  applySurfaceField();
+}
+
+void SurfaceScene::applySurfaceField() {
+  const bool show = hasSurface_ && shownSurface_ && !field_.empty() &&
+                    int(field_.size()) == shownSurface_->controlMesh().vertexCount();
+  fieldBar_->SetVisibility(show);
+  for (vtkPolyDataMapper* m : {fullSurface_.Get(), coarseSurface_.Get()}) {
+    if (!m) continue;
+    m->SetScalarVisibility(show);
+    if (!show) continue;
+    vtkPolyData* poly = vtkPolyData::SafeDownCast(m->GetInput());
+    const int level = m == fullSurface_.Get() ? shownLevel_ : coarseLevelFor(shownLevel_);
+    const core::LimitTessellation& t = *shownSurface_->sharedTessellation(level);
+    const core::FaceMatrix& faces = shownSurface_->controlMesh().faces;
+    auto values = vtkSmartPointer<vtkDoubleArray>::New();
+    values->SetName("field");
+    values->SetNumberOfTuples(static_cast<vtkIdType>(t.params.size()));
+    for (std::size_t v = 0; v < t.params.size(); ++v) {
+      const core::SurfacePoint& p = t.params[v];
+      const double value = (1 - p.u - p.v) * field_[faces(p.face, 0)] + p.u * field_[faces(p.face, 1)] +
+                           p.v * field_[faces(p.face, 2)];
+      values->SetValue(static_cast<vtkIdType>(v), value);
+    }
+    poly->GetPointData()->AddArray(values);
+    poly->GetPointData()->SetActiveScalars("field");
+    auto table = vtkSmartPointer<vtkLookupTable>::New();
+    table->SetHueRange(0.08, 0.6);  // orange (small) to blue (large), apart from the heatmap's red
+    table->SetSaturationRange(0.75, 0.75);
+    table->SetTableRange(fieldLo_, fieldHi_);
+    table->Build();
+    m->SetLookupTable(table);
+    m->SetScalarRange(fieldLo_, fieldHi_);
+    m->SetScalarModeToUsePointData();
+    m->SetColorModeToMapScalars();
+    fieldBar_->SetLookupTable(table);
+  }
 }
 
 void SurfaceScene::setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi) {

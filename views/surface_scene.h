@@ -78,6 +78,11 @@ public:
   bool virtualEdgesVisible() const;
   /** The scalar bar's title: "score", with the highest score when it lies above the range. */
   std::string scalarBarTitle() const;
+  /** Colours the surface by a per-control-vertex field, interpolated linearly over each
+   *  control triangle (the display of the sizing field: cheap enough to follow a brush), from
+   *  `lo` (orange) to `hi` (blue) with a second scalar bar on the left. Empty: plain colour. */
+  void setSurfaceField(const std::vector<double>& perControlVertex, double lo, double hi, const std::string& title);
+  bool surfaceFieldVisible() const { return !field_.empty() && hasSurface_; }
   /** Replaces the drawn mode shape (the network displaced along a mode): green lines over the
    *  network. Empty hides it. */
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
@@ -92,6 +97,8 @@ public:
 
 private:
   void applyNetworkVisibility();
+  /** Puts field_ on the shown tessellations' mappers (after a new surface, or a new field). */
+  void applySurfaceField();
   bool sameCurveStructure(const NetworkDisplay& network) const;
   void rebuildCurves(const NetworkDisplay& network);
   void updateCurves(const NetworkDisplay& network);
@@ -122,6 +129,9 @@ private:
   vtkNew<vtkActor> virtualEdges_;
   vtkNew<vtkScalarBarActor> scalarBar_;
   std::string scalarBarTitle_ = "score";
+  std::vector<double> field_;
+  double fieldLo_ = 0, fieldHi_ = 1;
+  vtkNew<vtkScalarBarActor> fieldBar_;
   vtkNew<vtkActor> modeShape_;
   vtkNew<vtkActor> solid_;
   vtkNew<vtkActor> printMarkers_;

@@ -455,39 +455,6 @@ void SurfaceView::setControlMeshVisible(bool visible) {
 
 bool SurfaceView::controlMeshVisible() const { return d_->scene.controlMeshVisible(); }
 
-QString SurfaceView::scalarBarTitle() const { return QString::fromStdString(d_->scene.scalarBarTitle()); }
-
-void SurfaceView::setVirtualEdges(const std::vector<ScoredSegment>& edges, double lo, double hi) {
-  d_->scene.setVirtualEdges(edges, lo, hi);
-  requestFrame();
-}
-
-bool SurfaceView::virtualEdgesVisible() const { return d_->scene.virtualEdgesVisible(); }
-
-void SurfaceView::setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines) {
-  d_->scene.setModeShape(polylines);
-  requestFrame();
-}
-
-bool SurfaceView::modeShapeVisible() const { return d_->scene.modeShapeVisible(); }
-
-void SurfaceView::setSolid(std::shared_ptr<const SolidPreview> solid) {
-  d_->scene.setSolid(std::move(solid));
-  requestFrame();
-}
-
-void SurfaceView::setSolidShown(bool shown) {
-  d_->scene.setSolidShown(shown);
-  requestFrame();
-}
-
-bool SurfaceView::solidShown() const { return d_->scene.solidShown(); }
-
-void SurfaceView::setPrintMarkers(const std::vector<Eigen::Vector3d>& at, double radius) {
-  d_->scene.setPrintMarkers(at, radius);
-  requestFrame();
-}
-
 void SurfaceView::setPointerHandler(PointerHandler handler) { d_->handler = std::move(handler); }
 
 void SurfaceView::setHoverPicks(bool on) { d_->hoverPicks = on; }

@@ -86,6 +86,10 @@ public:
   bool virtualEdgesVisible() const;
   /** The heatmap scalar bar's title (names the highest score when it is above the range). */
   QString scalarBarTitle() const;
+  /** Colours the surface by a field given per control vertex (the packing's sizing field),
+   *  from `lo` to `hi`, with a scalar bar titled `title`; empty restores the plain surface. */
+  void setSurfaceField(const std::vector<double>& perControlVertex, double lo, double hi, const QString& title);
+  bool surfaceFieldVisible() const;
   /** Draws polylines as the network's mode shape (empty removes them). */
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   bool modeShapeVisible() const;

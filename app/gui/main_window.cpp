@@ -293,6 +293,7 @@ void MainWindow::buildModeToolbar() {
   modeContext_.requestRedraw = [this] { view_->requestFrame(); };
   modeContext_.solver = solver_;
   modeContext_.setHighlight = [this](const plugins::NetworkHighlight& h) { networkWiring_->setHighlight(h); };
+  modeContext_.showSizing = [this](bool on) { surfaceDisplay_->setSizingShown(on); };
   for (const auto& mode : modes_.modes()) {
     QAction* a = bar->addAction(QIcon::fromTheme(mode->iconName()), mode->name());
     a->setToolTip(mode->toolTip());

@@ -5,6 +5,7 @@
 #include "views/surface_view.h"
 
 #include <QStatusBar>
+#include <algorithm>
 #include <exception>
 
 namespace cw::app {
@@ -22,6 +23,24 @@ bool tessellationsBuilt(const core::LimitSurface& surface, int level) {
 SurfaceDisplay::SurfaceDisplay(commands::Document& doc, views::SurfaceView& view, QStatusBar& status, QObject* parent)
     : QObject(parent), doc_(doc), view_(view), status_(status) {
   pool_.setMaxThreadCount(1);
+  connect(&doc_, &commands::Document::sizingChanged, this, &SurfaceDisplay::showSizing);
+}
+
+void SurfaceDisplay::setSizingShown(bool shown) {
+  sizingShown_ = shown;
+  showSizing();
+}
+
+void SurfaceDisplay::showSizing() {
+  const std::vector<double>& s = doc_.sizing();
+  if (!sizingShown_ || s.empty()) {
+    view_.setSurfaceField({}, 0, 1, {});
+    return;
+  }
+  auto [lo, hi] = std::minmax_element(s.begin(), s.end());
+  double a = *lo, b = *hi;
+  if (!(b > a)) a *= 0.9, b *= 1.1;  // one size everywhere: a range around it
+  view_.setSurfaceField(s, a, b, tr("size"));
 }
 
 SurfaceDisplay::~SurfaceDisplay() { pool_.waitForDone(); }
@@ -71,6 +90,7 @@ void SurfaceDisplay::adopt(const std::shared_ptr<const core::LimitSurface>& surf
     return;
   }
   view_.setSurface(surface, level, drawing);
+  showSizing();
   emit shown();
 }
 

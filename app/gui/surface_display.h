@@ -23,6 +23,9 @@ public:
   ~SurfaceDisplay() override;
 
   void refresh();
+  /** Colours the surface by the document's sizing field while true (the packing mode's). */
+  void setSizingShown(bool shown);
+  bool sizingShown() const { return sizingShown_; }
   /** A surface is being prepared on the worker. */
   bool preparing() const { return pendingSurface_ != nullptr; }
 
@@ -35,7 +38,11 @@ private:
   void adopt(const std::shared_ptr<const core::LimitSurface>& surface, int level,
              const std::shared_ptr<const views::SurfaceDrawing>& drawing, const QString& error);
 
+  /** The sizing field on the view, or nothing, as sizingShown_ says. */
+  void showSizing();
+
   commands::Document& doc_;
+  bool sizingShown_ = false;
   views::SurfaceView& view_;
   QStatusBar& status_;
   const core::LimitSurface* pendingSurface_ = nullptr;

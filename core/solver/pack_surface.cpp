@@ -221,22 +221,6 @@ Prepared prepare(const ControlMesh& mesh, const PackSurfaceOptions& o) {
   return p;
 }
 
-/** Whether the energy fell by less than `rel` of itself over the last kPackSettleWindow steps. */
-bool settled(const std::vector<double>& energy, double rel) {
-  if (rel <= 0 || int(energy.size()) <= kPackSettleWindow) return false;
-  const double now = energy.back(), before = energy[energy.size() - 1 - kPackSettleWindow];
-  return before - now < rel * std::abs(now);
-}
-
-/** The packed curves' targets from the sizing field where they are now. */
-void retarget(NetworkSolver& solver, const LimitSurface& surface, const PackSurfaceOptions& o, int kept) {
-  const Network& net = solver.network();
-  std::vector<std::optional<double>> targets(net.curveCount());
-  for (int i = 0; i < net.curveCount(); ++i)
-    targets[i] = i < kept ? net.curve(i).targetScale : curveSizing(surface, o.sizing, net.curve(i));
-  solver.setTargetScales(targets);
-}
-
 /** The solved network in the model's units: the kept curves exactly as given (no round trip
  *  through the reference size), then the packed ones scaled back. */
 Network inModelUnits(const Network& solved, int kept, double lambda, const PackSurfaceOptions& model) {
@@ -253,6 +237,28 @@ Network inModelUnits(const Network& solved, int kept, double lambda, const PackS
 }
 
 }  // namespace
+
+PackGrowth::PackGrowth(const LimitSurface& surface, std::vector<double> sizing, std::vector<int> curves,
+                       double untilRelativeChange, int maxIterations)
+    : surface_(surface), sizing_(std::move(sizing)), curves_(std::move(curves)), until_(untilRelativeChange),
+      maxIterations_(maxIterations) {}
+
+bool PackGrowth::afterStep(NetworkSolver& solver, int iterations) {
+  if (!sizing_.empty()) {
+    const Network& net = solver.network();
+    std::vector<std::optional<double>> targets(net.curveCount());
+    for (int i = 0; i < net.curveCount(); ++i) targets[i] = net.curve(i).targetScale;
+    for (int i : curves_) targets[i] = curveSizing(surface_, sizing_, net.curve(i));
+    solver.setTargetScales(targets);
+  }
+  energy_.push_back(solver.energy().total());
+  // The energy fell by less than until_ of itself over the last kPackSettleWindow steps.
+  if (until_ > 0 && int(energy_.size()) > kPackSettleWindow) {
+    const double now = energy_.back(), before = energy_[energy_.size() - 1 - kPackSettleWindow];
+    settled_ = before - now < until_ * std::abs(now);
+  }
+  return !settled_ && (maxIterations_ <= 0 || iterations < maxIterations_);
+}
 
 PackSurfaceSetup makePackSurface(const ControlMesh& mesh, const PackSurfaceOptions& o) {
   const Prepared p = prepare(mesh, o);
@@ -286,10 +292,11 @@ PackSurfaceResult packSurface(const ControlMesh& mesh, const PackSurfaceOptions&
   res.targetScale = set.targetScale * l;
   res.shrunkCurves = set.shrunkCurves;
   res.dofs = solver.dofCount();
+  PackGrowth growth(*p.ref.surface, o.sizing, packed, o.untilRelativeChange, 0);
   for (int it = 0; it < o.iterations; ++it) {
     const auto s0 = std::chrono::steady_clock::now();
     const StepReport r = solver.step();
-    if (!o.sizing.empty() && r.status == StepReport::Status::Accepted) retarget(solver, *p.ref.surface, o, set.keptCurves);
+    const bool goOn = r.status == StepReport::Status::Rejected || growth.afterStep(solver, it + 1);
     res.secondsPerIteration.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count());
     res.energy.push_back(solver.energy().total());
     res.coverage.push_back(packCoverage(solver.network(), set.keptCurves, set.surfaceArea));
@@ -302,7 +309,7 @@ PackSurfaceResult packSurface(const ControlMesh& mesh, const PackSurfaceOptions&
       res.converged = true;
       break;
     }
-    if (settled(res.energy, o.untilRelativeChange)) {
+    if (!goOn) {
       res.settled = true;
       break;
     }

@@ -142,6 +142,31 @@ double curveSizing(const LimitSurface& surface, std::span<const double> sizing, 
  *  curves [first, end)) over `surfaceArea`. */
 double packCoverage(const Network& net, int first, double surfaceArea);
 
+/** What a packing does after each step of its growth, in packSurface and in the workstation's
+ *  live solver: the packed curves' targets follow the sizing field where they are now, and the
+ *  stop criterion (untilRelativeChange over kPackSettleWindow steps) and an iteration limit end
+ *  the run. Lengths in the solver's units; keeps a reference to `surface`. */
+class PackGrowth {
+public:
+  /** `sizing` per control vertex (empty: the targets stay) for the targets of `curves`;
+   *  `maxIterations` 0: no limit. */
+  PackGrowth(const LimitSurface& surface, std::vector<double> sizing, std::vector<int> curves,
+             double untilRelativeChange, int maxIterations);
+  /** After a step that was not rejected (`iterations` steps so far): retargets the solver;
+   *  false when the run is done. */
+  bool afterStep(NetworkSolver& solver, int iterations);
+  bool settled() const { return settled_; }
+
+private:
+  const LimitSurface& surface_;
+  std::vector<double> sizing_;
+  std::vector<int> curves_;
+  double until_;
+  int maxIterations_;
+  std::vector<double> energy_;
+  bool settled_ = false;
+};
+
 /** N points spread over the surface by farthest-point sampling with geodesic distances (the
  *  heat method of `geodesics`): each point is the centroid of the tessellation triangle
  *  farthest from the points before it (and from the mesh boundary, if any). The first is the

@@ -23,6 +23,7 @@ curvework_gui_test(test_app_analysis_dock analysis_dock_test.cpp)
 curvework_gui_test(test_app_export_gui export_gui_test.cpp)
 curvework_gui_test(test_app_preferences preferences_test.cpp)
 curvework_gui_test(test_app_network_redraw network_redraw_test.cpp)
+curvework_gui_test(test_app_packing_mode packing_mode_test.cpp)
 target_link_libraries(test_app_export_gui PRIVATE OpenMeshCore)
 
 # curvework_cli_test(NAME SOURCE TIMEOUT): a QtTest that runs curvework-cli as a script would.
