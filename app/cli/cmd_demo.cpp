@@ -20,6 +20,8 @@ namespace {
 /** The demo's sizes: a hundred circles, printed at 80 mm with 0.8 mm rods. */
 constexpr const char* kCircles = "100";
 constexpr const char* kIterations = "1000";
+/** The packing stops once its energy falls by less than this share over 10 iterations. */
+constexpr const char* kSettled = "1e-3";
 constexpr const char* kPrintedSizeMm = "80";
 constexpr const char* kRodRadiusMm = "0.4";
 
@@ -58,8 +60,8 @@ int runDemo(const QStringList& args) {
            return 0;
          }},
         {"pack", "100 circles grown on the bunny", [&] {
-           return runPack({bunny, "--curves", kCircles, "--iterations", kIterations, "--out", project, "--stats",
-                           file("pack-stats.json")});
+           return runPack({bunny, "--curves", kCircles, "--iterations", kIterations, "--until", kSettled, "--out",
+                           project, "--stats", file("pack-stats.json")});
          }},
         {"render", "the packed network", [&] { return runRender({project, "--out", file("render.png")}); }},
         {"analyze", "modes, weak spots and their heatmap", [&] {

@@ -5,7 +5,9 @@
 #include "core/library/presets.h"
 #include "core/mesh/mesh_import.h"
 #include "core/project/starting_project.h"
+#include "core/solver/contact_connections.h"
 #include "core/solver/pack_surface.h"
+#include "core/surface/limit_surface.h"
 #include "core/solver/sizing_field.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
@@ -176,11 +178,14 @@ int runPack(const QStringList& args) {
                                    "darts");
   const QCommandLineOption keep("keep", "A project's curves that stay: locked, all or none (default locked).", "K",
                                 "locked");
+  const QCommandLineOption connectContacts("connect",
+                                           "After growing, connect every pair of curves that touch (within d_max) at "
+                                           "their closest points, so the packing prints as one piece.");
   const QCommandLineOption out("out", "Project file to write (.cwk).", "result.cwk");
   const QCommandLineOption stats("stats", "Statistics file to write (JSON).", "stats.json");
   const QCommandLineOption repair = repairOption();
   parser.addOptions(numbers.all());
-  parser.addOptions({curve, sizing, orientation, seeding, keep, out, stats, repair});
+  parser.addOptions({curve, sizing, orientation, seeding, keep, connectContacts, out, stats, repair});
   if (int rc = parseOrExit(parser, "pack", args, 1, 1); rc >= 0) return rc;
   if (parser.isSet(numbers.curves) == parser.isSet(numbers.density))
     return usageError("pack", "give either --curves N or --density D (see --help)");
@@ -208,14 +213,25 @@ int runPack(const QStringList& args) {
     const core::Network kept = keptCurves(project.network, keepWhat);
     if (kept.curveCount() > 0) o.keepOuts = kept;
 
-    const core::PackSurfaceResult r = core::packSurface(project.mesh, o);
+    core::PackSurfaceResult r = core::packSurface(project.mesh, o);
+    int connected = 0;
+    if (parser.isSet(connectContacts)) {
+      const core::LimitSurface surface(project.mesh);
+      const auto found = core::contactConnections(core::LimitSurfaceEmbedding(surface), r.network,
+                                                  r.network.parameters().dMax);
+      for (const core::Connection& c : found) r.network.addConnection(c);
+      connected = int(found.size());
+    }
     project.network = r.network;
     project.parameters.rodRadius = r.network.parameters().rodRadius;
     project.sizing = o.sizing;
     addPackedCurvesToLibrary(project.library, o);
     if (parser.isSet(out)) core::saveProject(project, parser.value(out).toStdString());
-    if (parser.isSet(stats))
-      core::writeFileAtomically(parser.value(stats).toStdString(), statistics(r, o).dump(1) + "\n");
+    if (parser.isSet(stats)) {
+      nlohmann::json j = statistics(r, o);
+      j["connections_added"] = connected;
+      core::writeFileAtomically(parser.value(stats).toStdString(), j.dump(1) + "\n");
+    }
     printPackSummary("pack", r, r.network.curveCount() - r.keptCurves);
     return 0;
   } catch (const core::InputError& e) {

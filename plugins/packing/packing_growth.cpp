@@ -68,7 +68,6 @@ void PackingMode::seed() {
   auto wanted = seedWanted_;
   QPointer<PackingMode> self(this);
   status(tr("Seeding %1 curves…").arg(settings_.count));
-  emit stateChanged();
   seedWorker_ = std::thread([self, done, wanted, o, mesh = document()->mesh()] {
     auto result = std::make_shared<SeedResult>();
     try {
@@ -86,6 +85,14 @@ void PackingMode::seed() {
         if (self && *wanted) self->onSeeded(result);
       }, Qt::QueuedConnection);
   });
+  emit stateChanged();
+}
+
+void PackingMode::cancelSeeding() {
+  if (!seeding()) return;
+  *seedWanted_ = false;
+  status(tr("Seeding cancelled."));
+  emit stateChanged();
 }
 
 void PackingMode::onSeeded(std::shared_ptr<SeedResult> r) {

@@ -76,7 +76,9 @@ public:
   void clearSizing();
   /** Seeds the packing on a worker; `seeded` or `failed` follows. */
   void seed();
-  bool seeding() const { return seedWorker_.joinable() && !seedDone_->load(); }
+  bool seeding() const { return seedWorker_.joinable() && !seedDone_->load() && seedWanted_ && seedWanted_->load(); }
+  /** Drops the seeding under way: nothing changes (the worker finishes unseen). */
+  void cancelSeeding();
   /** Grows (or resumes growing) every unlocked curve in the live solver. */
   void grow();
   /** Stops growing and keeps the state reached, as one undo step. */

@@ -190,7 +190,10 @@ QWidget* PackingPanel::buildGrowthBox() {
   connect(maxIterations_, &QSpinBox::valueChanged, this, [this] { storeSettings(); });
   connect(seedButton_, &QPushButton::clicked, this, [this] { mode_.seed(); });
   connect(growButton_, &QPushButton::clicked, this, [this] { mode_.grow(); });
-  connect(pauseButton_, &QPushButton::clicked, this, [this] { mode_.pause(); });
+  connect(pauseButton_, &QPushButton::clicked, this, [this] {
+    if (mode_.seeding()) mode_.cancelSeeding();
+    else mode_.pause();
+  });
   connect(connectButton_, &QPushButton::clicked, this, [this] { mode_.connectContacts(); });
   return box;
 }
@@ -233,7 +236,8 @@ void PackingPanel::refresh() {
   growButton_->setEnabled(!busy && !growing && hasCurves);
   growButton_->setText(hasCurves && mode_.document()->undoStack()->undoText().startsWith(tr("Grow")) ? tr("Resume")
                                                                                                      : tr("Grow"));
-  pauseButton_->setEnabled(growing);
+  pauseButton_->setEnabled(growing || busy);
+  pauseButton_->setText(busy ? tr("Cancel") : tr("Pause"));
   connectButton_->setEnabled(!busy && !growing && hasCurves);
   if (busy) progress_->setText(tr("Seeding…"));
   updating_ = false;

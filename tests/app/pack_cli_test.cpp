@@ -173,8 +173,8 @@ private slots:
     const QString locked = dir_.filePath("locked.cwk"), out = dir_.filePath("around.cwk");
     cw::core::saveProject(p, locked.toStdString());
     const QString stats = dir_.filePath("around.json");
-    QCOMPARE(cli({"pack", locked, "--curves", "6", "--iterations", "400", "--until", "0.01", "--out", out, "--stats",
-                  stats})
+    QCOMPARE(cli({"pack", locked, "--curves", "6", "--iterations", "400", "--until", "0.01", "--connect", "--out", out,
+                  "--stats", stats})
                  .exitCode,
              0);
     const cw::core::Project q = cw::core::loadProject(out.toStdString());
@@ -185,6 +185,7 @@ private slots:
     QCOMPARE(j["kept_curves"].toInt(), 1);
     QVERIFY(j["settled"].toBool() || j["converged"].toBool());
     QVERIFY(j["iterations"].toInt() < 400);
+    QCOMPARE(int(q.network.connections().size()), j["connections_added"].toInt());
   }
 
   void refusesBadInputAndWritesNothing() {

@@ -154,6 +154,15 @@ private slots:
     s.maxIterations = 400;
     s.until = 2e-3;
     mode->setSettings(s);
+    // A seeding cancelled at once changes nothing.
+    QTest::mouseClick(child<QPushButton>(w, "packingSeedButton"), Qt::LeftButton);
+    QVERIFY(mode->seeding());
+    QCOMPARE(child<QPushButton>(w, "packingPause")->text(), QString("Cancel"));
+    QTest::mouseClick(child<QPushButton>(w, "packingPause"), Qt::LeftButton);
+    QVERIFY(!mode->seeding());
+    QTest::qWait(3000);  // the worker finishes unseen
+    QCOMPARE(doc.network().curveCount(), 0);
+    QCOMPARE(doc.undoStack()->index(), start + 2);
     QTest::mouseClick(child<QPushButton>(w, "packingSeedButton"), Qt::LeftButton);
     QVERIFY(waitFor([&] { return doc.network().curveCount() == 24; }, 30000));
     QCOMPARE(doc.undoStack()->index(), start + 3);

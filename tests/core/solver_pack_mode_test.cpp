@@ -3,7 +3,9 @@
 // curves, keep-outs, a stop criterion, and results that depend on the seed only.
 #include "core/mesh/mesh_import.h"
 #include "core/mesh/sample_meshes.h"
+#include "core/solver/contact_connections.h"
 #include "core/solver/dart_throwing.h"
+#include "core/solver/network_queries.h"
 #include "core/solver/pack_sphere.h"
 #include "core/solver/pack_surface.h"
 #include "core/solver/sizing_field.h"
@@ -251,6 +253,36 @@ TEST(PackMode, KeepOutsNeverMoveAndNothingOverlapsThem) {
   for (int c = 2; c < 18; ++c)
     for (int k = 0; k < 2; ++k) touching += pairsCloserThan({x[k], x[c]}, r.network.parameters().dMax);
   EXPECT_GT(touching, 0);
+}
+
+TEST(PackMode, TouchingCurvesBecomeConnectionsAtTheirClosestPoints) {
+  const ControlMesh mesh = makeIcosphere(3);
+  const LimitSurface surface(mesh);
+  const LimitSurfaceEmbedding e(surface);
+  PackSurfaceOptions o;
+  o.curves = 14;
+  o.iterations = 80;
+  Network net = packSurface(mesh, o).network;
+  const double reach = net.parameters().dMax;
+  const std::vector<Connection> found = contactConnections(e, net, reach);
+  ASSERT_FALSE(found.empty());
+  const auto x = positions(surface, net);
+  for (const Connection& c : found) {
+    EXPECT_LT(c.curveA, c.curveB);
+    const Vector3d a = pointAtParameter(net.curve(c.curveA), x[c.curveA], c.tA);
+    const Vector3d b = pointAtParameter(net.curve(c.curveB), x[c.curveB], c.tB);
+    EXPECT_LT((a - b).norm(), reach);
+    // The closest points: no vertex of one curve is nearer to the other's point.
+    for (const Vector3d& p : x[c.curveA]) EXPECT_GE((p - b).norm(), (a - b).norm() - 1e-9);
+    // Each pair that touches is found: the exact check agrees on the pair.
+    EXPECT_EQ(pairsCloserThan({x[c.curveA], x[c.curveB]}, reach), 1);
+  }
+  int touchingPairs = 0;
+  for (int a = 0; a < net.curveCount(); ++a)
+    for (int b = a + 1; b < net.curveCount(); ++b) touchingPairs += pairsCloserThan({x[a], x[b]}, reach);
+  EXPECT_EQ(int(found.size()), touchingPairs);
+  for (const Connection& c : found) net.addConnection(c);
+  EXPECT_TRUE(contactConnections(e, net, reach).empty());  // connected pairs are not offered again
 }
 
 TEST(PackMode, TheSameSeedGivesTheSameBitsOnOneAndTwoThreads) {
