@@ -150,6 +150,71 @@ nlohmann::json statistics(const core::PackSurfaceResult& r, const core::PackSurf
   return j;
 }
 
+/** The options that are words and files. */
+struct WordOptions {
+  QCommandLineOption curve{"curve",
+                           "A kind of curve NAME[:WEIGHT] from the project's library, else the presets (any case); "
+                           "repeat for a mix in proportion to the weights (default: circles).",
+                           "NAME[:W]"};
+  QCommandLineOption sizing{"sizing",
+                            "Sizing field: a target size (model units) per control vertex, as text or JSON (default: "
+                            "the project's painted field, if any).",
+                            "FILE"};
+  QCommandLineOption orientation{"orientation", "random, fixed (along world z) or curvature (default fixed).", "O",
+                                 "fixed"};
+  QCommandLineOption seeding{"seeding", "darts (Poisson disk) or farthest (farthest-point; default darts).", "S",
+                             "darts"};
+  QCommandLineOption keep{"keep", "A project's curves that stay: locked, all or none (default locked).", "K", "locked"};
+  QCommandLineOption connect{"connect",
+                             "After growing, connect every pair of curves that touch (within d_max) at their closest "
+                             "points, so the packing prints as one piece."};
+  QCommandLineOption out{"out", "Project file to write (.cwk).", "result.cwk"};
+  QCommandLineOption stats{"stats", "Statistics file to write (JSON).", "stats.json"};
+  QCommandLineOption repair = repairOption();
+
+  QList<QCommandLineOption> all() const { return {curve, sizing, orientation, seeding, keep, connect, out, stats, repair}; }
+
+  /** The choices among words; false and a message on a bad one. */
+  bool read(const QCommandLineParser& p, core::PackSurfaceOptions& o, std::string& keepWhat, std::string& error) const {
+    keepWhat = lower(p.value(keep).toStdString());
+    if (keepWhat != "locked" && keepWhat != "all" && keepWhat != "none") {
+      error = "--keep must be locked, all or none";
+      return false;
+    }
+    const std::string seedWith = lower(p.value(seeding).toStdString());
+    if (seedWith != "darts" && seedWith != "farthest") {
+      error = "--seeding must be darts or farthest";
+      return false;
+    }
+    o.seeding = seedWith == "darts" ? core::PackSeeding::DartThrowing : core::PackSeeding::FarthestPoint;
+    return true;
+  }
+};
+
+/** What the packing takes from the project: the mix named, the sizing field, the kept curves.
+ *  Throws InputError for a bad name, weight or sizing file. */
+void fromProject(const QCommandLineParser& p, const WordOptions& w, const core::Project& project,
+                 const std::string& keepWhat, core::PackSurfaceOptions& o) {
+  o.orientation = core::packOrientationFromName(p.value(w.orientation).toStdString());
+  std::vector<std::pair<std::string, double>> mix;
+  for (const QString& m : p.values(w.curve)) mix.push_back(core::parseMixEntry(m.toStdString()));
+  if (!mix.empty()) o.shapes = core::packShapesByName(project.library, mix, o.vertices);
+  o.sizing = p.isSet(w.sizing) ? core::loadSizingFile(p.value(w.sizing).toStdString(), project.mesh.vertexCount())
+                               : project.sizing;
+  if (o.density > 0 && o.sizing.empty())
+    throw core::InputError("--density needs a sizing field (--sizing FILE, or one painted in the project)");
+  const core::Network kept = keptCurves(project.network, keepWhat);
+  if (kept.curveCount() > 0) o.keepOuts = kept;
+}
+
+/** Connects the touching curves of the result; how many pairs. */
+int connectTouching(const core::ControlMesh& mesh, core::Network& network) {
+  const core::LimitSurface surface(mesh);
+  const auto found = core::contactConnections(core::LimitSurfaceEmbedding(surface), network, network.parameters().dMax);
+  for (const core::Connection& c : found) network.addConnection(c);
+  return int(found.size());
+}
+
 }  // namespace
 
 int runPack(const QStringList& args) {
@@ -164,73 +229,29 @@ int runPack(const QStringList& args) {
       "project with the mesh embedded and the packed network, and the run's statistics as JSON.");
   parser.addPositionalArgument("input", "Mesh (.obj .off .ply .stl) or project (.cwk).");
   const NumberOptions numbers;
-  const QCommandLineOption curve("curve",
-                                 "A kind of curve NAME[:WEIGHT] from the project's library, else the presets (any "
-                                 "case); repeat for a mix in proportion to the weights (default: circles).",
-                                 "NAME[:W]");
-  const QCommandLineOption sizing("sizing",
-                                  "Sizing field: a target size (model units) per control vertex, as text or JSON "
-                                  "(default: the project's painted field, if any).",
-                                  "FILE");
-  const QCommandLineOption orientation("orientation", "random, fixed (along world z) or curvature (default fixed).",
-                                       "O", "fixed");
-  const QCommandLineOption seeding("seeding", "darts (Poisson disk) or farthest (farthest-point; default darts).", "S",
-                                   "darts");
-  const QCommandLineOption keep("keep", "A project's curves that stay: locked, all or none (default locked).", "K",
-                                "locked");
-  const QCommandLineOption connectContacts("connect",
-                                           "After growing, connect every pair of curves that touch (within d_max) at "
-                                           "their closest points, so the packing prints as one piece.");
-  const QCommandLineOption out("out", "Project file to write (.cwk).", "result.cwk");
-  const QCommandLineOption stats("stats", "Statistics file to write (JSON).", "stats.json");
-  const QCommandLineOption repair = repairOption();
+  const WordOptions words;
   parser.addOptions(numbers.all());
-  parser.addOptions({curve, sizing, orientation, seeding, keep, connectContacts, out, stats, repair});
+  parser.addOptions(words.all());
   if (int rc = parseOrExit(parser, "pack", args, 1, 1); rc >= 0) return rc;
   if (parser.isSet(numbers.curves) == parser.isSet(numbers.density))
     return usageError("pack", "give either --curves N or --density D (see --help)");
   core::PackSurfaceOptions o;
-  std::string error;
-  if (!numbers.read(parser, o, error)) return usageError("pack", error);
-  const std::string keepWhat = lower(parser.value(keep).toStdString());
-  if (keepWhat != "locked" && keepWhat != "all" && keepWhat != "none")
-    return usageError("pack", "--keep must be locked, all or none");
-  const std::string seedWith = lower(parser.value(seeding).toStdString());
-  if (seedWith != "darts" && seedWith != "farthest") return usageError("pack", "--seeding must be darts or farthest");
+  std::string error, keepWhat;
+  if (!numbers.read(parser, o, error) || !words.read(parser, o, keepWhat, error)) return usageError("pack", error);
   try {
-    o.orientation = core::packOrientationFromName(parser.value(orientation).toStdString());
-    o.seeding = seedWith == "darts" ? core::PackSeeding::DartThrowing : core::PackSeeding::FarthestPoint;
-    core::Project project = readInput(parser.positionalArguments().first().toStdString(), parser.isSet(repair));
-    std::vector<std::pair<std::string, double>> mix;
-    for (const QString& m : parser.values(curve)) mix.push_back(core::parseMixEntry(m.toStdString()));
-    if (!mix.empty()) o.shapes = core::packShapesByName(project.library, mix, o.vertices);
-    if (parser.isSet(sizing))
-      o.sizing = core::loadSizingFile(parser.value(sizing).toStdString(), project.mesh.vertexCount());
-    else
-      o.sizing = project.sizing;
-    if (o.density > 0 && o.sizing.empty())
-      return fail("pack", "--density needs a sizing field (--sizing FILE, or one painted in the project)");
-    const core::Network kept = keptCurves(project.network, keepWhat);
-    if (kept.curveCount() > 0) o.keepOuts = kept;
-
+    core::Project project = readInput(parser.positionalArguments().first().toStdString(), parser.isSet(words.repair));
+    fromProject(parser, words, project, keepWhat, o);
     core::PackSurfaceResult r = core::packSurface(project.mesh, o);
-    int connected = 0;
-    if (parser.isSet(connectContacts)) {
-      const core::LimitSurface surface(project.mesh);
-      const auto found = core::contactConnections(core::LimitSurfaceEmbedding(surface), r.network,
-                                                  r.network.parameters().dMax);
-      for (const core::Connection& c : found) r.network.addConnection(c);
-      connected = int(found.size());
-    }
+    const int connected = parser.isSet(words.connect) ? connectTouching(project.mesh, r.network) : 0;
     project.network = r.network;
     project.parameters.rodRadius = r.network.parameters().rodRadius;
     project.sizing = o.sizing;
     addPackedCurvesToLibrary(project.library, o);
-    if (parser.isSet(out)) core::saveProject(project, parser.value(out).toStdString());
-    if (parser.isSet(stats)) {
+    if (parser.isSet(words.out)) core::saveProject(project, parser.value(words.out).toStdString());
+    if (parser.isSet(words.stats)) {
       nlohmann::json j = statistics(r, o);
       j["connections_added"] = connected;
-      core::writeFileAtomically(parser.value(stats).toStdString(), j.dump(1) + "\n");
+      core::writeFileAtomically(parser.value(words.stats).toStdString(), j.dump(1) + "\n");
     }
     printPackSummary("pack", r, r.network.curveCount() - r.keptCurves);
     return 0;

@@ -1,8 +1,10 @@
 #pragma once
 // What the packing tests share: curve positions and an exact check that curves keep apart.
+#include "core/mesh/mesh_import.h"
 #include "core/solver/network.h"
 #include "core/solver/network_queries.h"
 #include "core/surface/limit_surface.h"
+#include "tests/test_paths.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 
@@ -61,6 +63,17 @@ inline double minPairDistance(const std::vector<Vector3d>& x) {
   for (std::size_t i = 0; i < x.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) d = std::min(d, (x[i] - x[j]).norm());
   return d;
+}
+
+/** The bundled bunny's control mesh and its limit surface, read once. */
+inline const cw::core::ControlMesh& bunnyMesh() {
+  static const cw::core::ControlMesh m = cw::core::importMesh(sampleFile("bunny.obj")).mesh;
+  return m;
+}
+
+inline const LimitSurface& bunny() {
+  static const LimitSurface s(bunnyMesh());
+  return s;
 }
 
 }  // namespace cw::test

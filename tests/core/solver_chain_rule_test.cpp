@@ -301,6 +301,24 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(std::get<0>(info.param).name) + "_" + std::get<1>(info.param).name;
     });
 
+namespace {
+
+/** The whole symmetric Hessian of `E` at `s` under `model`, and its gradient into `g`. */
+Eigen::MatrixXd fullHessian(NetworkEnergy& E, const ChainRule& c, const NetworkState& s,
+                            const std::vector<VertexFrame>& frames, HessianModel model, Eigen::VectorXd& g) {
+  HessianAssembler A;
+  A.begin(E.layout(), frames, model);
+  E.evaluate(c.network(), s, frames, c.pairs(), &A);
+  A.finish();
+  g = A.gradient();
+  const Eigen::MatrixXd lower = Eigen::MatrixXd(A.lower());
+  Eigen::MatrixXd full = lower + lower.transpose();
+  full.diagonal() = lower.diagonal();
+  return full;
+}
+
+}  // namespace
+
 TEST(SolverChainRule, GaussNewtonSpringsDropOnlyTheSpringsSurfaceTermAndArePositiveSemidefinite) {
   // The solver's HessianModel: for the spring terms, J^T H J alone. Checked against the exact
   // assembly: unchanged gradients; the difference only on the vertices' own 2 x 2 blocks and
@@ -313,17 +331,7 @@ TEST(SolverChainRule, GaussNewtonSpringsDropOnlyTheSpringsSurfaceTermAndArePosit
     NetworkEnergy E(c.network(), {0, 1});
     const NetworkState s = c.base();
     const auto frames = c.frames(s);
-    auto assemble = [&](HessianModel model, Eigen::VectorXd& g) {
-      HessianAssembler A;
-      A.begin(E.layout(), frames, model);
-      E.evaluate(c.network(), s, frames, c.pairs(), &A);
-      A.finish();
-      g = A.gradient();
-      const Eigen::MatrixXd lower = Eigen::MatrixXd(A.lower());
-      Eigen::MatrixXd full = lower + lower.transpose();
-      full.diagonal() = lower.diagonal();
-      return full;
-    };
+    auto assemble = [&](HessianModel model, Eigen::VectorXd& g) { return fullHessian(E, c, s, frames, model, g); };
     Eigen::VectorXd ge, gg;
     const Eigen::MatrixXd exact = assemble(HessianModel::Exact, ge), gn = assemble(HessianModel::SpringsGaussNewton, gg);
     EXPECT_EQ((ge - gg).norm(), 0.0) << t.name;
@@ -362,17 +370,7 @@ TEST(SolverChainRule, TheProjectedSurfaceTermOnlyAddsAPositiveSemidefinitePartTo
     NetworkEnergy E(c.network(), {0, 1});
     const NetworkState s = c.base();
     const auto frames = c.frames(s);
-    auto assemble = [&](HessianModel model, Eigen::VectorXd& g) {
-      HessianAssembler A;
-      A.begin(E.layout(), frames, model);
-      E.evaluate(c.network(), s, frames, c.pairs(), &A);
-      A.finish();
-      g = A.gradient();
-      const Eigen::MatrixXd lower = Eigen::MatrixXd(A.lower());
-      Eigen::MatrixXd full = lower + lower.transpose();
-      full.diagonal() = lower.diagonal();
-      return full;
-    };
+    auto assemble = [&](HessianModel model, Eigen::VectorXd& g) { return fullHessian(E, c, s, frames, model, g); };
     Eigen::VectorXd gg, gp;
     const Eigen::MatrixXd gn = assemble(HessianModel::SpringsGaussNewton, gg);
     const Eigen::MatrixXd projected = assemble(HessianModel::ProjectedSurface, gp);

@@ -25,16 +25,6 @@ using Eigen::Vector3d;
 
 namespace {
 
-const ControlMesh& bunnyMesh() {
-  static const ControlMesh m = importMesh(cw::test::sampleFile("bunny.obj")).mesh;
-  return m;
-}
-
-const LimitSurface& bunny() {
-  static const LimitSurface s(bunnyMesh());
-  return s;
-}
-
 /** Sizes `small` on the side of the mesh where x is below its middle, `large` on the other. */
 std::vector<double> twoSided(const ControlMesh& mesh, double small, double large) {
   const double mid = 0.5 * (mesh.vertices.col(0).minCoeff() + mesh.vertices.col(0).maxCoeff());

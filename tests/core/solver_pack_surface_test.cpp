@@ -17,23 +17,8 @@
 #include <random>
 
 using namespace cw::core;
-using Eigen::Vector3d;
-
-namespace {
-
 using namespace cw::test;
-
-const ControlMesh& bunnyMesh() {
-  static const ControlMesh m = importMesh(cw::test::sampleFile("bunny.obj")).mesh;
-  return m;
-}
-
-const LimitSurface& bunny() {
-  static const LimitSurface s(bunnyMesh());
-  return s;
-}
-
-}  // namespace
+using Eigen::Vector3d;
 
 TEST(PackSurface, OnTheIcosphereItGrowsLikePackSphere) {
   PackSphereOptions so;
