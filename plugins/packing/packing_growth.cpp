@@ -31,6 +31,10 @@ core::PackSurfaceOptions packOptions(const PackingMode::Settings& s, const comma
   o.orientation = s.orientation;
   o.iterations = 0;
   if (s.useSizing) o.sizing = doc.sizing();
+  if (s.density > 0) {
+    if (o.sizing.empty()) throw core::InputError("a density needs painted sizes (they say how many curves fit)");
+    o.density = s.density;
+  }
   for (const PackingMode::MixEntry& m : s.mix) {
     if (m.libraryIndex < 0 || m.libraryIndex >= doc.library().size())
       throw core::InputError("the mix names library curve " + std::to_string(m.libraryIndex) + ", which is gone");

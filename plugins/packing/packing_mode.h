@@ -31,6 +31,9 @@ public:
   };
   struct Settings {
     int count = 40;
+    /** With painted sizes, instead of the count: this share of as many curves as fit (0: the
+     *  count). */
+    double density = 0;
     double coverage = 1.5;  ///< without a sizing field
     std::uint64_t seed = 1;
     core::PackOrientation orientation = core::PackOrientation::Random;

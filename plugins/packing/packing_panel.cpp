@@ -63,6 +63,12 @@ QWidget* PackingPanel::buildCurvesBox() {
   count_ = new QSpinBox;
   count_->setObjectName("packingCount");
   count_->setRange(1, kMaxCount);
+  density_ = new QDoubleSpinBox;
+  density_->setObjectName("packingDensity");
+  density_->setRange(0.0, 1.0);
+  density_->setSingleStep(0.1);
+  density_->setSpecialValueText(tr("the count"));
+  density_->setToolTip(tr("With painted sizes: this share of as many curves as fit, instead of the count"));
   coverage_ = new QDoubleSpinBox;
   coverage_->setRange(0.05, 10.0);
   coverage_->setSingleStep(0.1);
@@ -77,6 +83,7 @@ QWidget* PackingPanel::buildCurvesBox() {
   form->addRow(mix_);
   form->addRow(tr("Weight"), weight_);
   form->addRow(tr("Count"), count_);
+  form->addRow(tr("Density"), density_);
   form->addRow(tr("Coverage"), coverage_);
   form->addRow(tr("Seed"), seed_);
   form->addRow(tr("Orientation"), orientation_);
@@ -95,7 +102,8 @@ QWidget* PackingPanel::buildCurvesBox() {
     storeSettings();
   });
   for (QSpinBox* s : {count_, seed_}) connect(s, &QSpinBox::valueChanged, this, [this] { storeSettings(); });
-  connect(coverage_, &QDoubleSpinBox::valueChanged, this, [this] { storeSettings(); });
+  for (QDoubleSpinBox* b : {coverage_, density_})
+    connect(b, &QDoubleSpinBox::valueChanged, this, [this] { storeSettings(); });
   connect(orientation_, &QComboBox::currentIndexChanged, this, [this] { storeSettings(); });
   return box;
 }
@@ -220,6 +228,7 @@ void PackingPanel::refresh() {
   const PackingMode::Settings& s = mode_.settings();
   refreshLibrary();
   count_->setValue(s.count);
+  density_->setValue(s.density);
   coverage_->setValue(s.coverage);
   seed_->setValue(int(s.seed));
   orientation_->setCurrentIndex(orientation_->findData(int(s.orientation)));
@@ -247,6 +256,7 @@ void PackingPanel::storeSettings() {
   if (updating_) return;
   PackingMode::Settings s = mode_.settings();
   s.count = count_->value();
+  s.density = density_->value();
   s.coverage = coverage_->value();
   s.seed = std::uint64_t(seed_->value());
   s.orientation = core::PackOrientation(orientation_->currentData().toInt());

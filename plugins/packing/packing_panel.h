@@ -35,6 +35,7 @@ private:
   QListWidget* mix_;
   QDoubleSpinBox* weight_;
   QSpinBox* count_;
+  QDoubleSpinBox* density_;
   QDoubleSpinBox* coverage_;
   QSpinBox* seed_;
   QComboBox* orientation_;

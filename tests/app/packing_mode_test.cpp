@@ -90,6 +90,60 @@ private slots:
     QApplication::setOrganizationName("CurveworkTest");
   }
 
+  void fillSmoothAndDensity() {
+    cw::app::MainWindow w(dir_.path());
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QString error;
+    QVERIFY2(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/icosphere.obj"), &error), qPrintable(error));
+    cw::commands::Document& doc = w.document();
+    QVERIFY(w.activateMode("packing"));
+    auto* mode = dynamic_cast<PackingMode*>(w.modes().active());
+    const int start = doc.undoStack()->index();
+    // Fill: one size everywhere, one undo step.
+    mode->setBrushValue(0.3);
+    QTest::mouseClick(child<QPushButton>(w, "packingFill"), Qt::LeftButton);
+    QCOMPARE(doc.undoStack()->index(), start + 1);
+    QCOMPARE(int(doc.sizing().size()), doc.mesh().vertexCount());
+    for (double v : doc.sizing()) QCOMPARE(v, 0.3);
+    // A large dab, then the Smooth brush over it: the spread of sizes narrows.
+    QWidget* view = &w.view();
+    const QPoint c = view->rect().center();
+    mode->setBrush(PackingMode::Brush::Paint);
+    mode->setBrushRadius(0.4);
+    mode->setBrushValue(0.6);
+    stroke(view, c, c + QPoint(5, 0), 2);
+    auto spread = [&] {
+      const auto [lo, hi] = std::minmax_element(doc.sizing().begin(), doc.sizing().end());
+      return *hi - *lo;
+    };
+    const double painted = spread();
+    QVERIFY2(painted > 0.2, qPrintable(QString::number(painted)));
+    mode->setBrush(PackingMode::Brush::Smooth);
+    mode->setBrushRadius(1.0);
+    for (int i = 0; i < 4; ++i) stroke(view, c + QPoint(-30, 0), c + QPoint(30, 0), 4);
+    QVERIFY2(spread() < 0.8 * painted, qPrintable(QString::number(spread() / painted)));
+    QCOMPARE(doc.undoStack()->index(), start + 6);
+    QCOMPARE(doc.undoStack()->undoText(), QString("Smooth sizes"));
+    // Half as many curves as fit at these sizes.
+    PackingMode::Settings s = mode->settings();
+    s.density = 0.5;
+    mode->setSettings(s);
+    mode->seed();
+    QVERIFY(waitFor([&] { return doc.network().curveCount() > 0; }, 30000));
+    const int half = doc.network().curveCount();
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(doc.network().curveCount(), 0);
+    s.density = 1.0;
+    mode->setSettings(s);
+    mode->seed();
+    QVERIFY(waitFor([&] { return doc.network().curveCount() > 0; }, 30000));
+    QVERIFY2(std::abs(doc.network().curveCount() - 2 * half) <= 1,
+             qPrintable(QString("%1 and %2").arg(half).arg(doc.network().curveCount())));
+    shot(w, "packing_0_full.png");
+  }
+
   void paintSeedGrowPauseEditResumeConnectSaveReopen() {
     cw::app::MainWindow w(dir_.path());
     w.resize(1400, 950);
