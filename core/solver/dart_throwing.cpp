@@ -77,7 +77,8 @@ std::vector<int> boundaryVertices(const LimitTessellation& t) {
 }
 
 DartThrowingResult throwDarts(const GeodesicDistance& geodesics, const std::function<double(const SurfacePoint&)>& sizeAt,
-                              std::span<const SurfacePoint> keepOut, const DartThrowingOptions& o) {
+                              std::span<const SurfacePoint> keepOut, const DartThrowingOptions& o,
+                              const std::function<bool(int placed)>& placed) {
   if (o.count < 0) throw InputError("dart throwing: the count cannot be negative");
   if (o.maxMisses < 0) throw InputError("dart throwing: the number of misses cannot be negative");
   const LimitTessellation& t = geodesics.tessellation();
@@ -120,6 +121,10 @@ DartThrowingResult throwDarts(const GeodesicDistance& geodesics, const std::func
     r.sizes.push_back(size);
     const SurfacePoint one[] = {p};
     clearance.absorb(one, 0.5 * size);
+    if (placed && !placed(int(r.points.size()))) {
+      r.cancelled = true;
+      break;
+    }
   }
   return r;
 }

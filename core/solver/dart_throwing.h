@@ -26,6 +26,7 @@ struct DartThrowingResult {
   std::vector<double> sizes;  ///< the size at each point
   int attempts = 0;
   bool full = false;          ///< stopped because darts kept missing: as many as fit
+  bool cancelled = false;     ///< stopped because `placed` returned false
 };
 
 /** Dart throwing on the tessellation of `geodesics`: candidates uniform by area (a triangle
@@ -35,9 +36,11 @@ struct DartThrowingResult {
  *  from every keep-out point and from the mesh boundary. `sizeAt` gives the size at a point
  *  (positive). Each accepted point costs one heat solve; a candidate is tested against the
  *  clearance field those solves leave at the tessellation's vertices, interpolated linearly in
- *  its triangle. Deterministic for a seed. Throws InputError for a negative count or a size
+ *  its triangle. `placed`, if given, hears the count after each accepted point and may return
+ *  false to stop (the result is then marked cancelled). Deterministic for a seed. Throws InputError for a negative count or a size
  *  that is not positive. */
 DartThrowingResult throwDarts(const GeodesicDistance& geodesics, const std::function<double(const SurfacePoint&)>& sizeAt,
-                              std::span<const SurfacePoint> keepOut, const DartThrowingOptions& options);
+                              std::span<const SurfacePoint> keepOut, const DartThrowingOptions& options,
+                              const std::function<bool(int placed)>& placed = {});
 
 }  // namespace cw::core

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace cw::core::pack {
 namespace {
@@ -76,8 +77,16 @@ void checkSizes(const PackSurfaceOptions& o, double uniform, double rodRadius) {
                        " rod radii, less than " + num(kMinTargetInRods) + ": a curve there would be mostly rod");
 }
 
-Seeds seed(const LimitSurface& surface, const PackSurfaceOptions& o, double uniform,
-           const std::vector<SurfacePoint>& keepOutPoints, double area) {
+/** Share of a seeding's progress that the darts take (the rest: the sampling set-up before, the
+ *  placement after). */
+constexpr double kDartShare = 0.8;
+/** Random sequential adsorption fills about this share of the plane with disks before no more
+ *  fit: how many darts a full surface takes, for the progress of a density. */
+constexpr double kSaturationDensity = 0.55;
+
+std::optional<Seeds> seed(const LimitSurface& surface, const PackSurfaceOptions& o, double uniform,
+                          const std::vector<SurfacePoint>& keepOutPoints, double area,
+                          const PackProgressFraction& progress) {
   const auto sizeAt = [&](const SurfacePoint& p) { return o.sizing.empty() ? uniform : sizingAt(surface, o.sizing, p); };
   const double smallest = o.sizing.empty() ? uniform : *std::min_element(o.sizing.begin(), o.sizing.end());
   // The sampling resolves the sizes asked for (with a field, as many curves as its smallest
@@ -96,7 +105,14 @@ Seeds seed(const LimitSurface& surface, const PackSurfaceOptions& o, double unif
   DartThrowingOptions d;
   d.count = o.density > 0 ? 0 : o.curves;
   d.seed = o.seed;
-  DartThrowingResult r = throwDarts(geodesics, sizeAt, keepOutPoints, d);
+  double meanSize = uniform;
+  if (!o.sizing.empty()) meanSize = std::accumulate(o.sizing.begin(), o.sizing.end(), 0.0) / double(o.sizing.size());
+  const double full = std::max(1.0, kSaturationDensity * area / (M_PI * 0.25 * meanSize * meanSize));
+  const double target = d.count > 0 ? double(d.count) : full;
+  const auto placed = [&](int n) { return !progress || progress((1 - kDartShare) + kDartShare * std::min(1.0, n / target)); };
+  if (progress && !progress(1 - kDartShare)) return std::nullopt;
+  DartThrowingResult r = throwDarts(geodesics, sizeAt, keepOutPoints, d, placed);
+  if (r.cancelled) return std::nullopt;
   const int fit = int(r.points.size());
   if (o.density > 0) {
     const int wanted = std::max(1, int(std::lround(o.density * fit)));
@@ -222,7 +238,8 @@ std::vector<double> nearestCentres(const LimitSurface& surface, const std::vecto
 
 }  // namespace
 
-PackSurfaceSetup start(const LimitSurface& surface, const PackSurfaceOptions& o) {
+std::optional<PackSurfaceSetup> start(const LimitSurface& surface, const PackSurfaceOptions& o,
+                                      const PackProgressFraction& progress) {
   const NetworkParameters params = packParameters(kPackReferenceScale, o);
   const LimitSurfaceEmbedding embedding(surface);
   const std::vector<PackShape> shapes = shapesOf(o);
@@ -244,7 +261,9 @@ PackSurfaceSetup start(const LimitSurface& surface, const PackSurfaceOptions& o)
     kept.push_back(curvePositions(embedding, c));
   }
 
-  const Seeds seeds = seed(surface, o, uniform, keptPoints, set.surfaceArea);
+  const std::optional<Seeds> seeded = seed(surface, o, uniform, keptPoints, set.surfaceArea, progress);
+  if (!seeded) return std::nullopt;
+  const Seeds& seeds = *seeded;
   const int n = int(seeds.centres.size());
   set.centres = seeds.centres;
   set.seedAttempts = seeds.attempts;

@@ -261,21 +261,29 @@ bool PackGrowth::afterStep(NetworkSolver& solver, int iterations) {
 }
 
 PackSurfaceSetup makePackSurface(const ControlMesh& mesh, const PackSurfaceOptions& o) {
+  return *makePackSurface(mesh, o, {});
+}
+
+std::optional<PackSurfaceSetup> makePackSurface(const ControlMesh& mesh, const PackSurfaceOptions& o,
+                                                const PackProgressFraction& progress) {
   const Prepared p = prepare(mesh, o);
-  PackSurfaceSetup set = pack::start(*p.ref.surface, p.options);
+  std::optional<PackSurfaceSetup> started = pack::start(*p.ref.surface, p.options, progress);
+  if (!started) return std::nullopt;
+  PackSurfaceSetup& set = *started;
   const double l = p.ref.lambda;
   set.network = inModelUnits(set.network, set.keptCurves, l, o);
   set.targetScale *= l;
   set.surfaceArea *= l * l;
   set.minCentreDistance *= l;
-  return set;
+  if (progress) progress(1.0);
+  return started;
 }
 
 PackSurfaceResult packSurface(const ControlMesh& mesh, const PackSurfaceOptions& options, const PackProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const Prepared p = prepare(mesh, options);
   const PackSurfaceOptions& o = p.options;
-  const PackSurfaceSetup set = pack::start(*p.ref.surface, o);
+  const PackSurfaceSetup set = *pack::start(*p.ref.surface, o);
   const LimitSurfaceEmbedding embedding(*p.ref.surface);
   std::vector<int> packed;
   for (int i = set.keptCurves; i < set.network.curveCount(); ++i) packed.push_back(i);

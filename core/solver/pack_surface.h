@@ -122,6 +122,8 @@ struct PackStep {
   double coverage = 0;
 };
 using PackProgress = std::function<bool(const PackStep&)>;
+/** A long set-up's progress, a fraction in [0, 1]; false asks it to stop. */
+using PackProgressFraction = std::function<bool(double)>;
 
 /** The network parameters of a packing on a surface with bounding-box diagonal `scale` (rod
  *  radius, d_max, stiffnesses and connection clearance, scaled as described above). Throws
@@ -183,6 +185,10 @@ std::vector<SurfacePoint> farthestPointSamples(const GeodesicDistance& geodesics
  *  fewer at the requested sizes (the message says how many), the target radius would be below
  *  3 rod radii, or curves cannot be started apart. */
 PackSurfaceSetup makePackSurface(const ControlMesh& mesh, const PackSurfaceOptions& options);
+/** The same, telling `progress` how far the seeding is (the share of the curves placed); nullopt
+ *  when it returned false, and nothing is kept. */
+std::optional<PackSurfaceSetup> makePackSurface(const ControlMesh& mesh, const PackSurfaceOptions& options,
+                                                const PackProgressFraction& progress);
 
 /** makePackSurface, then up to `iterations` Newton steps of the network solver growing the
  *  curves toward their target scales (with a sizing field, recomputed from the field after

@@ -31,7 +31,9 @@ void checkOptions(const PackSurfaceOptions& o, int controlVertices);
  *  locks, and `params`; pulls are dropped. */
 Network rescaled(const Network& net, double lambda, const NetworkParameters& params);
 
-/** The packing's start on the reference-size surface, in its units. */
-PackSurfaceSetup start(const LimitSurface& surface, const PackSurfaceOptions& o);
+/** The packing's start on the reference-size surface, in its units; nullopt when `progress`
+ *  asked to stop. */
+std::optional<PackSurfaceSetup> start(const LimitSurface& surface, const PackSurfaceOptions& o,
+                                      const PackProgressFraction& progress = {});
 
 }  // namespace cw::core::pack

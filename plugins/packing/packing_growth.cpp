@@ -74,10 +74,19 @@ void PackingMode::seed() {
   status(tr("Seeding %1 curves…").arg(settings_.count));
   seedWorker_ = std::thread([self, done, wanted, o, mesh = document()->mesh()] {
     auto result = std::make_shared<SeedResult>();
+    // Progress goes to the panel queued; a cancel (wanted false) stops the darts.
+    const core::PackProgressFraction progress = [self, wanted](double f) {
+      if (*wanted && self)
+        QMetaObject::invokeMethod(self.data(), [self, wanted, f] {
+          if (self && *wanted) emit self->seedProgress(f);
+        }, Qt::QueuedConnection);
+      return wanted->load();
+    };
     try {
-      core::PackSurfaceSetup set = core::makePackSurface(mesh, o);
-      result->kept = set.keptCurves;
-      result->network = std::move(set.network);
+      if (std::optional<core::PackSurfaceSetup> set = core::makePackSurface(mesh, o, progress)) {
+        result->kept = set->keptCurves;
+        result->network = std::move(set->network);
+      }
     } catch (const core::InputError& e) {
       result->error = QString::fromUtf8(e.what());
     } catch (const std::exception& e) {  // nothing may leave a worker thread
@@ -113,6 +122,7 @@ void PackingMode::onSeeded(std::shared_ptr<SeedResult> r) {
   const core::Network before = document()->network();
   document()->setNetworkLive(*r->network);
   const int added = r->network->curveCount() - r->kept;
+  paused_ = false;
   document()->commitNetworkEdit(before, tr("Seed packing (%1 curves)").arg(added));
   status(tr("Seeded %1 curves around %2 kept ones.").arg(added).arg(r->kept));
   emit seeded(added);
@@ -169,6 +179,7 @@ void PackingMode::finishGrowth(bool settled) {
   if (!growing_ || !context_) return;
   context_->solver->stop();
   growing_ = false;
+  paused_ = !settled;
   if (auto snap = context_->solver->latestSnapshot()) context_->document->setNetworkLive(snap->network);
   const core::Network before = std::move(*growthBefore_);
   growthBefore_.reset();

@@ -72,7 +72,7 @@ void PackingMode::activate(ModeContext& context) {
   auto meshGone = [this] {
     if (seedWanted_) *seedWanted_ = false;
     if (growing_ && context_->solver) context_->solver->stop();
-    growing_ = false;
+    growing_ = paused_ = false;
     growthBefore_.reset();
     neighbours_.clear();
     surfaceArea_ = 0;
@@ -106,10 +106,9 @@ void PackingMode::status(const QString& s) const {
 }
 
 double PackingMode::uniformSize() const {
-  auto* self = const_cast<PackingMode*>(this);
   auto surface = document() ? document()->surface() : nullptr;
   if (!surface) return 0.0;
-  if (!(surfaceArea_ > 0)) self->surfaceArea_ = core::surfaceArea(core::LimitSurfaceEmbedding(*surface));
+  if (!(surfaceArea_ > 0)) surfaceArea_ = core::surfaceArea(core::LimitSurfaceEmbedding(*surface));
   return std::sqrt(settings_.coverage * surfaceArea_ / (std::max(1, settings_.count) * M_PI));
 }
 

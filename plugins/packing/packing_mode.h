@@ -87,6 +87,8 @@ public:
   /** Stops growing and keeps the state reached, as one undo step. */
   void pause();
   bool growing() const { return growing_; }
+  /** The last run of growth was paused, not finished: Grow resumes it. */
+  bool paused() const { return paused_; }
   /** The pairs of curves that touch (within d_max) and are not connected yet. */
   int touchingPairs() const;
   /** Connects every touching pair at its closest points (one undo step); how many. */
@@ -97,6 +99,8 @@ public:
 
 signals:
   void seeded(int curves);
+  /** How far the seeding is, a fraction. */
+  void seedProgress(double fraction);
   void failed(const QString& reason);
   void growthProgress(int iteration, double energy, double coverage, bool settled);
   void stateChanged();
@@ -121,9 +125,10 @@ private:
   std::shared_ptr<std::atomic<bool>> seedDone_ = std::make_shared<std::atomic<bool>>(true);
   std::shared_ptr<std::atomic<bool>> seedWanted_;  ///< false: the result is dropped (cancelled, mode left)
   bool growing_ = false;
+  bool paused_ = false;
   std::optional<core::Network> growthBefore_;
   int growthIterations_ = 0;
-  double surfaceArea_ = 0;
+  mutable double surfaceArea_ = 0;  ///< the limit surface's, computed on first use
   std::vector<QMetaObject::Connection> connections_;
 };
 

@@ -17,6 +17,8 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include <cmath>
+
 namespace cw::plugins {
 
 namespace {
@@ -38,6 +40,9 @@ PackingPanel::PackingPanel(PackingMode& mode, QWidget* parent) : QWidget(parent)
   layout->addWidget(buildGrowthBox());
   layout->addStretch(1);
   connect(&mode_, &PackingMode::stateChanged, this, &PackingPanel::refresh);
+  connect(&mode_, &PackingMode::seedProgress, this, [this](double f) {
+    progress_->setText(tr("Seeding… %1%").arg(int(std::lround(100 * f))));
+  });
   connect(&mode_, &PackingMode::growthProgress, this, [this](int it, double energy, double coverage, bool settled) {
     progress_->setText(tr("Iteration %1, energy %2, coverage %3%4")
                            .arg(it)
@@ -243,8 +248,7 @@ void PackingPanel::refresh() {
   const bool hasCurves = mode_.document() && mode_.document()->network().curveCount() > 0;
   seedButton_->setEnabled(!busy && !growing && mode_.document() && !mode_.document()->mesh().empty());
   growButton_->setEnabled(!busy && !growing && hasCurves);
-  growButton_->setText(hasCurves && mode_.document()->undoStack()->undoText().startsWith(tr("Grow")) ? tr("Resume")
-                                                                                                     : tr("Grow"));
+  growButton_->setText(mode_.paused() ? tr("Resume") : tr("Grow"));
   pauseButton_->setEnabled(growing || busy);
   pauseButton_->setText(busy ? tr("Cancel") : tr("Pause"));
   connectButton_->setEnabled(!busy && !growing && hasCurves);

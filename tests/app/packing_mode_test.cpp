@@ -218,7 +218,12 @@ private slots:
     QCOMPARE(doc.network().curveCount(), 0);
     QCOMPARE(doc.undoStack()->index(), start + 2);
     QTest::mouseClick(child<QPushButton>(w, "packingSeedButton"), Qt::LeftButton);
-    QVERIFY(waitFor([&] { return doc.network().curveCount() == 24; }, 30000));
+    bool sawProgress = false;  // the panel tells how far the darts are
+    QVERIFY(waitFor([&] {
+      sawProgress = sawProgress || child<QLabel>(w, "packingProgress")->text().contains(QRegularExpression("Seeding… \\d+%"));
+      return doc.network().curveCount() == 24;
+    }, 30000));
+    QVERIFY(sawProgress);
     QCOMPARE(doc.undoStack()->index(), start + 3);
     int hearts = 0;
     for (const auto& curve : doc.network().curves()) hearts += curve.rest.vertexCount() != doc.library().curves[0].sampleCount;
@@ -247,7 +252,7 @@ private slots:
 
     // Resume to the stop criterion, then connect the curves that touch.
     const double coverageBefore = mode->coverage();
-    QCOMPARE(child<QPushButton>(w, "packingGrow")->text(), QString("Grow"));
+    QCOMPARE(child<QPushButton>(w, "packingGrow")->text(), QString("Resume"));
     QTest::mouseClick(child<QPushButton>(w, "packingGrow"), Qt::LeftButton);
     QVERIFY(waitFor([&] { return !mode->growing(); }, 120000));
     QVERIFY(mode->coverage() > coverageBefore);

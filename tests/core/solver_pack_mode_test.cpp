@@ -293,6 +293,24 @@ TEST(PackMode, TheSameSeedGivesTheSameBitsOnOneAndTwoThreads) {
   EXPECT_FALSE(packSurface(bunnyMesh(), o).network == one.network);
 }
 
+TEST(PackMode, SeedingReportsItsProgressAndStopsWhenAsked) {
+  const ControlMesh mesh = makeIcosphere(3);
+  PackSurfaceOptions o;
+  o.curves = 30;
+  std::vector<double> seen;
+  const auto set = makePackSurface(mesh, o, [&](double f) { return seen.push_back(f), true; });
+  ASSERT_TRUE(set.has_value());
+  EXPECT_EQ(set->network.curveCount(), 30);
+  ASSERT_GT(seen.size(), 30u);  // at least once a curve
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_EQ(seen.back(), 1.0);
+  EXPECT_GE(seen.front(), 0.0);
+  // Stopped halfway: nothing comes back.
+  int calls = 0;
+  EXPECT_FALSE(makePackSurface(mesh, o, [&](double f) { return ++calls, f < 0.5; }).has_value());
+  EXPECT_LT(calls, int(seen.size()));
+}
+
 TEST(PackMode, StopsOnceTheEnergySettles) {
   PackSurfaceOptions o;
   o.curves = 8;
