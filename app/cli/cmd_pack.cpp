@@ -67,8 +67,14 @@ struct NumberOptions {
                               "(default 1.5).",
                               "C", "1.5"};
   QCommandLineOption vertices{"vertices", "Vertices per circle and per preset curve (default 39: 79 DOFs).", "V", "39"};
-  QCommandLineOption rod{"rod-radius", "Printed rod radius over the bounding-box diagonal; d_min is half of it.", "F"};
-  QCommandLineOption dmax{"d-max", "Barrier range over the bounding-box diagonal.", "F"};
+  QCommandLineOption rod{"rod-radius",
+                         QString("Printed rod radius over the bounding-box diagonal; d_min is half of it (default %1).")
+                             .arg(core::PackSurfaceOptions{}.rodRadius, 0, 'g', 4),
+                         "F"};
+  QCommandLineOption dmax{"d-max",
+                          QString("Barrier range over the bounding-box diagonal (default %1).")
+                              .arg(core::PackSurfaceOptions{}.dMax, 0, 'g', 4),
+                          "F"};
   QCommandLineOption density{"density",
                              "With --sizing, instead of --curves: this fraction in (0, 1] of as many curves as fit "
                              "at the painted sizes.",
