@@ -87,7 +87,9 @@ constexpr double kSaturationDensity = 0.55;
 std::optional<Seeds> seed(const LimitSurface& surface, const PackSurfaceOptions& o, double uniform,
                           const std::vector<SurfacePoint>& keepOutPoints, double area,
                           const PackProgressFraction& progress) {
-  const auto sizeAt = [&](const SurfacePoint& p) { return o.sizing.empty() ? uniform : sizingAt(surface, o.sizing, p); };
+  std::optional<SizingSampler> field;
+  if (!o.sizing.empty()) field.emplace(surface, o.sizing);
+  const auto sizeAt = [&](const SurfacePoint& p) { return field ? field->at(p) : uniform; };
   const double smallest = o.sizing.empty() ? uniform : *std::min_element(o.sizing.begin(), o.sizing.end());
   // The sampling resolves the sizes asked for (with a field, as many curves as its smallest
   // size would give), not a count that may not fit.
@@ -276,9 +278,11 @@ std::optional<PackSurfaceSetup> start(const LimitSurface& surface, const PackSur
   Placer placer(surface, o, shapes, seeds, set.shapeOf, kept);
   set.shrunkCurves = placer.placeAll(startScale, params.dMax);
   double targets = 0;
+  std::optional<SizingSampler> field;
+  if (!o.sizing.empty()) field.emplace(surface, o.sizing);
   for (int i = 0; i < n; ++i) {
     EmbeddedCurve& c = placer.curves()[i];
-    c.targetScale = o.sizing.empty() ? uniform : curveSizing(surface, o.sizing, c);
+    c.targetScale = field ? field->curve(c) : uniform;
     targets += *c.targetScale;
     net.addCurve(std::move(c));
   }

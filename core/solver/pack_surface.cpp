@@ -86,16 +86,19 @@ std::vector<SurfacePoint> farthestPointSamples(const GeodesicDistance& geodesics
   return samples;
 }
 
-double sizingAt(const LimitSurface& surface, std::span<const double> sizing, const SurfacePoint& p) {
+SizingSampler::SizingSampler(const LimitSurface& surface, std::span<const double> sizing)
+    : surface_(surface), prepared_(surface.prepareField(sizing)) {}
+
+double SizingSampler::at(const SurfacePoint& p) const {
   // Loop's basis functions are non-negative, so a positive field stays positive; the floor
   // only guards rounding.
-  return std::max(surface.evaluateField(sizing, p).value, 1e-300);
+  return std::max(surface_.evaluatePreparedField(prepared_, p), 1e-300);
 }
 
-double curveSizing(const LimitSurface& surface, std::span<const double> sizing, const EmbeddedCurve& curve) {
+double SizingSampler::curve(const EmbeddedCurve& curve) const {
   const int n = curve.rest.vertexCount();
   std::vector<Eigen::Vector3d> x(n);
-  for (int i = 0; i < n; ++i) x[i] = surface.position(curve.points[i]);
+  for (int i = 0; i < n; ++i) x[i] = surface_.position(curve.points[i]);
   std::vector<double> voronoi(n, 0.0);
   for (int e = 0; e < curve.rest.edgeCount(); ++e) {
     const int a = curve.rest.edgeStart(e), b = curve.rest.edgeEnd(e);
@@ -104,8 +107,16 @@ double curveSizing(const LimitSurface& surface, std::span<const double> sizing, 
     voronoi[b] += half;
   }
   double sum = 0, length = 0;
-  for (int i = 0; i < n; ++i) sum += voronoi[i] * sizingAt(surface, sizing, curve.points[i]), length += voronoi[i];
-  return length > 0 ? sum / length : sizingAt(surface, sizing, curve.points[0]);
+  for (int i = 0; i < n; ++i) sum += voronoi[i] * at(curve.points[i]), length += voronoi[i];
+  return length > 0 ? sum / length : at(curve.points[0]);
+}
+
+double sizingAt(const LimitSurface& surface, std::span<const double> sizing, const SurfacePoint& p) {
+  return SizingSampler(surface, sizing).at(p);
+}
+
+double curveSizing(const LimitSurface& surface, std::span<const double> sizing, const EmbeddedCurve& curve) {
+  return SizingSampler(surface, sizing).curve(curve);
 }
 
 double packCoverage(const Network& net, int first, double surfaceArea) {
@@ -240,15 +251,16 @@ Network inModelUnits(const Network& solved, int kept, double lambda, const PackS
 
 PackGrowth::PackGrowth(const LimitSurface& surface, std::vector<double> sizing, std::vector<int> curves,
                        double untilRelativeChange, int maxIterations)
-    : surface_(surface), sizing_(std::move(sizing)), curves_(std::move(curves)), until_(untilRelativeChange),
-      maxIterations_(maxIterations) {}
+    : curves_(std::move(curves)), until_(untilRelativeChange), maxIterations_(maxIterations) {
+  if (!sizing.empty()) sizing_.emplace(surface, sizing);
+}
 
 bool PackGrowth::afterStep(NetworkSolver& solver, int iterations) {
-  if (!sizing_.empty()) {
+  if (sizing_) {
     const Network& net = solver.network();
     std::vector<std::optional<double>> targets(net.curveCount());
     for (int i = 0; i < net.curveCount(); ++i) targets[i] = net.curve(i).targetScale;
-    for (int i : curves_) targets[i] = curveSizing(surface_, sizing_, net.curve(i));
+    for (int i : curves_) targets[i] = sizing_->curve(net.curve(i));
     solver.setTargetScales(targets);
   }
   energy_.push_back(solver.energy().total());

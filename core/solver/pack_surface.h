@@ -133,11 +133,25 @@ NetworkParameters packParameters(double scale, const PackSurfaceOptions& options
 /** The tessellation level makePackSurface samples at for `curves` curves (see sampleLevel). */
 int packSampleLevel(const LimitSurface& surface, int curves);
 
-/** The size at `p` of a per-control-vertex sizing field, interpolated by the subdivision basis. */
-double sizingAt(const LimitSurface& surface, std::span<const double> sizing, const SurfacePoint& p);
+/** A sizing field on a limit surface, prepared once (LimitSurface::prepareField) for the many
+ *  evaluations of a packing. Keeps a reference to `surface`. */
+class SizingSampler {
+public:
+  SizingSampler(const LimitSurface& surface, std::span<const double> sizing);
+  /** The size at `p`, interpolated by the subdivision basis. */
+  double at(const SurfacePoint& p) const;
+  /** A curve's target scale: the field's average over the curve's vertices, each weighted by
+   *  its Voronoi length in 3D (seed paper, section 4.3). */
+  double curve(const EmbeddedCurve& curve) const;
 
-/** A curve's target scale from a sizing field: the field's average over the curve's vertices,
- *  each weighted by its Voronoi length in 3D (seed paper, section 4.3). */
+private:
+  const LimitSurface& surface_;
+  std::vector<double> prepared_;
+};
+
+/** SizingSampler(surface, sizing).at(p), for a single evaluation. */
+double sizingAt(const LimitSurface& surface, std::span<const double> sizing, const SurfacePoint& p);
+/** SizingSampler(surface, sizing).curve(curve), for a single curve. */
 double curveSizing(const LimitSurface& surface, std::span<const double> sizing, const EmbeddedCurve& curve);
 
 /** The packed curves' flat area at their scale (shape area times scale squared, summed over
@@ -160,8 +174,7 @@ public:
   bool settled() const { return settled_; }
 
 private:
-  const LimitSurface& surface_;
-  std::vector<double> sizing_;
+  std::optional<SizingSampler> sizing_;
   std::vector<int> curves_;
   double until_;
   int maxIterations_;

@@ -450,6 +450,37 @@ FieldEval LimitSurface::evaluateField(std::span<const double> perVertex, const S
   return f;
 }
 
+std::vector<double> LimitSurface::prepareField(std::span<const double> perVertex) const {
+  const Impl& s = *impl_;
+  const int n = s.mesh.vertexCount();
+  if (static_cast<int>(perVertex.size()) != n)
+    throw InputError("a per-vertex field needs " + std::to_string(n) + " values, not " + std::to_string(perVertex.size()));
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(perVertex[i]))
+      throw InputError("per-vertex field value at vertex " + std::to_string(i) + " is not finite");
+  std::call_once(s.stencilsOnce, [&s] { s.buildControlStencils(); });
+  const int rows = static_cast<int>(s.stencilOffsets.size()) - 1;
+  std::vector<double> out(perVertex.begin(), perVertex.end());
+  out.resize(static_cast<std::size_t>(n + rows), 0.0);
+  for (int r = 0; r < rows; ++r)
+    for (int k = s.stencilOffsets[r]; k < s.stencilOffsets[r + 1]; ++k)
+      out[n + r] += s.stencilWeights[k] * perVertex[s.stencilIndices[k]];
+  return out;
+}
+
+double LimitSurface::evaluatePreparedField(std::span<const double> prepared, const SurfacePoint& p) const {
+  const Impl& s = *impl_;
+  std::call_once(s.stencilsOnce, [&s] { s.buildControlStencils(); });
+  if (prepared.size() != static_cast<std::size_t>(s.mesh.vertexCount()) + s.stencilOffsets.size() - 1)
+    throw InputError("a prepared field of " + std::to_string(prepared.size()) + " values is not one of this surface's");
+  PatchWeights pw;
+  s.patchWeights(checkedPoint(p), pw);
+  const int* pointIndex = &s.patchPointIndex[s.patches[pw.patch].firstPoint];
+  double value = 0.0;
+  for (int i = 0; i < pw.count; ++i) value += pw.w[i] * prepared[pointIndex[i]];
+  return value;
+}
+
 PatchInfo LimitSurface::patchInfo(const SurfacePoint& p) const {
   const SurfacePoint q = checkedPoint(p);
   const PatchRecord& patch = impl_->patches[impl_->findPatch(q)];

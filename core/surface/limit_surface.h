@@ -141,6 +141,13 @@ public:
   BasisWeights basisWeights(const SurfacePoint& p) const;
   /** A scalar per control vertex, interpolated with the surface's own basis functions. */
   FieldEval evaluateField(std::span<const double> perVertex, const SurfacePoint& p) const;
+  /** A per-vertex field prepared for many evaluations: its values at every patch point (the
+   *  control vertices, then each refined and end-cap point by its stencil). Throws InputError
+   *  for a wrong count or a value that is not finite. */
+  std::vector<double> prepareField(std::span<const double> perVertex) const;
+  /** The value of a prepared field at `p`: evaluateField's value, for the cost of one patch's
+   *  weights (basisWeights gathers and merges the control vertices' weights every time). */
+  double evaluatePreparedField(std::span<const double> prepared, const SurfacePoint& p) const;
   PatchInfo patchInfo(const SurfacePoint& p) const;
 
   /** The same point expressed in triangle `face`, if it lies there (on a shared edge or

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 
 using namespace cw::core;
 using namespace cw::test;
@@ -78,6 +79,24 @@ TEST(SizingField, ReadsTextAndJsonAndNamesWhatIsWrong) {
   EXPECT_NE(refusal([] { loadSizingFile("/nonexistent/s.txt", 1); }).find("cannot read"), std::string::npos);
 }
 
+TEST(SizingField, APreparedFieldGivesTheBasisInterpolation) {
+  // The sampler's fast path (values at the patch points) against the control vertices' basis
+  // weights, on the bunny's irregular vertices too.
+  std::vector<double> field(bunnyMesh().vertices.rows());
+  for (Eigen::Index v = 0; v < bunnyMesh().vertices.rows(); ++v)
+    field[v] = 1 + std::sin(3 * bunnyMesh().vertices(v, 0)) * std::cos(2 * bunnyMesh().vertices(v, 1));
+  const SizingSampler sampler(bunny(), field);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int k = 0; k < 500; ++k) {
+    double u = unit(rng), v = unit(rng);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const SurfacePoint p{int(rng() % bunny().faceCount()), u, v};
+    EXPECT_NEAR(sampler.at(p), bunny().evaluateField(field, p).value, 1e-12) << k;
+  }
+  EXPECT_THROW(bunny().prepareField(std::vector<double>(3, 1.0)), InputError);
+}
+
 TEST(SizingField, ACurveTakesTheLengthWeightedMeanOfTheField) {
   // The field 2 + x of the control vertices interpolates, by the same basis as the positions,
   // to 2 + x of the limit surface: a curve's mean is known from its 3D vertices alone.
@@ -109,7 +128,8 @@ TEST(DartThrowing, SpacingFollowsTheSizingFieldByGeodesicDistance) {
   const GeodesicDistance g(bunny(), 2);
   DartThrowingOptions o;
   o.seed = 3;
-  const DartThrowingResult r = throwDarts(g, [&](const SurfacePoint& p) { return sizingAt(bunny(), sizing, p); }, {}, o);
+  const SizingSampler field(bunny(), sizing);
+  const DartThrowingResult r = throwDarts(g, [&](const SurfacePoint& p) { return field.at(p); }, {}, o);
   ASSERT_TRUE(r.full);
   const int n = int(r.points.size());
   ASSERT_GT(n, 20);
