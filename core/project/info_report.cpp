@@ -38,6 +38,26 @@ nlohmann::json meshInfoJson(const ControlMesh& mesh, const MeshBuildNotes& notes
   };
 }
 
+nlohmann::json sketchInfoJson(const Sketch& sketch) {
+  nlohmann::json curves = nlohmann::json::array(), points = nlohmann::json::array();
+  for (std::size_t i = 0; i < sketch.curves.size(); ++i) {
+    const SketchCurve& c = sketch.curves[i];
+    curves.push_back({{"index", i},
+                      {"closed", c.closed},
+                      {"control_points", c.count()},
+                      {"length", arcLength(c, 0, c.parameterEnd())},
+                      {"connections", sketch.connectionParameters(static_cast<int>(i)).size()}});
+  }
+  for (const SketchConnection& c : sketch.connections) {
+    const Eigen::Vector3d p = sketch.curves[static_cast<std::size_t>(c.a)].point(c.ta);
+    points.push_back({{"a", c.a}, {"ta", c.ta}, {"b", c.b}, {"tb", c.tb}, {"point", {p.x(), p.y(), p.z()}}});
+  }
+  return {{"curve_count", sketch.curves.size()},
+          {"connection_count", sketch.connections.size()},
+          {"curves", curves},
+          {"connection_points", points}};
+}
+
 nlohmann::json fileInfoJson(const std::string& path, const MeshImportOptions& options) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".cwk") {
@@ -49,6 +69,7 @@ nlohmann::json fileInfoJson(const std::string& path, const MeshImportOptions& op
     j["library_curves"] = p.library.size();
     j["network_curves"] = p.network.curveCount();
     j["connections"] = p.network.connections().size();
+    j["sketch"] = sketchInfoJson(p.sketch);
     return j;
   }
   const MeshImportResult r = importMesh(path, options);

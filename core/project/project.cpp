@@ -2,6 +2,7 @@
 
 #include "core/mesh/mesh_validation.h"
 #include "core/solver/network_json.h"
+#include "core/sketch/sketch.h"
 #include "core/solver/sizing_field.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
@@ -116,6 +117,8 @@ Project projectFromDocument(const json& j) {
     }
     validateSizing(p.sizing, p.mesh.vertexCount(), "project.sizing");
   }
+  // Version 2 added the sketch; a version 1 file has none.
+  if (auto sketch = j.find("sketch"); sketch != j.end()) p.sketch = sketchFromJson(*sketch);
   if (auto settings = j.find("settings"); settings != j.end()) p.settings = projectSettingsFromJson(*settings);
   return p;
 }
@@ -150,6 +153,7 @@ std::string projectToJson(const Project& project) {
   j["library"] = libraryToJson(project.library);
   j["network"] = networkToJson(project.network);
   if (!project.sizing.empty()) j["sizing"] = project.sizing;
+  if (!project.sketch.empty()) j["sketch"] = sketchToJson(project.sketch);
   if (project.settings != ProjectSettings{}) j["settings"] = projectSettingsToJson(project.settings);
   return j.dump(1) + "\n";
 }

@@ -2,6 +2,7 @@
 #include "core/library/curve_library.h"
 #include "core/mesh/control_mesh.h"
 #include "core/project/project_settings.h"
+#include "core/sketch/sketch.h"
 #include "core/solver/network.h"
 
 #include <string>
@@ -33,13 +34,15 @@ struct Project {
   /** The packing's sizing field: a target size per control vertex in model units (see
    *  PackSurfaceOptions::sizing); empty when none was painted. Optional in the file. */
   std::vector<double> sizing;
+  /** The sketched space curves and where they meet (Sketch mode); a version 1 file has none. */
+  Sketch sketch;
   /** How the project was last worked on (analysis parameters, camera); optional parts. */
   ProjectSettings settings;
   bool operator==(const Project&) const = default;
 };
 
 inline constexpr const char* kProjectFormatName = "curvework-project";
-inline constexpr int kProjectFormatVersion = 1;
+inline constexpr int kProjectFormatVersion = 2;  ///< 2 added the optional sketch
 
 /** Serialises to the versioned JSON described in docs/file-format.md. */
 std::string projectToJson(const Project& project);

@@ -1,0 +1,201 @@
+#include "core/sketch/sketch.h"
+
+#include "core/util/input_error.h"
+#include "core/util/json_text.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace cw::core {
+namespace {
+
+using nlohmann::json;
+
+/** Most control points a stored curve may have: far beyond any drawn curve, small enough that
+ *  a hostile file cannot make us allocate without bound. */
+constexpr std::size_t kMaxStoredControlPoints = 100000;
+
+std::string at(const std::string& what, const char* part, std::size_t i) {
+  return what + "." + part + "[" + std::to_string(i) + "]";
+}
+
+Eigen::Vector3d pointFromJson(const json& v, const std::string& where) {
+  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+    throw InputError(where + " must be three finite numbers [x, y, z]");
+  Eigen::Vector3d p(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  if (!p.allFinite()) throw InputError(where + " is not finite");
+  return p;
+}
+
+double numberField(const json& obj, const char* name, const std::string& where) {
+  auto it = obj.find(name);
+  if (it == obj.end() || !it->is_number()) throw InputError(where + "." + name + " must be a number");
+  return it->get<double>();
+}
+
+void validateCurve(const SketchCurve& c, const std::string& where) {
+  const int least = c.closed ? kMinClosedControlPoints : kMinOpenControlPoints;
+  if (c.count() < least)
+    throw InputError(where + " has " + std::to_string(c.count()) + " control points; a" +
+                     (c.closed ? " closed" : "n open") + " curve needs at least " + std::to_string(least));
+  for (std::size_t i = 0; i < c.control.size(); ++i)
+    if (!c.control[i].allFinite()) throw InputError(where + ".control[" + std::to_string(i) + "] is not finite");
+}
+
+}  // namespace
+
+std::vector<double> Sketch::connectionParameters(int curve) const {
+  std::vector<double> ts;
+  for (const SketchConnection& c : connections) {
+    if (c.a == curve) ts.push_back(c.ta);
+    if (c.b == curve) ts.push_back(c.tb);
+  }
+  std::sort(ts.begin(), ts.end());
+  return ts;
+}
+
+double Sketch::connectionGap(const SketchConnection& c) const {
+  return (curves[static_cast<std::size_t>(c.a)].point(c.ta) - curves[static_cast<std::size_t>(c.b)].point(c.tb)).norm();
+}
+
+double Sketch::size() const {
+  Eigen::AlignedBox3d box;
+  for (const SketchCurve& c : curves)
+    for (const Eigen::Vector3d& p : c.control) box.extend(p);
+  return box.isEmpty() || box.diagonal().norm() == 0 ? 1.0 : box.diagonal().norm();
+}
+
+bool Plane::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Eigen::Vector3d* hit) const {
+  const double denom = normal.dot(direction);
+  if (std::abs(denom) < 1e-12 * direction.norm()) return false;
+  *hit = origin - (signedDistance(origin) / denom) * direction;
+  return true;
+}
+
+Plane makePlane(const Eigen::Vector3d& normal, const Eigen::Vector3d& point) {
+  const double len = normal.norm();
+  if (!normal.allFinite() || !point.allFinite() || !(len > 1e-12))
+    throw InputError("degenerate plane: its normal must be a finite non-zero vector and its point finite");
+  Plane p;
+  p.normal = normal / len;
+  p.offset = p.normal.dot(point);
+  return p;
+}
+
+Plane parsePlane(const std::string& text) {
+  const auto bad = [&] {
+    return InputError("plane '" + text + "': expected x=VALUE, y=VALUE, z=VALUE or nx,ny,nz,d");
+  };
+  if (text.size() >= 3 && text[1] == '=' && (text[0] == 'x' || text[0] == 'y' || text[0] == 'z')) {
+    std::istringstream in(text.substr(2));
+    double v = 0;
+    if (!(in >> v) || !in.eof() || !std::isfinite(v)) throw bad();
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    n[text[0] - 'x'] = 1.0;
+    return makePlane(n, v * n);
+  }
+  std::istringstream in(text);
+  double c[4];
+  char sep = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (!(in >> c[i])) throw bad();
+    if (i < 3 && (!(in >> sep) || sep != ',')) throw bad();
+  }
+  if (!in.eof() && !(in >> std::ws).eof()) throw bad();
+  const Eigen::Vector3d n(c[0], c[1], c[2]);
+  if (!std::isfinite(c[3])) throw bad();
+  const double len = n.norm();
+  const Eigen::Vector3d point = len > 0 && std::isfinite(len) ? Eigen::Vector3d(n * (c[3] / (len * len))) : Eigen::Vector3d::Zero();
+  return makePlane(n, point);
+}
+
+void validateSketch(const Sketch& sketch, const std::string& what) {
+  for (std::size_t i = 0; i < sketch.curves.size(); ++i) validateCurve(sketch.curves[i], at(what, "curves", i));
+  const double tolerance = kConnectionTolerance * sketch.size();
+  const int n = static_cast<int>(sketch.curves.size());
+  for (std::size_t i = 0; i < sketch.connections.size(); ++i) {
+    const SketchConnection& c = sketch.connections[i];
+    const std::string where = at(what, "connections", i);
+    if (c.a < 0 || c.a >= n || c.b < 0 || c.b >= n)
+      throw InputError(where + " names a curve that does not exist (the sketch has " + std::to_string(n) + ")");
+    for (auto [curve, t] : {std::pair{c.a, c.ta}, std::pair{c.b, c.tb}}) {
+      const double end = sketch.curves[static_cast<std::size_t>(curve)].parameterEnd();
+      if (!std::isfinite(t) || t < 0 || t > end)
+        throw InputError(where + ": parameter " + std::to_string(t) + " lies outside curve " + std::to_string(curve) +
+                         " (0 to " + std::to_string(end) + ")");
+    }
+    if (c.a == c.b && std::abs(c.ta - c.tb) < 1e-9)
+      throw InputError(where + " joins curve " + std::to_string(c.a) + " to itself at one place");
+    const double gap = sketch.connectionGap(c);
+    if (!(gap <= tolerance))
+      throw InputError(where + ": curves " + std::to_string(c.a) + " and " + std::to_string(c.b) + " are " +
+                       std::to_string(gap) + " apart there, not meeting");
+  }
+}
+
+json sketchToJson(const Sketch& sketch) {
+  json curves = json::array();
+  for (const SketchCurve& c : sketch.curves) {
+    json control = json::array();
+    for (const Eigen::Vector3d& p : c.control) control.push_back({p.x(), p.y(), p.z()});
+    curves.push_back({{"closed", c.closed}, {"control", std::move(control)}});
+  }
+  json connections = json::array();
+  for (const SketchConnection& c : sketch.connections)
+    connections.push_back({{"a", c.a}, {"ta", c.ta}, {"b", c.b}, {"tb", c.tb}});
+  return {{"curves", std::move(curves)}, {"connections", std::move(connections)}};
+}
+
+Sketch sketchFromJson(const json& j) {
+  if (!j.is_object()) throw InputError("project.sketch must be an object");
+  const auto curves = j.find("curves");
+  const auto connections = j.find("connections");
+  if (curves == j.end() || !curves->is_array()) throw InputError("project.sketch.curves must be an array");
+  if (connections == j.end() || !connections->is_array())
+    throw InputError("project.sketch.connections must be an array");
+  Sketch s;
+  for (std::size_t i = 0; i < curves->size(); ++i) {
+    const json& c = (*curves)[i];
+    const std::string where = at("project.sketch", "curves", i);
+    if (!c.is_object()) throw InputError(where + " must be an object");
+    const auto closed = c.find("closed");
+    const auto control = c.find("control");
+    if (closed == c.end() || !closed->is_boolean()) throw InputError(where + ".closed must be true or false");
+    if (control == c.end() || !control->is_array()) throw InputError(where + ".control must be an array");
+    if (control->size() > kMaxStoredControlPoints) throw InputError(where + " has too many control points");
+    SketchCurve curve;
+    curve.closed = closed->get<bool>();
+    for (std::size_t k = 0; k < control->size(); ++k)
+      curve.control.push_back(pointFromJson((*control)[k], where + ".control[" + std::to_string(k) + "]"));
+    s.curves.push_back(std::move(curve));
+  }
+  for (std::size_t i = 0; i < connections->size(); ++i) {
+    const json& c = (*connections)[i];
+    const std::string where = at("project.sketch", "connections", i);
+    if (!c.is_object() || !c.contains("a") || !c.contains("b")) throw InputError(where + " must name curves a and b");
+    s.connections.push_back({jsonInt(c["a"], where + ".a"), numberField(c, "ta", where), jsonInt(c["b"], where + ".b"),
+                             numberField(c, "tb", where)});
+  }
+  validateSketch(s, "project.sketch");
+  return s;
+}
+
+std::vector<Eigen::Vector3d> parseStroke(const std::string& text, const std::string& what) {
+  const json j = parseJsonText(text, what);
+  const json* points = &j;
+  if (j.is_object()) {
+    auto it = j.find("points");
+    if (it == j.end()) throw InputError(what + ": an object must hold \"points\"");
+    points = &*it;
+  }
+  if (!points->is_array()) throw InputError(what + " must be an array of [x, y, z] points");
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i < points->size(); ++i)
+    out.push_back(pointFromJson((*points)[i], what + " point " + std::to_string(i)));
+  return out;
+}
+
+}  // namespace cw::core

@@ -1,0 +1,74 @@
+#pragma once
+// A sketch (seed paper 001_*): a network of space curves meeting at connection points. The
+// filled sketch becomes a base surface; this part holds the curves and where they meet.
+#include "core/sketch/sketch_curve.h"
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+namespace cw::core {
+
+/** Two curves meet: curve a at parameter ta is curve b at parameter tb. A curve piece is the
+ *  part of a curve between two of its connection points (or an end). */
+struct SketchConnection {
+  int a = 0;
+  double ta = 0;
+  int b = 0;
+  double tb = 0;
+  bool operator==(const SketchConnection&) const = default;
+};
+
+struct Sketch {
+  std::vector<SketchCurve> curves;
+  std::vector<SketchConnection> connections;
+  bool operator==(const Sketch&) const = default;
+  bool empty() const { return curves.empty(); }
+
+  /** The parameters of a curve's connection points, ascending. */
+  std::vector<double> connectionParameters(int curve) const;
+  /** The largest distance between the two sides of a connection (0 in an exact sketch). */
+  double connectionGap(const SketchConnection& c) const;
+  /** The bounding-box diagonal of every control point (1 for an empty sketch). */
+  double size() const;
+};
+
+/** A plane n . x = offset with a unit normal: a construction plane or a plane of symmetry. */
+struct Plane {
+  Eigen::Vector3d normal{1, 0, 0};
+  double offset = 0;
+  bool operator==(const Plane&) const = default;
+  double signedDistance(const Eigen::Vector3d& p) const { return normal.dot(p) - offset; }
+  Eigen::Vector3d reflect(const Eigen::Vector3d& p) const { return p - 2.0 * signedDistance(p) * normal; }
+  Eigen::Vector3d project(const Eigen::Vector3d& p) const { return p - signedDistance(p) * normal; }
+  /** Where a ray meets the plane; false when it runs parallel to it. */
+  bool intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Eigen::Vector3d* at) const;
+};
+
+/** A plane through `point` with normal `normal` (normalised). Throws InputError for a zero,
+ *  non-finite normal or a non-finite point: a degenerate plane. */
+Plane makePlane(const Eigen::Vector3d& normal, const Eigen::Vector3d& point);
+
+/** Parses "x=0", "y=-1.5", "z=2" (an axis plane) or "nx,ny,nz,d" (n . x = d). Throws
+ *  InputError naming the text. */
+Plane parsePlane(const std::string& text);
+
+/** A connection is kept when its two sides are this close, relative to the sketch's size. */
+inline constexpr double kConnectionTolerance = 1e-7;
+
+/** Throws InputError naming the first problem: a curve with too few or non-finite control
+ *  points, a connection naming a missing curve, joining a curve to itself at one place, a
+ *  parameter outside its curve, or two sides further apart than the tolerance. */
+void validateSketch(const Sketch& sketch, const std::string& what = "sketch");
+
+/** JSON for the project's "sketch" object (docs/file-format.md); doubles round-trip exactly. */
+nlohmann::json sketchToJson(const Sketch& sketch);
+/** Parses and validates (validateSketch); throws InputError naming the element. */
+Sketch sketchFromJson(const nlohmann::json& j);
+
+/** A stroke file: a JSON array of [x, y, z] points, or an object whose "points" is one.
+ *  Throws InputError naming a point that is not three finite numbers. */
+std::vector<Eigen::Vector3d> parseStroke(const std::string& text, const std::string& what = "stroke");
+
+}  // namespace cw::core
