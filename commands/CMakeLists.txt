@@ -10,6 +10,7 @@ add_library(curvework_commands STATIC
   network_commands.cpp
   document_network.cpp
   document_sizing.cpp
+  document_sketch.cpp
 )
 set_target_properties(curvework_commands PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_commands PUBLIC curvework_core Qt6::Core Qt6::Gui)

@@ -38,6 +38,8 @@ public:
   const core::Network& network() const { return project_.network; }
   /** The packing's sizing field, one target size per control vertex (empty: none painted). */
   const std::vector<double>& sizing() const { return project_.sizing; }
+  /** The sketched space curves and their connection points (Sketch mode). */
+  const core::Sketch& sketch() const { return project_.sketch; }
   /** The Loop limit surface of the current mesh, built on first use; null without a mesh.
    *  Shared, so a worker keeps using it safely after the mesh is replaced. */
   std::shared_ptr<const core::LimitSurface> surface() const;
@@ -117,6 +119,14 @@ public:
   void commitSizingEdit(const std::vector<double>& before, const QString& text);
   /** An undoable change of the whole field (a fill, a file, clearing it). */
   void setSizing(std::vector<double> sizing, const QString& text);
+  // The sketch (document_sketch.cpp). Every sketch action is one undo step holding the sketch
+  // before and after; a tool's drag changes it live first. Each validates (core::validateSketch)
+  // and throws InputError, changing nothing, for a sketch whose connections do not meet.
+  void setSketchLive(core::Sketch sketch);
+  /** Ends a live action: one undo step from `before` to the current sketch (none when unchanged). */
+  void commitSketchEdit(const core::Sketch& before, const QString& text);
+  /** One undoable change of the whole sketch (a stroke, a delete, ...). */
+  void setSketch(core::Sketch sketch, const QString& text);
   // How the project was last worked on (core::ProjectSettings): saved with it, not undoable.
   const core::ProjectSettings& settings() const { return project_.settings; }
   /** The analysis parameters last used; a change marks the document modified. Throws
@@ -144,6 +154,7 @@ public:
   void replaceSurface(const SurfaceState& state);
   void replaceNetwork(const core::Network& network);
   void replaceSizing(const std::vector<double>& sizing);
+  void replaceSketch(const core::Sketch& sketch);
   void replaceParameters(const core::ProjectParameters& parameters);
   void replaceLibraryCurve(int index, const core::LibraryCurve& curve);
   void insertLibraryCurves(int index, const std::vector<core::LibraryCurve>& curves);
@@ -168,6 +179,8 @@ signals:
   void parametersChanged();
   /** The sizing field changed (a stroke, undo/redo, a new mesh). */
   void sizingChanged();
+  /** The sketch changed (an action, undo/redo). A new or opened project emits documentReset. */
+  void sketchChanged();
   /** One library curve's content changed (points, flags, name); the list is the same. */
   void libraryChanged(int curveIndex);
   /** Library curves were added, removed or reordered: views reload the whole library. */

@@ -16,5 +16,6 @@ int runAnalyze(const QStringList& args);
 int runProbe(const QStringList& args);
 int runExport(const QStringList& args);
 int runRepair(const QStringList& args);
+int runSketch(const QStringList& args);
 
 }  // namespace cw::app::cli

@@ -28,6 +28,7 @@ const std::map<std::string, Subcommand>& subcommands() {
       {"analyze", {cw::app::cli::runAnalyze, "structural analysis: modes, virtual edges, weak spots (JSON)"}},
       {"probe", {cw::app::cli::runProbe, "load probing: peak relative displacements between curves (JSON)"}},
       {"repair", {cw::app::cli::runRepair, "a mesh's repairable defects fixed, written as OBJ"}},
+      {"sketch", {cw::app::cli::runSketch, "strokes drawn into a project's sketch, woven into its curves"}},
       {"export", {cw::app::cli::runExport, "the network as one printable solid (STL, OBJ, PLY, 3MF) and its report"}},
   };
   return table;

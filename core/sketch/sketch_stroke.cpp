@@ -21,6 +21,7 @@ constexpr double kCornerAngle = 70.0 * std::numbers::pi / 180.0;
 constexpr double kStrokeFairness = 1e-7;
 /** Each fitting round multiplies the spans by this until the tolerance holds. */
 constexpr double kSpanGrowth = 1.4;
+constexpr int kPointsPerSpan = 3;
 /** The jitter filter's half window, a share of the stroke's length. */
 constexpr double kJitterWindow = 0.01;
 /** Rounds of parameter correction after the first fit, and Newton steps in each. */
@@ -237,10 +238,12 @@ StrokeFit fitStroke(const PreparedStroke& s, const std::vector<StrokeConstraint>
   const int least = s.closed ? 4 : 1;
   int spans = least;
   const std::vector<Eigen::Vector3d> data = smoothedPoints(s);
+  // No more spans than a few stroke points each can support: beyond that the fit follows noise.
+  const int most = std::clamp(static_cast<int>(s.points.size()) / kPointsPerSpan, least, kMaxStrokeSpans);
   for (;;) {
     const Attempt a = fitAt(s, data, {}, spans);
-    if ((a.ok && a.fit.deviation <= tolerance * s.length) || spans >= kMaxStrokeSpans) break;
-    spans = std::min(kMaxStrokeSpans, std::max(spans + 1, static_cast<int>(std::ceil(spans * kSpanGrowth))));
+    if ((a.ok && a.fit.deviation <= tolerance * s.length) || spans >= most) break;
+    spans = std::min(most, std::max(spans + 1, static_cast<int>(std::ceil(spans * kSpanGrowth))));
   }
   if (!constraints.empty()) spans = std::max(spans, static_cast<int>(constraints.size()) + (s.closed ? 3 : 1));
   for (int tries = 0; tries < 4; ++tries, spans = std::min(2 * spans, 4 * kMaxStrokeSpans)) {

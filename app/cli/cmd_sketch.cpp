@@ -1,0 +1,120 @@
+// curvework-cli sketch: strokes (lists of 3D points) drawn into a project's sketch, woven into
+// its curves, optionally symmetric; the same operations the Sketch mode runs.
+#include "app/cli/cli_commands.h"
+#include "app/cli/cli_support.h"
+#include "core/project/info_report.h"
+#include "core/project/project.h"
+#include "core/sketch/sketch_weave.h"
+#include "core/util/atomic_file.h"
+#include "core/util/input_error.h"
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace cw::app::cli {
+namespace {
+
+std::vector<Eigen::Vector3d> readStroke(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw core::InputError("cannot read stroke file " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return core::parseStroke(text.str(), "stroke " + path);
+}
+
+/** The default weave distance for a stroke: a share of its extent. */
+double defaultWeaveDistance(const std::vector<Eigen::Vector3d>& pts) {
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& p : pts)
+    if (p.allFinite()) box.extend(p);
+  return box.isEmpty() ? 0.0 : core::kDefaultWeaveFraction * box.diagonal().norm();
+}
+
+/** Adds the strokes in order. With a plane of symmetry, a stroke across it is made symmetric;
+ *  one that stays on one side waits for the next such stroke, its mirror-image partner. */
+core::Sketch addStrokes(core::Sketch sketch, const QStringList& files, core::StrokeOptions options,
+                        bool defaultDistance, std::vector<int>* added, std::vector<int>* woven) {
+  std::optional<std::pair<std::string, std::vector<Eigen::Vector3d>>> pending;
+  for (const QString& file : files) {
+    const std::string path = file.toStdString();
+    const std::vector<Eigen::Vector3d> points = readStroke(path);
+    core::StrokeResult r;
+    if (defaultDistance) options.weaveDistance = defaultWeaveDistance(points);
+    try {
+      if (options.symmetry && !core::strokeCrosses(points, *options.symmetry)) {
+        if (!pending) {
+          pending.emplace(path, points);
+          continue;
+        }
+        if (defaultDistance) options.weaveDistance = std::max(options.weaveDistance, defaultWeaveDistance(pending->second));
+        r = core::addSymmetricPair(sketch, pending->second, points, options);
+        pending.reset();
+      } else {
+        r = core::addStroke(sketch, points, options);
+      }
+    } catch (const core::InputError& e) {
+      throw core::InputError(path + ": " + e.what());
+    }
+    sketch = std::move(r.sketch);
+    added->insert(added->end(), r.added.begin(), r.added.end());
+    woven->insert(woven->end(), r.wovenInto.begin(), r.wovenInto.end());
+  }
+  if (pending)
+    throw core::InputError(pending->first + " does not cross the plane of symmetry and has no partner stroke on "
+                           "the other side (give a second stroke, or draw it across the plane)");
+  return sketch;
+}
+
+}  // namespace
+
+int runSketch(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "Draws strokes into a project's sketch of space curves (Sketch mode). A stroke file is a JSON array of "
+      "[x, y, z] points (or {\"points\": [...]}). Each stroke becomes a cubic B-spline curve (one per piece "
+      "between sharp corners), woven into the curves it passes within the weave distance: it passes exactly "
+      "through the points where it meets them, and the sketch records the connections. With a plane of "
+      "symmetry, a stroke across the plane is averaged with its mirror image; two strokes that stay on either "
+      "side become exact mirror images.");
+  parser.addPositionalArgument("project", "Project file (.cwk) to draw into; omitted with --new.");
+  const QCommandLineOption fresh("new", "Start from an empty project instead of reading one.");
+  const QCommandLineOption stroke("add-stroke", "A stroke to add (repeatable, in order).", "FILE.json");
+  const QCommandLineOption plane("symmetric-plane", "Draw symmetric about x=V, y=V, z=V or nx,ny,nz,d.", "PLANE");
+  const QCommandLineOption weave("weave-distance",
+                                 "Weave into curves passing closer than this, in model units (default: 3% of "
+                                 "each stroke's extent; 0 weaves nothing).",
+                                 "D");
+  const QCommandLineOption out("out", "Project file to write.", "P.cwk");
+  const QCommandLineOption stats("stats", "Write the sketch's curves and connection points as JSON here.", "FILE");
+  parser.addOptions({fresh, stroke, plane, weave, out, stats});
+  if (int rc = parseOrExit(parser, "sketch", args, 0, 1); rc >= 0) return rc;
+  if (!parser.isSet(out)) return usageError("sketch", "--out P.cwk is required");
+  if (parser.isSet(fresh) == !parser.positionalArguments().isEmpty())
+    return usageError("sketch", "give either a project file or --new");
+  try {
+    core::Project project = parser.isSet(fresh) ? core::Project{} : core::loadProject(parser.positionalArguments()[0].toStdString());
+    core::StrokeOptions options;
+    if (parser.isSet(plane)) options.symmetry = core::parsePlane(parser.value(plane).toStdString());
+    if (parser.isSet(weave)) {
+      bool ok = false;
+      options.weaveDistance = parser.value(weave).toDouble(&ok);
+      if (!ok || !(options.weaveDistance >= 0)) return usageError("sketch", "--weave-distance must be a number >= 0");
+    }
+    std::vector<int> added, woven;
+    core::Sketch sketch =
+        addStrokes(project.sketch, parser.values(stroke), options, !parser.isSet(weave), &added, &woven);
+    project.sketch = std::move(sketch);
+    core::saveProject(project, parser.value(out).toStdString());
+    if (parser.isSet(stats))
+      core::writeFileAtomically(parser.value(stats).toStdString(), core::sketchInfoJson(project.sketch).dump(1) + "\n");
+    std::printf("wrote %s: %zu sketch curves, %zu connection points (%zu curves added)\n", qPrintable(parser.value(out)),
+                project.sketch.curves.size(), project.sketch.connections.size(), added.size());
+    return 0;
+  } catch (const std::exception& e) {
+    return fail("sketch", e.what());
+  }
+}
+
+}  // namespace cw::app::cli
