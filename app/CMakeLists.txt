@@ -1,5 +1,5 @@
 # app/: the two executables, wiring only.
-add_library(curvework_app_gui STATIC gui/main_window.cpp gui/main_window_files.cpp gui/library_wiring.cpp gui/network_wiring.cpp gui/analysis_wiring.cpp gui/export_wiring.cpp gui/window_layout.cpp gui/help_dialogs.cpp gui/edit_relaxation.cpp gui/preferences.cpp gui/background_open.cpp gui/surface_display.cpp)
+add_library(curvework_app_gui STATIC gui/main_window.cpp gui/main_window_files.cpp gui/library_wiring.cpp gui/network_wiring.cpp gui/analysis_wiring.cpp gui/export_wiring.cpp gui/window_layout.cpp gui/help_dialogs.cpp gui/edit_relaxation.cpp gui/preferences.cpp gui/background_open.cpp gui/surface_display.cpp gui/sketch_wiring.cpp)
 set_target_properties(curvework_app_gui PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_app_gui PUBLIC curvework_views curvework_commands curvework_plugins Qt6::Widgets)
 

@@ -9,6 +9,9 @@ add_library(curvework_plugins STATIC
   packing/packing_mode.cpp
   packing/packing_growth.cpp
   packing/packing_panel.cpp
+  sketch/sketch_mode.cpp
+  sketch/sketch_mode_tools.cpp
+  sketch/sketch_panel.cpp
 )
 set_target_properties(curvework_plugins PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_plugins PUBLIC curvework_core curvework_commands Qt6::Widgets)

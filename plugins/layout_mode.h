@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <QPoint>
+#include <QPointF>
 #include <QString>
 #include <Qt>
 #include <functional>
@@ -24,6 +25,8 @@ struct ViewEvent {
   int curve = -1;                          ///< the network curve under the pointer, or -1
   Eigen::Vector3d curvePosition{0, 0, 0};  ///< picked point on that curve
   Eigen::Vector3d viewDirection{0, 0, -1}; ///< from the eye into the scene, for orienting on screen
+  Eigen::Vector3d rayOrigin{0, 0, 0};      ///< the pointer's ray into the scene, for drawing on planes
+  Eigen::Vector3d rayDirection{0, 0, -1};  ///< unit
   QPoint screenPos;                        ///< pointer position in the view, pixels
   Qt::MouseButton button = Qt::NoButton;
   Qt::MouseButtons buttons;
@@ -39,6 +42,22 @@ struct NetworkHighlight {
   bool previewClosed = false;
 };
 
+/** A plane the view shows while sketching (the construction plane, the plane of symmetry). */
+struct PlaneHighlight {
+  Eigen::Vector3d centre{0, 0, 0};
+  Eigen::Vector3d normal{0, 0, 1};
+  double size = 1;
+};
+
+/** What the Sketch mode wants drawn with the document's sketch. */
+struct SketchHighlight {
+  std::vector<int> selected;
+  std::vector<Eigen::Vector3d> stroke;   ///< being drawn
+  std::vector<Eigen::Vector3d> pending;  ///< a symmetric stroke waiting for its partner
+  std::vector<Eigen::Vector3d> markers;  ///< picked places (the dragger's interval ends)
+  std::optional<PlaneHighlight> plane, symmetry;
+};
+
 /** Services a mode may use while active. */
 struct ModeContext {
   commands::Document* document = nullptr;
@@ -48,6 +67,11 @@ struct ModeContext {
   std::function<void(const NetworkHighlight&)> setHighlight;
   /** Colours the surface by the document's sizing field while true (the packing's brush). */
   std::function<void(bool)> showSizing;
+  /** The Sketch mode's transient drawing over the document's sketch. */
+  std::function<void(const SketchHighlight&)> setSketchHighlight;
+  /** Where a world point appears on the view, in pixels; and how long a pixel is there. */
+  std::function<QPointF(const Eigen::Vector3d&)> toScreen;
+  std::function<double(const Eigen::Vector3d&)> pixelSize;
 };
 
 /** An interactive layout mode (manual, packing, sketching, slicing, ...). Exclusive: one is

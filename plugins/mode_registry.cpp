@@ -3,6 +3,7 @@
 #include "plugins/inspect/inspect_mode.h"
 #include "plugins/manual/manual_mode.h"
 #include "plugins/packing/packing_mode.h"
+#include "plugins/sketch/sketch_mode.h"
 
 namespace cw::plugins {
 
@@ -11,6 +12,7 @@ std::vector<ModeRegistry::Factory> ModeRegistry::builtInFactories() {
       [] { return std::make_unique<InspectMode>(); },
       [] { return std::make_unique<ManualMode>(); },
       [] { return std::make_unique<PackingMode>(); },
+      [] { return std::make_unique<SketchMode>(); },
   };
 }
 

@@ -5,7 +5,7 @@
 #include "views/scored_segment.h"
 
 namespace cw::core { class LimitSurface; }
-namespace cw::views { class SolidPreview; }
+namespace cw::views { class SolidPreview; struct SketchDisplay; }
 
 #include <vtkActor.h>
 #include <vtkNew.h>
@@ -88,6 +88,11 @@ public:
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   bool modeShapeVisible() const;
 
+  /** Replaces the drawn sketch (Sketch mode's space curves and what the mode shows with them;
+   *  sketch_scene.cpp). Its actors are made on first use and then only get new data. */
+  void setSketch(const SketchDisplay& sketch);
+  int sketchCurvesShown() const { return sketchCurves_; }
+
   /** The printable solid to preview (null: none). Shown instead of the network's tubes while
    *  setSolidShown(true), with red markers at `markers` (places to look at). */
   void setSolid(std::shared_ptr<const SolidPreview> solid);
@@ -139,6 +144,9 @@ private:
   bool solidShown_ = false;
   bool glyphsHaveData_[3] = {false, false, false};  ///< connections, pins, marker
   bool printMarkersHaveData_ = false;
+  struct SketchActors;
+  std::shared_ptr<SketchActors> sketch_;  // shared_ptr: its deleter does not need the type here
+  int sketchCurves_ = 0;
 };
 
 }  // namespace cw::views

@@ -501,11 +501,7 @@ bool SurfaceView::offerToHandler(PointerEvent::Kind kind, QMouseEvent* e) {
   }
   // Only a press starts anything on a curve; moves and releases need the surface point alone.
   if (kind == PointerEvent::Kind::Press) ev.curve = pickCurve(ev.widgetPos, &ev.curvePosition);
-  vtkCamera* cam = d_->scene.renderer()->GetActiveCamera();
-  double fp[3], pos[3];
-  cam->GetFocalPoint(fp);
-  cam->GetPosition(pos);
-  ev.viewDirection = (Eigen::Vector3d(fp[0], fp[1], fp[2]) - Eigen::Vector3d(pos[0], pos[1], pos[2])).normalized();
+  fillRay(ev);
   const bool consumed = d_->handler(ev);
   if (kind == PointerEvent::Kind::Press) d_->pointerCaptured = consumed;
   if (kind == PointerEvent::Kind::Release) {

@@ -12,7 +12,7 @@ class QOpenGLContext;
 #include <memory>
 
 namespace cw::core { class LimitSurface; }
-namespace cw::views { class SolidPreview; struct SurfaceDrawing; }
+namespace cw::views { class SolidPreview; struct SurfaceDrawing; struct SketchDisplay; }
 
 namespace cw::views {
 
@@ -27,6 +27,8 @@ struct PointerEvent {
   bool hit = false;             ///< the cursor is over the surface
   Eigen::Vector3d position{0, 0, 0};  ///< picked world point when hit
   Eigen::Vector3d viewDirection{0, 0, -1};  ///< from the eye into the scene
+  Eigen::Vector3d rayOrigin{0, 0, 0};       ///< the pointer's ray into the scene (near plane)
+  Eigen::Vector3d rayDirection{0, 0, -1};   ///< unit
   int curve = -1;               ///< the network curve under (or near) the cursor, on a press
   Eigen::Vector3d curvePosition{0, 0, 0};  ///< picked point on that curve's tube
 };
@@ -93,6 +95,15 @@ public:
   /** Draws polylines as the network's mode shape (empty removes them). */
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   bool modeShapeVisible() const;
+  /** Draws the sketch (replaces the previous one). */
+  void setSketch(const SketchDisplay& sketch);
+  int sketchCurvesShown() const;
+  /** The length in model units of one widget pixel at a world point's depth (to turn a pixel
+   *  threshold into a distance). */
+  double pixelSize(const Eigen::Vector3d& world) const;
+  /** Where a world point appears in the widget, unrounded. */
+  QPointF projectPoint(const Eigen::Vector3d& world) const { return projectF(world); }
+
   /** The printable solid to preview (null: none), shown instead of the network's tubes while
    *  setSolidShown(true); red markers at places the designer should look at. */
   void setSolid(std::shared_ptr<const SolidPreview> solid);
@@ -171,6 +182,7 @@ private:
   int curveNear(const QPoint& widgetPos, Eigen::Vector3d* position) const;
   bool hiddenBySurface(const Eigen::Vector3d& point) const;
   bool offerToHandler(PointerEvent::Kind kind, QMouseEvent* e);
+  void fillRay(PointerEvent& ev) const;
   struct Internals;
   std::unique_ptr<Internals> d_;
 };

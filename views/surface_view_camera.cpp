@@ -20,6 +20,40 @@ constexpr double kFocusMinimumShare = 0.12;
 
 }  // namespace
 
+void SurfaceView::fillRay(PointerEvent& ev) const {
+  vtkRenderer* r = d_->scene.renderer();
+  vtkCamera* cam = r->GetActiveCamera();
+  double fp[3], pos[3];
+  cam->GetFocalPoint(fp);
+  cam->GetPosition(pos);
+  ev.viewDirection = (Eigen::Vector3d(fp[0], fp[1], fp[2]) - Eigen::Vector3d(pos[0], pos[1], pos[2])).normalized();
+  const double dpr = renderScale();
+  const double x = ev.widgetPos.x() * dpr, y = (height() - 1 - ev.widgetPos.y()) * dpr;
+  Eigen::Vector3d ends[2];
+  for (int k = 0; k < 2; ++k) {
+    r->SetDisplayPoint(x, y, k);
+    r->DisplayToWorld();
+    const double* w = r->GetWorldPoint();
+    ends[k] = Eigen::Vector3d(w[0], w[1], w[2]) / (w[3] != 0 ? w[3] : 1.0);
+  }
+  ev.rayOrigin = ends[0];
+  const Eigen::Vector3d dir = ends[1] - ends[0];
+  ev.rayDirection = dir.norm() > 0 ? Eigen::Vector3d(dir.normalized()) : ev.viewDirection;
+}
+
+double SurfaceView::pixelSize(const Eigen::Vector3d& world) const {
+  vtkRenderer* r = d_->scene.renderer();
+  r->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
+  r->WorldToDisplay();
+  double dp[3];
+  r->GetDisplayPoint(dp);
+  r->SetDisplayPoint(dp[0] + renderScale(), dp[1], dp[2]);
+  r->DisplayToWorld();
+  const double* w = r->GetWorldPoint();
+  const Eigen::Vector3d moved = Eigen::Vector3d(w[0], w[1], w[2]) / (w[3] != 0 ? w[3] : 1.0);
+  return (moved - world).norm();
+}
+
 void SurfaceView::resetCamera() {
   d_->scene.resetCamera();
   requestFrame();

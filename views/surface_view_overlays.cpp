@@ -1,5 +1,6 @@
 // The SurfaceView's overlays over the surface and network: the analysis heatmap, the mode
 // shape, the printable solid, print markers and the sizing field's colours.
+#include "views/sketch_display.h"
 #include "views/surface_scene.h"
 #include "views/surface_view.h"
 #include "views/surface_view_internals.h"
@@ -44,6 +45,13 @@ void SurfaceView::setSurfaceField(const std::vector<double>& perControlVertex, d
   d_->scene.setSurfaceField(perControlVertex, lo, hi, title.toStdString());
   requestFrame();
 }
+
+void SurfaceView::setSketch(const SketchDisplay& sketch) {
+  d_->scene.setSketch(sketch);
+  requestFrame();
+}
+
+int SurfaceView::sketchCurvesShown() const { return d_->scene.sketchCurvesShown(); }
 
 bool SurfaceView::surfaceFieldVisible() const { return d_->scene.surfaceFieldVisible(); }
 

@@ -11,6 +11,7 @@
 #include "app/gui/library_wiring.h"
 
 #include "app/gui/network_wiring.h"
+#include "app/gui/sketch_wiring.h"
 #include "app/gui/surface_display.h"
 #include "app/gui/preferences.h"
 #include "commands/autosave.h"
@@ -92,6 +93,7 @@ MainWindow::MainWindow(const QString& recoveryFolder, QWidget* parent)
   buildDocks();
   networkWiring_ = new NetworkWiring(*document_, *solver_, *view_, *energyPlot_, *solverStatus_, this);
   surfaceDisplay_ = new SurfaceDisplay(*document_, *view_, *statusBar(), this);
+  sketchWiring_ = new SketchWiring(*document_, *view_, this);
   menuBar()->addMenu(helpMenu_);
   buildModeToolbar();
   wireDocument();
@@ -294,6 +296,9 @@ void MainWindow::buildModeToolbar() {
   modeContext_.solver = solver_;
   modeContext_.setHighlight = [this](const plugins::NetworkHighlight& h) { networkWiring_->setHighlight(h); };
   modeContext_.showSizing = [this](bool on) { surfaceDisplay_->setSizingShown(on); };
+  modeContext_.setSketchHighlight = [this](const plugins::SketchHighlight& h) { sketchWiring_->setHighlight(h); };
+  modeContext_.toScreen = [this](const Eigen::Vector3d& p) { return view_->projectPoint(p); };
+  modeContext_.pixelSize = [this](const Eigen::Vector3d& p) { return view_->pixelSize(p); };
   for (const auto& mode : modes_.modes()) {
     QAction* a = bar->addAction(QIcon::fromTheme(mode->iconName()), mode->name());
     a->setToolTip(mode->toolTip());
@@ -319,6 +324,8 @@ void MainWindow::buildModeToolbar() {
     ev.modifiers = e.modifiers;
     ev.screenPos = e.widgetPos;
     ev.viewDirection = e.viewDirection;
+    ev.rayOrigin = e.rayOrigin;
+    ev.rayDirection = e.rayDirection;
     ev.curve = e.curve;
     ev.curvePosition = e.curvePosition;
     switch (e.kind) {

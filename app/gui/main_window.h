@@ -121,6 +121,7 @@ private:
   commands::LiveSolver* solver_ = nullptr;
   NetworkWiring* networkWiring_ = nullptr;
   SurfaceDisplay* surfaceDisplay_ = nullptr;
+  class SketchWiring* sketchWiring_ = nullptr;
   EditRelaxation* relaxation_ = nullptr;  ///< relaxes edits made outside Manual Layout
   ExportWiring* exportWiring_ = nullptr;
   AnalysisWiring* analysisWiring_ = nullptr;

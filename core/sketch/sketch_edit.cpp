@@ -14,6 +14,7 @@ namespace {
  *  effect decreases while the curve is active). */
 constexpr double kIronDecay = 0.93;
 constexpr int kMaxDragRefinements = 4;
+constexpr int kMinDragControlPoints = 10;
 
 Sketch withCurve(const Sketch& sketch, int curve, SketchCurve shape, AdaptMode mode) {
   Sketch s = sketch;
@@ -168,8 +169,10 @@ Sketch dragCurve(const Sketch& sketch, int curve, const DragRequest& r, AdaptMod
     const SketchCurve& shape = s.curves[static_cast<std::size_t>(curve)];
     std::vector<bool> free = controlPointsInside(shape, q.t0, q.t1);
     if (!shape.closed) free.front() = free.back() = false;
-    if (auto moved = displaceCurve(shape, free, {{q.grab, q.target}}, order))
-      return withCurve(s, curve, std::move(*moved), mode);
+    // Too few free control points and the least change overshoots (a wave, not a bump).
+    if (std::count(free.begin(), free.end(), true) >= kMinDragControlPoints || attempt + 1 == kMaxDragRefinements)
+      if (auto moved = displaceCurve(shape, free, {{q.grab, q.target}}, order))
+        return withCurve(s, curve, std::move(*moved), mode);
     s = refineSketchCurve(std::move(s), curve);
     q.t0 *= 2;
     q.t1 *= 2;

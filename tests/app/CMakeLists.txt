@@ -67,3 +67,5 @@ curvework_cli_test(test_app_pack_sphere_cli pack_sphere_cli_test.cpp 180)
 curvework_cli_test(test_app_pack_cli pack_cli_test.cpp 180)
 
 curvework_cli_test(test_app_export_cli export_cli_test.cpp 600)
+curvework_gui_test(test_app_sketch_mode sketch_mode_test.cpp)
+curvework_cli_test(test_app_sketch_cli sketch_cli_test.cpp 120)

@@ -189,7 +189,7 @@ TEST(SketchTools, theSmootherKeepsConnectionPointsOnTheirPartners) {
 
 TEST(SketchTools, theDraggerChangesOnlyItsIntervalWithAPeakOrADent) {
   Sketch s = addStroke({}, line({0, 0, 0}, {1, 0, 0}, 100, {0, 0.02, 0}), {}).sketch;
-  s.curves[0] = refinedCurve(refinedCurve(s.curves[0]));
+  s.curves[0] = refinedCurve(refinedCurve(refinedCurve(s.curves[0])));  // fine enough not to be refined again
   const SketchCurve& c = s.curves[0];
   const double end = c.parameterEnd();
   DragRequest r{0.25 * end, 0.75 * end, 0.5 * end, c.point(0.5 * end) + Eigen::Vector3d(0, 0, 0.2)};
@@ -197,7 +197,11 @@ TEST(SketchTools, theDraggerChangesOnlyItsIntervalWithAPeakOrADent) {
   for (auto influence : {DragInfluence::Narrow, DragInfluence::Wide}) {
     r.influence = influence;
     const SketchCurve d = dragCurve(s, 0, r, AdaptMode::Local).curves[0];
+    ASSERT_EQ(d.count(), c.count());
     EXPECT_LT((d.point(r.grab) - r.target).norm(), 1e-9);
+    // A bump, not a wave: every point moves towards the target's side.
+    const Eigen::Vector3d up = (r.target - c.point(r.grab)).normalized();
+    for (double t = r.t0; t <= r.t1; t += 0.05) EXPECT_GT((d.point(t) - c.point(t)).dot(up), -1e-3) << t;
     for (double t = 0; t <= end; t += 0.01)
       if (t < r.t0 || t > r.t1) {
         EXPECT_EQ(d.point(t), c.point(t)) << t;

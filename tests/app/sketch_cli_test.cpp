@@ -1,0 +1,115 @@
+// curvework-cli sketch: strokes drawn into a project without a mouse; its files, messages and
+// exit codes are a public interface, and `info` reports what it made.
+#include "core/project/project.h"
+#include "core/sketch/sketch.h"
+
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <cmath>
+
+#include "tests/app/cli_runner.h"
+
+namespace {
+
+using Run = cw::test::CliRun;
+Run cli(const QStringList& args) { return cw::test::runCli(args); }
+
+void writeText(const QString& path, const QString& text) {
+  QFile f(path);
+  if (f.open(QIODevice::WriteOnly)) f.write(text.toUtf8());
+}
+
+/** A stroke file of n points from a to b, bowed by `bow` along y. */
+QString strokeFile(const QTemporaryDir& dir, const char* name, Eigen::Vector3d a, Eigen::Vector3d b, double bow = 0) {
+  QJsonArray pts;
+  for (int k = 0; k <= 40; ++k) {
+    const double s = k / 40.0;
+    const Eigen::Vector3d p = a + s * (b - a) + Eigen::Vector3d(0, bow * std::sin(M_PI * s), 0);
+    pts.append(QJsonArray{p.x(), p.y(), p.z()});
+  }
+  const QString path = dir.filePath(name);
+  writeText(path, QString::fromUtf8(QJsonDocument(pts).toJson()));
+  return path;
+}
+
+}  // namespace
+
+class SketchCliTest : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+
+private slots:
+  void drawsSymmetricSidesAndWeavesACrossCurve() {
+    const QString left = strokeFile(dir_, "left.json", {-0.5, -1, 0}, {-0.45, 1, 0.1}, 0.1);
+    const QString right = strokeFile(dir_, "right.json", {0.52, 1, 0.12}, {0.5, -1, 0}, 0.08);  // drawn the other way
+    const QString out = dir_.filePath("sides.cwk");
+    const Run r = cli({"sketch", "--new", "--add-stroke", left, "--add-stroke", right, "--symmetric-plane", "x=0",
+                       "--out", out});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    const cw::core::Sketch sides = cw::core::loadProject(out.toStdString()).sketch;
+    QCOMPARE(int(sides.curves.size()), 2);
+    const cw::core::Plane x0 = cw::core::parsePlane("x=0");
+    for (int i = 0; i < sides.curves[0].count(); ++i)
+      QCOMPARE(x0.reflect(sides.curves[0].control[i]), sides.curves[1].control[i]);
+    // A cross curve into the project just written: woven into both sides.
+    const QString cross = strokeFile(dir_, "cross.json", {-0.8, 0.1, 0.03}, {0.8, 0.12, 0.04});
+    const QString out2 = dir_.filePath("woven.cwk");
+    const QString stats = dir_.filePath("stats.json");
+    const Run w = cli({"sketch", out, "--add-stroke", cross, "--weave-distance", "0.1", "--out", out2, "--stats", stats});
+    QVERIFY2(w.exitCode == 0, w.err.constData());
+    QVERIFY(w.out.contains("3 sketch curves, 2 connection points"));
+    QFile f(stats);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QJsonObject j = QJsonDocument::fromJson(f.readAll()).object();
+    QCOMPARE(j["curve_count"].toInt(), 3);
+    QCOMPARE(j["connection_points"].toArray().size(), 2);
+    const cw::core::Sketch woven = cw::core::loadProject(out2.toStdString()).sketch;
+    for (const auto& c : woven.connections) QVERIFY(woven.connectionGap(c) < 1e-9);
+    // info reports the sketch's curves and connection points.
+    const Run info = cli({"info", out2});
+    QCOMPARE(info.exitCode, 0);
+    const QJsonObject sketch = QJsonDocument::fromJson(info.out).object()["sketch"].toObject();
+    QCOMPARE(sketch["curve_count"].toInt(), 3);
+    QCOMPARE(sketch["connection_count"].toInt(), 2);
+    QCOMPARE(sketch["curves"].toArray()[2].toObject()["connections"].toInt(), 2);
+  }
+
+  void refusesBadInputAndWritesNothing() {
+    const QString out = dir_.filePath("never.cwk");
+    const QString good = strokeFile(dir_, "good.json", {0, 0, 0}, {1, 0, 0});
+    const QString one = dir_.filePath("one.json");
+    writeText(one, "[[0, 0, 0], [0, 0, 0]]");
+    const QString nan = dir_.filePath("nan.json");
+    writeText(nan, "[[0, 0, 0], [1, null, 0]]");
+    const QString side = strokeFile(dir_, "side.json", {0.5, 0, 0}, {0.5, 1, 0});
+    struct Case {
+      QStringList args;
+      int code;
+      const char* says;
+    } cases[] = {
+        {{"--new", "--add-stroke", one, "--out", out}, 1, "two distinct points"},
+        {{"--new", "--add-stroke", nan, "--out", out}, 1, "point 1 must be three finite numbers"},
+        {{"--new", "--add-stroke", good, "--symmetric-plane", "0,0,0,1", "--out", out}, 1, "degenerate plane"},
+        {{"--new", "--add-stroke", good, "--symmetric-plane", "q=1", "--out", out}, 1, "plane 'q=1'"},
+        {{"--new", "--add-stroke", side, "--symmetric-plane", "x=0", "--out", out}, 1, "has no partner stroke"},
+        {{"--new", "--add-stroke", dir_.filePath("missing.json"), "--out", out}, 1, "cannot read stroke file"},
+        {{"--new", "--add-stroke", good}, 2, "--out P.cwk is required"},
+        {{"--add-stroke", good, "--out", out}, 2, "either a project file or --new"},
+        {{"--new", "--add-stroke", good, "--weave-distance", "-1", "--out", out}, 2, "--weave-distance"},
+    };
+    for (const Case& c : cases) {
+      const Run r = cli(QStringList{"sketch"} + c.args);
+      QVERIFY2(r.exitCode == c.code, qPrintable(c.args.join(' ') + ": " + r.err));
+      QVERIFY2(r.err.contains(c.says), r.err.constData());
+      QVERIFY(!QFile::exists(out));
+    }
+  }
+};
+
+QTEST_GUILESS_MAIN(SketchCliTest)
+#include "sketch_cli_test.moc"

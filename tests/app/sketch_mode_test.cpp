@@ -1,0 +1,221 @@
+// The Sketch mode as a designer uses it, with real mouse events: the seat skeleton of seed
+// paper 001_* (two side curves drawn symmetric, cross curves woven into them), a curve
+// smoothed and one dragged, two undos, save, reopen. Screenshots go to test-screenshots.
+#include "app/gui/main_window.h"
+#include "commands/document.h"
+#include "core/project/project.h"
+#include "plugins/sketch/sketch_mode.h"
+#include "views/surface_view.h"
+#include "tests/app/gui_test_support.h"
+
+#include <QApplication>
+#include <QDir>
+#include <QMouseEvent>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QToolButton>
+
+#include <cmath>
+#include <numbers>
+
+using cw::plugins::SketchMode;
+
+namespace {
+
+void shot(cw::app::MainWindow& w, const QString& name) {
+  QDir().mkpath(CURVEWORK_SCREENSHOT_DIR);
+  QTest::qWait(50);
+  cw::views::grabWidget(w).save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/") + name);
+}
+
+void move(QWidget* view, const QPoint& p, Qt::MouseButtons buttons) {
+  QMouseEvent e(QEvent::MouseMove, p, view->mapToGlobal(p), Qt::NoButton, buttons, Qt::NoModifier);
+  QApplication::sendEvent(view, &e);
+}
+
+/** Draws through the screen positions of world points, as a hand would. */
+void drawStroke(cw::views::SurfaceView& view, const std::vector<Eigen::Vector3d>& world) {
+  QTest::mousePress(&view, Qt::LeftButton, {}, view.project(world.front()));
+  for (std::size_t i = 1; i < world.size(); ++i) {
+    move(&view, view.project(world[i]), Qt::LeftButton);
+    if (i % 8 == 0) QTest::qWait(1);
+  }
+  QTest::mouseRelease(&view, Qt::LeftButton, {}, view.project(world.back()));
+  QTest::qWait(20);
+}
+
+/** A side of the seat in the plane x = `x`: the seat, a rounded bend, the backrest; drawn
+ *  from front to back or back to front, with a little wobble (hands are not exact). */
+std::vector<Eigen::Vector3d> sideProfile(double x, bool backwards, double wobble) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k <= 50; ++k) pts.emplace_back(x, -0.5 + 0.75 * k / 50.0, wobble * std::sin(k * 0.4));
+  for (int k = 1; k <= 20; ++k) {
+    const double a = -std::numbers::pi / 2 + std::numbers::pi / 2 * k / 20.0;
+    pts.emplace_back(x, 0.25 + 0.15 * std::cos(a), 0.15 + 0.15 * std::sin(a));
+  }
+  for (int k = 1; k <= 40; ++k) pts.emplace_back(x, 0.4 + wobble * std::sin(k * 0.5), 0.15 + 0.65 * k / 40.0);
+  if (backwards) std::reverse(pts.begin(), pts.end());
+  return pts;
+}
+
+std::vector<Eigen::Vector3d> crossLine(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double sag) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k <= 60; ++k) {
+    const double s = k / 60.0;
+    pts.push_back(from + s * (to - from) + Eigen::Vector3d(0, sag * std::sin(std::numbers::pi * s), 0));
+  }
+  return pts;
+}
+
+void setTool(cw::app::MainWindow& w, const char* name) {
+  auto* b = w.findChild<QToolButton*>(name);
+  QVERIFY2(b, name);
+  QTest::mouseClick(b, Qt::LeftButton);
+}
+
+}  // namespace
+
+class SketchModeTest : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+
+private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QApplication::setOrganizationName("CurveworkTest");
+  }
+
+  void seatSkeleton();
+};
+
+void SketchModeTest::seatSkeleton() {
+  cw::app::MainWindow w(dir_.path());
+  w.resize(1400, 900);
+  w.show();
+  w.activateWindow();
+  QVERIFY(QTest::qWaitForWindowActive(&w));
+  cw::commands::Document& doc = w.document();
+  doc.newDocument();
+  QVERIFY(w.activateMode("sketch"));
+  auto* mode = dynamic_cast<SketchMode*>(w.modes().active());
+  QVERIFY(mode);
+  cw::views::SurfaceView& view = w.view();
+  view.setCamera({{3.3, -3.0, 2.3}, {0, 0, 0.25}, {0, 0, 1}, 30.0});
+  QTest::qWait(50);
+
+  // The two sides, drawn on the planes x = -0.5 and x = 0.5, symmetric about x = 0.
+  SketchMode::Settings s = mode->settings();
+  s.drawOn = SketchMode::DrawOn::PlaneYZ;
+  s.symmetric = true;
+  s.planeOffset = -0.5;
+  mode->setSettings(s);
+  setTool(w, "sketchToolDraw");
+  drawStroke(view, sideProfile(-0.5, false, 0.004));
+  QVERIFY(mode->hasPendingHalf());
+  QCOMPARE(int(doc.sketch().curves.size()), 0);
+  s.planeOffset = 0.5;
+  mode->setSettings(s);
+  drawStroke(view, sideProfile(0.5, true, 0.006));
+  QVERIFY(!mode->hasPendingHalf());
+  const cw::core::Sketch sides = doc.sketch();
+  QCOMPARE(int(sides.curves.size()), 2);
+  const cw::core::Plane mirror = mode->symmetryPlane();
+  for (int i = 0; i < sides.curves[0].count(); ++i)
+    QCOMPARE(mirror.reflect(sides.curves[0].control[i]), sides.curves[1].control[i]);
+  shot(w, "sketch-1-sides.png");
+
+  // Cross curves on the seat (the plane z = 0) and across the backrest (y = 0.4), woven into both sides.
+  s.drawOn = SketchMode::DrawOn::PlaneXY;
+  s.planeOffset = 0;
+  mode->setSettings(s);
+  drawStroke(view, crossLine({-0.7, -0.35, 0}, {0.72, -0.33, 0}, 0.04));
+  drawStroke(view, crossLine({-0.68, 0.05, 0}, {0.7, 0.07, 0}, -0.03));
+  s.drawOn = SketchMode::DrawOn::PlaneXZ;
+  s.planeOffset = 0.4;
+  mode->setSettings(s);
+  std::vector<Eigen::Vector3d> back;
+  for (int k = 0; k <= 60; ++k) back.emplace_back(-0.7 + 1.4 * k / 60.0, 0.4, 0.55 + 0.08 * std::sin(std::numbers::pi * k / 60.0));
+  drawStroke(view, back);
+  const cw::core::Sketch woven = doc.sketch();
+  QCOMPARE(int(woven.curves.size()), 5);
+  QCOMPARE(int(woven.connections.size()), 6);  // each cross curve meets both sides
+  for (const auto& c : woven.connections) {
+    QVERIFY(c.b == 0 || c.b == 1);
+    QVERIFY(woven.connectionGap(c) < 1e-9);
+  }
+  for (int i : {2, 3, 4})  // drawn across the plane of symmetry: symmetric
+    for (double t = 0; t <= woven.curves[i].parameterEnd(); t += 0.25)
+      QVERIFY((mirror.reflect(woven.curves[i].point(t)) - woven.curves[i].point(woven.curves[i].parameterEnd() - t)).norm() < 1e-6);
+  shot(w, "sketch-2-woven.png");
+
+  // Smooth the backrest curve: hold the iron on it and move along it.
+  setTool(w, "sketchToolSmooth");
+  const int beforeSmooth = doc.undoStack()->index();
+  const auto& backCurve = woven.curves[4];
+  const QPoint at = view.project(backCurve.point(backCurve.parameterEnd() * 0.45));
+  QTest::mousePress(&view, Qt::LeftButton, {}, at);
+  for (int k = 0; k < 8; ++k) {
+    move(&view, at + QPoint(k * 3, 0), Qt::LeftButton);
+    QTest::qWait(45);
+  }
+  QTest::mouseRelease(&view, Qt::LeftButton, {}, at + QPoint(21, 0));
+  QCOMPARE(doc.undoStack()->index(), beforeSmooth + 1);
+  const cw::core::Sketch smoothed = doc.sketch();
+  QVERIFY(smoothed.curves[4] != woven.curves[4]);
+  for (const auto& c : smoothed.connections) QVERIFY(smoothed.connectionGap(c) < 1e-9);
+  shot(w, "sketch-3-smoothed.png");
+
+  // Drag the front cross curve down between its two connection points.
+  setTool(w, "sketchToolDrag");
+  const auto& front = smoothed.curves[2];
+  const std::vector<double> ends = smoothed.connectionParameters(2);
+  QCOMPARE(int(ends.size()), 2);
+  // Just inside the connection points (right on them, the side curves would be as near).
+  const double inset = 0.12 * (ends[1] - ends[0]);
+  QTest::mouseClick(&view, Qt::LeftButton, {}, view.project(front.point(ends[0] + inset)));
+  QTest::mouseClick(&view, Qt::LeftButton, {}, view.project(front.point(ends[1] - inset)));
+  QCOMPARE(mode->dragEndsPicked(), 2);
+  const double mid = 0.5 * (ends[0] + ends[1]);
+  const QPoint grab = view.project(front.point(mid));
+  // Across the curve on screen, towards the viewer's bottom.
+  const QPointF along = view.projectPoint(front.point(mid + 0.1)) - view.projectPoint(front.point(mid - 0.1));
+  QPointF across(-along.y(), along.x());
+  across /= std::hypot(across.x(), across.y());
+  if (across.y() < 0) across = -across;
+  QTest::mousePress(&view, Qt::LeftButton, {}, grab);
+  for (int k = 1; k <= 10; ++k) move(&view, grab + (across * 6.0 * k).toPoint(), Qt::LeftButton);
+  QTest::mouseRelease(&view, Qt::LeftButton, {}, grab + (across * 60.0).toPoint());
+  const cw::core::Sketch dragged = doc.sketch();
+  QVERIFY(dragged.curves[2] != smoothed.curves[2]);
+  QVERIFY((dragged.curves[2].point(0) - smoothed.curves[2].point(0)).norm() < 1e-12);  // outside the interval
+  for (const auto& c : dragged.connections) QVERIFY(dragged.connectionGap(c) < 1e-9);
+  shot(w, "sketch-4-dragged.png");
+
+  // Undo twice: back to the woven skeleton exactly; redo twice: the drag again.
+  QAction* undo = nullptr;
+  for (QAction* a : w.findChildren<QAction*>())
+    if (a->shortcut() == QKeySequence(QKeySequence::Undo)) undo = a;
+  QVERIFY(undo);
+  undo->trigger();
+  undo->trigger();
+  QCOMPARE(doc.sketch(), woven);
+  shot(w, "sketch-5-undone.png");
+  doc.undoStack()->redo();
+  doc.undoStack()->redo();
+  QCOMPARE(doc.sketch(), dragged);
+
+  // Save, reopen: the same sketch.
+  const QString path = dir_.filePath("seat.cwk");
+  doc.save(path);
+  doc.newDocument();
+  QVERIFY(doc.sketch().empty());
+  QString error;
+  QVERIFY2(w.openPath(path, &error), qPrintable(error));
+  QTRY_COMPARE(doc.sketch(), dragged);
+  QTRY_COMPARE(view.sketchCurvesShown(), 5);
+  shot(w, "sketch-6-reopened.png");
+}
+
+QTEST_MAIN(SketchModeTest)
+#include "sketch_mode_test.moc"
