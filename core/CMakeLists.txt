@@ -18,6 +18,10 @@ set(CURVEWORK_CORE_IO_SOURCES
   solver/sizing_field.cpp
   sketch/sketch_curve.cpp
   sketch/sketch.cpp
+  sketch/sketch_fit.cpp
+  sketch/sketch_stroke.cpp
+  sketch/sketch_weave.cpp
+  sketch/sketch_symmetry.cpp
   project/project.cpp project/project_settings.cpp project/starting_project.cpp
   util/atomic_file.cpp
   util/json_text.cpp
@@ -80,10 +84,6 @@ add_library(curvework_core STATIC
   solver/pack_sphere.cpp
   solver/pack_surface.cpp
   solver/pack_seeding.cpp
-  sketch/sketch_fit.cpp
-  sketch/sketch_stroke.cpp
-  sketch/sketch_weave.cpp
-  sketch/sketch_symmetry.cpp
   sketch/sketch_adapt.cpp
   sketch/sketch_edit.cpp
   solver/pack_shapes.cpp

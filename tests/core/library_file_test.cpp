@@ -109,7 +109,7 @@ TEST(ProjectLibrary, VersionOneProjectWithoutLibraryLoadsWithAnEmptyOne) {
   nlohmann::json j = nlohmann::json::parse(projectToJson(p));
   ASSERT_TRUE(j.contains("library"));
   j.erase("library");
-  EXPECT_EQ(j["version"], 1);
+  j["version"] = 1;  // as a version 1 file written before the library existed
   const Project back = projectFromJson(j.dump());
   EXPECT_TRUE(back.library.empty());
 }
