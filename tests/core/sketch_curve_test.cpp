@@ -2,6 +2,7 @@
 // quadrature, exact refinement, stroke fitting (smoothing, corners, loops), symmetry, mirrors.
 #include "core/sketch/sketch_weave.h"
 #include "core/util/input_error.h"
+#include "tests/core/sketch_test_support.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,6 +11,8 @@
 
 using namespace cw::core;
 using ::testing::HasSubstr;
+using cw::test::distanceToPolyline;
+using cw::test::errorOf;
 
 namespace {
 
@@ -24,25 +27,6 @@ SketchCurve wavyCurve(bool closed, int count = 12) {
   return c;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
-/** Distance from p to the polyline. */
-double toPolyline(const std::vector<Eigen::Vector3d>& poly, const Eigen::Vector3d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < poly.size(); ++i) {
-    const Eigen::Vector3d d = poly[i + 1] - poly[i];
-    const double f = std::clamp((p - poly[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (poly[i] + f * d - p).norm());
-  }
-  return best;
-}
 
 }  // namespace
 
@@ -262,5 +246,5 @@ TEST(SketchStroke, fittedCurvesStayNearTheStroke) {
   // pulls in by about kappa w^2 / 6 where the curvature is kappa (here kappa < 9, w = 0.015).
   const double filterShift = 9 * 0.015 * 0.015 / 6;
   for (const Eigen::Vector3d& p : sampleCurve(fit.curve, 10))
-    EXPECT_LT(toPolyline(stroke, p), kStrokeFitTolerance * s.length + filterShift);
+    EXPECT_LT(distanceToPolyline(stroke, p), kStrokeFitTolerance * s.length + filterShift);
 }

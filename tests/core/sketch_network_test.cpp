@@ -4,6 +4,7 @@
 #include "core/sketch/sketch_edit.h"
 #include "core/sketch/sketch_weave.h"
 #include "core/util/input_error.h"
+#include "tests/core/sketch_test_support.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,6 +13,8 @@
 
 using namespace cw::core;
 using ::testing::HasSubstr;
+using cw::test::distanceToPolyline;
+using cw::test::errorOf;
 
 namespace {
 
@@ -25,24 +28,6 @@ std::vector<Eigen::Vector3d> line(const Eigen::Vector3d& a, const Eigen::Vector3
   return out;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
-double distanceToPolyline(const std::vector<Eigen::Vector3d>& poly, const Eigen::Vector3d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < poly.size(); ++i) {
-    const Eigen::Vector3d d = poly[i + 1] - poly[i];
-    const double f = std::clamp((p - poly[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (poly[i] + f * d - p).norm());
-  }
-  return best;
-}
 
 /** A grid sketch: rows y = 0.25, 0.75 drawn first, then columns x = 0.2, 0.5, 0.8 woven into
  *  both (each column has two connection points), at slightly different heights. */
