@@ -22,6 +22,8 @@ constexpr double kStrokeFairness = 1e-7;
 /** Each fitting round multiplies the spans by this until the tolerance holds. */
 constexpr double kSpanGrowth = 1.4;
 constexpr int kPointsPerSpan = 3;
+/** A fit may stay this many times the pointer's noise away from the stroke's points. */
+constexpr double kNoiseTolerance = 2.0;
 /** The jitter filter's half window, a share of the stroke's length. */
 constexpr double kJitterWindow = 0.01;
 /** Rounds of parameter correction after the first fit, and Newton steps in each. */
@@ -232,7 +234,9 @@ std::vector<PreparedStroke> splitAtCorners(const PreparedStroke& s) {
   return out;
 }
 
-StrokeFit fitStroke(const PreparedStroke& s, const std::vector<StrokeConstraint>& constraints, double tolerance) {
+StrokeFit fitStroke(const PreparedStroke& s, const std::vector<StrokeConstraint>& constraints, double tolerance,
+                    double pointerNoise) {
+  const double allowed = std::max(tolerance * s.length, kNoiseTolerance * pointerNoise);
   // The fewest spans that keep the shape (without the constraints, which may pull away from
   // the stroke by design), then the constrained fit at that count.
   const int least = s.closed ? 4 : 1;
@@ -242,7 +246,7 @@ StrokeFit fitStroke(const PreparedStroke& s, const std::vector<StrokeConstraint>
   const int most = std::clamp(static_cast<int>(s.points.size()) / kPointsPerSpan, least, kMaxStrokeSpans);
   for (;;) {
     const Attempt a = fitAt(s, data, {}, spans);
-    if ((a.ok && a.fit.deviation <= tolerance * s.length) || spans >= most) break;
+    if ((a.ok && a.fit.deviation <= allowed) || spans >= most) break;
     spans = std::min(most, std::max(spans + 1, static_cast<int>(std::ceil(spans * kSpanGrowth))));
   }
   if (!constraints.empty()) spans = std::max(spans, static_cast<int>(constraints.size()) + (s.closed ? 3 : 1));

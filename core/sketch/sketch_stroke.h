@@ -51,8 +51,10 @@ struct StrokeFit {
 std::vector<PreparedStroke> splitAtCorners(const PreparedStroke& stroke);
 
 /** Fits one curve (see above) to the stroke, ignoring its corners, passing exactly through
- *  the constraints. Throws InputError when the constraints cannot all be met. */
+ *  the constraints: within `tolerance` times the stroke's length, or within twice the
+ *  pointer's noise (model units: how far a point may be off, e.g. a pixel) if that is more.
+ *  Throws InputError when the constraints cannot all be met. */
 StrokeFit fitStroke(const PreparedStroke& stroke, const std::vector<StrokeConstraint>& constraints = {},
-                    double tolerance = kStrokeFitTolerance);
+                    double tolerance = kStrokeFitTolerance, double pointerNoise = 0);
 
 }  // namespace cw::core

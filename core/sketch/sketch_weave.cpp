@@ -196,7 +196,7 @@ WovenPiece weavePiece(const Sketch& sketch, const PreparedStroke& piece, const S
   std::vector<StrokeConstraint> constraints;
   for (const auto& c : w.clusters) constraints.push_back({c.front().u, c.front().point});
   if (join) constraints.push_back({0.0, *join});
-  w.fit = fitStroke(piece, constraints, options.fitTolerance);
+  w.fit = fitStroke(piece, constraints, options.fitTolerance, options.pointerNoise);
   checkFold(piece, w.fit, w.clusters);
   return w;
 }
@@ -247,6 +247,8 @@ void checkOptions(const StrokeOptions& options) {
     throw InputError("the weave distance must be a finite number of at least 0");
   if (!(options.fitTolerance > 0) || !std::isfinite(options.fitTolerance))
     throw InputError("the fit tolerance must be a positive number");
+  if (!(options.pointerNoise >= 0) || !std::isfinite(options.pointerNoise))
+    throw InputError("the pointer noise must be a finite number of at least 0");
   if (options.symmetry) makePlane(options.symmetry->normal, options.symmetry->normal * options.symmetry->offset);
 }
 

@@ -18,6 +18,9 @@ struct StrokeOptions {
    *  image; two strokes on either side (addSymmetricPair) become exact mirror images. */
   std::optional<Plane> symmetry;
   double fitTolerance = kStrokeFitTolerance;
+  /** How far a stroke point may be off by the input alone (model units; the workstation: a
+   *  pixel at the stroke's depth): the fit does not follow it. */
+  double pointerNoise = 0;
 };
 
 /** The weave distance the CLI uses when none is given: this share of the stroke's extent. */

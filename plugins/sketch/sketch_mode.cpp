@@ -174,15 +174,16 @@ bool SketchMode::release(const ViewEvent& e) {
   points.swap(stroke_);
   if (!points.empty()) {
     const double pixel = context_->pixelSize ? context_->pixelSize(points[points.size() / 2]) : 0.0;
-    addStroke(points, settings_.weavePixels * pixel);
+    addStroke(points, settings_.weavePixels * pixel, pixel);
   }
   updateHighlight();
   return true;
 }
 
-bool SketchMode::addStroke(const std::vector<Eigen::Vector3d>& points, double weaveDistance) {
+bool SketchMode::addStroke(const std::vector<Eigen::Vector3d>& points, double weaveDistance, double pointerNoise) {
   core::StrokeOptions o;
   o.weaveDistance = weaveDistance;
+  o.pointerNoise = pointerNoise;
   if (settings_.symmetric) o.symmetry = symmetryPlane();
   try {
     const core::Sketch& sketch = context_->document->sketch();

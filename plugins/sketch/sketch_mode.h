@@ -66,9 +66,10 @@ public:
 
   // The operations behind the gestures (and the tests). Each is one undo step, or changes
   // nothing and says why in the status bar.
-  /** Adds a stroke (weaving within `weaveDistance`); with symmetry, a stroke on one side of
-   *  the plane waits for its partner. Returns whether the sketch changed. */
-  bool addStroke(const std::vector<Eigen::Vector3d>& points, double weaveDistance);
+  /** Adds a stroke (weaving within `weaveDistance`, not following `pointerNoise`: a pixel);
+   *  with symmetry, a stroke on one side of the plane waits for its partner. Returns whether
+   *  the sketch changed. */
+  bool addStroke(const std::vector<Eigen::Vector3d>& points, double weaveDistance, double pointerNoise = 0);
   bool hasPendingHalf() const { return pending_.has_value(); }
   void cancelPending();
   void deleteCurve(int curve);

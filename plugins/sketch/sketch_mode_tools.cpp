@@ -83,6 +83,7 @@ bool SketchMode::pressCurveTool(const ViewEvent& e) {
   if (settings_.tool == Tool::Copy) {
     before_ = core::copyCurve(sketch, curve, Eigen::Vector3d::Zero());
     selected_ = static_cast<int>(before_.curves.size()) - 1;
+    context_->document->setSketchLive(before_);  // the copy exists from the press on
   }
   gesturePlane_ = core::makePlane(-e.viewDirection, at);
   grabStart_ = at;
@@ -138,11 +139,7 @@ void SketchMode::finishGesture(const QString& text) {
   const Gesture was = gesture_;
   gesture_ = Gesture::None;
   if (!context_) return;
-  const QString name = settings_.tool == Tool::Copy ? QStringLiteral("Copy Curve") : text;
-  if (settings_.tool == Tool::Copy && was == Gesture::Move && context_->document->sketch() == origin_)
-    context_->document->setSketch(before_, name);  // copied in place, never dragged
-  else
-    context_->document->commitSketchEdit(origin_, name);
+  context_->document->commitSketchEdit(origin_, settings_.tool == Tool::Copy ? QStringLiteral("Copy Curve") : text);
   // A dragged curve may have been refined (its spans doubled): its interval ends follow.
   const core::Sketch& now = context_->document->sketch();
   if (was == Gesture::Drag && selected_ >= 0 && selected_ < static_cast<int>(now.curves.size())) {

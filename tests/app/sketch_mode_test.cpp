@@ -23,11 +23,7 @@ using cw::plugins::SketchMode;
 
 namespace {
 
-void shot(cw::app::MainWindow& w, const QString& name) {
-  QDir().mkpath(CURVEWORK_SCREENSHOT_DIR);
-  QTest::qWait(50);
-  cw::views::grabWidget(w).save(QStringLiteral(CURVEWORK_SCREENSHOT_DIR "/") + name);
-}
+void shot(cw::app::MainWindow& w, const QString& name) { cw::test::saveShot(w, name); }
 
 void move(QWidget* view, const QPoint& p, Qt::MouseButtons buttons) {
   QMouseEvent e(QEvent::MouseMove, p, view->mapToGlobal(p), Qt::NoButton, buttons, Qt::NoModifier);
@@ -87,7 +83,60 @@ private slots:
   }
 
   void seatSkeleton();
+  void moveCopyMirrorDelete();
 };
+
+void SketchModeTest::moveCopyMirrorDelete() {
+  cw::app::MainWindow w(dir_.path());
+  w.resize(1400, 900);
+  w.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&w));
+  cw::commands::Document& doc = w.document();
+  doc.newDocument();
+  QVERIFY(w.activateMode("sketch"));
+  auto* mode = dynamic_cast<SketchMode*>(w.modes().active());
+  cw::views::SurfaceView& view = w.view();
+  view.setCamera({{0.5, 0.5, 3.5}, {0.5, 0.5, 0}, {0, 1, 0}, 30.0});
+  QTest::qWait(50);
+  SketchMode::Settings s = mode->settings();
+  s.drawOn = SketchMode::DrawOn::PlaneXY;
+  s.symmetryAxis = 0;
+  s.symmetryOffset = 0.5;  // the mirror's plane
+  mode->setSettings(s);
+  setTool(w, "sketchToolDraw");
+  drawStroke(view, crossLine({0, 0.5, 0}, {1, 0.52, 0}, 0.05));
+  drawStroke(view, crossLine({0.3, 0, 0}, {0.32, 1, 0}, 0.04));
+  const cw::core::Sketch drawn = doc.sketch();
+  QCOMPARE(int(drawn.connections.size()), 1);
+  const int start = doc.undoStack()->index();
+  const auto pressDragRelease = [&](const Eigen::Vector3d& from, const QPoint& by) {
+    const QPoint p = view.project(from);
+    QTest::mousePress(&view, Qt::LeftButton, {}, p);
+    for (int k = 1; k <= 8; ++k) move(&view, p + by * k / 8, Qt::LeftButton);
+    QTest::mouseRelease(&view, Qt::LeftButton, {}, p + by);
+  };
+  // Move the second curve to the right: the first adapts, the connection still meets.
+  setTool(w, "sketchToolMove");
+  pressDragRelease(drawn.curves[1].point(drawn.curves[1].parameterEnd() * 0.8), QPoint(60, 0));
+  QCOMPARE(doc.undoStack()->index(), start + 1);
+  QVERIFY(doc.sketch().curves[1].point(0).x() > drawn.curves[1].point(0).x() + 0.05);
+  for (const auto& c : doc.sketch().connections) QVERIFY(doc.sketch().connectionGap(c) < 1e-9);
+  // Copy the first one down, mirror the copy about x = 0.5, delete the mirror image.
+  setTool(w, "sketchToolCopy");
+  pressDragRelease(doc.sketch().curves[0].point(0.6), QPoint(0, 80));
+  QCOMPARE(int(doc.sketch().curves.size()), 3);
+  setTool(w, "sketchToolMirror");
+  QTest::mouseClick(&view, Qt::LeftButton, {}, view.project(doc.sketch().curves[2].point(0.5)));
+  QCOMPARE(int(doc.sketch().curves.size()), 4);
+  QCOMPARE(doc.sketch().curves[3], cw::core::mirroredCurve(doc.sketch().curves[2], mode->symmetryPlane()));
+  cw::test::saveShot(w, "sketch-7-copied-mirrored.png");
+  setTool(w, "sketchToolDelete");
+  QTest::mouseClick(&view, Qt::LeftButton, {}, view.project(doc.sketch().curves[3].point(1.0)));
+  QCOMPARE(int(doc.sketch().curves.size()), 3);
+  QCOMPARE(doc.undoStack()->index(), start + 4);
+  for (int k = 0; k < 4; ++k) doc.undoStack()->undo();
+  QCOMPARE(doc.sketch(), drawn);
+}
 
 void SketchModeTest::seatSkeleton() {
   cw::app::MainWindow w(dir_.path());

@@ -1,5 +1,6 @@
 # Commands need a QCoreApplication (signals, timers) but no display.
-add_executable(test_commands document_test.cpp autosave_test.cpp live_solver_test.cpp undo_property_test.cpp main.cpp)
+add_executable(test_commands document_test.cpp autosave_test.cpp live_solver_test.cpp undo_property_test.cpp
+  sketch_commands_test.cpp main.cpp)
 target_link_libraries(test_commands PRIVATE curvework_commands Qt6::Test GTest::gtest GTest::gmock)
 target_compile_definitions(test_commands PRIVATE
   CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}" CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}")
