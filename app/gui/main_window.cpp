@@ -328,10 +328,15 @@ void MainWindow::buildModeToolbar() {
     ev.rayDirection = e.rayDirection;
     ev.curve = e.curve;
     ev.curvePosition = e.curvePosition;
-    switch (e.kind) {
-      case views::PointerEvent::Kind::Press: return mode->press(ev);
-      case views::PointerEvent::Kind::Move: return e.buttons != Qt::NoButton && mode->drag(ev);
-      case views::PointerEvent::Kind::Release: return mode->release(ev);
+    try {  // a mode's failure is reported, never the end of the session
+      switch (e.kind) {
+        case views::PointerEvent::Kind::Press: return mode->press(ev);
+        case views::PointerEvent::Kind::Move: return e.buttons != Qt::NoButton && mode->drag(ev);
+        case views::PointerEvent::Kind::Release: return mode->release(ev);
+      }
+    } catch (const std::exception& err) {
+      statusBar()->showMessage(tr("%1: %2").arg(mode->name(), QString::fromUtf8(err.what())), 10000);
+      return true;
     }
     return false;
   });

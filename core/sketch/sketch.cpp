@@ -14,9 +14,6 @@ namespace {
 
 using nlohmann::json;
 
-/** Most control points a stored curve may have: far beyond any drawn curve, small enough that
- *  a hostile file cannot make us allocate without bound. */
-constexpr std::size_t kMaxStoredControlPoints = 100000;
 
 std::string at(const std::string& what, const char* part, std::size_t i) {
   return what + "." + part + "[" + std::to_string(i) + "]";
@@ -38,6 +35,8 @@ double numberField(const json& obj, const char* name, const std::string& where) 
 
 void validateCurve(const SketchCurve& c, const std::string& where) {
   const int least = c.closed ? kMinClosedControlPoints : kMinOpenControlPoints;
+  if (c.count() > kMaxControlPoints)
+    throw InputError(where + " has more than " + std::to_string(kMaxControlPoints) + " control points");
   if (c.count() < least)
     throw InputError(where + " has " + std::to_string(c.count()) + " control points; a" +
                      (c.closed ? " closed" : "n open") + " curve needs at least " + std::to_string(least));
@@ -71,7 +70,9 @@ double Sketch::size() const {
 bool Plane::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Eigen::Vector3d* hit) const {
   const double denom = normal.dot(direction);
   if (std::abs(denom) < 1e-12 * direction.norm()) return false;
-  *hit = origin - (signedDistance(origin) / denom) * direction;
+  const double t = -signedDistance(origin) / denom;
+  if (t < 0) return false;  // behind the ray's origin (the eye)
+  *hit = origin + t * direction;
   return true;
 }
 
@@ -165,7 +166,8 @@ Sketch sketchFromJson(const json& j) {
     const auto control = c.find("control");
     if (closed == c.end() || !closed->is_boolean()) throw InputError(where + ".closed must be true or false");
     if (control == c.end() || !control->is_array()) throw InputError(where + ".control must be an array");
-    if (control->size() > kMaxStoredControlPoints) throw InputError(where + " has too many control points");
+    if (control->size() > static_cast<std::size_t>(kMaxControlPoints))
+      throw InputError(where + " has more than " + std::to_string(kMaxControlPoints) + " control points");
     SketchCurve curve;
     curve.closed = closed->get<bool>();
     for (std::size_t k = 0; k < control->size(); ++k)

@@ -42,7 +42,7 @@ struct Plane {
   double signedDistance(const Eigen::Vector3d& p) const { return normal.dot(p) - offset; }
   Eigen::Vector3d reflect(const Eigen::Vector3d& p) const { return p - 2.0 * signedDistance(p) * normal; }
   Eigen::Vector3d project(const Eigen::Vector3d& p) const { return p - signedDistance(p) * normal; }
-  /** Where a ray meets the plane; false when it runs parallel to it. */
+  /** Where a ray meets the plane; false when it runs parallel to it or meets it behind its origin. */
   bool intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Eigen::Vector3d* at) const;
 };
 

@@ -25,6 +25,9 @@ struct Target {
 int partnerOf(const SketchConnection& c, bool sideA) { return sideA ? c.b : c.a; }
 
 void refine(Sketch& s, int curve) {
+  if (2 * s.curves[static_cast<std::size_t>(curve)].count() + 3 > kMaxControlPoints)
+    throw InputError("curve " + std::to_string(curve) + " would need more than " + std::to_string(kMaxControlPoints) +
+                     " control points for this edit");
   s.curves[static_cast<std::size_t>(curve)] = refinedCurve(s.curves[static_cast<std::size_t>(curve)]);
   for (SketchConnection& c : s.connections) {
     if (c.a == curve) c.ta *= 2;

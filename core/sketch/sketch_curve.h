@@ -12,6 +12,9 @@ namespace cw::core {
 /** The fewest control points of an open and of a closed curve. */
 inline constexpr int kMinOpenControlPoints = 4;
 inline constexpr int kMinClosedControlPoints = 3;
+/** The most control points a sketch curve may have: far beyond a drawn curve (at most about
+ *  120) refined a few times, and small enough for the dense solves of the fits and tools. */
+inline constexpr int kMaxControlPoints = 1024;
 
 struct SketchCurve {
   std::vector<Eigen::Vector3d> control;
@@ -38,7 +41,7 @@ struct BasisRow {
 BasisRow basisAt(int count, bool closed, double t, int derivative = 0);
 
 /** The parameter interval where control point i's basis function is non-zero: [i-3, i+1]
- *  clamped to the domain (open), or [i-2, i+2] on the circle (closed, may leave [0, n)). */
+ *  clamped to the domain (open), or the same on the circle (closed, may leave [0, n)). */
 std::array<double, 2> supportOf(int count, bool closed, int i);
 
 /** Exact Gram matrix of the basis functions' derivatives of one order (0 to 2):

@@ -33,8 +33,9 @@ double centreOf(const SketchCurve& c, int i) {
 
 /** Distance between parameters (around the circle for a closed curve). */
 double parameterGap(const SketchCurve& c, double a, double b) {
-  const double d = std::abs(a - b);
-  return c.closed ? std::min(d, c.parameterEnd() - std::fmod(d, c.parameterEnd())) : d;
+  if (!c.closed) return std::abs(a - b);
+  const double d = std::fmod(std::abs(a - b), c.parameterEnd());
+  return std::min(d, c.parameterEnd() - d);
 }
 
 /** One implicit fairing step of the free control points, the others held: minimises
@@ -128,6 +129,8 @@ Sketch ironCurve(const Sketch& sketch, int curve, const IronStep& step, AdaptMod
     q.center *= 2;
     q.halfWidth *= 2;
   }
+  if (std::count(free.begin(), free.end(), true) == 0)
+    throw InputError("the iron's interval is too narrow for this curve: make it wider");
   const SketchCurve& c = s.curves[static_cast<std::size_t>(curve)];
   SketchCurve out = c;
   const SketchCurve smooth = implicitFairing(c, free, std::abs(q.strength) * std::pow(q.halfWidth / 2, 4));

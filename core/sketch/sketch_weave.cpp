@@ -88,6 +88,8 @@ void crossingsWith(const SketchCurve& curve, int index, const PreparedStroke& s,
     }
     near[k] = best;
   }
+  // Runs of stroke points within reach; on a closed stroke a run across its start is one run.
+  std::vector<std::size_t> best;
   for (std::size_t k = 0; k < near.size();) {
     if (near[k].distance > reach) {
       ++k;
@@ -96,6 +98,13 @@ void crossingsWith(const SketchCurve& curve, int index, const PreparedStroke& s,
     std::size_t bestK = k;
     for (; k < near.size() && near[k].distance <= reach; ++k)
       if (near[k].distance < near[bestK].distance) bestK = k;
+    best.push_back(bestK);
+  }
+  if (s.closed && best.size() > 1 && near.front().distance <= reach && near.back().distance <= reach) {
+    if (near[best.back()].distance < near[best.front()].distance) best.front() = best.back();
+    best.pop_back();
+  }
+  for (std::size_t bestK : best) {
     double t = near[bestK].at, u = s.u[bestK];
     Eigen::Vector3d q = s.points[bestK];
     for (int it = 0; it < kCrossingRefinements; ++it) {
@@ -114,12 +123,16 @@ void crossingsWith(const SketchCurve& curve, int index, const PreparedStroke& s,
  *  connection of their curves when there is one (the stroke then joins that junction),
  *  otherwise only the closest is kept. */
 std::vector<std::vector<StrokeCrossing>> clusterCrossings(const Sketch& sketch, std::vector<StrokeCrossing> all,
-                                                          double reach) {
+                                                          double reach, bool closed) {
   std::sort(all.begin(), all.end(), [](const StrokeCrossing& a, const StrokeCrossing& b) { return a.u < b.u; });
   std::vector<std::vector<StrokeCrossing>> clusters;
   for (const StrokeCrossing& c : all) {
     if (!clusters.empty() && (clusters.back().front().point - c.point).norm() <= reach) clusters.back().push_back(c);
     else clusters.push_back({c});
+  }
+  if (closed && clusters.size() > 1 && (clusters.back().front().point - clusters.front().front().point).norm() <= reach) {
+    clusters.front().insert(clusters.front().end(), clusters.back().begin(), clusters.back().end());
+    clusters.pop_back();
   }
   for (auto& cluster : clusters) {
     if (cluster.size() == 1) continue;
@@ -190,7 +203,8 @@ WovenPiece weavePiece(const Sketch& sketch, const PreparedStroke& piece, const S
                       const std::optional<Eigen::Vector3d>& join) {
   WovenPiece w;
   if (options.weaveDistance > 0)
-    w.clusters = clusterCrossings(sketch, findCrossings(sketch, piece, options.weaveDistance), options.weaveDistance);
+    w.clusters = clusterCrossings(sketch, findCrossings(sketch, piece, options.weaveDistance), options.weaveDistance,
+                                  piece.closed);
   if (join)
     std::erase_if(w.clusters, [&](const auto& c) { return (c.front().point - *join).norm() <= options.weaveDistance; });
   std::vector<StrokeConstraint> constraints;
@@ -232,6 +246,28 @@ StrokeResult weave(const Sketch& sketch, const PreparedStroke& stroke, const Str
   }
   r.wovenInto.assign(woven.begin(), woven.end());
   return r;
+}
+
+/** Orders the mirrored partner's points like the first stroke's: reversed if drawn the other
+ *  way, and for loops also turned to start where the first one does (the direction and shift
+ *  with the least summed squared distance). */
+void alignPartner(const std::vector<Eigen::Vector3d>& a, std::vector<Eigen::Vector3d>& b, bool closed) {
+  const std::size_t n = b.size();
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Vector3d> chosen = b;
+  for (int reversed = 0; reversed < 2; ++reversed) {
+    std::vector<Eigen::Vector3d> c = b;
+    if (reversed) std::reverse(c.begin(), c.end());
+    for (std::size_t shift = 0; shift < (closed ? n : 1); ++shift) {
+      double sum = 0;
+      for (std::size_t k = 0; k < n; ++k) sum += (a[k] - c[(k + shift) % n]).squaredNorm();
+      if (sum < best) {
+        best = sum;
+        for (std::size_t k = 0; k < n; ++k) chosen[k] = c[(k + shift) % n];
+      }
+    }
+  }
+  b = std::move(chosen);
 }
 
 double closeDistanceFor(const std::vector<Eigen::Vector3d>& stroke, const StrokeOptions& options) {
@@ -283,7 +319,11 @@ bool strokeCrosses(const std::vector<Eigen::Vector3d>& stroke, const Plane& plan
 StrokeResult addStroke(const Sketch& sketch, const std::vector<Eigen::Vector3d>& points, const StrokeOptions& options) {
   checkOptions(options);
   PreparedStroke stroke = prepareStroke(points, closeDistanceFor(points, options));
-  if (!options.symmetry) return weave(sketch, stroke, options);
+  if (!options.symmetry) {
+    StrokeResult r = weave(sketch, stroke, options);
+    validateSketch(r.sketch, "the drawn sketch");
+    return r;
+  }
   if (!strokeCrosses(stroke.points, *options.symmetry))
     throw InputError("the stroke does not cross the plane of symmetry: draw it across the plane, or draw a second "
                      "stroke on the other side for its mirror image");
@@ -293,6 +333,7 @@ StrokeResult addStroke(const Sketch& sketch, const std::vector<Eigen::Vector3d>&
   // sketch is) come first.
   if (r.wovenInto.empty() && r.added.size() == 1)
     r.sketch.curves.back() = symmetrizedCurve(r.sketch.curves.back(), *options.symmetry);
+  validateSketch(r.sketch, "the drawn sketch");
   return r;
 }
 
@@ -304,13 +345,18 @@ StrokeResult addSymmetricPair(const Sketch& sketch, const std::vector<Eigen::Vec
   const PreparedStroke a = prepareStroke(first, closeDistanceFor(first, options));
   const PreparedStroke b = prepareStroke(second, closeDistanceFor(second, options));
   if (a.closed != b.closed) throw InputError("a symmetric pair needs two open or two closed strokes");
+  const auto side = [&](const PreparedStroke& s) {
+    double sum = 0;
+    for (const Eigen::Vector3d& p : s.points) sum += plane.signedDistance(p);
+    return sum;
+  };
+  if (strokeCrosses(a.points, plane) || strokeCrosses(b.points, plane) || side(a) * side(b) >= 0)
+    throw InputError("the two strokes of a symmetric pair must lie on either side of the plane of symmetry");
   const int count = static_cast<int>(std::max(a.points.size(), b.points.size()));
   const std::vector<Eigen::Vector3d> ra = resampleByArc(a.points, a.closed, count);
   std::vector<Eigen::Vector3d> rb = resampleByArc(b.points, b.closed, count);
   for (Eigen::Vector3d& p : rb) p = plane.reflect(p);
-  if (!a.closed && (ra.front() - rb.back()).norm() + (ra.back() - rb.front()).norm() <
-                       (ra.front() - rb.front()).norm() + (ra.back() - rb.back()).norm())
-    std::reverse(rb.begin(), rb.end());
+  alignPartner(ra, rb, a.closed);
   std::vector<Eigen::Vector3d> mean(ra.size());
   for (std::size_t k = 0; k < ra.size(); ++k) mean[k] = 0.5 * (ra[k] + rb[k]);
   StrokeOptions plain = options;
@@ -320,7 +366,13 @@ StrokeResult addSymmetricPair(const Sketch& sketch, const std::vector<Eigen::Vec
   for (std::size_t k = 0; k < mean.size(); ++k) mirror[k] = plane.reflect(mean[k]);
   StrokeResult r2 = weave(r.sketch, preparedAs(mirror, a.closed), plain);
   // Neither woven: make the second the first's exact mirror image.
-  if (r.wovenInto.empty() && r2.wovenInto.empty() && r.added.size() == r2.added.size())
+  // Neither woven and fitted alike (as mirror images of one stroke they are, up to rounding):
+  // the second becomes the first's exact mirror image.
+  bool alike = r.wovenInto.empty() && r2.wovenInto.empty() && r.added.size() == r2.added.size();
+  for (std::size_t i = 0; alike && i < r.added.size(); ++i)
+    alike = r2.sketch.curves[static_cast<std::size_t>(r.added[i])].count() ==
+            r2.sketch.curves[static_cast<std::size_t>(r2.added[i])].count();
+  if (alike)
     for (std::size_t i = 0; i < r.added.size(); ++i)
       r2.sketch.curves[static_cast<std::size_t>(r2.added[i])] =
           mirroredCurve(r2.sketch.curves[static_cast<std::size_t>(r.added[i])], plane);
@@ -330,6 +382,7 @@ StrokeResult addSymmetricPair(const Sketch& sketch, const std::vector<Eigen::Vec
   for (int c : r.added) woven.erase(c);
   r2.wovenInto.assign(woven.begin(), woven.end());
   r2.deviation = std::max(r.deviation, r2.deviation);
+  validateSketch(r2.sketch, "the drawn sketch");
   return r2;
 }
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 #include <QTimer>
+#include <QUndoStack>
 #include <algorithm>
 
 namespace cw::plugins {
@@ -37,13 +38,21 @@ void SketchMode::activate(ModeContext& context) {
     ironTimer_->setInterval(40);
     connect(ironTimer_, &QTimer::timeout, this, &SketchMode::ironTick);
   }
-  if (context_->document)
+  if (context_->document) {
     connect(context_->document, &commands::Document::documentReset, this, [this] {
       pending_.reset();
       selected_ = -1;
       dragEnds_.clear();
       updateHighlight();
     });
+    // Undo, redo or an edit elsewhere: the dragger's interval may name places that moved.
+    connect(context_->document->undoStack(), &QUndoStack::indexChanged, this, [this] {
+      if (committing_ || gesture_ != Gesture::None || dragEnds_.empty()) return;
+      dragEnds_.clear();
+      updateHighlight();
+      emit changed();
+    });
+  }
   updateHighlight();
   if (context_->showStatus)
     context_->showStatus(QStringLiteral("Sketch: draw with the left button; Shift+drag turns the view"));
@@ -51,7 +60,10 @@ void SketchMode::activate(ModeContext& context) {
 
 void SketchMode::deactivate() {
   settle();
-  if (context_ && context_->document) disconnect(context_->document, nullptr, this, nullptr);
+  if (context_ && context_->document) {
+    disconnect(context_->document, nullptr, this, nullptr);
+    disconnect(context_->document->undoStack(), nullptr, this, nullptr);
+  }
   if (context_ && context_->setSketchHighlight) context_->setSketchHighlight({});
   context_ = nullptr;
 }
@@ -153,7 +165,7 @@ bool SketchMode::drag(const ViewEvent& e) {
                                settings_.influence},
                               settings_.adapt);
     context_->document->setSketchLive(next);
-  } catch (const core::InputError& err) {
+  } catch (const std::exception& err) {
     context_->showStatus(QString::fromUtf8(err.what()));  // the last good shape stays
   }
   return true;
@@ -227,6 +239,7 @@ void SketchMode::cancelPending() {
 
 bool SketchMode::key(int qtKey, Qt::KeyboardModifiers) {
   if (!context_) return false;
+  if (gesture_ != Gesture::None) return true;  // no edit in the middle of a gesture
   if (qtKey == Qt::Key_Escape && (pending_ || !dragEnds_.empty())) {
     cancelPending();
     return true;

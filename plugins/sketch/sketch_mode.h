@@ -111,7 +111,8 @@ private:
   int selected_ = -1;
   double grabT_ = 0;
   int ironSteps_ = 0;
-  std::vector<double> dragEnds_;
+  std::vector<double> dragEnds_;  ///< on the selected curve
+  bool committing_ = false;       ///< a gesture's own undo step is being pushed
 };
 
 }  // namespace cw::plugins

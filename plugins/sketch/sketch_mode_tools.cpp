@@ -67,6 +67,7 @@ bool SketchMode::pressCurveTool(const ViewEvent& e) {
     case Tool::Smooth:
     case Tool::Sharpen:
       origin_ = before_ = sketch;
+      if (curve != selected_) dragEnds_.clear();
       selected_ = curve;
       gesture_ = Gesture::Iron;
       ironSteps_ = 0;
@@ -79,6 +80,7 @@ bool SketchMode::pressCurveTool(const ViewEvent& e) {
   // Move and copy: the curve follows the pointer on the plane through the picked point facing the view.
   origin_ = sketch;
   before_ = sketch;
+  if (curve != selected_) dragEnds_.clear();
   selected_ = curve;
   if (settings_.tool == Tool::Copy) {
     before_ = core::copyCurve(sketch, curve, Eigen::Vector3d::Zero());
@@ -123,7 +125,9 @@ void SketchMode::ironTick() {
   const double distance = context_->pixelSize ? pixels * context_->pixelSize(c.point(t)) : 0.0;
   core::IronStep step;
   step.center = t;
-  step.halfWidth = core::ironHalfWidth(c, settings_.ironWidth, distance, settings_.ironGrows);
+  // The width is in spans of the curve as it was pressed: a curve the iron refined keeps its interval.
+  const double refined = c.parameterEnd() / origin_.curves[static_cast<std::size_t>(selected_)].parameterEnd();
+  step.halfWidth = core::ironHalfWidth(c, settings_.ironWidth * refined, distance, settings_.ironGrows);
   const double strength = core::ironStrength(settings_.ironStrength, ironSteps_++);
   step.strength = settings_.tool == Tool::Sharpen ? -strength : strength;
   try {
@@ -139,7 +143,9 @@ void SketchMode::finishGesture(const QString& text) {
   const Gesture was = gesture_;
   gesture_ = Gesture::None;
   if (!context_) return;
+  committing_ = true;  // our own undo step keeps the dragger's interval
   context_->document->commitSketchEdit(origin_, settings_.tool == Tool::Copy ? QStringLiteral("Copy Curve") : text);
+  committing_ = false;
   // A dragged curve may have been refined (its spans doubled): its interval ends follow.
   const core::Sketch& now = context_->document->sketch();
   if (was == Gesture::Drag && selected_ >= 0 && selected_ < static_cast<int>(now.curves.size())) {

@@ -138,6 +138,120 @@ void SketchModeTest::moveCopyMirrorDelete() {
   QCOMPARE(doc.sketch(), drawn);
 }
 
+namespace {
+
+/** The two sides, drawn on the planes x = -0.5 and x = 0.5, symmetric about x = 0. */
+void drawSides(cw::app::MainWindow& w, SketchMode& mode, cw::views::SurfaceView& view) {
+  const cw::commands::Document& doc = w.document();
+  SketchMode::Settings s = mode.settings();
+  s.drawOn = SketchMode::DrawOn::PlaneYZ;
+  s.symmetric = true;
+  s.planeOffset = -0.5;
+  mode.setSettings(s);
+  setTool(w, "sketchToolDraw");
+  drawStroke(view, sideProfile(-0.5, false, 0.004));
+  QVERIFY(mode.hasPendingHalf());
+  QCOMPARE(int(doc.sketch().curves.size()), 0);
+  s.planeOffset = 0.5;
+  mode.setSettings(s);
+  drawStroke(view, sideProfile(0.5, true, 0.006));
+  QVERIFY(!mode.hasPendingHalf());
+  const cw::core::Sketch& sides = doc.sketch();
+  QCOMPARE(int(sides.curves.size()), 2);
+  const cw::core::Plane mirror = mode.symmetryPlane();
+  for (int i = 0; i < sides.curves[0].count(); ++i)
+    QCOMPARE(mirror.reflect(sides.curves[0].control[i]), sides.curves[1].control[i]);
+  shot(w, "sketch-1-sides.png");
+}
+
+/** Cross curves on the seat (the plane z = 0) and across the backrest (y = 0.4), woven into
+ *  both sides. */
+void drawCrossCurves(cw::app::MainWindow& w, SketchMode& mode, cw::views::SurfaceView& view) {
+  const cw::commands::Document& doc = w.document();
+  SketchMode::Settings s = mode.settings();
+  s.drawOn = SketchMode::DrawOn::PlaneXY;
+  s.planeOffset = 0;
+  mode.setSettings(s);
+  drawStroke(view, crossLine({-0.7, -0.35, 0}, {0.72, -0.33, 0}, 0.04));
+  drawStroke(view, crossLine({-0.68, 0.05, 0}, {0.7, 0.07, 0}, -0.03));
+  s.drawOn = SketchMode::DrawOn::PlaneXZ;
+  s.planeOffset = 0.4;
+  mode.setSettings(s);
+  std::vector<Eigen::Vector3d> back;
+  for (int k = 0; k <= 60; ++k) back.emplace_back(-0.7 + 1.4 * k / 60.0, 0.4, 0.55 + 0.08 * std::sin(std::numbers::pi * k / 60.0));
+  drawStroke(view, back);
+  const cw::core::Sketch& woven = doc.sketch();
+  QCOMPARE(int(woven.curves.size()), 5);
+  QCOMPARE(int(woven.connections.size()), 6);  // each cross curve meets both sides
+  for (const auto& c : woven.connections) {
+    QVERIFY(c.b == 0 || c.b == 1);
+    QVERIFY(woven.connectionGap(c) < 1e-9);
+  }
+  const cw::core::Plane mirror = mode.symmetryPlane();
+  for (int i : {2, 3, 4})  // drawn across the plane of symmetry: symmetric
+    for (double t = 0; t <= woven.curves[i].parameterEnd(); t += 0.25)
+      QVERIFY((mirror.reflect(woven.curves[i].point(t)) - woven.curves[i].point(woven.curves[i].parameterEnd() - t)).norm() < 1e-6);
+  shot(w, "sketch-2-woven.png");
+}
+
+/** The backrest curve smoothed: the iron held on it while the pointer moves along. */
+void smoothBackrest(cw::app::MainWindow& w, cw::views::SurfaceView& view) {
+  cw::commands::Document& doc = w.document();
+  const cw::core::Sketch woven = doc.sketch();
+  setTool(w, "sketchToolSmooth");
+  const int before = doc.undoStack()->index();
+  const auto& backCurve = woven.curves[4];
+  const QPoint at = view.project(backCurve.point(backCurve.parameterEnd() * 0.45));
+  QTest::mousePress(&view, Qt::LeftButton, {}, at);
+  for (int k = 0; k < 8; ++k) {
+    move(&view, at + QPoint(k * 3, 0), Qt::LeftButton);
+    QTest::qWait(45);
+  }
+  QTest::mouseRelease(&view, Qt::LeftButton, {}, at + QPoint(21, 0));
+  QCOMPARE(doc.undoStack()->index(), before + 1);
+  const cw::core::Sketch& smoothed = doc.sketch();
+  QVERIFY(smoothed.curves[4] != woven.curves[4]);
+  for (const auto& c : smoothed.connections) QVERIFY(smoothed.connectionGap(c) < 1e-9);
+  shot(w, "sketch-3-smoothed.png");
+}
+
+/** The front cross curve dragged down between its two connection points. */
+void dragFront(cw::app::MainWindow& w, SketchMode& mode, cw::views::SurfaceView& view) {
+  cw::commands::Document& doc = w.document();
+  const cw::core::Sketch smoothed = doc.sketch();
+  setTool(w, "sketchToolDrag");
+  const auto& front = smoothed.curves[2];
+  const std::vector<double> ends = smoothed.connectionParameters(2);
+  QCOMPARE(int(ends.size()), 2);
+  // Just inside the connection points (right on them, the side curves would be as near).
+  const double inset = 0.12 * (ends[1] - ends[0]);
+  QTest::mouseClick(&view, Qt::LeftButton, {}, view.project(front.point(ends[0] + inset)));
+  QTest::mouseClick(&view, Qt::LeftButton, {}, view.project(front.point(ends[1] - inset)));
+  QCOMPARE(mode.dragEndsPicked(), 2);
+  const double mid = 0.5 * (ends[0] + ends[1]);
+  const QPoint grab = view.project(front.point(mid));
+  // Across the curve on screen, towards the viewer's bottom.
+  const QPointF along = view.projectPoint(front.point(mid + 0.1)) - view.projectPoint(front.point(mid - 0.1));
+  QPointF across(-along.y(), along.x());
+  across /= std::hypot(across.x(), across.y());
+  if (across.y() < 0) across = -across;
+  QTest::mousePress(&view, Qt::LeftButton, {}, grab);
+  for (int k = 1; k <= 10; ++k) move(&view, grab + (across * 6.0 * k).toPoint(), Qt::LeftButton);
+  QTest::mouseRelease(&view, Qt::LeftButton, {}, grab + (across * 60.0).toPoint());
+  const cw::core::Sketch& dragged = doc.sketch();
+  QVERIFY(dragged.curves[2] != smoothed.curves[2]);
+  // Outside the picked interval nothing moved (the dragger may have refined the curve: the
+  // parameters scale with it).
+  const double ratio = dragged.curves[2].parameterEnd() / front.parameterEnd();
+  for (double t = 0; t <= front.parameterEnd(); t += 0.05)
+    if (t < ends[0] + inset - 1e-9 || t > ends[1] - inset + 1e-9)
+      QVERIFY((dragged.curves[2].point(t * ratio) - front.point(t)).norm() < 1e-12);
+  for (const auto& c : dragged.connections) QVERIFY(dragged.connectionGap(c) < 1e-9);
+  shot(w, "sketch-4-dragged.png");
+}
+
+}  // namespace
+
 void SketchModeTest::seatSkeleton() {
   cw::app::MainWindow w(dir_.path());
   w.resize(1400, 900);
@@ -152,96 +266,15 @@ void SketchModeTest::seatSkeleton() {
   cw::views::SurfaceView& view = w.view();
   view.setCamera({{3.3, -3.0, 2.3}, {0, 0, 0.25}, {0, 0, 1}, 30.0});
   QTest::qWait(50);
-
-  // The two sides, drawn on the planes x = -0.5 and x = 0.5, symmetric about x = 0.
-  SketchMode::Settings s = mode->settings();
-  s.drawOn = SketchMode::DrawOn::PlaneYZ;
-  s.symmetric = true;
-  s.planeOffset = -0.5;
-  mode->setSettings(s);
-  setTool(w, "sketchToolDraw");
-  drawStroke(view, sideProfile(-0.5, false, 0.004));
-  QVERIFY(mode->hasPendingHalf());
-  QCOMPARE(int(doc.sketch().curves.size()), 0);
-  s.planeOffset = 0.5;
-  mode->setSettings(s);
-  drawStroke(view, sideProfile(0.5, true, 0.006));
-  QVERIFY(!mode->hasPendingHalf());
-  const cw::core::Sketch sides = doc.sketch();
-  QCOMPARE(int(sides.curves.size()), 2);
-  const cw::core::Plane mirror = mode->symmetryPlane();
-  for (int i = 0; i < sides.curves[0].count(); ++i)
-    QCOMPARE(mirror.reflect(sides.curves[0].control[i]), sides.curves[1].control[i]);
-  shot(w, "sketch-1-sides.png");
-
-  // Cross curves on the seat (the plane z = 0) and across the backrest (y = 0.4), woven into both sides.
-  s.drawOn = SketchMode::DrawOn::PlaneXY;
-  s.planeOffset = 0;
-  mode->setSettings(s);
-  drawStroke(view, crossLine({-0.7, -0.35, 0}, {0.72, -0.33, 0}, 0.04));
-  drawStroke(view, crossLine({-0.68, 0.05, 0}, {0.7, 0.07, 0}, -0.03));
-  s.drawOn = SketchMode::DrawOn::PlaneXZ;
-  s.planeOffset = 0.4;
-  mode->setSettings(s);
-  std::vector<Eigen::Vector3d> back;
-  for (int k = 0; k <= 60; ++k) back.emplace_back(-0.7 + 1.4 * k / 60.0, 0.4, 0.55 + 0.08 * std::sin(std::numbers::pi * k / 60.0));
-  drawStroke(view, back);
+  drawSides(w, *mode, view);
+  drawCrossCurves(w, *mode, view);
   const cw::core::Sketch woven = doc.sketch();
-  QCOMPARE(int(woven.curves.size()), 5);
-  QCOMPARE(int(woven.connections.size()), 6);  // each cross curve meets both sides
-  for (const auto& c : woven.connections) {
-    QVERIFY(c.b == 0 || c.b == 1);
-    QVERIFY(woven.connectionGap(c) < 1e-9);
-  }
-  for (int i : {2, 3, 4})  // drawn across the plane of symmetry: symmetric
-    for (double t = 0; t <= woven.curves[i].parameterEnd(); t += 0.25)
-      QVERIFY((mirror.reflect(woven.curves[i].point(t)) - woven.curves[i].point(woven.curves[i].parameterEnd() - t)).norm() < 1e-6);
-  shot(w, "sketch-2-woven.png");
-
-  // Smooth the backrest curve: hold the iron on it and move along it.
-  setTool(w, "sketchToolSmooth");
-  const int beforeSmooth = doc.undoStack()->index();
-  const auto& backCurve = woven.curves[4];
-  const QPoint at = view.project(backCurve.point(backCurve.parameterEnd() * 0.45));
-  QTest::mousePress(&view, Qt::LeftButton, {}, at);
-  for (int k = 0; k < 8; ++k) {
-    move(&view, at + QPoint(k * 3, 0), Qt::LeftButton);
-    QTest::qWait(45);
-  }
-  QTest::mouseRelease(&view, Qt::LeftButton, {}, at + QPoint(21, 0));
-  QCOMPARE(doc.undoStack()->index(), beforeSmooth + 1);
-  const cw::core::Sketch smoothed = doc.sketch();
-  QVERIFY(smoothed.curves[4] != woven.curves[4]);
-  for (const auto& c : smoothed.connections) QVERIFY(smoothed.connectionGap(c) < 1e-9);
-  shot(w, "sketch-3-smoothed.png");
-
-  // Drag the front cross curve down between its two connection points.
-  setTool(w, "sketchToolDrag");
-  const auto& front = smoothed.curves[2];
-  const std::vector<double> ends = smoothed.connectionParameters(2);
-  QCOMPARE(int(ends.size()), 2);
-  // Just inside the connection points (right on them, the side curves would be as near).
-  const double inset = 0.12 * (ends[1] - ends[0]);
-  QTest::mouseClick(&view, Qt::LeftButton, {}, view.project(front.point(ends[0] + inset)));
-  QTest::mouseClick(&view, Qt::LeftButton, {}, view.project(front.point(ends[1] - inset)));
-  QCOMPARE(mode->dragEndsPicked(), 2);
-  const double mid = 0.5 * (ends[0] + ends[1]);
-  const QPoint grab = view.project(front.point(mid));
-  // Across the curve on screen, towards the viewer's bottom.
-  const QPointF along = view.projectPoint(front.point(mid + 0.1)) - view.projectPoint(front.point(mid - 0.1));
-  QPointF across(-along.y(), along.x());
-  across /= std::hypot(across.x(), across.y());
-  if (across.y() < 0) across = -across;
-  QTest::mousePress(&view, Qt::LeftButton, {}, grab);
-  for (int k = 1; k <= 10; ++k) move(&view, grab + (across * 6.0 * k).toPoint(), Qt::LeftButton);
-  QTest::mouseRelease(&view, Qt::LeftButton, {}, grab + (across * 60.0).toPoint());
+  smoothBackrest(w, view);
+  dragFront(w, *mode, view);
   const cw::core::Sketch dragged = doc.sketch();
-  QVERIFY(dragged.curves[2] != smoothed.curves[2]);
-  QVERIFY((dragged.curves[2].point(0) - smoothed.curves[2].point(0)).norm() < 1e-12);  // outside the interval
-  for (const auto& c : dragged.connections) QVERIFY(dragged.connectionGap(c) < 1e-9);
-  shot(w, "sketch-4-dragged.png");
+  if (QTest::currentTestFailed()) return;
 
-  // Undo twice: back to the woven skeleton exactly; redo twice: the drag again.
+  // Undo twice (the Edit menu's action): back to the woven skeleton exactly; redo twice.
   QAction* undo = nullptr;
   for (QAction* a : w.findChildren<QAction*>())
     if (a->shortcut() == QKeySequence(QKeySequence::Undo)) undo = a;

@@ -4,6 +4,7 @@
 #include "core/util/input_error.h"
 #include "tests/core/sketch_test_support.h"
 
+#include <Eigen/Geometry>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <cmath>
@@ -71,6 +72,22 @@ TEST(SketchCurve, gramMatricesEqualAFineQuadrature) {
       }
       EXPECT_LT((g - q).cwiseAbs().maxCoeff(), 1e-5 * q.cwiseAbs().maxCoeff()) << closed << " order " << order;
     }
+}
+
+TEST(SketchCurve, periodicGramMatricesHaveTheUniformBSplinesClosedFormValues) {
+  // Integrals of products of uniform cubic B-splines (and derivatives) at offsets 0..3.
+  const double expected[3][4] = {{151.0 / 315, 397.0 / 1680, 1.0 / 42, 1.0 / 5040},
+                                 {2.0 / 3, -1.0 / 8, -1.0 / 5, -1.0 / 120},
+                                 {8.0 / 3, -3.0 / 2, 0.0, 1.0 / 6}};
+  const int n = 9;
+  for (int order = 0; order < 3; ++order) {
+    const Eigen::MatrixXd g = derivativeGram(n, true, order);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const int d = std::min((i - j + n) % n, (j - i + n) % n);
+        EXPECT_NEAR(g(i, j), d < 4 ? expected[order][d] : 0.0, 1e-13) << order << " " << i << " " << j;
+      }
+  }
 }
 
 TEST(SketchCurve, refinementKeepsTheCurveExactly) {
@@ -154,6 +171,16 @@ TEST(SketchStroke, cornersAreKeptAsJoinedPieces) {
   EXPECT_NO_THROW(validateSketch(sq.sketch));
 }
 
+TEST(SketchStroke, aTwoPointStrokeIsAStraightCurveWithTheFewestControlPoints) {
+  const StrokeResult r = addStroke({}, {{0, 0, 0}, {1, 2, 3}}, {});
+  ASSERT_EQ(r.sketch.curves.size(), 1u);
+  const SketchCurve& c = r.sketch.curves[0];
+  EXPECT_EQ(c.count(), kMinOpenControlPoints);
+  for (double t = 0; t <= c.parameterEnd(); t += 0.1)
+    EXPECT_LT(c.point(t).cross(Eigen::Vector3d(1, 2, 3)).norm(), 1e-12);  // on the line
+  EXPECT_LT((c.point(c.parameterEnd()) - Eigen::Vector3d(1, 2, 3)).norm(), 1e-12);
+}
+
 TEST(SketchStroke, badStrokesAreRefusedByName) {
   EXPECT_THAT(errorOf([] { prepareStroke({{0, 0, 0}}, 0); }), HasSubstr("two distinct points"));
   EXPECT_THAT(errorOf([] { prepareStroke({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, 0); }), HasSubstr("two distinct points"));
@@ -223,6 +250,29 @@ TEST(SketchSymmetry, twoSideStrokesBecomeExactMirrorImagesAndAStrokeNotCrossingI
   ASSERT_EQ(a.count(), b.count());
   for (int i = 0; i < a.count(); ++i) EXPECT_EQ(o.symmetry->reflect(a.control[i]), b.control[i]);
   EXPECT_NEAR(a.point(0).x(), -0.5 * (0.5 + 0.55), 0.01);  // the mean of the two strokes' x
+}
+
+TEST(SketchSymmetry, twoLoopsDrawnEitherWayRoundBecomeMirrorImages) {
+  // Drawn in the same screen direction on both sides, from different starting points: once
+  // mirrored, the second runs the other way round and must be turned and shifted to match.
+  std::vector<Eigen::Vector3d> left, right;
+  for (int k = 0; k < 90; ++k) {
+    const double a = 2 * std::numbers::pi * k / 90;
+    left.emplace_back(-1 + 0.3 * std::cos(a), 0.4 * std::sin(a), 0);
+    right.emplace_back(1.02 + 0.3 * std::cos(a + 1.0), 0.41 * std::sin(a + 1.0), 0.01);
+  }
+  StrokeOptions o;
+  o.symmetry = parsePlane("x=0");
+  const StrokeResult r = addSymmetricPair({}, left, right, o);
+  ASSERT_EQ(r.sketch.curves.size(), 2u);
+  const SketchCurve& a = r.sketch.curves[0];
+  ASSERT_TRUE(a.closed);
+  for (double t = 0; t < a.parameterEnd(); t += 0.2) {  // the mean of two ellipses: an ellipse, not a collapsed loop
+    const Eigen::Vector3d p = a.point(t);
+    EXPECT_NEAR(std::pow((p.x() + 1.01) / 0.3, 2) + std::pow(p.y() / 0.405, 2), 1.0, 0.05) << t;
+  }
+  for (int i = 0; i < a.count(); ++i) EXPECT_EQ(o.symmetry->reflect(a.control[i]), r.sketch.curves[1].control[i]);
+  EXPECT_THAT(errorOf([&] { addSymmetricPair({}, left, left, o); }), HasSubstr("either side of the plane"));
 }
 
 TEST(SketchSymmetry, mirroringTwiceIsTheIdentity) {

@@ -97,6 +97,43 @@ TEST(SketchWeave, aStrokeThroughAJunctionJoinsEveryCurveThere) {
   expectConnected(r.sketch, 1e-9);
 }
 
+TEST(SketchWeave, aLoopStartingOnACurveMeetsItOnceThere) {
+  StrokeOptions o;
+  o.weaveDistance = 0.05;
+  Sketch s = addStroke({}, line({-1, 0, 0}, {1, 0, 0}), o).sketch;
+  std::vector<Eigen::Vector3d> loop;
+  for (int k = 0; k < 120; ++k) {  // starts and ends on the line, touching it nowhere else
+    const double a = 2 * 3.14159265358979 * k / 120;
+    loop.emplace_back(0.5 * std::sin(a), 0.5 - 0.5 * std::cos(a), 0.01);
+  }
+  loop.emplace_back(0.0, 0.0, 0.01);
+  const StrokeResult r = addStroke(s, loop, o);
+  ASSERT_TRUE(r.sketch.curves[1].closed);
+  EXPECT_EQ(r.sketch.connections.size(), 1u);  // the loop touches the line once, at its start
+  expectConnected(r.sketch, 1e-9);
+}
+
+TEST(SketchAdapt, aClosedPartnerAdaptsAcrossItsSeam) {
+  StrokeOptions o;
+  o.weaveDistance = 0.05;
+  Sketch s;
+  std::vector<Eigen::Vector3d> loop;
+  for (int k = 0; k < 100; ++k) {
+    const double a = 2 * 3.14159265358979 * k / 100;
+    loop.emplace_back(0.5 * std::cos(a), 0.5 * std::sin(a), 0);
+  }
+  s = addStroke(s, loop, o).sketch;  // starts at (0.5, 0): the seam
+  s = addStroke(s, line({0.5, -1, 0.01}, {0.5, 1, 0.01}), o).sketch;  // tangent to the loop at its seam
+  ASSERT_EQ(s.connections.size(), 1u);
+  const Sketch moved = moveCurve(s, 1, {0.05, 0, 0.1}, AdaptMode::Local);
+  expectConnected(moved, 1e-9);
+  const Eigen::Vector3d atSeam = moved.curves[0].point(0) - s.curves[0].point(0);
+  EXPECT_GT(atSeam.norm(), 0.05);
+  // With nothing else holding it, the loop keeps its shape: it moves nearly as a whole.
+  const double half = s.curves[0].parameterEnd() / 2;
+  EXPECT_LT((moved.curves[0].point(half) - s.curves[0].point(half) - atSeam).norm(), 0.1 * atSeam.norm());
+}
+
 TEST(SketchAdapt, localAdaptationMovesOnlyThePiecesUpToTheNextConnectionPoints) {
   const Sketch s = gridSketch();
   ASSERT_EQ(s.connections.size(), 6u);
@@ -161,6 +198,32 @@ TEST(SketchTools, theSmootherLowersTheBendingEnergyInsideItsIntervalOnly) {
   EXPECT_LT(ironStrength(0.3, 10), ironStrength(0.3, 1));
   EXPECT_GT(ironHalfWidth(before, 1.0, 0.2, true), ironHalfWidth(before, 1.0, 0.05, true));
   EXPECT_THAT(errorOf([&] { ironCurve(s, 0, {mid, h, 0.9}, AdaptMode::Local); }), HasSubstr("strength"));
+}
+
+TEST(SketchTools, theIronWorksAcrossTheSeamOfALoop) {
+  Sketch s;
+  std::vector<Eigen::Vector3d> loop;
+  for (int k = 0; k < 150; ++k) {
+    const double a = 2 * 3.14159265358979 * k / 150;
+    // A wavy loop, mirror-symmetric about its seam at a = 0.
+    loop.emplace_back((1 + 0.15 * std::cos(7 * a)) * std::cos(a), (1 + 0.15 * std::cos(7 * a)) * std::sin(a), 0);
+  }
+  s = addStroke(s, loop, {}).sketch;
+  const SketchCurve& c = s.curves[0];
+  ASSERT_TRUE(c.closed);
+  const double end = c.parameterEnd(), h = end / 6;
+  const SketchCurve after = ironCurve(s, 0, {0.0, h, 0.4}, AdaptMode::Local).curves[0];  // centred on the seam
+  ASSERT_EQ(after.count(), c.count());
+  EXPECT_LT(bendingEnergy(after, -h, h), bendingEnergy(c, -h, h));
+  for (double t = h + 0.01; t < end - h; t += 0.05) {
+    EXPECT_EQ(after.point(t), c.point(t)) << t;
+  }
+  // Centred on control point 0's influence (its centre, t = -1, is end - 1 on the circle): it moves most.
+  const SketchCurve around = ironCurve(s, 0, {end - 1, h, 0.4}, AdaptMode::Local).curves[0];
+  EXPECT_GT((around.control[0] - c.control[0]).norm(), 0.5 * (around.control[1] - c.control[1]).norm());
+  // Both sides of the seam smoothed alike (the loop is symmetric about it).
+  EXPECT_NEAR((after.point(h / 2) - c.point(h / 2)).norm(), (after.point(-h / 2) - c.point(-h / 2)).norm(),
+              0.3 * (after.point(h / 2) - c.point(h / 2)).norm() + 1e-12);
 }
 
 TEST(SketchTools, theSmootherKeepsConnectionPointsOnTheirPartners) {
