@@ -35,7 +35,8 @@ QStringList Document::importMeshWith(const QString& path, const core::MeshImport
 }
 
 QStringList Document::importMeshResult(core::MeshImportResult r, const QString& path,
-                                       std::shared_ptr<const core::LimitSurface> surface, bool repaired) {
+                                       std::shared_ptr<const core::LimitSurface> surface, bool repaired,
+                                       const QString& undoText) {
   if (surface && surface->faceCount() != r.mesh.faceCount())
     throw core::InputError("the surface given does not belong to the imported mesh");
   SurfaceState before{project_.mesh, project_.meshSource, project_.network, project_.parameters, surface_,
@@ -48,7 +49,7 @@ QStringList Document::importMeshResult(core::MeshImportResult r, const QString& 
   after.network = core::Network(after.mesh.faceCount());
   after.network.setParameters(networkParametersFor(after.parameters.rodRadius, project_.network.parameters()));
   const QString repairedText = repaired ? QString::fromStdString(r.repair.summary()) : QString();
-  undo_.push(new ImportMeshCommand(*this, std::move(before), std::move(after), repairedText));
+  undo_.push(new ImportMeshCommand(*this, std::move(before), std::move(after), repairedText, undoText));
   QStringList notes;
   if (repaired) notes << tr("repaired: %1").arg(repairedText);
   for (const auto& m : r.notes.messages) notes << QString::fromStdString(m);

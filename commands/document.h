@@ -61,7 +61,8 @@ public:
    *  limit surface (null: built on first use), as one undo step; `path` names the file,
    *  `repaired` says whether the read repaired it. */
   QStringList importMeshResult(core::MeshImportResult result, const QString& path,
-                               std::shared_ptr<const core::LimitSurface> surface, bool repaired);
+                               std::shared_ptr<const core::LimitSurface> surface, bool repaired,
+                               const QString& undoText = {});
   void setParameters(const core::ProjectParameters& parameters);
 
   // Curve library edits (document_library.cpp). Curve and point indices are checked; a bad one,
@@ -127,6 +128,9 @@ public:
   void commitSketchEdit(const core::Sketch& before, const QString& text);
   /** One undoable change of the whole sketch (a stroke, a delete, ...). */
   void setSketch(core::Sketch sketch, const QString& text);
+  /** Makes a mesh filled from the sketch (core::fillLoops, already validated) the base surface,
+   *  as one undo step like an import: the curve network starts empty on it. */
+  void useSketchAsSurface(const core::ControlMesh& mesh);
   // How the project was last worked on (core::ProjectSettings): saved with it, not undoable.
   const core::ProjectSettings& settings() const { return project_.settings; }
   /** The analysis parameters last used; a change marks the document modified. Throws

@@ -1,6 +1,7 @@
 // The Document's sketch: live changes during a tool's drag, and the undo steps.
 #include "commands/document.h"
 #include "commands/sketch_commands.h"
+#include "core/mesh/mesh_validation.h"
 
 namespace cw::commands {
 
@@ -26,6 +27,13 @@ void Document::setSketch(core::Sketch sketch, const QString& text) {
   core::validateSketch(sketch);
   if (sketch == project_.sketch) return;
   undo_.push(new SketchEditCommand(*this, project_.sketch, std::move(sketch), text));
+}
+
+void Document::useSketchAsSurface(const core::ControlMesh& mesh) {
+  core::validateControlMesh(mesh);
+  core::MeshImportResult result;
+  result.mesh = mesh;
+  importMeshResult(std::move(result), QStringLiteral("sketch"), nullptr, false, tr("Use Sketch as Base Surface"));
 }
 
 void Document::replaceSketch(const core::Sketch& sketch) {

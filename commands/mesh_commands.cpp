@@ -4,8 +4,10 @@
 
 namespace cw::commands {
 
-ImportMeshCommand::ImportMeshCommand(Document& doc, SurfaceState before, SurfaceState after, const QString& repaired)
-    : QUndoCommand(repaired.isEmpty()
+ImportMeshCommand::ImportMeshCommand(Document& doc, SurfaceState before, SurfaceState after, const QString& repaired,
+                                     const QString& text)
+    : QUndoCommand(!text.isEmpty() ? text
+                   : repaired.isEmpty()
                        ? QObject::tr("Import Mesh %1").arg(QString::fromStdString(after.source))
                        : QObject::tr("Import Mesh %1 (repaired: %2)").arg(QString::fromStdString(after.source), repaired)),
       doc_(doc), before_(std::move(before)), after_(std::move(after)) {}

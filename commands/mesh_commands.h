@@ -42,7 +42,9 @@ private:
 class ImportMeshCommand : public QUndoCommand {
 public:
   /** `repaired`: what a repair on import changed, for the undo entry's name (empty: none). */
-  ImportMeshCommand(Document& doc, SurfaceState before, SurfaceState after, const QString& repaired = {});
+  /** `text` names the undo step when given (else "Import Mesh <source>"). */
+  ImportMeshCommand(Document& doc, SurfaceState before, SurfaceState after, const QString& repaired = {},
+                    const QString& text = {});
   void redo() override;
   void undo() override;
 

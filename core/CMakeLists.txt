@@ -86,6 +86,8 @@ add_library(curvework_core STATIC
   solver/pack_seeding.cpp
   sketch/sketch_adapt.cpp
   sketch/sketch_edit.cpp
+  sketch/sketch_loops.cpp
+  sketch/sketch_patch.cpp
   solver/pack_shapes.cpp
   solver/dart_throwing.cpp
   solver/contact_connections.cpp

@@ -56,6 +56,7 @@ struct SketchHighlight {
   std::vector<Eigen::Vector3d> pending;  ///< a symmetric stroke waiting for its partner
   std::vector<Eigen::Vector3d> markers;  ///< picked places (the dragger's interval ends)
   std::optional<PlaneHighlight> plane, symmetry;
+  bool showPatches = false;  ///< draw the filled loops (not once they are the base surface)
 };
 
 /** Services a mode may use while active. */

@@ -26,6 +26,8 @@ struct SketchDisplay {
   std::vector<Eigen::Vector3d> markers;               ///< picked places (the dragger's interval ends)
   std::optional<SketchPlaneDisplay> plane;            ///< the construction plane
   std::optional<SketchPlaneDisplay> symmetry;         ///< the plane of symmetry
+  std::vector<Eigen::Vector3d> patchVertices;         ///< the filled loops' surface
+  std::vector<Eigen::Vector3i> patchTriangles;
   double radius = 0.004;                              ///< tube radius, model units
   bool operator==(const SketchDisplay&) const = default;
 };

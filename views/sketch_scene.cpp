@@ -8,6 +8,7 @@
 #include <vtkCellArray.h>
 #include <vtkGlyph3D.h>
 #include <vtkPlaneSource.h>
+#include <vtkPolyDataNormals.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -61,7 +62,7 @@ SketchDisplay makeSketchDisplay(const core::Sketch& sketch, double size) {
 /** The sketch's actors: idle and selected tubes, connection spheres, the stroke, the pending
  *  half, the markers and the two planes. */
 struct SurfaceScene::SketchActors {
-  vtkNew<vtkActor> tubes, selected, connections, stroke, pending, markers, plane, symmetry;
+  vtkNew<vtkActor> tubes, selected, connections, stroke, pending, markers, plane, symmetry, patches;
   vtkNew<vtkTubeFilter> tubeFilter, selectedFilter, strokeFilter, pendingFilter;
   vtkNew<vtkSphereSource> sphere;
 
@@ -94,10 +95,16 @@ struct SurfaceScene::SketchActors {
       a->GetProperty()->LightingOff();
       a->PickableOff();
     }
+    vtkNew<vtkPolyDataMapper> patchMapper;
+    patches->SetMapper(patchMapper);
+    // The surface's own material, a shade cooler: the sketch's patches are not yet the surface.
+    patches->GetProperty()->SetColor(0.78, 0.80, 0.84);
+    patches->GetProperty()->SetSpecular(0.25);
+    patches->GetProperty()->SetSpecularPower(30);
     plane->GetProperty()->SetColor(0.3, 0.5, 0.9);
     symmetry->GetProperty()->SetColor(0.9, 0.3, 0.5);
     for (vtkActor* a : {tubes.Get(), selected.Get(), connections.Get(), stroke.Get(), pending.Get(), markers.Get(),
-                        plane.Get(), symmetry.Get()}) {
+                        plane.Get(), symmetry.Get(), patches.Get()}) {
       a->PickableOff();  // the mode picks sketch curves itself, on screen
       a->VisibilityOff();
       renderer->AddActor(a);
@@ -128,6 +135,27 @@ struct SurfaceScene::SketchActors {
     glyph->SetInputData(poly);
     glyph->Update();
     vtkPolyDataMapper::SafeDownCast(actor->GetMapper())->SetInputData(glyph->GetOutput());
+  }
+
+  void setPatches(const SketchDisplay& d) {
+    patches->SetVisibility(!d.patchTriangles.empty());
+    if (d.patchTriangles.empty()) return;
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    for (const Eigen::Vector3d& p : d.patchVertices) points->InsertNextPoint(p.x(), p.y(), p.z());
+    auto cells = vtkSmartPointer<vtkCellArray>::New();
+    for (const Eigen::Vector3i& t : d.patchTriangles) {
+      const vtkIdType ids[3] = {t[0], t[1], t[2]};
+      cells->InsertNextCell(3, ids);
+    }
+    auto poly = vtkSmartPointer<vtkPolyData>::New();
+    poly->SetPoints(points);
+    poly->SetPolys(cells);
+    vtkNew<vtkPolyDataNormals> normals;  // smooth shading across the patches
+    normals->SetInputData(poly);
+    normals->SplittingOff();
+    normals->ConsistencyOn();
+    normals->Update();
+    vtkPolyDataMapper::SafeDownCast(patches->GetMapper())->SetInputData(normals->GetOutput());
   }
 
   void setPlane(vtkActor* actor, const std::optional<SketchPlaneDisplay>& p) {
@@ -164,6 +192,7 @@ void SurfaceScene::setSketch(const SketchDisplay& d) {
   s.setSpheres(s.markers, d.markers, d.radius * kConnectionRadiusFactor * 1.2);
   s.setPlane(s.plane, d.plane);
   s.setPlane(s.symmetry, d.symmetry);
+  s.setPatches(d);
   sketchCurves_ = static_cast<int>(d.curves.size());
 }
 

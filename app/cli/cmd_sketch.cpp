@@ -4,6 +4,7 @@
 #include "app/cli/cli_support.h"
 #include "core/project/info_report.h"
 #include "core/project/project.h"
+#include "core/sketch/sketch_patch.h"
 #include "core/sketch/sketch_weave.h"
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
@@ -67,6 +68,30 @@ core::Sketch addStrokes(core::Sketch sketch, const QStringList& files, core::Str
   return sketch;
 }
 
+/** --fill-all: every loop of the sketch becomes a patch. --use-as-surface: the patches (all
+ *  loops when none) welded into the project's control mesh; the network, which lived on the
+ *  old surface, starts empty on the new one. Returns a line for the summary. */
+std::string fillAndAdopt(core::Project& project, bool fillAll, bool useAsSurface) {
+  std::string said;
+  if (fillAll) {
+    project.sketch.patches = core::findLoops(project.sketch);
+    if (project.sketch.patches.empty()) throw core::InputError("the sketch has no closed loop to fill");
+    said += "; " + std::to_string(project.sketch.patches.size()) + " loops filled";
+  }
+  if (useAsSurface) {
+    const std::vector<core::SketchLoop> loops =
+        project.sketch.patches.empty() ? core::findLoops(project.sketch) : project.sketch.patches;
+    const core::FilledSketch filled = core::fillLoops(project.sketch, loops);
+    project.mesh = filled.mesh;
+    project.meshSource = "sketch";
+    project.network = core::Network(filled.mesh.faceCount());
+    project.sizing.clear();
+    said += "; base surface of " + std::to_string(filled.mesh.vertexCount()) + " vertices, " +
+            std::to_string(filled.mesh.faceCount()) + " faces";
+  }
+  return said;
+}
+
 }  // namespace
 
 int runSketch(const QStringList& args) {
@@ -88,7 +113,11 @@ int runSketch(const QStringList& args) {
                                  "D");
   const QCommandLineOption out("out", "Project file to write.", "P.cwk");
   const QCommandLineOption stats("stats", "Write the sketch's curves and connection points as JSON here.", "FILE");
-  parser.addOptions({fresh, stroke, plane, weave, out, stats});
+  const QCommandLineOption fillAll("fill-all", "Fill every closed loop of curve pieces with a surface patch.");
+  const QCommandLineOption useAsSurface("use-as-surface",
+                                        "Weld the patches (every loop when none is filled) into the project's base "
+                                        "surface; the curve network starts empty on it.");
+  parser.addOptions({fresh, stroke, plane, weave, out, stats, fillAll, useAsSurface});
   if (int rc = parseOrExit(parser, "sketch", args, 0, 1); rc >= 0) return rc;
   if (!parser.isSet(out)) return usageError("sketch", "--out P.cwk is required");
   if (parser.isSet(fresh) == !parser.positionalArguments().isEmpty())
@@ -106,11 +135,12 @@ int runSketch(const QStringList& args) {
     core::Sketch sketch =
         addStrokes(project.sketch, parser.values(stroke), options, !parser.isSet(weave), &added, &woven);
     project.sketch = std::move(sketch);
+    const std::string filled = fillAndAdopt(project, parser.isSet(fillAll), parser.isSet(useAsSurface));
     core::saveProject(project, parser.value(out).toStdString());
     if (parser.isSet(stats))
       core::writeFileAtomically(parser.value(stats).toStdString(), core::sketchInfoJson(project.sketch).dump(1) + "\n");
-    std::printf("wrote %s: %zu sketch curves, %zu connection points (%zu curves added)\n", qPrintable(parser.value(out)),
-                project.sketch.curves.size(), project.sketch.connections.size(), added.size());
+    std::printf("wrote %s: %zu sketch curves, %zu connection points (%zu curves added)%s\n", qPrintable(parser.value(out)),
+                project.sketch.curves.size(), project.sketch.connections.size(), added.size(), filled.c_str());
     return 0;
   } catch (const std::exception& e) {
     return fail("sketch", e.what());

@@ -1,6 +1,7 @@
 #include "app/gui/sketch_wiring.h"
 
 #include "commands/document.h"
+#include "core/sketch/sketch_patch.h"
 #include "views/sketch_display.h"
 #include "views/surface_view.h"
 
@@ -45,6 +46,14 @@ void SketchWiring::refresh() {
   d.markers = highlight_.markers;
   if (highlight_.plane) d.plane = toDisplay(*highlight_.plane);
   if (highlight_.symmetry) d.symmetry = toDisplay(*highlight_.symmetry);
+  if (highlight_.showPatches && !doc_.sketch().patches.empty()) {
+    try {  // a few milliseconds for a sketch's patches; a sketch that cannot be filled shows its curves
+      const core::FilledSketch filled = core::fillLoops(doc_.sketch(), doc_.sketch().patches);
+      for (int v = 0; v < filled.mesh.vertexCount(); ++v) d.patchVertices.push_back(filled.mesh.vertices.row(v).transpose());
+      for (int f = 0; f < filled.mesh.faceCount(); ++f) d.patchTriangles.push_back(filled.mesh.faces.row(f).transpose());
+    } catch (const std::exception&) {
+    }
+  }
   view_.setSketch(d);
 }
 

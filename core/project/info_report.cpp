@@ -54,6 +54,7 @@ nlohmann::json sketchInfoJson(const Sketch& sketch) {
   }
   return {{"curve_count", sketch.curves.size()},
           {"connection_count", sketch.connections.size()},
+          {"patch_count", sketch.patches.size()},
           {"curves", curves},
           {"connection_points", points}};
 }

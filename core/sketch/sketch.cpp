@@ -113,6 +113,27 @@ Plane parsePlane(const std::string& text) {
   return makePlane(n, point);
 }
 
+/** A patch's loop: existing curves, parameters on them, each piece ending where the next begins. */
+void validatePatch(const Sketch& sketch, const SketchLoop& loop, const std::string& where, double tolerance) {
+  const int n = static_cast<int>(sketch.curves.size());
+  if (loop.sides.size() < 2) throw InputError(where + " needs at least two pieces");
+  for (const PieceRef& p : loop.sides) {
+    if (p.curve < 0 || p.curve >= n) throw InputError(where + " names a curve that does not exist");
+    const SketchCurve& c = sketch.curves[static_cast<std::size_t>(p.curve)];
+    const double end = c.parameterEnd(), lo = c.closed ? -end : 0.0, hi = c.closed ? 2 * end : end;
+    for (double t : {p.t0, p.t1})
+      if (!std::isfinite(t) || t < lo || t > hi)
+        throw InputError(where + ": parameter " + std::to_string(t) + " lies outside curve " + std::to_string(p.curve));
+  }
+  for (std::size_t k = 0; k < loop.sides.size(); ++k) {
+    const PieceRef& a = loop.sides[k];
+    const PieceRef& b = loop.sides[(k + 1) % loop.sides.size()];
+    const double gap = (sketch.curves[static_cast<std::size_t>(a.curve)].point(a.t1) -
+                        sketch.curves[static_cast<std::size_t>(b.curve)].point(b.t0)).norm();
+    if (!(gap <= tolerance)) throw InputError(where + " does not close: piece " + std::to_string(k) + " ends away from the next");
+  }
+}
+
 void validateSketch(const Sketch& sketch, const std::string& what) {
   for (std::size_t i = 0; i < sketch.curves.size(); ++i) validateCurve(sketch.curves[i], at(what, "curves", i));
   const double tolerance = kConnectionTolerance * sketch.size();
@@ -135,6 +156,8 @@ void validateSketch(const Sketch& sketch, const std::string& what) {
       throw InputError(where + ": curves " + std::to_string(c.a) + " and " + std::to_string(c.b) + " are " +
                        std::to_string(gap) + " apart there, not meeting");
   }
+  for (std::size_t i = 0; i < sketch.patches.size(); ++i)
+    validatePatch(sketch, sketch.patches[i], at(what, "patches", i), 10 * tolerance);
 }
 
 json sketchToJson(const Sketch& sketch) {
@@ -147,7 +170,17 @@ json sketchToJson(const Sketch& sketch) {
   json connections = json::array();
   for (const SketchConnection& c : sketch.connections)
     connections.push_back({{"a", c.a}, {"ta", c.ta}, {"b", c.b}, {"tb", c.tb}});
-  return {{"curves", std::move(curves)}, {"connections", std::move(connections)}};
+  json j = {{"curves", std::move(curves)}, {"connections", std::move(connections)}};
+  if (!sketch.patches.empty()) {
+    json patches = json::array();
+    for (const SketchLoop& loop : sketch.patches) {
+      json sides = json::array();
+      for (const PieceRef& p : loop.sides) sides.push_back({{"curve", p.curve}, {"t0", p.t0}, {"t1", p.t1}});
+      patches.push_back({{"sides", std::move(sides)}});
+    }
+    j["patches"] = std::move(patches);
+  }
+  return j;
 }
 
 Sketch sketchFromJson(const json& j) {
@@ -180,6 +213,23 @@ Sketch sketchFromJson(const json& j) {
     if (!c.is_object() || !c.contains("a") || !c.contains("b")) throw InputError(where + " must name curves a and b");
     s.connections.push_back({jsonInt(c["a"], where + ".a"), numberField(c, "ta", where), jsonInt(c["b"], where + ".b"),
                              numberField(c, "tb", where)});
+  }
+  if (auto patches = j.find("patches"); patches != j.end()) {  // optional: filled loops
+    if (!patches->is_array()) throw InputError("project.sketch.patches must be an array");
+    for (std::size_t i = 0; i < patches->size(); ++i) {
+      const std::string where = at("project.sketch", "patches", i);
+      const json& p = (*patches)[i];
+      const auto sides = p.is_object() ? p.find("sides") : p.end();
+      if (!p.is_object() || sides == p.end() || !sides->is_array()) throw InputError(where + ".sides must be an array");
+      SketchLoop loop;
+      for (std::size_t k = 0; k < sides->size(); ++k) {
+        const json& side = (*sides)[k];
+        const std::string w = where + ".sides[" + std::to_string(k) + "]";
+        if (!side.is_object() || !side.contains("curve")) throw InputError(w + " must name a curve");
+        loop.sides.push_back({jsonInt(side["curve"], w + ".curve"), numberField(side, "t0", w), numberField(side, "t1", w)});
+      }
+      s.patches.push_back(std::move(loop));
+    }
   }
   validateSketch(s, "project.sketch");
   return s;

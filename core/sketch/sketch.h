@@ -20,9 +20,25 @@ struct SketchConnection {
   bool operator==(const SketchConnection&) const = default;
 };
 
+/** A curve piece, from parameter t0 to t1 of a curve: a loop runs it that way (t1 < t0 runs
+ *  the curve backwards; on a closed curve t1 may pass its period). */
+struct PieceRef {
+  int curve = 0;
+  double t0 = 0, t1 = 0;
+  bool operator==(const PieceRef&) const = default;
+};
+
+/** A closed loop of pieces, each ending where the next begins. */
+struct SketchLoop {
+  std::vector<PieceRef> sides;
+  bool operator==(const SketchLoop&) const = default;
+};
+
 struct Sketch {
   std::vector<SketchCurve> curves;
   std::vector<SketchConnection> connections;
+  /** The loops filled with surface patches (sketch_patch.h). */
+  std::vector<SketchLoop> patches;
   bool operator==(const Sketch&) const = default;
   bool empty() const { return curves.empty(); }
 
@@ -59,7 +75,8 @@ inline constexpr double kConnectionTolerance = 1e-7;
 
 /** Throws InputError naming the first problem: a curve with too few or non-finite control
  *  points, a connection naming a missing curve, joining a curve to itself at one place, a
- *  parameter outside its curve, or two sides further apart than the tolerance. */
+ *  parameter outside its curve, or two sides further apart than the tolerance; a patch whose
+ *  loop names a missing curve or a parameter outside it, or does not close. */
 void validateSketch(const Sketch& sketch, const std::string& what = "sketch");
 
 /** JSON for the project's "sketch" object (docs/file-format.md); doubles round-trip exactly. */

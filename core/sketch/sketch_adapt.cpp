@@ -33,6 +33,12 @@ void refine(Sketch& s, int curve) {
     if (c.a == curve) c.ta *= 2;
     if (c.b == curve) c.tb *= 2;
   }
+  for (SketchLoop& loop : s.patches)
+    for (PieceRef& p : loop.sides)
+      if (p.curve == curve) {
+        p.t0 *= 2;
+        p.t1 *= 2;
+      }
 }
 
 std::vector<PointConstraint> targetPoints(const Sketch& s, const std::vector<Target>& targets) {

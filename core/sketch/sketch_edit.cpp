@@ -107,6 +107,12 @@ Sketch deleteCurve(const Sketch& sketch, int curve) {
     if (c.b > curve) --c.b;
     s.connections.push_back(c);
   }
+  for (SketchLoop loop : sketch.patches) {  // a patch bounded by the curve goes with it
+    if (std::any_of(loop.sides.begin(), loop.sides.end(), [&](const PieceRef& p) { return p.curve == curve; })) continue;
+    for (PieceRef& p : loop.sides)
+      if (p.curve > curve) --p.curve;
+    s.patches.push_back(std::move(loop));
+  }
   return s;
 }
 

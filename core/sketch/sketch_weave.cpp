@@ -1,5 +1,6 @@
 #include "core/sketch/sketch_weave.h"
 
+#include "core/util/closest_segments.h"
 #include "core/util/input_error.h"
 
 #include <Eigen/Geometry>
@@ -76,15 +77,26 @@ void crossingsWith(const SketchCurve& curve, int index, const PreparedStroke& s,
                    std::vector<StrokeCrossing>& out) {
   const std::vector<Eigen::Vector3d> poly = sampleCurve(curve, kCrossingSamplesPerSpan);
   const std::size_t segs = curve.closed ? poly.size() : poly.size() - 1;
-  std::vector<Nearest> near(s.points.size());
-  for (std::size_t k = 0; k < s.points.size(); ++k) {
+  // Segment against segment: sparse stroke points may straddle a curve further than reach.
+  const std::size_t n = s.points.size();
+  const std::size_t strokeSegs = s.closed ? n : n - 1;
+  std::vector<Nearest> near(strokeSegs);
+  std::vector<double> nearU(strokeSegs, 0.0);
+  for (std::size_t k = 0; k < strokeSegs; ++k) {
+    const Eigen::Vector3d& p0 = s.points[k];
+    const Eigen::Vector3d& p1 = s.points[(k + 1) % n];
+    const double u1 = k + 1 < n ? s.u[k + 1] : 1.0;
     Nearest best{std::numeric_limits<double>::infinity(), 0};
     for (std::size_t i = 0; i < segs; ++i) {
       const Eigen::Vector3d& a = poly[i];
       const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
-      const double f = segmentFraction(a, b, s.points[k]);
-      const double d = (a + f * (b - a) - s.points[k]).norm();
-      if (d < best.distance) best = {d, (static_cast<double>(i) + f) / kCrossingSamplesPerSpan};
+      double f = 0, g = 0;
+      closestSegmentParameters(p0, p1, a, b, f, g);
+      const double d = (p0 + f * (p1 - p0) - (a + g * (b - a))).norm();
+      if (d < best.distance) {
+        best = {d, (static_cast<double>(i) + g) / kCrossingSamplesPerSpan};
+        nearU[k] = s.u[k] + f * (u1 - s.u[k]);
+      }
     }
     near[k] = best;
   }
@@ -105,8 +117,8 @@ void crossingsWith(const SketchCurve& curve, int index, const PreparedStroke& s,
     best.pop_back();
   }
   for (std::size_t bestK : best) {
-    double t = near[bestK].at, u = s.u[bestK];
-    Eigen::Vector3d q = s.points[bestK];
+    double t = near[bestK].at, u = nearU[bestK];
+    Eigen::Vector3d q = strokePoint(s, u);
     for (int it = 0; it < kCrossingRefinements; ++it) {
       t = refineOnCurve(curve, t, q);
       const Nearest back = nearestOnStroke(s, bestK, curve.point(t));

@@ -46,6 +46,7 @@ void SketchMode::activate(ModeContext& context) {
       updateHighlight();
     });
     // Undo, redo or an edit elsewhere: the dragger's interval may name places that moved.
+    connect(context_->document, &commands::Document::meshChanged, this, [this] { updateHighlight(); });
     connect(context_->document->undoStack(), &QUndoStack::indexChanged, this, [this] {
       if (committing_ || gesture_ != Gesture::None || dragEnds_.empty()) return;
       dragEnds_.clear();
@@ -279,6 +280,8 @@ void SketchMode::updateHighlight() {
     else if (gesturePlane_ && gesture_ == Gesture::Stroke) h.plane = show(*gesturePlane_);
   }
   if (settings_.symmetric) h.symmetry = show(symmetryPlane());
+  // Once the patches are the base surface, the surface shows them (drawn twice they would fight).
+  h.showPatches = mesh.vertexCount() == 0 || context_->document->project().meshSource != "sketch";
   context_->setSketchHighlight(h);
 }
 

@@ -20,7 +20,7 @@ class SketchPanel;
 class SketchMode : public QObject, public LayoutMode {
   Q_OBJECT
 public:
-  enum class Tool { Draw, Move, Copy, Mirror, Delete, Smooth, Sharpen, Drag };
+  enum class Tool { Draw, Move, Copy, Mirror, Delete, Smooth, Sharpen, Drag, Fill };
   /** Where a stroke is drawn: an axis plane (at an offset), a plane through the picked point
    *  facing the view or containing the surface normal there, or the surface itself. */
   enum class DrawOn { PlaneXY, PlaneYZ, PlaneXZ, FacingView, AlongNormal, Surface };
@@ -74,6 +74,13 @@ public:
   void cancelPending();
   void deleteCurve(int curve);
   void mirrorCurve(int curve);
+  /** Fills the loop around a point seen along a direction (the Fill tool's click). */
+  bool fillLoopAt(const Eigen::Vector3d& point, const Eigen::Vector3d& viewDirection);
+  /** Fills every loop of the sketch. */
+  bool fillAllLoops();
+  /** Welds the patches (every loop when none is filled) into the document's base surface.
+   *  The curve network, which lived on the old surface, starts empty on the new one. */
+  bool useAsBaseSurface();
   /** The sketch curve drawn within a few pixels of a screen point, and its parameter there. */
   std::optional<std::pair<int, double>> curveAt(const QPointF& screen) const;
   int selected() const { return selected_; }

@@ -4,7 +4,11 @@
 #include "plugins/sketch/sketch_mode.h"
 
 #include "commands/document.h"
+#include "core/sketch/sketch_loops.h"
+#include "core/sketch/sketch_patch.h"
 #include "core/util/input_error.h"
+
+#include <Eigen/Geometry>
 
 #include <QLineF>
 #include <QTimer>
@@ -51,6 +55,17 @@ std::optional<std::pair<int, double>> SketchMode::curveAt(const QPointF& screen)
 }
 
 bool SketchMode::pressCurveTool(const ViewEvent& e) {
+  if (settings_.tool == Tool::Fill) {
+    // The point inside the loop: the pointer's ray where it passes the sketch's middle.
+    const core::Sketch& sketch = context_->document->sketch();
+    Eigen::AlignedBox3d box;
+    for (const auto& c : sketch.curves)
+      for (const Eigen::Vector3d& p : c.control) box.extend(p);
+    Eigen::Vector3d at = e.rayOrigin;
+    if (!box.isEmpty()) core::makePlane(-e.viewDirection, box.center()).intersect(e.rayOrigin, e.rayDirection, &at);
+    fillLoopAt(at, e.viewDirection);
+    return true;
+  }
   const auto hit = curveAt(e.screenPos);
   if (!hit) {
     context_->showStatus(QStringLiteral("Point at a sketch curve"));
@@ -166,6 +181,64 @@ void SketchMode::deleteCurve(int curve) {
     emit changed();
   } catch (const std::exception& e) {
     fail(QStringLiteral("Cannot delete"), e);
+  }
+}
+
+bool SketchMode::fillLoopAt(const Eigen::Vector3d& point, const Eigen::Vector3d& viewDirection) {
+  std::string why;
+  const core::Sketch& sketch = context_->document->sketch();
+  const auto loop = core::loopAt(sketch, point, viewDirection, &why);
+  if (!loop) {
+    context_->showStatus(QString::fromStdString(why));
+    return false;
+  }
+  if (std::find(sketch.patches.begin(), sketch.patches.end(), *loop) != sketch.patches.end()) {
+    context_->showStatus(QStringLiteral("That loop is filled already"));
+    return false;
+  }
+  try {
+    core::Sketch next = sketch;
+    next.patches.push_back(*loop);
+    core::fillLoops(next, {*loop});  // refuses a loop that cannot be filled, naming why
+    context_->document->setSketch(next, QStringLiteral("Fill Loop"));
+    context_->showStatus(QStringLiteral("Filled a loop of %1 pieces").arg(loop->sides.size()));
+    return true;
+  } catch (const std::exception& e) {
+    fail(QStringLiteral("Cannot fill the loop"), e);
+    return false;
+  }
+}
+
+bool SketchMode::fillAllLoops() {
+  try {
+    core::Sketch next = context_->document->sketch();
+    next.patches = core::findLoops(next);
+    if (next.patches.empty()) throw core::InputError("the sketch has no closed loop to fill");
+    core::fillLoops(next, next.patches);
+    context_->document->setSketch(next, QStringLiteral("Fill All Loops"));
+    context_->showStatus(QStringLiteral("Filled %1 loops").arg(next.patches.size()));
+    return true;
+  } catch (const std::exception& e) {
+    fail(QStringLiteral("Cannot fill the loops"), e);
+    return false;
+  }
+}
+
+bool SketchMode::useAsBaseSurface() {
+  try {
+    const core::Sketch& sketch = context_->document->sketch();
+    const bool hadNetwork = context_->document->network().curveCount() > 0;
+    const auto loops = sketch.patches.empty() ? core::findLoops(sketch) : sketch.patches;
+    const core::FilledSketch filled = core::fillLoops(sketch, loops);
+    context_->document->useSketchAsSurface(filled.mesh);
+    context_->showStatus(QStringLiteral("The sketch is the base surface: %1 faces%2")
+                             .arg(filled.mesh.faceCount())
+                             .arg(hadNetwork ? QStringLiteral("; the curves laid out on the old surface were cleared (undo brings them back)")
+                                             : QString()));
+    return true;
+  } catch (const std::exception& e) {
+    fail(QStringLiteral("Cannot use the sketch as the base surface"), e);
+    return false;
   }
 }
 

@@ -10,6 +10,7 @@
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QLabel>
+#include <QPushButton>
 #include <QToolButton>
 #include <QVBoxLayout>
 
@@ -32,6 +33,7 @@ constexpr ToolEntry kTools[] = {
     {SketchMode::Tool::Smooth, "Smooth", "sketchToolSmooth", "Hold the button on a curve and move along it"},
     {SketchMode::Tool::Sharpen, "Sharpen", "sketchToolSharpen", "Hold the button on a curve to bring out its details"},
     {SketchMode::Tool::Drag, "Drag", "sketchToolDrag", "Click the interval's two ends, then drag a point between"},
+    {SketchMode::Tool::Fill, "Fill", "sketchToolFill", "Click inside a closed loop of curves to fill it with a surface"},
 };
 
 QDoubleSpinBox* spin(const char* name, double lo, double hi, double step, int decimals) {
@@ -85,6 +87,15 @@ QWidget* SketchPanel::buildToolBox() {
     ++i;
   }
   connect(tools_, &QButtonGroup::idClicked, this, [this] { store(); });
+  auto* fillAll = new QPushButton(tr("Fill All Loops"));
+  fillAll->setObjectName("sketchFillAll");
+  connect(fillAll, &QPushButton::clicked, this, [this] { mode_.fillAllLoops(); });
+  auto* useAsSurface = new QPushButton(tr("Use as Base Surface"));
+  useAsSurface->setObjectName("sketchUseAsSurface");
+  useAsSurface->setToolTip(tr("Weld the filled loops into the surface the other modes work on"));
+  connect(useAsSurface, &QPushButton::clicked, this, [this] { mode_.useAsBaseSurface(); });
+  grid->addWidget(fillAll, (i + 1) / 2 + 1, 0);
+  grid->addWidget(useAsSurface, (i + 1) / 2 + 1, 1);
   return box;
 }
 

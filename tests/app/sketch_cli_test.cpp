@@ -79,6 +79,38 @@ private slots:
     QCOMPARE(sketch["curves"].toArray()[2].toObject()["connections"].toInt(), 2);
   }
 
+  void fillsTheLoopsAndUsesThemAsABaseSurfaceThatPacks() {
+    // A strip: two rows, three columns woven into them (two four-sided loops), in one call.
+    QStringList args{"sketch", "--new"};
+    int n = 0;
+    for (double y : {0.0, 1.0})
+      args << "--add-stroke" << strokeFile(dir_, qPrintable(QString("row%1.json").arg(n++)), {0, y, 0}, {2, y, 0.2}, 0.0);
+    for (double x : {0.0, 1.0, 2.0})
+      args << "--add-stroke" << strokeFile(dir_, qPrintable(QString("col%1.json").arg(n++)), {x, 0, 0.1 * x}, {x, 1, 0.1 * x}, 0.0);
+    const QString out = dir_.filePath("strip.cwk");
+    const Run r = cli(args + QStringList{"--weave-distance", "0.02", "--fill-all", "--use-as-surface", "--out", out});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.out.contains("2 loops filled"), r.out.constData());
+    const cw::core::Project p = cw::core::loadProject(out.toStdString());
+    QCOMPARE(int(p.sketch.patches.size()), 2);
+    QVERIFY(p.mesh.faceCount() > 100);
+    const Run info = cli({"info", out});
+    QCOMPARE(info.exitCode, 0);
+    const QJsonObject j = QJsonDocument::fromJson(info.out).object();
+    QCOMPARE(j["sketch"].toObject()["patch_count"].toInt(), 2);
+    QCOMPARE(j["boundary_loops"].toInt(), 1);
+    QCOMPARE(j["mesh_source"].toString(), QString("sketch"));
+    // The rest of the program works on it: packing a few circles.
+    const Run pack = cli({"pack", out, "--curves", "4", "--iterations", "20", "--out", dir_.filePath("packed.cwk")});
+    QVERIFY2(pack.exitCode == 0, pack.err.constData());
+    // Nothing to fill: refused, nothing written.
+    const QString lone = strokeFile(dir_, "lone.json", {0, 0, 0}, {1, 0, 0});
+    const Run none = cli({"sketch", "--new", "--add-stroke", lone, "--fill-all", "--out", dir_.filePath("none.cwk")});
+    QCOMPARE(none.exitCode, 1);
+    QVERIFY(none.err.contains("no closed loop to fill"));
+    QVERIFY(!QFile::exists(dir_.filePath("none.cwk")));
+  }
+
   void refusesBadInputAndWritesNothing() {
     const QString out = dir_.filePath("never.cwk");
     const QString good = strokeFile(dir_, "good.json", {0, 0, 0}, {1, 0, 0});

@@ -4,6 +4,9 @@
 #include "app/gui/main_window.h"
 #include "commands/document.h"
 #include "core/project/project.h"
+#include "core/sketch/sketch_loops.h"
+#include "core/surface/limit_surface.h"
+#include "plugins/manual/manual_mode.h"
 #include "plugins/sketch/sketch_mode.h"
 #include "views/surface_view.h"
 #include "tests/app/gui_test_support.h"
@@ -14,6 +17,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QPushButton>
 #include <QToolButton>
 
 #include <cmath>
@@ -84,6 +88,7 @@ private slots:
 
   void seatSkeleton();
   void moveCopyMirrorDelete();
+  void fillLoopsAndUseAsBaseSurface();
 };
 
 void SketchModeTest::moveCopyMirrorDelete() {
@@ -297,6 +302,64 @@ void SketchModeTest::seatSkeleton() {
   QTRY_COMPARE(doc.sketch(), dragged);
   QTRY_COMPARE(view.sketchCurvesShown(), 5);
   shot(w, "sketch-6-reopened.png");
+}
+
+void SketchModeTest::fillLoopsAndUseAsBaseSurface() {
+  cw::app::MainWindow w(dir_.path());
+  w.resize(1400, 900);
+  w.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&w));
+  cw::commands::Document& doc = w.document();
+  doc.newDocument();
+  QVERIFY(w.activateMode("sketch"));
+  auto* mode = dynamic_cast<SketchMode*>(w.modes().active());
+  cw::views::SurfaceView& view = w.view();
+  view.setCamera({{3.3, -3.0, 2.3}, {0, 0, 0.25}, {0, 0, 1}, 30.0});
+  QTest::qWait(50);
+  drawSides(w, *mode, view);
+  drawCrossCurves(w, *mode, view);
+  if (QTest::currentTestFailed()) return;
+  // Fill the two loops by pointing inside them.
+  const std::vector<cw::core::SketchLoop> loops = cw::core::findLoops(doc.sketch());
+  QCOMPARE(int(loops.size()), 2);
+  setTool(w, "sketchToolFill");
+  for (const cw::core::SketchLoop& loop : loops) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    const auto outline = cw::core::loopOutline(doc.sketch(), loop, 8);
+    for (const Eigen::Vector3d& p : outline) centre += p / static_cast<double>(outline.size());
+    QTest::mouseClick(&view, Qt::LeftButton, {}, view.project(centre));
+  }
+  QCOMPARE(int(doc.sketch().patches.size()), 2);
+  shot(w, "sketch-8-filled.png");
+  // Use as base surface: one undo step; the surface is valid and the other modes work on it.
+  const int before = doc.undoStack()->index();
+  QTest::mouseClick(w.findChild<QPushButton*>("sketchUseAsSurface"), Qt::LeftButton);
+  QCOMPARE(doc.undoStack()->index(), before + 1);
+  QVERIFY(doc.mesh().faceCount() > 100);
+  QVERIFY(doc.surface() != nullptr);
+  doc.undoStack()->undo();
+  QCOMPARE(doc.mesh().faceCount(), 0);
+  doc.undoStack()->redo();
+  QVERIFY(doc.mesh().faceCount() > 100);
+  // A few circles placed on it in Manual Layout: on the backrest, which the camera the new
+  // surface brought faces.
+  QTest::qWait(200);
+  doc.addPresetCurve("Circle");
+  QVERIFY(w.activateMode("manual"));
+  auto* manual = dynamic_cast<cw::plugins::ManualMode*>(w.modes().active());
+  manual->setTool(cw::plugins::ManualMode::Tool::Place);
+  const cw::core::Sketch& sketch = doc.sketch();
+  for (double f : {0.35, 0.65}) {
+    const Eigen::Vector3d at = sketch.curves[4].point(sketch.curves[4].parameterEnd() * f) + Eigen::Vector3d(0, 0, -0.2);
+    const QPoint p = view.project(doc.surface()->position(doc.surface()->closestPoint(at).point));
+    QTest::mousePress(&view, Qt::LeftButton, {}, p);
+    for (int k = 1; k <= 6; ++k) move(&view, p + QPoint(5 * k, 0), Qt::LeftButton);
+    QTest::mouseRelease(&view, Qt::LeftButton, {}, p + QPoint(30, 0));
+    QTest::qWait(300);
+    manual->settle();
+  }
+  shot(w, "sketch-9-base-surface.png");
+  QCOMPARE(doc.network().curveCount(), 2);
 }
 
 QTEST_MAIN(SketchModeTest)

@@ -2,6 +2,8 @@
 // curves it passes, and one local adaptation after a curve moved. Each should fit in a frame
 // (16 ms). The network: 100 rows, and 100 short columns each woven into five rows.
 #include "core/sketch/sketch_edit.h"
+#include "core/sketch/sketch_loops.h"
+#include "core/sketch/sketch_patch.h"
 #include "core/sketch/sketch_weave.h"
 
 #include <benchmark/benchmark.h>
@@ -82,5 +84,45 @@ void BM_GlobalAdaptation(benchmark::State& state) {
   state.counters["adapted"] = static_cast<double>(adapted.size());
 }
 BENCHMARK(BM_GlobalAdaptation)->Unit(benchmark::kMillisecond);
+
+/** The seed's seat: two symmetric sides, three cross curves woven into them (two loops). */
+Sketch seat() {
+  const auto side = [](double x, bool backwards) {
+    std::vector<Eigen::Vector3d> pts;
+    for (int k = 0; k <= 50; ++k) pts.emplace_back(x, -0.5 + 0.75 * k / 50.0, 0);
+    for (int k = 1; k <= 20; ++k) {
+      const double a = -M_PI / 2 + M_PI / 2 * k / 20.0;
+      pts.emplace_back(x, 0.25 + 0.15 * std::cos(a), 0.15 + 0.15 * std::sin(a));
+    }
+    for (int k = 1; k <= 40; ++k) pts.emplace_back(x, 0.4, 0.15 + 0.65 * k / 40.0);
+    if (backwards) std::reverse(pts.begin(), pts.end());
+    return pts;
+  };
+  StrokeOptions o;
+  o.weaveDistance = 0.01;
+  o.symmetry = parsePlane("x=0");
+  Sketch s = addSymmetricPair({}, side(-0.5, false), side(0.5, true), o).sketch;
+  s = addStroke(s, line({-0.7, -0.35, 0}, {0.7, -0.35, 0}, 60), o).sketch;
+  s = addStroke(s, line({-0.7, 0.05, 0}, {0.7, 0.05, 0}, 60), o).sketch;
+  s = addStroke(s, line({-0.7, 0.4, 0.55}, {0.7, 0.4, 0.55}, 60), o).sketch;
+  return s;
+}
+
+/** Finding the seat's loops, filling them and welding the patches into one control mesh. */
+void BM_FillSeat(benchmark::State& state) {
+  const Sketch s = seat();
+  int faces = 0;
+  std::size_t loops = 0;
+  for (auto _ : state) {
+    const std::vector<SketchLoop> found = findLoops(s);
+    const FilledSketch filled = fillLoops(s, found);
+    loops = found.size();
+    faces = filled.mesh.faceCount();
+    benchmark::DoNotOptimize(filled);
+  }
+  state.counters["loops"] = static_cast<double>(loops);
+  state.counters["faces"] = faces;
+}
+BENCHMARK(BM_FillSeat)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -74,6 +74,16 @@ TEST(SketchWeave, aStrokeNearTwoCurvesInterpolatesTheirIntersectionPoints) {
   EXPECT_NO_THROW(validateSketch(r.sketch));
 }
 
+TEST(SketchWeave, aStrokeOfFewPointsIsWovenWhereItsSegmentsPassACurve) {
+  StrokeOptions o;
+  o.weaveDistance = 0.05;
+  Sketch s = addStroke({}, line({0.5, -1, 0}, {0.5, 1, 0}), o).sketch;
+  // Two points, each half a unit from the curve: only the segment between them passes it.
+  const StrokeResult r = addStroke(s, {{0, 0.2, 0.01}, {1, 0.2, 0.01}}, o);
+  ASSERT_EQ(r.sketch.connections.size(), 1u);
+  expectConnected(r.sketch, 1e-9);
+}
+
 TEST(SketchWeave, aWeaveThatWouldFoldTheCurveBackIsRefused) {
   StrokeOptions o;
   o.weaveDistance = 0.3;

@@ -1,0 +1,198 @@
+// Filling a sketch's loops: loops found as the skeleton's faces and by pointing, Kato patches
+// interpolating their boundaries, planar and spherical fills, G1 across a shared piece, and
+// the welded control mesh (open and closed) as a surface the rest of the program works on.
+#include "core/mesh/mesh_topology.h"
+#include "core/sketch/sketch_patch.h"
+#include "core/sketch/sketch_weave.h"
+#include "core/surface/limit_surface.h"
+#include "tests/core/sketch_test_support.h"
+
+#include <Eigen/Geometry>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <cmath>
+#include <numbers>
+
+using namespace cw::core;
+using ::testing::HasSubstr;
+using cw::test::errorOf;
+
+namespace {
+
+/** A straight open curve (four control points on the segment). */
+SketchCurve segment(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  SketchCurve c;
+  for (int i = 0; i < 4; ++i) c.control.push_back(a + (b - a) * (i / 3.0));
+  return c;
+}
+
+/** Strokes through the given function's points, woven where they meet. */
+std::vector<Eigen::Vector3d> path(const std::function<Eigen::Vector3d(double)>& f, int n = 60) {
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k <= n; ++k) out.push_back(f(static_cast<double>(k) / n));
+  return out;
+}
+
+/** Two rows and three columns over a curved strip: two four-sided loops sharing column 1,
+ *  whose crossing rows run straight through its ends (G1 there). */
+Sketch strip() {
+  StrokeOptions o;
+  o.weaveDistance = 0.02;
+  const auto height = [](double x, double y) { return 0.3 * std::sin(std::numbers::pi * x / 2) + 0.1 * x * y; };
+  Sketch s;
+  for (double y : {0.0, 1.0})
+    s = addStroke(s, path([&](double u) { return Eigen::Vector3d(2 * u, y, height(2 * u, y)); }), o).sketch;
+  for (double x : {0.0, 1.0, 2.0})
+    s = addStroke(s, path([&](double u) { return Eigen::Vector3d(x, u, height(x, u) + 0.08 * std::sin(std::numbers::pi * u)); }), o).sketch;
+  return s;
+}
+
+/** The unit normal of a patch near its side i at s, by finite differences in the domain. */
+Eigen::Vector3d sideNormal(const TransfinitePatch& p, int i, double s) {
+  const int n = p.sides();
+  const Eigen::Vector2d a = p.corner(i), b = p.corner((i + 1) % n);
+  const Eigen::Vector2d along = (b - a).normalized(), in(-along.y(), along.x());
+  const double h = 1e-6;
+  const Eigen::Vector2d at = a + s * (b - a) + 1e-5 * in;
+  const Eigen::Vector3d x = p.evaluate(at);
+  return (p.evaluate(at + h * along) - x).cross(p.evaluate(at + h * in) - x).normalized();
+}
+
+int sideOf(const TransfinitePatch& p, int curve) {
+  for (int i = 0; i < p.sides(); ++i)
+    if (p.pieces()[static_cast<std::size_t>(i)].curve == curve) return i;
+  return -1;
+}
+
+}  // namespace
+
+TEST(SketchLoops, theStripHasTwoFourSidedLoopsAndPointingFindsEach) {
+  const Sketch s = strip();
+  ASSERT_EQ(s.connections.size(), 6u);
+  const std::vector<SketchLoop> loops = findLoops(s);
+  ASSERT_EQ(loops.size(), 2u);
+  for (const SketchLoop& l : loops) EXPECT_EQ(l.sides.size(), 4u);
+  std::string why;
+  const auto left = loopAt(s, {0.5, 0.5, 0.2}, {0, 0, -1}, &why);
+  const auto right = loopAt(s, {1.5, 0.5, 0.4}, {0, 0, -1}, &why);
+  ASSERT_TRUE(left && right);
+  EXPECT_NE(*left, *right);
+  const auto hasCurve = [](const SketchLoop& l, int c) {
+    return std::any_of(l.sides.begin(), l.sides.end(), [&](const PieceRef& p) { return p.curve == c; });
+  };
+  EXPECT_TRUE(hasCurve(*left, 2) && hasCurve(*left, 3) && !hasCurve(*left, 4));
+  EXPECT_TRUE(hasCurve(*right, 3) && hasCurve(*right, 4) && !hasCurve(*right, 2));
+  EXPECT_FALSE(loopAt(s, {3, 0.5, 0}, {0, 0, -1}, &why));
+  EXPECT_THAT(why, HasSubstr("no closed loop"));
+}
+
+TEST(SketchPatch, aPlanarLoopFillsItsPlaneAndInterpolatesItsBoundary) {
+  StrokeOptions o;
+  o.weaveDistance = 0.02;
+  Sketch s;  // a wavy four-sided outline in the plane z = 0.5, drawn side by side
+  const Eigen::Vector3d c[] = {{0, 0, 0.5}, {1, 0.1, 0.5}, {1.1, 1, 0.5}, {-0.1, 0.9, 0.5}};
+  for (int i = 0; i < 4; ++i)
+    s = addStroke(s, path([&](double u) {
+          const Eigen::Vector3d a = c[i], b = c[(i + 1) % 4];
+          const Eigen::Vector3d n = Eigen::Vector3d::UnitZ().cross(b - a);
+          return Eigen::Vector3d(a + u * (b - a) + 0.05 * std::sin(2 * std::numbers::pi * u) * n);
+        }), o).sketch;
+  const std::vector<SketchLoop> loops = findLoops(s);
+  ASSERT_EQ(loops.size(), 1u);
+  const FilledSketch f = fillLoops(s, loops);
+  for (int v = 0; v < f.mesh.vertexCount(); ++v) EXPECT_NEAR(f.mesh.vertices(v, 2), 0.5, 1e-12);
+  std::printf("planar loop: boundary deviation %.3g of the size\n", f.boundaryDeviation / s.size());
+  EXPECT_LT(f.boundaryDeviation, 1e-6 * s.size());
+}
+
+TEST(SketchPatch, fourArcsOnASphereFillCloseToTheSphere) {
+  StrokeOptions o;
+  o.weaveDistance = 0.02;
+  const double k = std::numbers::pi / 6;
+  const auto onSphere = [](double lon, double lat) {
+    return Eigen::Vector3d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
+  };
+  Sketch s;
+  s = addStroke(s, path([&](double u) { return onSphere(-k + 2 * k * u, -k); }), o).sketch;
+  s = addStroke(s, path([&](double u) { return onSphere(k, -k + 2 * k * u); }), o).sketch;
+  s = addStroke(s, path([&](double u) { return onSphere(k - 2 * k * u, k); }), o).sketch;
+  s = addStroke(s, path([&](double u) { return onSphere(-k, k - 2 * k * u); }), o).sketch;
+  const FilledSketch f = fillLoops(s, findLoops(s));
+  double worst = 0;
+  for (int v = 0; v < f.mesh.vertexCount(); ++v) worst = std::max(worst, std::abs(f.mesh.vertices.row(v).norm() - 1));
+  std::printf("spherical quad: largest distance from the unit sphere %.4f\n", worst);
+  // 1.8% at the middle: the transversal directions, interpolated from the corners as the seed
+  // prescribes, lie 3 degrees off the meridians there on this 60 by 60 degree quad.
+  EXPECT_LT(worst, 0.025);
+  EXPECT_LT(f.boundaryDeviation, 1e-6 * s.size());
+}
+
+TEST(SketchPatch, neighboursMeetWithG1AlongASharedPieceWhoseCrossingCurvesAreG1) {
+  const Sketch s = strip();
+  const std::vector<SketchLoop> loops = findLoops(s);
+  ASSERT_EQ(loops.size(), 2u);
+  const TransfinitePatch a(s, loops[0]), b(s, loops[1]);
+  const int ia = sideOf(a, 3), ib = sideOf(b, 3);  // column 1, the shared piece
+  ASSERT_GE(ia, 0);
+  ASSERT_GE(ib, 0);
+  const bool sameWay = a.pieces()[static_cast<std::size_t>(ia)].t0 == b.pieces()[static_cast<std::size_t>(ib)].t0;
+  double worst = 0;
+  for (double s0 : {0.1, 0.3, 0.5, 0.7, 0.9}) {
+    const Eigen::Vector3d na = sideNormal(a, ia, s0), nb = sideNormal(b, ib, sameWay ? s0 : 1 - s0);
+    worst = std::max(worst, std::acos(std::min(1.0, std::abs(na.dot(nb)))) * 180 / std::numbers::pi);
+  }
+  std::printf("shared piece: largest angle between the two patches' normals %.4f degrees\n", worst);
+  EXPECT_LT(worst, 1.0);
+}
+
+TEST(SketchPatch, theWeldedStripIsAValidSurfaceTheLimitSurfaceEvaluates) {
+  const Sketch s = strip();
+  const FilledSketch f = fillLoops(s, findLoops(s));
+  const MeshTopology topo = analyzeTopology(f.mesh);
+  EXPECT_EQ(topo.components, 1);
+  EXPECT_EQ(topo.boundaryLoops, 1);
+  const LimitSurface surface(f.mesh);
+  const ClosestPoint c = surface.closestPoint({1.0, 0.5, 0.35});
+  EXPECT_LT((surface.position(c.point) - Eigen::Vector3d(1.0, 0.5, 0.35)).norm(), 0.2);
+}
+
+TEST(SketchPatch, aClosedSkeletonFillsToAClosedSurface) {
+  // The twelve edges of a cube, meeting three at each corner.
+  Sketch s;
+  std::vector<std::pair<int, int>> edges;
+  const auto corner = [](int i) { return Eigen::Vector3d(i & 1, (i >> 1) & 1, (i >> 2) & 1); };
+  for (int i = 0; i < 8; ++i)
+    for (int bit : {1, 2, 4})
+      if (!(i & bit)) edges.emplace_back(i, i | bit);
+  for (const auto& [a, b] : edges) s.curves.push_back(segment(corner(a), corner(b)));
+  for (int v = 0; v < 8; ++v) {
+    std::vector<std::pair<int, double>> here;
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      if (edges[e].first == v) here.emplace_back(static_cast<int>(e), 0.0);
+      if (edges[e].second == v) here.emplace_back(static_cast<int>(e), 1.0);
+    }
+    for (std::size_t k = 1; k < here.size(); ++k)
+      s.connections.push_back({here[0].first, here[0].second, here[k].first, here[k].second});
+  }
+  ASSERT_NO_THROW(validateSketch(s));
+  const std::vector<SketchLoop> loops = findLoops(s);
+  ASSERT_EQ(loops.size(), 6u);
+  const FilledSketch f = fillLoops(s, loops);
+  const MeshTopology topo = analyzeTopology(f.mesh);
+  EXPECT_TRUE(topo.closed);
+  EXPECT_EQ(topo.eulerCharacteristic, 2);
+  // Planar faces: every vertex on the cube's surface.
+  for (int v = 0; v < f.mesh.vertexCount(); ++v) {
+    const Eigen::Vector3d p = f.mesh.vertices.row(v).transpose();
+    EXPECT_LT(std::min({p.x(), p.y(), p.z(), 1 - p.x(), 1 - p.y(), 1 - p.z()}), 1e-9);
+  }
+}
+
+TEST(SketchPatch, aLoopThatDoesNotCloseIsRefusedByName) {
+  Sketch s;
+  s.curves = {segment({0, 0, 0}, {1, 0, 0}), segment({1, 0, 0}, {1, 1, 0}), segment({1, 1.2, 0}, {0, 0, 0})};
+  SketchLoop open{{{0, 0, 1}, {1, 0, 1}, {2, 0, 1}}};
+  EXPECT_THAT(errorOf([&] { fillLoops(s, {open}); }), HasSubstr("loop 0: the loop does not close: piece 1"));
+  EXPECT_THAT(errorOf([&] { fillLoops(s, {SketchLoop{{{0, 0, 1}}}}); }), HasSubstr("at least two pieces"));
+  EXPECT_THAT(errorOf([&] { fillLoops(s, {}); }), HasSubstr("no loop to fill"));
+}
