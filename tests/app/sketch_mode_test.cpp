@@ -74,6 +74,22 @@ void setTool(cw::app::MainWindow& w, const char* name) {
   QTest::mouseClick(b, Qt::LeftButton);
 }
 
+/** Shows the window with an empty project in the Sketch mode and the camera at `pose`;
+ *  the mode, or null when the window did not come up. */
+SketchMode* startSketching(cw::app::MainWindow& w, const cw::views::SurfaceView::CameraPose& pose) {
+  w.resize(1400, 900);
+  w.show();
+  w.activateWindow();
+  if (!QTest::qWaitForWindowExposed(&w)) return nullptr;
+  w.document().newDocument();
+  if (!w.activateMode("sketch")) return nullptr;
+  w.view().setCamera(pose);
+  QTest::qWait(50);
+  return dynamic_cast<SketchMode*>(w.modes().active());
+}
+
+const cw::views::SurfaceView::CameraPose kSeatView{{3.3, -3.0, 2.3}, {0, 0, 0.25}, {0, 0, 1}, 30.0};
+
 }  // namespace
 
 class SketchModeTest : public QObject {
@@ -93,16 +109,10 @@ private slots:
 
 void SketchModeTest::moveCopyMirrorDelete() {
   cw::app::MainWindow w(dir_.path());
-  w.resize(1400, 900);
-  w.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&w));
+  auto* mode = startSketching(w, {{0.5, 0.5, 3.5}, {0.5, 0.5, 0}, {0, 1, 0}, 30.0});
+  QVERIFY(mode);
   cw::commands::Document& doc = w.document();
-  doc.newDocument();
-  QVERIFY(w.activateMode("sketch"));
-  auto* mode = dynamic_cast<SketchMode*>(w.modes().active());
   cw::views::SurfaceView& view = w.view();
-  view.setCamera({{0.5, 0.5, 3.5}, {0.5, 0.5, 0}, {0, 1, 0}, 30.0});
-  QTest::qWait(50);
   SketchMode::Settings s = mode->settings();
   s.drawOn = SketchMode::DrawOn::PlaneXY;
   s.symmetryAxis = 0;
@@ -259,18 +269,10 @@ void dragFront(cw::app::MainWindow& w, SketchMode& mode, cw::views::SurfaceView&
 
 void SketchModeTest::seatSkeleton() {
   cw::app::MainWindow w(dir_.path());
-  w.resize(1400, 900);
-  w.show();
-  w.activateWindow();
-  QVERIFY(QTest::qWaitForWindowActive(&w));
-  cw::commands::Document& doc = w.document();
-  doc.newDocument();
-  QVERIFY(w.activateMode("sketch"));
-  auto* mode = dynamic_cast<SketchMode*>(w.modes().active());
+  auto* mode = startSketching(w, kSeatView);
   QVERIFY(mode);
+  cw::commands::Document& doc = w.document();
   cw::views::SurfaceView& view = w.view();
-  view.setCamera({{3.3, -3.0, 2.3}, {0, 0, 0.25}, {0, 0, 1}, 30.0});
-  QTest::qWait(50);
   drawSides(w, *mode, view);
   drawCrossCurves(w, *mode, view);
   const cw::core::Sketch woven = doc.sketch();
@@ -306,16 +308,10 @@ void SketchModeTest::seatSkeleton() {
 
 void SketchModeTest::fillLoopsAndUseAsBaseSurface() {
   cw::app::MainWindow w(dir_.path());
-  w.resize(1400, 900);
-  w.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&w));
+  auto* mode = startSketching(w, kSeatView);
+  QVERIFY(mode);
   cw::commands::Document& doc = w.document();
-  doc.newDocument();
-  QVERIFY(w.activateMode("sketch"));
-  auto* mode = dynamic_cast<SketchMode*>(w.modes().active());
   cw::views::SurfaceView& view = w.view();
-  view.setCamera({{3.3, -3.0, 2.3}, {0, 0, 0.25}, {0, 0, 1}, 30.0});
-  QTest::qWait(50);
   drawSides(w, *mode, view);
   drawCrossCurves(w, *mode, view);
   if (QTest::currentTestFailed()) return;
