@@ -105,6 +105,30 @@ TEST(SketchPatch, aPlanarLoopFillsItsPlaneAndInterpolatesItsBoundary) {
   EXPECT_LT(f.boundaryDeviation, 1e-6 * s.size());
 }
 
+TEST(SketchPatch, lensesTrianglesAndPentagonsFillTheirPlanesToo) {
+  // n = 2 (a lens: each piece split into two sides), 3 and 5, outlines in the plane z = 0.2.
+  for (int n : {2, 3, 5}) {
+    StrokeOptions o;
+    o.weaveDistance = 0.02;
+    Sketch s;
+    for (int i = 0; i < n; ++i) {
+      const double a0 = 2 * std::numbers::pi * i / n, a1 = 2 * std::numbers::pi * (i + 1) / n;
+      s = addStroke(s, path([&](double u) {
+            const double a = a0 + u * (a1 - a0), r = n == 2 ? 1.0 : 1.0 + 0.1 * std::sin(std::numbers::pi * u);
+            return Eigen::Vector3d(r * std::cos(a), (n == 2 ? 0.5 : 1.0) * r * std::sin(a), 0.2);
+          }), o).sketch;
+    }
+    const std::vector<SketchLoop> loops = findLoops(s);
+    ASSERT_EQ(loops.size(), 1u) << n;
+    EXPECT_EQ(static_cast<int>(loops[0].sides.size()), n);
+    const FilledSketch f = fillLoops(s, loops);
+    for (int v = 0; v < f.mesh.vertexCount(); ++v) EXPECT_NEAR(f.mesh.vertices(v, 2), 0.2, 1e-12) << n;
+    EXPECT_LT(f.boundaryDeviation, 1e-6 * s.size()) << n;
+    // Inside the outline: no vertex beyond the outline's own extent.
+    for (int v = 0; v < f.mesh.vertexCount(); ++v) EXPECT_LT(f.mesh.vertices.row(v).head<2>().norm(), 1.15) << n;
+  }
+}
+
 TEST(SketchPatch, fourArcsOnASphereFillCloseToTheSphere) {
   StrokeOptions o;
   o.weaveDistance = 0.02;
