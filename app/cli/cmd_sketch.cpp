@@ -9,7 +9,6 @@
 #include "core/util/atomic_file.h"
 #include "core/util/input_error.h"
 
-#include <Eigen/Geometry>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -25,14 +24,6 @@ std::vector<Eigen::Vector3d> readStroke(const std::string& path) {
   return core::parseStroke(text.str(), "stroke " + path);
 }
 
-/** The default weave distance for a stroke: a share of its extent. */
-double defaultWeaveDistance(const std::vector<Eigen::Vector3d>& pts) {
-  Eigen::AlignedBox3d box;
-  for (const Eigen::Vector3d& p : pts)
-    if (p.allFinite()) box.extend(p);
-  return box.isEmpty() ? 0.0 : core::kDefaultWeaveFraction * box.diagonal().norm();
-}
-
 /** Adds the strokes in order. With a plane of symmetry, a stroke across it is made symmetric;
  *  one that stays on one side waits for the next such stroke, its mirror-image partner. */
 core::Sketch addStrokes(core::Sketch sketch, const QStringList& files, core::StrokeOptions options,
@@ -42,14 +33,14 @@ core::Sketch addStrokes(core::Sketch sketch, const QStringList& files, core::Str
     const std::string path = file.toStdString();
     const std::vector<Eigen::Vector3d> points = readStroke(path);
     core::StrokeResult r;
-    if (defaultDistance) options.weaveDistance = defaultWeaveDistance(points);
+    if (defaultDistance) options.weaveDistance = core::defaultWeaveDistance(points);
     try {
       if (options.symmetry && !core::strokeCrosses(points, *options.symmetry)) {
         if (!pending) {
           pending.emplace(path, points);
           continue;
         }
-        if (defaultDistance) options.weaveDistance = std::max(options.weaveDistance, defaultWeaveDistance(pending->second));
+        if (defaultDistance) options.weaveDistance = std::max(options.weaveDistance, core::defaultWeaveDistance(pending->second));
         r = core::addSymmetricPair(sketch, pending->second, points, options);
         pending.reset();
       } else {

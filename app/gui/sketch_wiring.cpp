@@ -34,26 +34,35 @@ SketchWiring::SketchWiring(commands::Document& doc, views::SurfaceView& view, QO
 }
 
 void SketchWiring::setHighlight(const plugins::SketchHighlight& highlight) {
+  // A stroke being drawn changes the highlight on every pointer move: only the overlay is new
+  // then, the sampled curves and filled patches are kept.
+  const bool patchesToggled = highlight.showPatches != highlight_.showPatches;
   highlight_ = highlight;
-  refresh();
+  if (patchesToggled) refresh();
+  else draw();
 }
 
 void SketchWiring::refresh() {
-  views::SketchDisplay d = views::makeSketchDisplay(doc_.sketch(), sceneSize(doc_));
+  base_ = views::makeSketchDisplay(doc_.sketch(), sceneSize(doc_));
+  if (highlight_.showPatches && !doc_.sketch().patches.empty()) {
+    try {  // a few milliseconds for a sketch's patches; a sketch that cannot be filled shows its curves
+      const core::FilledSketch filled = core::fillLoops(doc_.sketch(), doc_.sketch().patches);
+      for (int v = 0; v < filled.mesh.vertexCount(); ++v) base_.patchVertices.push_back(filled.mesh.vertices.row(v).transpose());
+      for (int f = 0; f < filled.mesh.faceCount(); ++f) base_.patchTriangles.push_back(filled.mesh.faces.row(f).transpose());
+    } catch (const std::exception&) {
+    }
+  }
+  draw();
+}
+
+void SketchWiring::draw() {
+  views::SketchDisplay d = base_;
   d.selected = highlight_.selected;
   d.stroke = highlight_.stroke;
   d.pending = highlight_.pending;
   d.markers = highlight_.markers;
   if (highlight_.plane) d.plane = toDisplay(*highlight_.plane);
   if (highlight_.symmetry) d.symmetry = toDisplay(*highlight_.symmetry);
-  if (highlight_.showPatches && !doc_.sketch().patches.empty()) {
-    try {  // a few milliseconds for a sketch's patches; a sketch that cannot be filled shows its curves
-      const core::FilledSketch filled = core::fillLoops(doc_.sketch(), doc_.sketch().patches);
-      for (int v = 0; v < filled.mesh.vertexCount(); ++v) d.patchVertices.push_back(filled.mesh.vertices.row(v).transpose());
-      for (int f = 0; f < filled.mesh.faceCount(); ++f) d.patchTriangles.push_back(filled.mesh.faces.row(f).transpose());
-    } catch (const std::exception&) {
-    }
-  }
   view_.setSketch(d);
 }
 

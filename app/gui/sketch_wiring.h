@@ -1,5 +1,6 @@
 #pragma once
 #include "plugins/layout_mode.h"
+#include "views/sketch_display.h"
 
 #include <QObject>
 
@@ -15,12 +16,17 @@ class SketchWiring : public QObject {
 public:
   SketchWiring(commands::Document& doc, views::SurfaceView& view, QObject* parent = nullptr);
   void setHighlight(const plugins::SketchHighlight& highlight);
+  /** Samples the document's sketch and fills its patches again, then draws. */
   void refresh();
 
 private:
   commands::Document& doc_;
   views::SurfaceView& view_;
+  /** Draws the kept sketch with the current highlight. */
+  void draw();
+
   plugins::SketchHighlight highlight_;
+  views::SketchDisplay base_;  ///< the document's sketch as drawn: curves, connections, patches
 };
 
 }  // namespace cw::app

@@ -283,11 +283,7 @@ void alignPartner(const std::vector<Eigen::Vector3d>& a, std::vector<Eigen::Vect
 }
 
 double closeDistanceFor(const std::vector<Eigen::Vector3d>& stroke, const StrokeOptions& options) {
-  if (options.weaveDistance > 0) return options.weaveDistance;
-  Eigen::AlignedBox3d box;
-  for (const Eigen::Vector3d& p : stroke)
-    if (p.allFinite()) box.extend(p);
-  return box.isEmpty() ? 0.0 : kDefaultWeaveFraction * box.diagonal().norm();
+  return options.weaveDistance > 0 ? options.weaveDistance : defaultWeaveDistance(stroke);
 }
 
 void checkOptions(const StrokeOptions& options) {
@@ -316,6 +312,13 @@ std::vector<StrokeCrossing> findCrossings(const Sketch& sketch, const PreparedSt
   }
   std::sort(out.begin(), out.end(), [](const StrokeCrossing& a, const StrokeCrossing& b) { return a.u < b.u; });
   return out;
+}
+
+double defaultWeaveDistance(const std::vector<Eigen::Vector3d>& stroke) {
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& p : stroke)
+    if (p.allFinite()) box.extend(p);
+  return box.isEmpty() ? 0.0 : kDefaultWeaveFraction * box.diagonal().norm();
 }
 
 bool strokeCrosses(const std::vector<Eigen::Vector3d>& stroke, const Plane& plane) {

@@ -25,6 +25,8 @@ struct StrokeOptions {
 
 /** The weave distance the CLI uses when none is given: this share of the stroke's extent. */
 inline constexpr double kDefaultWeaveFraction = 0.03;
+/** kDefaultWeaveFraction of the stroke's bounding-box diagonal (its finite points). */
+double defaultWeaveDistance(const std::vector<Eigen::Vector3d>& stroke);
 
 /** Where a stroke passes near a curve: the curve's parameter and point, the stroke's arc
  *  fraction, and their distance. */
