@@ -96,6 +96,10 @@ add_library(curvework_core STATIC
   sketch/patch_subdivision.cpp
   sketch/sketch_export.cpp
   analogy/curve_analogy.cpp
+  analogy/library_analogy.cpp
+  analogy/mesh_slices.cpp
+  analogy/slice_deformation.cpp
+  analogy/slice_analogy.cpp
   solver/pack_shapes.cpp
   solver/dart_throwing.cpp
   solver/contact_connections.cpp

@@ -71,7 +71,7 @@ struct Match {
 
 class Matcher {
 public:
-  /** `side`: +1 when the example's changes lie on its left, -1 for its mirror image. */
+  /** `side`: +1 when the example's changes lie on its left, -1 when on its right. */
   Matcher(const Framed& a, const Polyline2& aPrime, const Framed& b, const AnalogyOptions& o, double h, double side)
       : a_(a), aPrime_(aPrime), b_(b), o_(o), h2_(h * h), side_(side) {
     const double sigma = kGaussianShare * o.halfWidth;
@@ -142,6 +142,13 @@ struct Example {
   Polyline2 aPrime;
   double side = 1;
 };
+
+/** Which side of A its changes lie on: +1 for its left (where its normals point), -1 for its right. */
+double changeSide(const Framed& a, const Polyline2& aPrime) {
+  double along = 0;
+  for (std::size_t j = 0; j < a.p.size(); ++j) along += (aPrime[j] - a.p[j]).dot(a.n[j]);
+  return along < 0 ? -1.0 : 1.0;
+}
 
 Polyline2 mirrored(const Polyline2& line) {
   Polyline2 out;
@@ -253,8 +260,10 @@ AnalogyResult applyCurveAnalogy(const Polyline2& a, const Polyline2& aPrime, con
     if (normals[i].norm() > 0) fb.n[i] = normals[i].normalized();
   // Keeping the normal side, the example's mirror image is a candidate too: where B's normal
   // side is its right, only the mirror image can bring the bumps there.
-  std::vector<Example> examples{{framed(as), aps, 1.0}};
-  if (o.keepNormalSide) examples.push_back({framed(mirrored(as)), mirrored(aps), -1.0});
+  Framed fa = framed(as);
+  const double side = changeSide(fa, aps);
+  std::vector<Example> examples{{std::move(fa), aps, side}};
+  if (o.keepNormalSide) examples.push_back({framed(mirrored(as)), mirrored(aps), -side});
   synthesize(examples, fb, o, h, r);
   return r;
 }

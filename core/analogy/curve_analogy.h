@@ -18,9 +18,10 @@ struct AnalogyOptions {
   int halfWidth = 4;     ///< w: a neighbourhood holds samples i - w .. i + w
   double kappa = 1;      ///< coherence: the successor of the last source wins within (1 + kappa) of the best
   double tangentWeight = 0.1;  ///< the tangent term's weight, relative to the point term (squared lengths over h^2)
-  /** Reject alignments that turn A's normal side (its left) away from B's, so that bumps stay
-   *  bumps. B's normal side is its left too, unless `targetNormals` gives it per point of B
-   *  (a slice's surface normal in the slice's plane, which may lie on either side). */
+  /** Reject alignments that turn the side of A its changes lie on (mostly: its left or its
+   *  right) away from B's normal side, so that bumps stay bumps. B's normal side is its left,
+   *  unless `targetNormals` gives it per point of B (a slice's surface normal in the slice's
+   *  plane, which may lie on either side). */
   bool keepNormalSide = false;
   std::vector<Eigen::Vector2d> targetNormals;
 };

@@ -48,4 +48,5 @@ curvework_test(test_core_fabrication_networks core LIBS curvework_core GTest::gt
 curvework_test(test_core_sketch core LIBS curvework_core GTest::gtest_main GTest::gmock SOURCES
   sketch_curve_test.cpp sketch_network_test.cpp sketch_patch_test.cpp sketch_sculpt_test.cpp)
 curvework_test(test_core_iges core LIBS curvework_core GTest::gtest_main SOURCES iges_test.cpp)
-curvework_test(test_core_analogy core LIBS curvework_core GTest::gtest_main GTest::gmock SOURCES curve_analogy_test.cpp)
+curvework_test(test_core_analogy core LIBS curvework_core GTest::gtest_main GTest::gmock SOURCES curve_analogy_test.cpp
+  mesh_slices_test.cpp slice_analogy_test.cpp)

@@ -1,0 +1,238 @@
+#include "core/analogy/slice_analogy.h"
+
+#include "core/analogy/slice_deformation.h"
+#include "core/mesh/loop_refine.h"
+#include "core/mesh/mesh_validation.h"
+#include "core/solver/work_pool.h"
+#include "core/util/input_error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace cw::core {
+namespace {
+
+constexpr int kMaxLevel = 4;
+/** Without a length, the example spans this share of the mesh's bounding-box diagonal. */
+constexpr double kDefaultExampleShare = 0.25;
+/** Without a spacing, samples lie this share of the example's length apart. */
+constexpr double kDefaultSpacingShare = 0.01;
+/** A silhouette's default radius of influence, as a share of the bounding-box diagonal. */
+constexpr double kSilhouetteRadiusShare = 0.05;
+/** Slices filtered between two progress reports, per thread. */
+constexpr int kSlicesPerReport = 4;
+
+double lengthOf(const Polyline2& p) {
+  double s = 0;
+  for (std::size_t i = 1; i < p.size(); ++i) s += (p[i] - p[i - 1]).norm();
+  return s;
+}
+
+double diagonalOf(const ControlMesh& mesh) {
+  return (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).norm();
+}
+
+Polyline2 scaled(const Polyline2& p, double factor) {
+  Polyline2 out;
+  for (const Eigen::Vector2d& x : p) out.push_back(factor * x);
+  return out;
+}
+
+double exampleLength(const ControlMesh& mesh, const SliceAnalogyOptions& o) {
+  return o.exampleLength > 0 ? o.exampleLength : kDefaultExampleShare * diagonalOf(mesh);
+}
+
+double familyRadius(const ControlMesh& mesh, const SliceFamily& f, double forced) {
+  if (forced > 0) return forced;
+  if (f.kind == SliceFamilyKind::Silhouette) return kSilhouetteRadiusShare * diagonalOf(mesh);
+  const Eigen::Vector3d d = f.direction.normalized();
+  if (f.kind == SliceFamilyKind::Parallel) {
+    const Eigen::VectorXd along = mesh.vertices * d;
+    return (along.maxCoeff() - along.minCoeff()) / f.count;
+  }
+  const std::vector<SlicePlane> planes = slicePlanes(mesh, f);  // the axis passes through n . x = offset
+  const Eigen::Vector3d c = f.centre.allFinite() ? f.centre : Eigen::Vector3d(0.5 * (mesh.vertices.colwise().maxCoeff() + mesh.vertices.colwise().minCoeff()).transpose());
+  double mean = 0;
+  for (int v = 0; v < mesh.vertexCount(); ++v) {
+    const Eigen::Vector3d r = mesh.vertices.row(v).transpose() - c;
+    mean += (r - r.dot(d) * d).norm() / mesh.vertexCount();
+  }
+  return std::numbers::pi * mean / static_cast<double>(planes.size());
+}
+
+/** A slice drawn in its plane: points (a closed slice's first repeated at its end), its surface
+ *  normals there, and the arc length at each. */
+struct Planar {
+  Polyline2 points, normals;
+  std::vector<double> s;
+  std::vector<Eigen::Vector3d> positions;
+};
+
+Planar planarOf(const Slice& slice, const std::vector<Eigen::Vector3d>& vertexNormals) {
+  Planar p;
+  const std::size_t m = slice.samples.size();
+  for (std::size_t k = 0; k <= (slice.closed ? m : m - 1); ++k) {
+    const SliceSample& x = slice.samples[k % m];
+    const Eigen::Vector3d r = x.position - slice.origin, n = sampleNormal(vertexNormals, x);
+    p.points.emplace_back(r.dot(slice.e1), r.dot(slice.e2));
+    p.normals.emplace_back(n.dot(slice.e1), n.dot(slice.e2));
+    p.positions.push_back(x.position);
+    p.s.push_back(k == 0 ? 0.0 : p.s.back() + (p.points[k] - p.points[k - 1]).norm());
+  }
+  return p;
+}
+
+/** Linear interpolation of per-sample values at arc length `at` (values sampled at `s`). */
+template <class V>
+V atLength(const std::vector<double>& s, const std::vector<V>& values, double at) {
+  const std::size_t k = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), at) - s.begin());
+  if (k == 0) return values.front();
+  if (k >= s.size()) return values.back();
+  const double len = s[k] - s[k - 1], f = len > 0 ? (at - s[k - 1]) / len : 0.0;
+  return (1 - f) * values[k - 1] + f * values[k];
+}
+
+/** B' - B carried back to the slice's own samples, in space, and the curve before and after. */
+void carryBack(const Slice& slice, const Planar& p, const AnalogyResult& r, SliceDisplacement& move, SliceCurve& curve) {
+  const std::size_t count = r.target.size();
+  std::vector<double> sr;
+  std::vector<Eigen::Vector3d> d;
+  for (std::size_t i = 0; i < count; ++i) {
+    sr.push_back(p.s.back() * static_cast<double>(i) / static_cast<double>(count - 1));  // resampled evenly by arc length
+    const Eigen::Vector2d off = r.filtered[i] - r.target[i];
+    d.push_back(off.x() * slice.e1 + off.y() * slice.e2);
+    curve.before.push_back(atLength(p.s, p.positions, sr.back()));
+    curve.after.push_back(curve.before.back() + d.back());
+  }
+  for (std::size_t k = 0; k < slice.samples.size(); ++k) move.displacement.push_back(atLength(sr, d, p.s[k]));
+  curve.closed = slice.closed;
+  curve.family = slice.family;
+}
+
+struct Filtered {
+  bool used = false;
+  SliceDisplacement move;
+  SliceCurve curve;
+};
+
+Filtered filterSlice(const Slice& slice, const std::vector<Eigen::Vector3d>& normals, const Polyline2& a,
+                     const Polyline2& aPrime, const AnalogyOptions& o, double radius) {
+  Filtered f;
+  const Planar p = planarOf(slice, normals);
+  if (std::lround(p.s.back() / o.spacing) + 1 < 2 * o.halfWidth + 1) return f;  // too short to have a neighbourhood
+  AnalogyOptions withNormals = o;
+  withNormals.targetNormals = p.normals;
+  const AnalogyResult r = applyCurveAnalogy(a, aPrime, p.points, withNormals);
+  f.used = true;
+  f.move.radius = radius;
+  carryBack(slice, p, r, f.move, f.curve);
+  return f;
+}
+
+/** Every slice filtered, a few per thread between progress reports. False when cancelled. */
+bool filterAll(const std::vector<Slice>& slices, const std::vector<Eigen::Vector3d>& normals, const Polyline2& a,
+               const Polyline2& aPrime, const AnalogyOptions& o, const std::vector<double>& radii, int threads,
+               const std::function<bool(double)>& progress, std::vector<Filtered>& out) {
+  out.assign(slices.size(), {});
+  WorkPool pool(std::max(1, threads));
+  const int chunk = kSlicesPerReport * std::max(1, threads), total = static_cast<int>(slices.size());
+  for (int first = 0; first < total; first += chunk) {
+    const int count = std::min(chunk, total - first);
+    pool.run(count, [&](int i) {
+      const std::size_t c = static_cast<std::size_t>(first + i);
+      out[c] = filterSlice(slices[c], normals, a, aPrime, o, radii[static_cast<std::size_t>(slices[c].family)]);
+    });
+    if (progress && !progress(0.1 + 0.7 * (first + count) / std::max(1, total))) return false;
+  }
+  return true;
+}
+
+SliceAnalogyResult cancelledResult() {
+  SliceAnalogyResult r;
+  r.cancelled = true;
+  return r;
+}
+
+}  // namespace
+
+std::vector<char> refineRegion(const ControlMesh& mesh, const std::vector<char>& region, int levels) {
+  if (region.empty()) return {};
+  ControlMesh indicator = mesh;
+  indicator.vertices.setZero();
+  for (int v = 0; v < mesh.vertexCount(); ++v) indicator.vertices(v, 0) = region[static_cast<std::size_t>(v)] ? 1.0 : 0.0;
+  const ControlMesh refined = loopRefine(indicator, levels);  // Loop's rules use the connectivity only
+  std::vector<char> out(static_cast<std::size_t>(refined.vertexCount()));
+  for (int v = 0; v < refined.vertexCount(); ++v) out[static_cast<std::size_t>(v)] = refined.vertices(v, 0) >= 0.5;
+  return out;
+}
+
+void checkSliceAnalogy(const ControlMesh& mesh, const Polyline2& a, const Polyline2& aPrime, const SliceAnalogyOptions& o) {
+  if (mesh.empty()) throw InputError("there is no mesh to slice");
+  if (o.families.empty()) throw InputError("no slice family given: add parallel or rotating planes");
+  if (o.level < 0 || o.level > kMaxLevel) throw InputError("the refinement level must be 0 to " + std::to_string(kMaxLevel));
+  if (!(o.radius >= 0) || !std::isfinite(o.radius)) throw InputError("the radius of influence must be a positive number");
+  for (const SliceFamily& f : o.families)
+    if (!(f.kind == SliceFamilyKind::Silhouette)) slicePlanes(mesh, f);  // throws for a bad count or direction
+  if (!(o.exampleLength >= 0) || !std::isfinite(o.exampleLength)) throw InputError("the example length must be a positive number");
+  if (!o.region.empty() && o.region.size() != static_cast<std::size_t>(mesh.vertexCount()))
+    throw InputError("the region has " + std::to_string(o.region.size()) + " vertex flags for a mesh of " +
+                     std::to_string(mesh.vertexCount()) + " vertices");
+  if (!o.region.empty() && std::none_of(o.region.begin(), o.region.end(), [](char c) { return c != 0; }))
+    throw InputError("the region is empty: paint where the surface may change");
+  if (a.size() != aPrime.size())
+    throw InputError("A and A' must have the same number of points (" + std::to_string(a.size()) + " and " +
+                     std::to_string(aPrime.size()) + "): A' is A changed point for point");
+  for (const Polyline2* p : {&a, &aPrime})
+    for (const Eigen::Vector2d& x : *p)
+      if (!x.allFinite()) throw InputError(std::string("the example curve ") + (p == &a ? "A" : "A'") + " has a point that is not finite");
+  if (a.size() < 2 || !(lengthOf(a) > 0)) throw InputError("the example curve A has no length");
+}
+
+SliceAnalogyResult applySliceAnalogy(const ControlMesh& mesh, const Polyline2& a, const Polyline2& aPrime,
+                                     const SliceAnalogyOptions& o, const std::function<bool(double)>& progress) {
+  checkSliceAnalogy(mesh, a, aPrime, o);
+  SliceAnalogyResult result;
+  result.refined = loopRefine(mesh, o.level);
+  const std::vector<char> region = refineRegion(mesh, o.region, o.level);
+  const std::vector<Slice> slices = sliceMesh(result.refined, o.families, region);
+  result.slices = static_cast<int>(slices.size());
+  if (progress && !progress(0.1)) return cancelledResult();
+  const double length = exampleLength(mesh, o), factor = length / lengthOf(a);
+  AnalogyOptions analogy = o.analogy;
+  if (analogy.spacing <= 0) analogy.spacing = kDefaultSpacingShare * length;
+  if (const long samples = std::lround(length / analogy.spacing) + 1; samples < 2 * analogy.halfWidth + 1)
+    throw InputError("at spacing " + std::to_string(analogy.spacing) + " the example A has " + std::to_string(samples) +
+                     " samples; it needs at least " + std::to_string(2 * analogy.halfWidth + 1) + " (2w + 1)");
+  std::vector<double> radii;
+  for (const SliceFamily& f : o.families) radii.push_back(familyRadius(result.refined, f, o.radius));
+  const std::vector<Eigen::Vector3d> normals = vertexNormals(result.refined);
+  std::vector<Filtered> filtered;
+  if (!filterAll(slices, normals, scaled(a, factor), scaled(aPrime, factor), analogy, radii, o.threads, progress, filtered))
+    return cancelledResult();
+  std::vector<Slice> used;
+  std::vector<SliceDisplacement> moves;
+  for (std::size_t c = 0; c < slices.size(); ++c) {
+    if (!filtered[c].used) { ++result.skipped; continue; }
+    used.push_back(slices[c]);
+    moves.push_back(std::move(filtered[c].move));
+    result.curves.push_back(std::move(filtered[c].curve));
+  }
+  if (used.empty())
+    throw InputError("every slice is shorter than 2w + 1 samples at spacing " + std::to_string(analogy.spacing) +
+                     ": use a smaller spacing or a larger region");
+  DeformationReport report;
+  result.deformed = result.refined;
+  result.deformed.vertices = deformBySlices(result.refined, used, moves, region, o.threads, &report);
+  result.moved = report.moved;
+  result.largestMove = report.largestMove;
+  try {
+    validateControlMesh(result.deformed);
+  } catch (const InputError& e) {
+    throw InputError(std::string("the reshaped mesh is not valid (") + e.what() + "): try a smaller example or radius");
+  }
+  if (progress) progress(1.0);
+  return result;
+}
+
+}  // namespace cw::core
