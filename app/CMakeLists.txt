@@ -7,7 +7,7 @@ add_executable(curvework gui/main.cpp)
 target_link_libraries(curvework PRIVATE curvework_app_gui)
 target_compile_definitions(curvework PRIVATE CURVEWORK_VERSION="${PROJECT_VERSION}")
 
-add_executable(curvework-cli cli/main.cpp cli/cmd_info.cpp cli/cmd_render.cpp cli/cmd_limit.cpp cli/cmd_demo.cpp cli/cmd_library.cpp cli/cmd_pack_sphere.cpp cli/cmd_pack.cpp cli/cmd_analyze.cpp cli/cmd_export.cpp cli/cmd_repair.cpp cli/cmd_sketch.cpp cli/cmd_export_sketch.cpp cli/cmd_analogy.cpp)
+add_executable(curvework-cli cli/main.cpp cli/cmd_info.cpp cli/cmd_render.cpp cli/cmd_limit.cpp cli/cmd_demo.cpp cli/cmd_library.cpp cli/cmd_pack_sphere.cpp cli/cmd_pack.cpp cli/cmd_analyze.cpp cli/cmd_export.cpp cli/cmd_repair.cpp cli/cmd_sketch.cpp cli/cmd_export_sketch.cpp cli/cmd_analogy.cpp cli/cmd_slice_analogy.cpp)
 target_link_libraries(curvework-cli PRIVATE curvework_core curvework_views Qt6::Core)
 target_compile_definitions(curvework-cli PRIVATE
   CURVEWORK_VERSION="${PROJECT_VERSION}"

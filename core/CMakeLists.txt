@@ -100,6 +100,7 @@ add_library(curvework_core STATIC
   analogy/mesh_slices.cpp
   analogy/slice_deformation.cpp
   analogy/slice_analogy.cpp
+  analogy/region_file.cpp
   solver/pack_shapes.cpp
   solver/dart_throwing.cpp
   solver/contact_connections.cpp

@@ -19,5 +19,6 @@ int runRepair(const QStringList& args);
 int runSketch(const QStringList& args);
 int runExportSketch(const QStringList& args);
 int runAnalogy(const QStringList& args);
+int runSliceAnalogy(const QStringList& args);
 
 }  // namespace cw::app::cli

@@ -30,6 +30,7 @@ const std::map<std::string, Subcommand>& subcommands() {
       {"repair", {cw::app::cli::runRepair, "a mesh's repairable defects fixed, written as OBJ"}},
       {"sketch", {cw::app::cli::runSketch, "strokes drawn into a project's sketch, woven into its curves"}},
       {"analogy", {cw::app::cli::runAnalogy, "a library curve styled by an example pair (Curve Analogies), as SVG"}},
+      {"slice-analogy", {cw::app::cli::runSliceAnalogy, "a mesh reshaped by an example pair through its slice curves (Slice Analogies)"}},
       {"export-sketch", {cw::app::cli::runExportSketch, "the sketch as IGES curves and spline patches, or its surface as a mesh"}},
       {"export", {cw::app::cli::runExport, "the network as one printable solid (STL, OBJ, PLY, 3MF) and its report"}},
   };

@@ -17,6 +17,8 @@ constexpr double kDefaultSpacingShare = 0.01;
 constexpr double kExampleLength = 4;
 constexpr int kExampleFeatures = 8;
 constexpr double kWaveAmplitude = 0.08;
+/** The smoothing example's waves fade out over this share of its length. */
+constexpr double kWaveFadeShare = 0.75;
 constexpr double kSpikeHeight = 0.2;
 constexpr double kSpikeHalfWidth = 0.1;
 /** Control points per feature of the shipped examples. */
@@ -51,7 +53,12 @@ LibraryCurve exampleLine(const std::string& name, double (*height)(double)) {
   return c;
 }
 
-double wave(double x) { return kWaveAmplitude * std::sin(2 * std::numbers::pi * kExampleFeatures * x / kExampleLength); }
+/** Waves that fade out along the line, and a straight end: a surface that is nearly smooth
+ *  already then finds its match where A is nearly straight too, and keeps its shape. */
+double wave(double x) {
+  const double fade = std::clamp(1 - x / (kWaveFadeShare * kExampleLength), 0.0, 1.0);
+  return kWaveAmplitude * fade * std::sin(2 * std::numbers::pi * kExampleFeatures * x / kExampleLength);
+}
 
 double spike(double x) {
   const double period = kExampleLength / kExampleFeatures;

@@ -20,6 +20,9 @@ constexpr double kDefaultExampleShare = 0.25;
 constexpr double kDefaultSpacingShare = 0.01;
 /** A silhouette's default radius of influence, as a share of the bounding-box diagonal. */
 constexpr double kSilhouetteRadiusShare = 0.05;
+/** The default radius of influence as a share of the family's plane spacing: each slice then
+ *  governs its own band, and neighbouring slices' features blur less into each other. */
+constexpr double kRadiusShareOfSpacing = 0.5;
 /** Slices filtered between two progress reports, per thread. */
 constexpr int kSlicesPerReport = 4;
 
@@ -49,7 +52,7 @@ double familyRadius(const ControlMesh& mesh, const SliceFamily& f, double forced
   const Eigen::Vector3d d = f.direction.normalized();
   if (f.kind == SliceFamilyKind::Parallel) {
     const Eigen::VectorXd along = mesh.vertices * d;
-    return (along.maxCoeff() - along.minCoeff()) / f.count;
+    return kRadiusShareOfSpacing * (along.maxCoeff() - along.minCoeff()) / f.count;
   }
   const std::vector<SlicePlane> planes = slicePlanes(mesh, f);  // the axis passes through n . x = offset
   const Eigen::Vector3d c = f.centre.allFinite() ? f.centre : Eigen::Vector3d(0.5 * (mesh.vertices.colwise().maxCoeff() + mesh.vertices.colwise().minCoeff()).transpose());
@@ -58,7 +61,7 @@ double familyRadius(const ControlMesh& mesh, const SliceFamily& f, double forced
     const Eigen::Vector3d r = mesh.vertices.row(v).transpose() - c;
     mean += (r - r.dot(d) * d).norm() / mesh.vertexCount();
   }
-  return std::numbers::pi * mean / static_cast<double>(planes.size());
+  return kRadiusShareOfSpacing * std::numbers::pi * mean / static_cast<double>(planes.size());
 }
 
 /** A slice drawn in its plane: points (a closed slice's first repeated at its end), its surface

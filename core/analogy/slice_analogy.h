@@ -17,7 +17,7 @@ struct SliceAnalogyOptions {
   /** The example's arc length on the surface: A and A' are scaled by one factor to it (0: a
    *  quarter of the mesh's bounding-box diagonal). */
   double exampleLength = 0;
-  /** The radius of influence r_c of every slice (0: each family's plane spacing; for
+  /** The radius of influence r_c of every slice (0: half of each family's plane spacing; for
    *  rotating planes, at the mean distance from the axis; for silhouettes, 1/20 of the
    *  bounding-box diagonal). */
   double radius = 0;

@@ -68,32 +68,72 @@ struct Frame {
   Eigen::Vector3d global(const Eigen::Vector3d& l) const { return l.x() * t + l.y() * n.cross(t) + l.z() * n; }
 };
 
+/** The closest point u on a slice to a point near it, with what the slice asks there (the
+ *  displacement and the frame, interpolated between the samples). */
+struct Foot {
+  Frame frame;
+  Eigen::Vector3d delta;
+  double distance;
+};
+
+/** Frames at the samples of one slice. */
+struct SliceFrames {
+  const Slice& slice;
+  const SliceDisplacement& move;
+  std::vector<Frame> frames;
+
+  /** u on the segments either side of sample k, closest to x. */
+  Foot footNear(std::size_t k, const Eigen::Vector3d& x) const {
+    const std::size_t m = slice.samples.size();
+    Foot best{frames[k], move.displacement[k], (x - slice.samples[k].position).norm()};
+    for (const std::size_t other : {k == 0 ? (slice.closed ? m - 1 : k) : k - 1, k + 1 == m ? (slice.closed ? 0 : k) : k + 1}) {
+      if (other == k) continue;
+      const Eigen::Vector3d p = slice.samples[k].position, d = slice.samples[other].position - p;
+      if (d.squaredNorm() == 0) continue;
+      const double f = std::clamp((x - p).dot(d) / d.squaredNorm(), 0.0, 1.0), dist = (p + f * d - x).norm();
+      if (dist >= best.distance) continue;
+      Eigen::Vector3d n = (1 - f) * frames[k].n + f * frames[other].n;
+      n = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : frames[k].n;
+      Eigen::Vector3d t = (1 - f) * frames[k].t + f * frames[other].t;
+      t -= t.dot(n) * n;
+      best = {{t.norm() > 0 ? Eigen::Vector3d(t.normalized()) : perpendicularTo(n), n},
+              (1 - f) * move.displacement[k] + f * move.displacement[other], dist};
+    }
+    return best;
+  }
+};
+
 /** Shortest paths along the edges from every sample of one slice, out to 3 r_c, with the
- *  tangent carried along; the vertices reached in the region and what the slice asks of them. */
+ *  tangent carried along; the vertices reached in the region and what the slice asks of them.
+ *  A vertex next to the slice takes the closest point u on it (not just the nearest sample, so
+ *  the displacement varies smoothly from vertex to vertex); the vertices beyond take u from
+ *  the one their path passes. */
 std::vector<Contribution> influenceOf(const Mesh& m, const Slice& slice, const SliceDisplacement& move) {
   const std::size_t n = static_cast<std::size_t>(m.mesh.vertexCount());
   const double reach = kInfluenceRadii * move.radius;
-  std::vector<Frame> sampleFrames;
+  SliceFrames sf{slice, move, {}};
   for (std::size_t k = 0; k < slice.samples.size(); ++k) {
     const Eigen::Vector3d normal = sampleNormal(m.normals, slice.samples[k]);
-    sampleFrames.push_back({sampleTangent(slice, k, normal), normal});
+    sf.frames.push_back({sampleTangent(slice, k, normal), normal});
   }
+  std::vector<Foot> feet;
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  std::vector<int> source(n, -1), parent(n, -1);
+  std::vector<int> foot(n, -1), parent(n, -1);
   std::vector<char> settled(n, 0);
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
-  const auto offer = [&](int v, double d, int src, int from) {
+  const auto offer = [&](int v, double d, int f, int from) {
     if (d > reach || d >= dist[static_cast<std::size_t>(v)]) return;
     dist[static_cast<std::size_t>(v)] = d;
-    source[static_cast<std::size_t>(v)] = src;
+    foot[static_cast<std::size_t>(v)] = f;
     parent[static_cast<std::size_t>(v)] = from;
     heap.emplace(d, v);
   };
-  for (std::size_t k = 0; k < slice.samples.size(); ++k) {
-    const SliceSample& s = slice.samples[k];
-    for (int v : {s.a, s.b}) offer(v, (m.mesh.vertices.row(v).transpose() - s.position).norm(), static_cast<int>(k), -1);
-  }
+  for (std::size_t k = 0; k < slice.samples.size(); ++k)
+    for (int v : {slice.samples[k].a, slice.samples[k].b}) {
+      feet.push_back(sf.footNear(k, m.mesh.vertices.row(v).transpose()));
+      offer(v, feet.back().distance, static_cast<int>(feet.size() - 1), -1);
+    }
   std::vector<Eigen::Vector3d> tangent(n, Eigen::Vector3d::Zero());
   std::vector<Contribution> out;
   while (!heap.empty()) {
@@ -102,19 +142,19 @@ std::vector<Contribution> influenceOf(const Mesh& m, const Slice& slice, const S
     const std::size_t vi = static_cast<std::size_t>(v);
     if (settled[vi] || d != dist[vi]) continue;
     settled[vi] = 1;
-    const Frame& u = sampleFrames[static_cast<std::size_t>(source[vi])];
+    const Foot& u = feet[static_cast<std::size_t>(foot[vi])];
     const int p = parent[vi];
-    tangent[vi] = p < 0 ? transported(u.t, u.n, m.normals[vi])
+    tangent[vi] = p < 0 ? transported(u.frame.t, u.frame.n, m.normals[vi])
                         : transported(tangent[static_cast<std::size_t>(p)], m.normals[static_cast<std::size_t>(p)], m.normals[vi]);
     if (m.inRegion.empty() || m.inRegion[vi]) {
       const double w = std::exp(-0.5 * (d / move.radius) * (d / move.radius));
       const Frame at{tangent[vi], m.normals[vi]};
-      out.push_back({v, w, w * w * at.global(u.local(move.displacement[static_cast<std::size_t>(source[vi])]))});
+      out.push_back({v, w, w * w * at.global(u.frame.local(u.delta))});
     }
     for (int i = m.neighbours.start[vi]; i < m.neighbours.start[vi + 1]; ++i) {
       const int q = m.neighbours.of[static_cast<std::size_t>(i)];
       if (!settled[static_cast<std::size_t>(q)])
-        offer(q, d + (m.mesh.vertices.row(q) - m.mesh.vertices.row(v)).norm(), source[vi], v);
+        offer(q, d + (m.mesh.vertices.row(q) - m.mesh.vertices.row(v)).norm(), foot[vi], v);
     }
   }
   return out;

@@ -63,6 +63,9 @@ double length(const XMLElement* e, const char* attr, double fallback) {
   throw InputError(describe(e) + ": " + attr + "=\"" + v + "\" is not a length in absolute units");
 }
 
+/** SVG user units per curve unit, as curveToSvg writes them. */
+constexpr double kSvgUnitsPerCurveUnit = 100.0;
+
 struct Walker {
   std::string source;
   SvgImportOptions options;
@@ -96,7 +99,11 @@ struct Walker {
         hi = hi.cwiseMax(p);
       }
       if (!((hi - lo).maxCoeff() > 0)) continue;  // collapsed to a point, e.g. by scale(0)
-      normalizeCurve(c);
+      if (options.normalize) {
+        normalizeCurve(c);
+      } else {
+        for (Vector2d& p : c.controlPoints) p /= kSvgUnitsPerCurveUnit;
+      }
       c.name = curveName(e);
       curves.push_back(std::move(c));
     }
@@ -252,8 +259,7 @@ std::vector<LibraryCurve> importSvg(const std::string& path, const SvgImportOpti
 
 std::string curveToSvg(const LibraryCurve& curve) {
   const SplineShape shape(curve);
-  constexpr double kScale = 100.0;
-  auto svgPoint = [&](const Vector2d& p) { return Vector2d(kScale * p.x(), -kScale * p.y()); };
+  auto svgPoint = [&](const Vector2d& p) { return Vector2d(kSvgUnitsPerCurveUnit * p.x(), -kSvgUnitsPerCurveUnit * p.y()); };
   // The Bezier hulls contain the curve: their box, with a margin, is the view box.
   Vector2d lo = svgPoint(shape.point(0)), hi = lo;
   std::ostringstream d;
@@ -293,7 +299,7 @@ std::string curveToSvg(const LibraryCurve& curve) {
       << "     xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" version=\"1.1\" viewBox=\"" << lo.x() << " " << lo.y() << " "
       << (hi - lo).x() << " " << (hi - lo).y() << "\">\n"
       << "  <title>" << title << "</title>\n"
-      << "  <path id=\"" << id << "\" inkscape:label=\"" << title << "\" fill=\"none\" stroke=\"black\" stroke-width=\"" << 0.01 * kScale
+      << "  <path id=\"" << id << "\" inkscape:label=\"" << title << "\" fill=\"none\" stroke=\"black\" stroke-width=\"" << 0.01 * kSvgUnitsPerCurveUnit
       << "\" d=\"" << d.str() << "\"/>\n"
       << "</svg>\n";
   return svg.str();

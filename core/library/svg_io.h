@@ -27,6 +27,10 @@ namespace cw::core {
 struct SvgImportOptions {
   bool strict = false;                          ///< a malformed `d` refuses the whole file
   std::vector<std::string>* warnings = nullptr;  ///< where the kept-in-part paths are named
+  /** False: each curve keeps the file's coordinates (1/100 of its user units, y up: the
+   *  inverse of curveToSvg), so curves drawn in one frame, such as an analogy's example pair
+   *  A and A', stay in it. */
+  bool normalize = true;
 };
 std::vector<LibraryCurve> importSvgText(const std::string& text, const std::string& sourceName,
                                         const SvgImportOptions& options = {});

@@ -161,3 +161,4 @@ TEST(CurveAnalogy, badInputIsRefusedByName) {
   narrow.halfWidth = 0;
   EXPECT_THAT(errorOf([&] { applyCurveAnalogy(a, a, b, narrow); }), HasSubstr("half width"));
 }
+

@@ -7,6 +7,7 @@
 #include "core/analogy/slice_deformation.h"
 #include "core/mesh/mesh_import.h"
 #include "core/mesh/mesh_validation.h"
+#include "core/library/svg_io.h"
 #include "core/mesh/sample_meshes.h"
 #include "tests/core/sketch_test_support.h"
 #include "tests/test_paths.h"
@@ -31,7 +32,7 @@ const ControlMesh& sphere() {
 
 /** The unit sphere with `waves` radial waves of `amplitude` around the z axis. */
 ControlMesh wavySphere(int waves, double amplitude) {
-  ControlMesh m = sphere();
+  ControlMesh m = makeIcosphere(5);
   for (int v = 0; v < m.vertexCount(); ++v) {
     const Eigen::Vector3d p = m.vertices.row(v);
     const double r = 1 + amplitude * std::sin(waves * std::atan2(p.y(), p.x())) * std::hypot(p.x(), p.y());
@@ -73,16 +74,6 @@ std::vector<double> normalMoves(const SliceAnalogyResult& r) {
   return out;
 }
 
-double turningEnergyOfSlice(const ControlMesh& m, double z) {
-  std::vector<double> field;
-  for (int v = 0; v < m.vertexCount(); ++v) field.push_back(m.vertices(v, 2) - z);
-  const std::vector<Slice> s = contoursOf(m, field);
-  Polyline2 p;
-  for (const SliceSample& x : s.at(0).samples) p.emplace_back(x.position.x(), x.position.y());
-  p.push_back(p.front());
-  return turningEnergy(p);
-}
-
 }  // namespace
 
 TEST(SliceAnalogy, theIdentityPairLeavesEverySliceAndTheMeshUnchanged) {
@@ -107,14 +98,33 @@ TEST(SliceAnalogy, aSmoothingPairSmoothsAWavySurface) {
   const ControlMesh wavy = wavySphere(10, 0.03);
   const Polyline2 a = line(500, kPi, [](double x) { return 0.03 * std::sin(10 * x); }), straight = line(500, kPi, [](double) { return 0.0; });
   SliceAnalogyOptions o;
-  o.level = 1;
+  o.level = 0;  // the waves exactly as made: Loop refinement would flatten them
   o.families = {parallel(Eigen::Vector3d::UnitZ(), 15)};
   o.exampleLength = exampleLengthOf(a);
-  o.analogy.spacing = 0.01;
+  o.analogy.spacing = 0.04;
   const SliceAnalogyResult r = applySliceAnalogy(wavy, a, straight, o);
-  const double before = turningEnergyOfSlice(r.refined, 0.0), after = turningEnergyOfSlice(r.deformed, 0.0);
-  std::printf("equator's turning energy %.4g before, %.4g after (%.3f)\n", before, after, after / before);
-  EXPECT_LT(after, 0.6 * before);
+  // The filtered slice: the equator's turning energy at the analogy's spacing.
+  const SliceCurve* equator = nullptr;
+  for (const SliceCurve& c : r.curves)
+    if (std::abs(c.before.front().z()) < 1e-9) equator = &c;
+  ASSERT_NE(equator, nullptr);
+  Polyline2 before, after;
+  for (std::size_t i = 0; i < equator->before.size(); ++i) {
+    before.emplace_back(equator->before[i].x(), equator->before[i].y());
+    after.emplace_back(equator->after[i].x(), equator->after[i].y());
+  }
+  const double eb = turningEnergy(before), ea = turningEnergy(after);
+  std::printf("the equator's slice: turning energy %.4g before, %.4g after the analogy (%.3f)\n", eb, ea, ea / eb);
+  EXPECT_LT(ea, 0.4 * eb);
+  // The surface: its waves near the equator (the largest distance from the unit sphere).
+  double waveBefore = 0, waveAfter = 0;
+  for (int v = 0; v < r.refined.vertexCount(); ++v)
+    if (std::abs(r.refined.vertices(v, 2)) < 0.05) {
+      waveBefore = std::max(waveBefore, std::abs(r.refined.vertices.row(v).norm() - 1));
+      waveAfter = std::max(waveAfter, std::abs(r.deformed.vertices.row(v).norm() - 1));
+    }
+  std::printf("the surface's waves near the equator: %.4g before, %.4g after (%.3f)\n", waveBefore, waveAfter, waveAfter / waveBefore);
+  EXPECT_LT(waveAfter, 0.6 * waveBefore);
   EXPECT_NO_THROW(validateControlMesh(r.deformed));
 }
 
@@ -259,4 +269,26 @@ TEST(SliceAnalogy, badRequestsAreRefusedByName) {
   nan[3].y() = std::nan("");
   EXPECT_THAT(errorOf([&] { applySliceAnalogy(sphere(), a, nan, o); }), HasSubstr("A' has a point that is not finite"));
   EXPECT_THAT(errorOf([&] { makeAnalogyExample("Ridges"); }), HasSubstr("known are Smoothing, Spikes"));
+}
+
+TEST(SliceAnalogy, theShippedExampleFilesAreTheBuiltInPairs) {
+  // Read back in the file's own frame, every point of each curve lies on the built-in curve,
+  // and A and A' still have as many points (their correspondence).
+  SvgImportOptions keepFrame;
+  keepFrame.normalize = false;
+  for (const std::string& name : analogyExampleNames()) {
+    const auto [a, aPrime] = makeAnalogyExample(name);
+    const auto [pa, pap] = examplePolylines(a, aPrime);
+    const std::string stem = std::string(CURVEWORK_RESOURCES_DIR) + "/examples/" + (name == "Smoothing" ? "smoothing" : "spikes");
+    const LibraryCurve fa = importSvg(stem + "-A.svg", keepFrame).front(), fap = importSvg(stem + "-A2.svg", keepFrame).front();
+    EXPECT_EQ(fa.controlPoints.size(), fap.controlPoints.size()) << name;
+    for (const auto& [file, built] : {std::pair{&fa, &pa}, std::pair{&fap, &pap}}) {
+      std::vector<Eigen::Vector3d> poly;
+      for (const Eigen::Vector2d& p : *built) poly.emplace_back(p.x(), p.y(), 0);
+      double worst = 0;
+      for (const Eigen::Vector2d& p : file->controlPoints)
+        worst = std::max(worst, cw::test::distanceToPolyline(poly, Eigen::Vector3d(p.x(), p.y(), 0)));
+      EXPECT_LT(worst, 1e-3) << name;
+    }
+  }
 }
