@@ -1,4 +1,5 @@
 #pragma once
+#include "core/analogy/curve_analogy.h"
 #include "core/mesh/mesh_import.h"
 #include "core/project/project.h"
 
@@ -78,6 +79,12 @@ public:
   int addLibraryCurve(core::LibraryCurve curve, int index = -1);
   /** Adds a built-in curve (core::presetNames()) after the others. Returns its index. */
   int addPresetCurve(const QString& presetName);
+  /** Adds a shipped analogy example pair (core::analogyExampleNames()), A then A', after the
+   *  others as one undo step. Returns A's index. */
+  int addAnalogyExample(const QString& name);
+  /** Adds B' of curve `b` by the example pair `a` : `aPrime` (core::analogyOfCurve) after the
+   *  others, one undo step. Returns its index. */
+  int addAnalogyCurve(int a, int aPrime, int b, const core::AnalogyOptions& options = {});
   /** Inserts a copy named "<name> copy" right after the curve. Returns the copy's index. */
   int duplicateLibraryCurve(int index);
   void renameLibraryCurve(int index, const QString& name);
@@ -140,6 +147,14 @@ public:
    *  as the curves were laid out for it (without a current mesh there is nothing to keep).
    *  Throws InputError, changing nothing, when the mesh or the transfer fails. */
   void useSketchAsSurface(const core::ControlMesh& mesh, SketchSurfaceNetwork network = SketchSurfaceNetwork::Clear);
+  /** Replaces the base surface by a reshaped mesh (Slice Analogies: the refined mesh moved),
+   *  as one undo step named `text`: `surface` must be the limit surface of `mesh` (null: built
+   *  on first use) and `network` the current network moved onto it (core::transferNetwork,
+   *  done with the surface in a worker). The parameters stay; the sizing field goes, as it was
+   *  per vertex of the old mesh. Throws InputError, changing nothing, for an invalid mesh or a
+   *  network of another surface. */
+  void reshapeSurface(const core::ControlMesh& mesh, std::shared_ptr<const core::LimitSurface> surface,
+                      core::Network network, const QString& text);
   // How the project was last worked on (core::ProjectSettings): saved with it, not undoable.
   const core::ProjectSettings& settings() const { return project_.settings; }
   /** The analysis parameters last used; a change marks the document modified. Throws

@@ -1,6 +1,7 @@
 // The Document's curve library edits: check the request, then push one command.
 #include "commands/document.h"
 #include "commands/library_commands.h"
+#include "core/analogy/library_analogy.h"
 #include "core/library/presets.h"
 #include "core/library/svg_io.h"
 #include "core/util/input_error.h"
@@ -39,6 +40,23 @@ int Document::addLibraryCurve(core::LibraryCurve curve, int index) {
 
 int Document::addPresetCurve(const QString& presetName) {
   return addLibraryCurve(core::makePreset(presetName.toStdString()));
+}
+
+int Document::addAnalogyExample(const QString& name) {
+  auto [a, aPrime] = core::makeAnalogyExample(name.toStdString());
+  core::CurveLibrary names = project_.library;
+  for (core::LibraryCurve* c : {&a, &aPrime}) {
+    c->name = names.uniqueName(c->name);
+    names.curves.push_back(*c);
+  }
+  const int at = project_.library.size();
+  undo_.push(new InsertLibraryCurvesCommand(*this, at, {a, aPrime}, tr("Add Example Pair %1").arg(name)));
+  return at;
+}
+
+int Document::addAnalogyCurve(int a, int aPrime, int b, const core::AnalogyOptions& options) {
+  core::LibraryCurve result = core::analogyOfCurve(checkedCurve(a), checkedCurve(aPrime), checkedCurve(b), options);
+  return addLibraryCurve(std::move(result));
 }
 
 int Document::duplicateLibraryCurve(int index) {

@@ -5,6 +5,7 @@
 #include "core/mesh/mesh_validation.h"
 #include "core/solver/network_transfer.h"
 #include "core/surface/limit_surface.h"
+#include "core/util/input_error.h"
 
 namespace cw::commands {
 namespace {
@@ -52,6 +53,18 @@ void Document::useSketchAsSurface(const core::ControlMesh& mesh, SketchSurfaceNe
   // The kept curves were laid out for this rod radius: unlike an import, the parameters stay.
   // The sizing field was per vertex of the old mesh, so it goes as on an import.
   SurfaceState after{mesh, kSketchSource, std::move(kept), project_.parameters, std::move(to), {}};
+  undo_.push(new ImportMeshCommand(*this, currentSurfaceState(), std::move(after), {}, text));
+}
+
+void Document::reshapeSurface(const core::ControlMesh& mesh, std::shared_ptr<const core::LimitSurface> surface,
+                              core::Network network, const QString& text) {
+  core::validateControlMesh(mesh);
+  if (network.faceCount() != mesh.faceCount())
+    throw core::InputError("the kept network belongs to another surface (" + std::to_string(network.faceCount()) +
+                           " faces for a mesh of " + std::to_string(mesh.faceCount()) + ")");
+  if (surface && surface->faceCount() != mesh.faceCount())
+    throw core::InputError("the limit surface given is not the reshaped mesh's");
+  SurfaceState after{mesh, project_.meshSource, std::move(network), project_.parameters, std::move(surface), {}};
   undo_.push(new ImportMeshCommand(*this, currentSurfaceState(), std::move(after), {}, text));
 }
 

@@ -13,6 +13,8 @@ add_library(curvework_plugins STATIC
   sketch/sketch_mode_tools.cpp
   sketch/sketch_mode_patches.cpp
   sketch/sketch_panel.cpp
+  slicing/slice_analogy_mode.cpp
+  slicing/slice_analogy_panel.cpp
 )
 set_target_properties(curvework_plugins PROPERTIES AUTOMOC ON)
 target_link_libraries(curvework_plugins PUBLIC curvework_core curvework_commands Qt6::Widgets)

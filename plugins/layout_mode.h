@@ -71,6 +71,11 @@ struct ModeContext {
   std::function<void(bool)> showSizing;
   /** The Sketch mode's transient drawing over the document's sketch. */
   std::function<void(const SketchHighlight&)> setSketchHighlight;
+  /** Slice Analogies: the slice curves before and after their analogy (both empty: none). */
+  std::function<void(const std::vector<std::vector<Eigen::Vector3d>>&, const std::vector<std::vector<Eigen::Vector3d>>&)>
+      setSliceCurves;
+  /** Colours the surface by a painted region, one flag per control vertex (empty: plain). */
+  std::function<void(const std::vector<char>&)> showRegion;
   /** Where a world point appears on the view, in pixels; and how long a pixel is there. */
   std::function<QPointF(const Eigen::Vector3d&)> toScreen;
   std::function<double(const Eigen::Vector3d&)> pixelSize;

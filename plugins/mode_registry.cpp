@@ -4,6 +4,7 @@
 #include "plugins/manual/manual_mode.h"
 #include "plugins/packing/packing_mode.h"
 #include "plugins/sketch/sketch_mode.h"
+#include "plugins/slicing/slice_analogy_mode.h"
 
 namespace cw::plugins {
 
@@ -13,6 +14,7 @@ std::vector<ModeRegistry::Factory> ModeRegistry::builtInFactories() {
       [] { return std::make_unique<ManualMode>(); },
       [] { return std::make_unique<PackingMode>(); },
       [] { return std::make_unique<SketchMode>(); },
+      [] { return std::make_unique<SliceAnalogyMode>(); },
   };
 }
 

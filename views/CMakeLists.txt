@@ -5,6 +5,8 @@ add_library(curvework_views STATIC
   network_display.cpp
   surface_view.cpp
   surface_view_overlays.cpp
+  slice_curves_scene.cpp
+  analogy_dialog.cpp
   sketch_scene.cpp
   surface_view_camera.cpp
   surface_view_window.cpp

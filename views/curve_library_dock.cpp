@@ -1,5 +1,8 @@
 #include "views/curve_library_dock.h"
 
+#include "core/analogy/library_analogy.h"
+#include "views/analogy_dialog.h"
+
 #include "views/file_locations.h"
 
 #include "core/library/presets.h"
@@ -186,7 +189,21 @@ void CurveLibraryDock::buildToolbar(QVBoxLayout* layout) {
                                     [this, n] { emit presetRequested(n); });
     a->setObjectName("preset:" + n);
   }
+  addMenu->addSeparator();
+  for (const auto& name : core::analogyExampleNames()) {
+    const QString n = QString::fromStdString(name);
+    QAction* a = addMenu->addAction(tr("Example Pair: %1").arg(n), this, [this, n] { emit analogyExampleRequested(n); });
+    a->setObjectName("analogyExample:" + n);
+  }
   add->setMenu(addMenu);
+  auto* analogy = toolButton(tr("Analogy"), tr("Make a curve changed as an example pair A, A' shows (Curve Analogies)"),
+                             "curveAnalogy", this);
+  connect(analogy, &QToolButton::clicked, this, [this] {
+    if (library_.size() < 1) return;
+    AnalogyDialog dialog(library_, currentCurve(), this);
+    if (dialog.exec() == QDialog::Accepted)
+      emit analogyRequested(dialog.exampleA(), dialog.exampleAPrime(), dialog.target(), dialog.options());
+  });
   duplicate_ = toolButton(tr("Duplicate"), tr("Duplicate the selected curve"), "curveDuplicate", this);
   rename_ = toolButton(tr("Rename"), tr("Rename the selected curve (F2)"), "curveRename", this);
   delete_ = toolButton(tr("Delete"), tr("Delete the selected curve"), "curveDelete", this);
@@ -228,7 +245,7 @@ void CurveLibraryDock::buildToolbar(QVBoxLayout* layout) {
     emit exportLibraryRequested(p);
   });
   io->setMenu(ioMenu);
-  for (QToolButton* b : {add, duplicate_, rename_, delete_, up_, down_}) row->addWidget(b);
+  for (QToolButton* b : {add, duplicate_, rename_, delete_, up_, down_, analogy}) row->addWidget(b);
   row->addStretch(1);
   row->addWidget(io);
   layout->addLayout(row);

@@ -3,6 +3,8 @@
 
 #include <QIcon>
 #include <QPointF>
+#include "core/analogy/curve_analogy.h"
+
 #include <QWidget>
 
 class QCheckBox;
@@ -44,6 +46,10 @@ signals:
   void currentCurveChanged(int index);
   void newCurveRequested();
   void presetRequested(const QString& presetName);
+  /** A shipped analogy example pair (core::analogyExampleNames()). */
+  void analogyExampleRequested(const QString& name);
+  /** B' of curve b by the pair a : aPrime, as a new curve (the Analogy dialog's choice). */
+  void analogyRequested(int a, int aPrime, int b, const cw::core::AnalogyOptions& options);
   void duplicateRequested(int index);
   void renameRequested(int index, const QString& name);
   void deleteRequested(int index);

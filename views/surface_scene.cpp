@@ -486,7 +486,10 @@ bool SurfaceScene::virtualEdgesVisible() const { return virtualEdges_->GetVisibi
 
 void SurfaceScene::setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines) {
   modeShape_->SetVisibility(!polylines.empty());
-  if (polylines.empty()) return;
+  if (!polylines.empty()) modeShape_->SetMapper(linesMapper(polylines));
+}
+
+vtkSmartPointer<vtkPolyDataMapper> SurfaceScene::linesMapper(const std::vector<std::vector<Eigen::Vector3d>>& polylines) {
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
   auto lines = vtkSmartPointer<vtkCellArray>::New();
@@ -500,7 +503,7 @@ void SurfaceScene::setModeShape(const std::vector<std::vector<Eigen::Vector3d>>&
   poly->SetLines(lines);
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputData(poly);
-  modeShape_->SetMapper(mapper);
+  return mapper;
 }
 
 bool SurfaceScene::modeShapeVisible() const { return modeShape_->GetVisibility() != 0; }

@@ -87,6 +87,11 @@ public:
    *  network. Empty hides it. */
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   bool modeShapeVisible() const;
+  /** Replaces the drawn slice curves of Slice Analogies (slice_curves_scene.cpp): each slice
+   *  before its analogy (thin, blue) and after (thick, orange). Both empty hide them. */
+  void setSliceCurves(const std::vector<std::vector<Eigen::Vector3d>>& before,
+                      const std::vector<std::vector<Eigen::Vector3d>>& after);
+  int sliceCurvesShown() const { return sliceCurves_; }
 
   /** Replaces the drawn sketch (Sketch mode's space curves and what the mode shows with them;
    *  sketch_scene.cpp). Its actors are made on first use and then only get new data. */
@@ -138,6 +143,11 @@ private:
   double fieldLo_ = 0, fieldHi_ = 1;
   vtkNew<vtkScalarBarActor> fieldBar_;
   vtkNew<vtkActor> modeShape_;
+  vtkNew<vtkActor> slicesBefore_, slicesAfter_;
+  bool sliceActorsAdded_ = false;
+  int sliceCurves_ = 0;
+  /** A mapper drawing polylines as lines. */
+  static vtkSmartPointer<vtkPolyDataMapper> linesMapper(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   vtkNew<vtkActor> solid_;
   vtkNew<vtkActor> printMarkers_;
   std::shared_ptr<const SolidPreview> solidPreview_;

@@ -23,6 +23,14 @@ void SurfaceView::setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& 
 
 bool SurfaceView::modeShapeVisible() const { return d_->scene.modeShapeVisible(); }
 
+void SurfaceView::setSliceCurves(const std::vector<std::vector<Eigen::Vector3d>>& before,
+                                 const std::vector<std::vector<Eigen::Vector3d>>& after) {
+  d_->scene.setSliceCurves(before, after);
+  requestFrame();
+}
+
+int SurfaceView::sliceCurvesShown() const { return d_->scene.sliceCurvesShown(); }
+
 void SurfaceView::setSolid(std::shared_ptr<const SolidPreview> solid) {
   d_->scene.setSolid(std::move(solid));
   requestFrame();

@@ -39,6 +39,13 @@ void connectLibraryDock(views::CurveLibraryDock* dock, commands::Document* doc,
   QObject::connect(dock, &CurveLibraryDock::presetRequested, dock, [=](const QString& name) {
     guard(QObject::tr("Add Curve"), [&] { select(doc->addPresetCurve(name)); });
   });
+  QObject::connect(dock, &CurveLibraryDock::analogyExampleRequested, dock, [=](const QString& name) {
+    guard(QObject::tr("Add Example Pair"), [&] { select(doc->addAnalogyExample(name)); });
+  });
+  QObject::connect(dock, &CurveLibraryDock::analogyRequested, dock,
+                   [=](int a, int aPrime, int b, const core::AnalogyOptions& options) {
+                     guard(QObject::tr("Curve Analogy"), [&] { select(doc->addAnalogyCurve(a, aPrime, b, options)); });
+                   });
   QObject::connect(dock, &CurveLibraryDock::duplicateRequested, dock, [=](int i) {
     guard(QObject::tr("Duplicate Curve"), [&] { select(doc->duplicateLibraryCurve(i)); });
   });

@@ -297,6 +297,8 @@ void MainWindow::buildModeToolbar() {
   modeContext_.setHighlight = [this](const plugins::NetworkHighlight& h) { networkWiring_->setHighlight(h); };
   modeContext_.showSizing = [this](bool on) { surfaceDisplay_->setSizingShown(on); };
   modeContext_.setSketchHighlight = [this](const plugins::SketchHighlight& h) { sketchWiring_->setHighlight(h); };
+  modeContext_.setSliceCurves = [this](const auto& before, const auto& after) { view_->setSliceCurves(before, after); };
+  modeContext_.showRegion = [this](const std::vector<char>& region) { surfaceDisplay_->setRegion(region); };
   modeContext_.toScreen = [this](const Eigen::Vector3d& p) { return view_->projectPoint(p); };
   modeContext_.pixelSize = [this](const Eigen::Vector3d& p) { return view_->pixelSize(p); };
   for (const auto& mode : modes_.modes()) {

@@ -31,7 +31,16 @@ void SurfaceDisplay::setSizingShown(bool shown) {
   showSizing();
 }
 
+void SurfaceDisplay::setRegion(const std::vector<char>& region) {
+  region_.assign(region.begin(), region.end());
+  showSizing();
+}
+
 void SurfaceDisplay::showSizing() {
+  if (!region_.empty() && region_.size() == static_cast<std::size_t>(doc_.mesh().vertexCount())) {
+    view_.setSurfaceField(region_, 0, 1, tr("region"));
+    return;
+  }
   const std::vector<double>& s = doc_.sizing();
   if (!sizingShown_ || s.empty()) {
     view_.setSurfaceField({}, 0, 1, {});

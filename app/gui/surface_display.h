@@ -24,6 +24,9 @@ public:
 
   void refresh();
   /** Colours the surface by the document's sizing field while true (the packing mode's). */
+  /** Colours the surface by a painted region (Slice Analogies), one flag per control vertex,
+   *  over the sizing field; empty: the sizing field (if shown) or the plain surface again. */
+  void setRegion(const std::vector<char>& region);
   void setSizingShown(bool shown);
   bool sizingShown() const { return sizingShown_; }
   /** A surface is being prepared on the worker. */
@@ -42,6 +45,7 @@ private:
   void showSizing();
 
   commands::Document& doc_;
+  std::vector<double> region_;  ///< 1 inside, 0 outside; empty: none shown
   bool sizingShown_ = false;
   views::SurfaceView& view_;
   QStatusBar& status_;
