@@ -9,8 +9,8 @@
 namespace cw::views {
 namespace {
 
-constexpr double kBeforeColour[3] = {0.25, 0.45, 0.95};
-constexpr double kAfterColour[3] = {1.0, 0.55, 0.1};
+constexpr double kBeforeColour[3] = {0.95, 0.95, 0.95};
+constexpr double kAfterColour[3] = {0.85, 0.05, 0.45};
 constexpr double kBeforeWidth = 1.5, kAfterWidth = 3.0;
 
 }  // namespace

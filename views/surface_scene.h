@@ -88,7 +88,7 @@ public:
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   bool modeShapeVisible() const;
   /** Replaces the drawn slice curves of Slice Analogies (slice_curves_scene.cpp): each slice
-   *  before its analogy (thin, blue) and after (thick, orange). Both empty hide them. */
+   *  before its analogy (thin, white) and after (thick, crimson). Both empty hide them. */
   void setSliceCurves(const std::vector<std::vector<Eigen::Vector3d>>& before,
                       const std::vector<std::vector<Eigen::Vector3d>>& after);
   int sliceCurvesShown() const { return sliceCurves_; }

@@ -95,7 +95,7 @@ public:
   /** Draws polylines as the network's mode shape (empty removes them). */
   void setModeShape(const std::vector<std::vector<Eigen::Vector3d>>& polylines);
   bool modeShapeVisible() const;
-  /** Draws slice curves before (blue) and after (orange) their analogy; both empty remove them. */
+  /** Draws slice curves before (white) and after (crimson) their analogy; both empty remove them. */
   void setSliceCurves(const std::vector<std::vector<Eigen::Vector3d>>& before,
                       const std::vector<std::vector<Eigen::Vector3d>>& after);
   int sliceCurvesShown() const;

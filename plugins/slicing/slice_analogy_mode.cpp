@@ -57,7 +57,13 @@ void SliceAnalogyMode::activate(ModeContext& context) {
   auto surfaceGone = [this] {
     cancel();
     clearPreview();
-    if (document() && region_.size() != static_cast<std::size_t>(document()->mesh().vertexCount())) region_.clear();
+    if (!document()) return;
+    if (!region_.empty()) {  // painted on the mesh that goes: kept for it, in case it comes back
+      savedRegion_ = region_;
+      region_.clear();
+    } else if (!savedRegion_.empty() && document()->mesh() == regionMesh_) {
+      region_ = savedRegion_;
+    }
     showRegion();
     emit stateChanged();
   };
@@ -143,6 +149,7 @@ bool SliceAnalogyMode::press(const ViewEvent& e) {
   if (region_.size() != static_cast<std::size_t>(mesh.vertexCount()))
     region_.assign(static_cast<std::size_t>(mesh.vertexCount()), tool_ == RegionTool::Erase ? 1 : 0);
   painting_ = true;
+  regionMesh_ = mesh;
   paintAt(e.position);
   return true;
 }
@@ -173,6 +180,7 @@ void SliceAnalogyMode::paintAt(const Eigen::Vector3d& at) {
 
 void SliceAnalogyMode::clearRegion() {
   region_.clear();
+  savedRegion_.clear();
   clearPreview();
   showRegion();
   emit stateChanged();

@@ -21,7 +21,7 @@ class SliceAnalogyPanel;
  *  ornament is laid on it. The designer picks one or two slice families, an example pair A, A'
  *  from the curve library (the shipped Smoothing and Spikes pairs, or curves drawn in the 2D
  *  editor), optionally paints the region that may change, and previews: the slices before
- *  (blue) and after their analogy (orange) are drawn over the surface. Apply makes the refined,
+ *  (white) and after their analogy (crimson) are drawn over the surface. Apply makes the refined,
  *  reshaped mesh the base surface as one undo step, the network kept by closest point. The
  *  pipeline, the new limit surface and the network's transfer run on a worker, with progress
  *  and Cancel; the GUI thread only hands the result over. Painting the region is a selection,
@@ -114,6 +114,9 @@ private:
   RegionTool tool_ = RegionTool::None;
   double brushRadius_ = 0;
   std::vector<char> region_;
+  /** The mesh the region was painted on: after an undo brings that mesh back, so does it. */
+  core::ControlMesh regionMesh_;
+  std::vector<char> savedRegion_;
   bool painting_ = false;
   std::shared_ptr<Job> job_;
   std::shared_ptr<const Outcome> outcome_;

@@ -68,6 +68,7 @@ curvework_cli_test(test_app_pack_cli pack_cli_test.cpp 180)
 
 curvework_cli_test(test_app_export_cli export_cli_test.cpp 600)
 curvework_gui_test(test_app_sketch_mode sketch_mode_test.cpp)
+curvework_gui_test(test_app_slice_analogy_mode slice_analogy_mode_test.cpp)
 curvework_cli_test(test_app_sketch_cli sketch_cli_test.cpp 120)
 curvework_cli_test(test_app_analogy_cli analogy_cli_test.cpp 120)
 curvework_cli_test(test_app_slice_analogy_cli slice_analogy_cli_test.cpp 240)
