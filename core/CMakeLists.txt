@@ -26,6 +26,7 @@ set(CURVEWORK_CORE_IO_SOURCES
   project/project.cpp project/project_settings.cpp project/starting_project.cpp
   util/atomic_file.cpp
   util/json_text.cpp
+  analogy/region_file.cpp
 )
 list(TRANSFORM CURVEWORK_CORE_IO_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(CURVEWORK_CORE_IO_SOURCES ${CURVEWORK_CORE_IO_SOURCES} PARENT_SCOPE)
@@ -100,7 +101,6 @@ add_library(curvework_core STATIC
   analogy/mesh_slices.cpp
   analogy/slice_deformation.cpp
   analogy/slice_analogy.cpp
-  analogy/region_file.cpp
   solver/pack_shapes.cpp
   solver/dart_throwing.cpp
   solver/contact_connections.cpp

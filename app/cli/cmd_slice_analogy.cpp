@@ -47,7 +47,7 @@ bool whole(const QCommandLineParser& p, const QCommandLineOption& o, int& value)
 }
 
 struct Options {
-  QCommandLineOption planes{"planes", "A slice family: parallel:DIR:COUNT, rotating:AXIS:COUNT or silhouette:DIR (DIR x, y, z "
+  QCommandLineOption planes{"planes", "A slice family: parallel:DIR:COUNT, parallel:DIR:every=SPACING, rotating:AXIS:COUNT or silhouette:DIR (DIR x, y, z "
                                       "or a,b,c); repeat for several families.", "FAMILY"};
   QCommandLineOption out{"out", "result.obj (the reshaped mesh) or P.cwk (the project with it as its base surface; "
                                 "the curve network kept by closest point).", "FILE"};
@@ -132,8 +132,9 @@ int runSliceAnalogy(const QStringList& arguments) {
       core::saveProject(project, outPath);
     }
     std::printf("{\"slices\": %d, \"skipped\": %d, \"vertices\": %d, \"moved\": %d, \"largestMove\": %.6g, \"seconds\": %.3f, "
-                "\"threads\": %d}\n",
-                r.slices, r.skipped, r.deformed.vertexCount(), r.moved, r.largestMove, seconds, o.threads);
+                "\"phases\": {\"refine\": %.3f, \"slice\": %.3f, \"analogies\": %.3f, \"deform\": %.3f}, \"threads\": %d}\n",
+                r.slices, r.skipped, r.deformed.vertexCount(), r.moved, r.largestMove, seconds, r.refineSeconds, r.sliceSeconds,
+                r.filterSeconds, r.deformSeconds, o.threads);
     return 0;
   } catch (const std::exception& e) {
     return fail("slice-analogy", e.what());

@@ -186,7 +186,13 @@ SliceFamily parseSliceFamily(const std::string& text) {
     throw InputError("\"" + text + "\" is not a slice family: use parallel:DIR:COUNT, rotating:AXIS:COUNT or silhouette:DIR");
   f.kind = silhouette ? SliceFamilyKind::Silhouette : parts[0] == "parallel" ? SliceFamilyKind::Parallel : SliceFamilyKind::Rotating;
   f.direction = parseDirection(parts[1], text);
-  if (!silhouette) {
+  if (!silhouette && parts[0] == "parallel" && parts[2].rfind("every=", 0) == 0) {
+    std::size_t used = 0;
+    const std::string number = parts[2].substr(6);
+    try { f.spacing = std::stod(number, &used); } catch (const std::exception&) { used = 0; }
+    if (used != number.size() || !(f.spacing > 0) || !std::isfinite(f.spacing))
+      throw InputError("\"" + text + "\": the plane spacing \"" + number + "\" must be a positive number");
+  } else if (!silhouette) {
     std::size_t used = 0;
     int count = 0;
     try { count = std::stoi(parts[2], &used); } catch (const std::exception&) { used = 0; }
@@ -205,6 +211,13 @@ std::vector<SlicePlane> slicePlanes(const ControlMesh& mesh, const SliceFamily& 
   if (family.kind == SliceFamilyKind::Parallel) {
     const Eigen::VectorXd along = mesh.vertices * d;
     const double lo = along.minCoeff(), hi = along.maxCoeff();
+    if (family.spacing > 0) {
+      if (!std::isfinite(family.spacing) || (hi - lo) / family.spacing > kMaxSlicePlanes)
+        throw InputError("a plane spacing of " + std::to_string(family.spacing) + " gives more than " +
+                         std::to_string(kMaxSlicePlanes) + " planes");
+      for (double at = lo + 0.5 * family.spacing; at < hi; at += family.spacing) planes.push_back({d, at});
+      return planes;
+    }
     for (int k = 0; k < family.count; ++k) planes.push_back({d, lo + (k + 0.5) / family.count * (hi - lo)});
     return planes;
   }

@@ -22,12 +22,16 @@ struct SliceFamily {
   SliceFamilyKind kind = SliceFamilyKind::Parallel;
   Eigen::Vector3d direction{0, 0, 1};
   int count = 10;  ///< planes (ignored for silhouettes)
+  /** Parallel planes only: when positive, planes this far apart across the mesh instead of
+   *  `count` of them (the first half a spacing in). */
+  double spacing = 0;
   /** The rotating planes' axis passes through here; NaN (the default): the bounding box centre. */
   Eigen::Vector3d centre = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
-/** Parses "parallel:DIR:COUNT", "rotating:AXIS:COUNT" or "silhouette:DIR", DIR one of x, y, z
- *  or three numbers "a,b,c". Throws InputError naming the part that is wrong. */
+/** Parses "parallel:DIR:COUNT", "parallel:DIR:every=SPACING", "rotating:AXIS:COUNT" or
+ *  "silhouette:DIR", DIR one of x, y, z or three numbers "a,b,c". Throws InputError naming the
+ *  part that is wrong. */
 SliceFamily parseSliceFamily(const std::string& text);
 
 /** Where a slice sample lies: on mesh edge (a, b) at (1 - t) x_a + t x_b (t = 0 on a vertex). */
@@ -55,8 +59,10 @@ struct SlicePlane {
 };
 
 /** The planes of a family over `mesh`: parallel ones at (k + 1/2) / count of the way across the
- *  mesh's extent along the direction, rotating ones turned by 180 / count degrees each. Throws
- *  InputError for a count below 1, a zero or non-finite direction, or a silhouette family. */
+ *  mesh's extent along the direction (or `spacing` apart), rotating ones turned by 180 / count
+ *  degrees each. Throws InputError for a count below 1, a spacing giving more than
+ *  kMaxSlicePlanes planes, a zero or non-finite direction, or a silhouette family. */
+constexpr int kMaxSlicePlanes = 10000;
 std::vector<SlicePlane> slicePlanes(const ControlMesh& mesh, const SliceFamily& family);
 
 /** Area-weighted vertex normals (unit; zero where every adjacent face is degenerate). */

@@ -7,6 +7,7 @@
 #include "core/util/input_error.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -52,7 +53,7 @@ double familyRadius(const ControlMesh& mesh, const SliceFamily& f, double forced
   const Eigen::Vector3d d = f.direction.normalized();
   if (f.kind == SliceFamilyKind::Parallel) {
     const Eigen::VectorXd along = mesh.vertices * d;
-    return kRadiusShareOfSpacing * (along.maxCoeff() - along.minCoeff()) / f.count;
+    return kRadiusShareOfSpacing * (f.spacing > 0 ? f.spacing : (along.maxCoeff() - along.minCoeff()) / f.count);
   }
   const std::vector<SlicePlane> planes = slicePlanes(mesh, f);  // the axis passes through n . x = offset
   const Eigen::Vector3d c = f.centre.allFinite() ? f.centre : Eigen::Vector3d(0.5 * (mesh.vertices.colwise().maxCoeff() + mesh.vertices.colwise().minCoeff()).transpose());
@@ -196,10 +197,19 @@ SliceAnalogyResult applySliceAnalogy(const ControlMesh& mesh, const Polyline2& a
                                      const SliceAnalogyOptions& o, const std::function<bool(double)>& progress) {
   checkSliceAnalogy(mesh, a, aPrime, o);
   SliceAnalogyResult result;
+  auto last = std::chrono::steady_clock::now();
+  const auto lap = [&last] {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last).count();
+    last = now;
+    return s;
+  };
   result.refined = loopRefine(mesh, o.level);
   const std::vector<char> region = refineRegion(mesh, o.region, o.level);
+  result.refineSeconds = lap();
   const std::vector<Slice> slices = sliceMesh(result.refined, o.families, region);
   result.slices = static_cast<int>(slices.size());
+  result.sliceSeconds = lap();
   if (progress && !progress(0.1)) return cancelledResult();
   const double length = exampleLength(mesh, o), factor = length / lengthOf(a);
   AnalogyOptions analogy = o.analogy;
@@ -213,6 +223,7 @@ SliceAnalogyResult applySliceAnalogy(const ControlMesh& mesh, const Polyline2& a
   std::vector<Filtered> filtered;
   if (!filterAll(slices, normals, scaled(a, factor), scaled(aPrime, factor), analogy, radii, o.threads, progress, filtered))
     return cancelledResult();
+  result.filterSeconds = lap();
   std::vector<Slice> used;
   std::vector<SliceDisplacement> moves;
   for (std::size_t c = 0; c < slices.size(); ++c) {
@@ -234,6 +245,7 @@ SliceAnalogyResult applySliceAnalogy(const ControlMesh& mesh, const Polyline2& a
   } catch (const InputError& e) {
     throw InputError(std::string("the reshaped mesh is not valid (") + e.what() + "): try a smaller example or radius");
   }
+  result.deformSeconds = lap();
   if (progress) progress(1.0);
   return result;
 }

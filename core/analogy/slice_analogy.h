@@ -52,6 +52,9 @@ struct SliceAnalogyResult {
   int moved = 0;         ///< vertices moved
   double largestMove = 0;
   bool cancelled = false;  ///< progress returned false: nothing else is set
+  /** Wall seconds of each phase: refinement, slicing, the analogies, the deformation (with
+   *  the check of the result). */
+  double refineSeconds = 0, sliceSeconds = 0, filterSeconds = 0, deformSeconds = 0;
 };
 
 /** Checks the options and the example before any work: A and A' with as many points, a valid

@@ -3,6 +3,7 @@
 // sphere's rim, every sample lies on its edge and face, faces in the plane give only their
 // edges, a region cuts the slices, and a family that misses is refused by name.
 #include "core/analogy/mesh_slices.h"
+#include "core/analogy/region_file.h"
 #include "core/mesh/sample_meshes.h"
 #include "tests/core/sketch_test_support.h"
 
@@ -164,9 +165,27 @@ TEST(MeshSlices, familiesAreReadFromText) {
   EXPECT_EQ(r.kind, SliceFamilyKind::Rotating);
   EXPECT_NEAR((r.direction - Eigen::Vector3d(0, 0.6, 0.8)).norm(), 0, 1e-15);
   EXPECT_EQ(parseSliceFamily("silhouette:x").kind, SliceFamilyKind::Silhouette);
+  const SliceFamily every = parseSliceFamily("parallel:x:every=0.25");
+  EXPECT_EQ(every.spacing, 0.25);
+  const std::vector<SlicePlane> planes = slicePlanes(sphere(), every);  // x from -1 to 1: at -0.875, -0.625, ...
+  ASSERT_EQ(planes.size(), 8u);
+  for (std::size_t k = 0; k < planes.size(); ++k) EXPECT_NEAR(planes[k].offset, -0.875 + 0.25 * k, 1e-12);
+  EXPECT_THAT(errorOf([] { parseSliceFamily("parallel:x:every=-1"); }), HasSubstr("spacing \"-1\" must be a positive"));
+  SliceFamily dense = every;
+  dense.spacing = 1e-6;
+  EXPECT_THAT(errorOf([&] { slicePlanes(sphere(), dense); }), HasSubstr("more than 10000 planes"));
   EXPECT_THAT(errorOf([] { parseSliceFamily("spiral:z:3"); }), HasSubstr("not a slice family"));
   EXPECT_THAT(errorOf([] { parseSliceFamily("parallel:w:3"); }), HasSubstr("direction \"w\""));
   EXPECT_THAT(errorOf([] { parseSliceFamily("parallel:z:0"); }), HasSubstr("plane count \"0\""));
   EXPECT_THAT(errorOf([] { parseSliceFamily("parallel:z:2.5"); }), HasSubstr("whole number"));
   EXPECT_THAT(errorOf([] { parseSliceFamily("rotating:0,0,0:3"); }), HasSubstr("non-zero"));
+}
+
+TEST(MeshSlices, regionFilesRoundTripAndBadOnesAreRefusedByName) {
+  const std::vector<char> region{1, 0, 0, 1, 1, 0};
+  EXPECT_EQ(regionFromJson(regionToJson(region), 6), region);
+  EXPECT_THAT(errorOf([] { regionFromJson("{\"vertices\": [1, 6]}", 6); }), HasSubstr("region entry 1 (6) is not a vertex index below 6"));
+  EXPECT_THAT(errorOf([] { regionFromJson("{\"vertices\": [1.5]}", 6); }), HasSubstr("region entry 0 (1.5)"));
+  EXPECT_THAT(errorOf([] { regionFromJson("{\"vertex\": []}", 6); }), HasSubstr("needs a \"vertices\" list"));
+  EXPECT_THAT(errorOf([] { regionFromJson("{\"vertices\": [", 6); }), HasSubstr("not JSON"));
 }

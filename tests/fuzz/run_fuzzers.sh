@@ -32,12 +32,13 @@ seed library "$src"/tests/fuzz/seeds/*.cwlib
 seed svg "$src"/tests/data/svg/*.svg
 seed sizing "$src"/tests/fuzz/seeds/*.sizing "$src"/tests/fuzz/seeds/*.sizing.json
 seed stroke "$src"/tests/fuzz/seeds/*.stroke.json
+seed region "$src"/tests/fuzz/seeds/*.region.json
 
 run() {  # run TARGET: one target, its figures into BUILD/fuzz-TARGET.log
   "$bin/fuzz_$1" "$build/corpus/$1" "${limit[@]}" -max_len="${FUZZ_MAX_LEN:-8192}" -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="$build/findings/$1-" -print_final_stats=1 >"$build/fuzz-$1.log" 2>&1
 }
-targets=(mesh_obj mesh_ply mesh_off mesh_stl project library svg sizing stroke)  # the slowest first
+targets=(mesh_obj mesh_ply mesh_off mesh_stl project library svg sizing stroke region)  # the slowest first
 for ((i = 0; i < ${#targets[@]}; i += parallel)); do
   for ((j = i; j < i + parallel && j < ${#targets[@]}; ++j)); do run "${targets[j]}" & done
   wait
