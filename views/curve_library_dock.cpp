@@ -174,9 +174,7 @@ CurveLibraryDock::CurveLibraryDock(QWidget* parent) : QWidget(parent) {
   showCurrent();
 }
 
-void CurveLibraryDock::buildToolbar(QVBoxLayout* layout) {
-  auto* row = new QHBoxLayout;
-  row->setSpacing(1);
+QToolButton* CurveLibraryDock::buildAddButton() {
   auto* add = toolButton(tr("Add"), tr("Add a curve: empty, or from a preset"), "curveAdd", this);
   add->setPopupMode(QToolButton::InstantPopup);
   auto* addMenu = new QMenu(add);
@@ -196,6 +194,10 @@ void CurveLibraryDock::buildToolbar(QVBoxLayout* layout) {
     a->setObjectName("analogyExample:" + n);
   }
   add->setMenu(addMenu);
+  return add;
+}
+
+QToolButton* CurveLibraryDock::buildAnalogyButton() {
   auto* analogy = toolButton(tr("Analogy"), tr("Make a curve changed as an example pair A, A' shows (Curve Analogies)"),
                              "curveAnalogy", this);
   connect(analogy, &QToolButton::clicked, this, [this] {
@@ -204,6 +206,14 @@ void CurveLibraryDock::buildToolbar(QVBoxLayout* layout) {
     if (dialog.exec() == QDialog::Accepted)
       emit analogyRequested(dialog.exampleA(), dialog.exampleAPrime(), dialog.target(), dialog.options());
   });
+  return analogy;
+}
+
+void CurveLibraryDock::buildToolbar(QVBoxLayout* layout) {
+  auto* row = new QHBoxLayout;
+  row->setSpacing(1);
+  QToolButton* add = buildAddButton();
+  QToolButton* analogy = buildAnalogyButton();
   duplicate_ = toolButton(tr("Duplicate"), tr("Duplicate the selected curve"), "curveDuplicate", this);
   rename_ = toolButton(tr("Rename"), tr("Rename the selected curve (F2)"), "curveRename", this);
   delete_ = toolButton(tr("Delete"), tr("Delete the selected curve"), "curveDelete", this);

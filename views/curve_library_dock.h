@@ -69,6 +69,8 @@ signals:
 
 private:
   void buildToolbar(QVBoxLayout* layout);
+  QToolButton* buildAddButton();
+  QToolButton* buildAnalogyButton();
   /** The selected curve's settings row, view toggles and canvas. */
   QWidget* buildEditor(QWidget* parent);
   void showCurrent();

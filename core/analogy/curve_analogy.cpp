@@ -220,6 +220,8 @@ Polyline2 resampleByArcLength(const Polyline2& line, double h) {
   return out;
 }
 
+double polylineLength(const Polyline2& line) { return cumulativeLength(line).back(); }
+
 double turningEnergy(const Polyline2& line) {
   double e = 0;
   for (std::size_t i = 1; i + 1 < line.size(); ++i) {

@@ -43,6 +43,9 @@ Polyline2 resampleByArcLength(const Polyline2& line, double h);
 AnalogyResult applyCurveAnalogy(const Polyline2& a, const Polyline2& aPrime, const Polyline2& b,
                                 const AnalogyOptions& options = {});
 
+/** The polyline's length (the sum of its segments). */
+double polylineLength(const Polyline2& line);
+
 /** The sum of squared turning angles over the interior vertices: what a smoothing pair lowers. */
 double turningEnergy(const Polyline2& line);
 

@@ -34,12 +34,6 @@ Polyline2 sampledAt(const LibraryCurve& c, int segments) {
   return out;
 }
 
-double lengthOf(const Polyline2& p) {
-  double s = 0;
-  for (std::size_t i = 1; i < p.size(); ++i) s += (p[i] - p[i - 1]).norm();
-  return s;
-}
-
 LibraryCurve exampleLine(const std::string& name, double (*height)(double)) {
   LibraryCurve c;
   c.name = name;
@@ -86,7 +80,7 @@ Polyline2 analogyTarget(const LibraryCurve& b) {
 LibraryCurve analogyOfCurve(const LibraryCurve& a, const LibraryCurve& aPrime, const LibraryCurve& b, AnalogyOptions o,
                             AnalogyResult* detail) {
   const auto [pa, pap] = examplePolylines(a, aPrime);
-  if (o.spacing <= 0) o.spacing = kDefaultSpacingShare * lengthOf(pa);
+  if (o.spacing <= 0) o.spacing = kDefaultSpacingShare * polylineLength(pa);
   const AnalogyResult r = applyCurveAnalogy(pa, pap, analogyTarget(b), o);
   LibraryCurve result = b;
   result.name = b.name + " analogy";

@@ -27,12 +27,6 @@ constexpr double kRadiusShareOfSpacing = 0.5;
 /** Slices filtered between two progress reports, per thread. */
 constexpr int kSlicesPerReport = 4;
 
-double lengthOf(const Polyline2& p) {
-  double s = 0;
-  for (std::size_t i = 1; i < p.size(); ++i) s += (p[i] - p[i - 1]).norm();
-  return s;
-}
-
 double diagonalOf(const ControlMesh& mesh) {
   return (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).norm();
 }
@@ -190,7 +184,7 @@ void checkSliceAnalogy(const ControlMesh& mesh, const Polyline2& a, const Polyli
   for (const Polyline2* p : {&a, &aPrime})
     for (const Eigen::Vector2d& x : *p)
       if (!x.allFinite()) throw InputError(std::string("the example curve ") + (p == &a ? "A" : "A'") + " has a point that is not finite");
-  if (a.size() < 2 || !(lengthOf(a) > 0)) throw InputError("the example curve A has no length");
+  if (a.size() < 2 || !(polylineLength(a) > 0)) throw InputError("the example curve A has no length");
 }
 
 SliceAnalogyResult applySliceAnalogy(const ControlMesh& mesh, const Polyline2& a, const Polyline2& aPrime,
@@ -211,7 +205,7 @@ SliceAnalogyResult applySliceAnalogy(const ControlMesh& mesh, const Polyline2& a
   result.slices = static_cast<int>(slices.size());
   result.sliceSeconds = lap();
   if (progress && !progress(0.1)) return cancelledResult();
-  const double length = exampleLength(mesh, o), factor = length / lengthOf(a);
+  const double length = exampleLength(mesh, o), factor = length / polylineLength(a);
   AnalogyOptions analogy = o.analogy;
   if (analogy.spacing <= 0) analogy.spacing = kDefaultSpacingShare * length;
   if (const long samples = std::lround(length / analogy.spacing) + 1; samples < 2 * analogy.halfWidth + 1)

@@ -5,7 +5,9 @@
 #include "core/surface/limit_surface.h"
 #include "views/surface_view.h"
 
+#include <QDebug>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QImage>
 #include <QScreen>
 #include <QTest>
@@ -13,8 +15,25 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <functional>
 
 namespace cw::test {
+
+/** The child of `parent` with this object name (a warning names it when there is none). */
+template <class T>
+T* child(QObject& parent, const char* name) {
+  T* c = parent.findChild<T*>(name);
+  if (!c) qWarning() << "no" << name;
+  return c;
+}
+
+/** Lets the event loop run until `done` (or `ms` pass); whether it is done. */
+inline bool waitFor(const std::function<bool()>& done, int ms) {
+  QElapsedTimer t;
+  t.start();
+  while (!done() && t.elapsed() < ms) QTest::qWait(20);
+  return done();
+}
 
 /** A circle of n vertices about `axis` (cone half angle `angle`), pulled onto the surface. */
 inline core::EmbeddedCurve circleOn(const core::LimitSurface& s, const Eigen::Vector3d& axis, double angle, int n) {

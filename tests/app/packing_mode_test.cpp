@@ -26,6 +26,9 @@
 
 using cw::plugins::PackingMode;
 
+using cw::test::child;
+using cw::test::waitFor;
+
 namespace {
 
 void shot(cw::app::MainWindow& w, const QString& name) {
@@ -43,20 +46,6 @@ void stroke(QWidget* view, const QPoint& from, const QPoint& to, int steps = 10)
     QTest::qWait(10);
   }
   QTest::mouseRelease(view, Qt::LeftButton, {}, to);
-}
-
-template <class T>
-T* child(cw::app::MainWindow& w, const char* name) {
-  T* c = w.findChild<T*>(name);
-  if (!c) qWarning() << "no" << name;
-  return c;
-}
-
-bool waitFor(const std::function<bool()>& done, int ms) {
-  QElapsedTimer t;
-  t.start();
-  while (!done() && t.elapsed() < ms) QTest::qWait(20);
-  return done();
 }
 
 /** The smallest distance between edges of different curves, independently of the solver. */

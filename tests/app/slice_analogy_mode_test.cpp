@@ -29,21 +29,10 @@
 
 using cw::plugins::SliceAnalogyMode;
 
+using cw::test::child;
+using cw::test::waitFor;
+
 namespace {
-
-template <class T>
-T* child(QObject& w, const char* name) {
-  T* c = w.findChild<T*>(name);
-  if (!c) qWarning() << "no" << name;
-  return c;
-}
-
-bool waitFor(const std::function<bool()>& done, int ms) {
-  QElapsedTimer t;
-  t.start();
-  while (!done() && t.elapsed() < ms) QTest::qWait(20);
-  return done();
-}
 
 /** A brush stroke through the screen positions of world points. */
 void stroke(cw::views::SurfaceView& view, const std::vector<Eigen::Vector3d>& world) {

@@ -47,12 +47,6 @@ Polyline2 line(int n, double length, const std::function<double(double)>& height
   return out;
 }
 
-double exampleLengthOf(const Polyline2& p) {
-  double s = 0;
-  for (std::size_t i = 1; i < p.size(); ++i) s += (p[i] - p[i - 1]).norm();
-  return s;
-}
-
 SliceFamily parallel(const Eigen::Vector3d& d, int count) {
   SliceFamily f;
   f.direction = d;
@@ -100,7 +94,7 @@ TEST(SliceAnalogy, aSmoothingPairSmoothsAWavySurface) {
   SliceAnalogyOptions o;
   o.level = 0;  // the waves exactly as made: Loop refinement would flatten them
   o.families = {parallel(Eigen::Vector3d::UnitZ(), 15)};
-  o.exampleLength = exampleLengthOf(a);
+  o.exampleLength = polylineLength(a);
   o.analogy.spacing = 0.04;
   const SliceAnalogyResult r = applySliceAnalogy(wavy, a, straight, o);
   // The filtered slice: the equator's turning energy at the analogy's spacing.
@@ -137,7 +131,7 @@ TEST(SliceAnalogy, aSpikePairRaisesSpikesInThePaintedRegionOnly) {
   SliceAnalogyOptions o;
   o.level = 1;
   o.families = {parallel(Eigen::Vector3d::UnitX(), 11), parallel(Eigen::Vector3d::UnitY(), 11)};
-  o.exampleLength = 0.5 * exampleLengthOf(a);  // the spikes 0.25 apart and 0.1 high
+  o.exampleLength = 0.5 * polylineLength(a);  // the spikes 0.25 apart and 0.1 high
   o.region = cap;
   const SliceAnalogyResult r = applySliceAnalogy(sphere(), a, aPrime, o);
   // The middle slice of the first family runs over the top: about 2 acos(0.4) / 0.25 spikes.
