@@ -31,6 +31,9 @@ AnalogyDialog::AnalogyDialog(const core::CurveLibrary& library, int current, QWi
                               "changed as A became A', added to the library."), this);
   intro->setWordWrap(true);
   form->addRow(intro);
+  problem_ = new QLabel(this);  // before the choices, whose changes it reports
+  problem_->setObjectName("analogyProblem");
+  problem_->setWordWrap(true);
   a_ = new QComboBox(this);
   aPrime_ = new QComboBox(this);
   b_ = new QComboBox(this);
@@ -62,9 +65,6 @@ AnalogyDialog::AnalogyDialog(const core::CurveLibrary& library, int current, QWi
   form->addRow(tr("Spacing"), spacing_);
   form->addRow(tr("Half width"), width_);
   form->addRow(tr("Coherence"), kappa_);
-  problem_ = new QLabel(this);
-  problem_->setObjectName("analogyProblem");
-  problem_->setWordWrap(true);
   form->addRow(problem_);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
   buttons->button(QDialogButtonBox::Ok)->setText(tr("Make B'"));

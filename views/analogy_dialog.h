@@ -29,13 +29,13 @@ private:
   void checkChoice();
 
   const core::CurveLibrary& library_;
-  QComboBox* a_;
-  QComboBox* aPrime_;
-  QComboBox* b_;
-  QDoubleSpinBox* spacing_;
-  QSpinBox* width_;
-  QDoubleSpinBox* kappa_;
-  QLabel* problem_;
+  QComboBox* a_ = nullptr;
+  QComboBox* aPrime_ = nullptr;
+  QComboBox* b_ = nullptr;
+  QDoubleSpinBox* spacing_ = nullptr;
+  QSpinBox* width_ = nullptr;
+  QDoubleSpinBox* kappa_ = nullptr;
+  QLabel* problem_ = nullptr;
 };
 
 }  // namespace cw::views

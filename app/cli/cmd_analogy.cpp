@@ -50,8 +50,9 @@ int runAnalogy(const QStringList& args) {
   core::AnalogyOptions o;
   double w = o.halfWidth;
   if (!readNumber(parser, spacing, o.spacing) || !readNumber(parser, kappa, o.kappa) || !readNumber(parser, width, w) ||
-      w != std::floor(w))
-    return usageError("analogy", "--spacing and --kappa take numbers, --width a whole number");
+      w != std::floor(w) || !(w >= 1 && w <= core::kMaxHalfWidth))
+    return usageError("analogy", "--spacing and --kappa take numbers, --width a whole number from 1 to " +
+                                     std::to_string(core::kMaxHalfWidth));
   o.halfWidth = static_cast<int>(w);
   try {
     const QStringList files = parser.positionalArguments();

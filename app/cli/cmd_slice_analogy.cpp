@@ -74,6 +74,8 @@ std::string readOptions(const QCommandLineParser& p, const Options& opt, core::S
       !whole(p, opt.threads, o.threads))
     return "--radius, --example-length, --spacing and --kappa take numbers; --width, --level and --threads whole numbers";
   if (p.isSet(opt.radius) && !(o.radius > 0)) return "--radius must be positive";
+  if (p.isSet(opt.spacing) && !(o.analogy.spacing > 0)) return "--spacing must be positive";
+  if (!(w >= 1 && w <= core::kMaxHalfWidth)) return "--width must be 1 to " + std::to_string(core::kMaxHalfWidth);
   if (o.threads < 1) return "--threads must be at least 1";
   o.analogy.halfWidth = static_cast<int>(w);
   o.analogy.keepNormalSide = !p.isSet(opt.anySide);

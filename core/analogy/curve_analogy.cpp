@@ -15,6 +15,8 @@ namespace {
 constexpr double kGaussianShare = 0.5;
 /** Samples copied from the best match at the start, before B' has a past to compare. */
 constexpr int kStartRun = 3;
+/** Samples a curve may have after resampling: beyond, the spacing is refused as too small. */
+constexpr double kMaxSamples = 1e6;
 /** Coherence wins within this much of the best distance too (distances are in units of h^2). */
 constexpr double kCoherenceFloor = 1e-6;
 
@@ -46,6 +48,9 @@ std::vector<double> cumulativeLength(const Polyline2& line) {
 /** A and A' sampled at the same parameters: A's arc length at spacing h. */
 void resampleExample(const Polyline2& a, const Polyline2& aPrime, double h, Polyline2& outA, Polyline2& outAPrime) {
   const std::vector<double> s = cumulativeLength(a);
+  if (!(s.back() / h <= kMaxSamples))
+    throw InputError("a sample spacing of " + std::to_string(h) + " gives a curve of length " + std::to_string(s.back()) +
+                     " more than " + std::to_string(kMaxSamples) + " samples");
   const int count = std::max(2, static_cast<int>(std::lround(s.back() / h)) + 1);
   std::size_t k = 0;
   for (int i = 0; i < count; ++i) {
@@ -207,7 +212,8 @@ void synthesize(const std::vector<Example>& examples, const Framed& b, const Ana
 
 void checkOptions(const AnalogyOptions& o) {
   if (!(o.spacing >= 0) || !std::isfinite(o.spacing)) throw InputError("the sample spacing must be a number >= 0");
-  if (o.halfWidth < 1) throw InputError("the neighbourhood half width must be at least 1");
+  if (o.halfWidth < 1 || o.halfWidth > kMaxHalfWidth)
+    throw InputError("the neighbourhood half width must be 1 to " + std::to_string(kMaxHalfWidth));
   if (!(o.kappa >= 0) || !std::isfinite(o.kappa)) throw InputError("kappa must be a number >= 0");
   if (!(o.tangentWeight >= 0) || !std::isfinite(o.tangentWeight)) throw InputError("the tangent weight must be >= 0");
 }

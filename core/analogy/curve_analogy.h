@@ -11,6 +11,9 @@ namespace cw::core {
 
 using Polyline2 = std::vector<Eigen::Vector2d>;
 
+/** The widest neighbourhood half width accepted (a neighbourhood holds 2w + 1 samples). */
+constexpr int kMaxHalfWidth = 1000;
+
 struct AnalogyOptions {
   /** Arc-length sample spacing h, about a quarter of the example's feature size (0: the example
    *  A's own mean segment length). */

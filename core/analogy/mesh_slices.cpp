@@ -128,7 +128,7 @@ void setPlaneFrame(Slice& s, const Eigen::Vector3d& normal, const Eigen::Vector3
 std::string describe(const SliceFamily& f, int index) {
   std::ostringstream os;
   const char* kinds[] = {"parallel", "rotating", "silhouette"};
-  os << "slice family " << index << " (" << kinds[static_cast<int>(f.kind)] << " along " << f.direction.x() << ","
+  os << "slice family " << index + 1 << " (" << kinds[static_cast<int>(f.kind)] << " along " << f.direction.x() << ","
      << f.direction.y() << "," << f.direction.z() << ")";
   return os.str();
 }
@@ -206,6 +206,8 @@ SliceFamily parseSliceFamily(const std::string& text) {
 std::vector<SlicePlane> slicePlanes(const ControlMesh& mesh, const SliceFamily& family) {
   if (family.kind == SliceFamilyKind::Silhouette) throw InputError("a silhouette family has no planes");
   if (family.count < 1) throw InputError("a slice family needs at least one plane");
+  if (family.count > kMaxSlicePlanes)
+    throw InputError("a slice family has at most " + std::to_string(kMaxSlicePlanes) + " planes, not " + std::to_string(family.count));
   const Eigen::Vector3d d = unitDirection(family.direction, family.kind == SliceFamilyKind::Rotating ? "rotation axis" : "slice direction");
   std::vector<SlicePlane> planes;
   if (family.kind == SliceFamilyKind::Parallel) {
@@ -215,7 +217,11 @@ std::vector<SlicePlane> slicePlanes(const ControlMesh& mesh, const SliceFamily& 
       if (!std::isfinite(family.spacing) || (hi - lo) / family.spacing > kMaxSlicePlanes)
         throw InputError("a plane spacing of " + std::to_string(family.spacing) + " gives more than " +
                          std::to_string(kMaxSlicePlanes) + " planes");
-      for (double at = lo + 0.5 * family.spacing; at < hi; at += family.spacing) planes.push_back({d, at});
+      const int count = static_cast<int>(std::ceil((hi - lo) / family.spacing - 0.5));  // planes strictly inside
+      if (count < 1)
+        throw InputError("a plane spacing of " + std::to_string(family.spacing) + " is larger than the mesh (" +
+                         std::to_string(hi - lo) + " across)");
+      for (int k = 0; k < count; ++k) planes.push_back({d, lo + (k + 0.5) * family.spacing});
       return planes;
     }
     for (int k = 0; k < family.count; ++k) planes.push_back({d, lo + (k + 0.5) / family.count * (hi - lo)});

@@ -79,7 +79,7 @@ std::vector<Slice> contoursOf(const ControlMesh& mesh, const std::vector<double>
 /** Every family's slices (or silhouettes) of `mesh`, in family order, each slice's frame set.
  *  `vertexInRegion` (empty: everywhere) keeps only the parts in faces whose corners are all in
  *  the region. Throws InputError for a bad family, a region of the wrong size, or a family
- *  that yields no slice at all ("misses the mesh", named by its index). */
+ *  that yields no slice at all ("misses the mesh", named by its number, the first 1). */
 std::vector<Slice> sliceMesh(const ControlMesh& mesh, const std::vector<SliceFamily>& families,
                              const std::vector<char>& vertexInRegion = {});
 

@@ -24,6 +24,10 @@ constexpr double kSilhouetteRadiusShare = 0.05;
 /** The default radius of influence as a share of the family's plane spacing: each slice then
  *  governs its own band, and neighbouring slices' features blur less into each other. */
 constexpr double kRadiusShareOfSpacing = 0.5;
+/** The run across a closed slice's seam reaches this many sample spacings either side (at most
+ *  this share of the loop); the blend into it, half as far. */
+constexpr double kSeamReachSpacings = 40;
+constexpr double kSeamShareOfLoop = 0.45;
 /** Slices filtered between two progress reports, per thread. */
 constexpr int kSlicesPerReport = 4;
 
@@ -91,17 +95,57 @@ V atLength(const std::vector<double>& s, const std::vector<V>& values, double at
   return (1 - f) * values[k - 1] + f * values[k];
 }
 
-/** B' - B carried back to the slice's own samples, in space, and the curve before and after. */
-void carryBack(const Slice& slice, const Planar& p, const AnalogyResult& r, SliceDisplacement& move, SliceCurve& curve) {
-  const std::size_t count = r.target.size();
-  std::vector<double> sr;
+/** B' - B of an analogy's samples, in space (the slice's plane). */
+std::vector<Eigen::Vector3d> offsetsOf(const Slice& slice, const AnalogyResult& r) {
   std::vector<Eigen::Vector3d> d;
-  for (std::size_t i = 0; i < count; ++i) {
-    sr.push_back(p.s.back() * static_cast<double>(i) / static_cast<double>(count - 1));  // resampled evenly by arc length
+  for (std::size_t i = 0; i < r.target.size(); ++i) {
     const Eigen::Vector2d off = r.filtered[i] - r.target[i];
     d.push_back(off.x() * slice.e1 + off.y() * slice.e2);
-    curve.before.push_back(atLength(p.s, p.positions, sr.back()));
-    curve.after.push_back(curve.before.back() + d.back());
+  }
+  return d;
+}
+
+/** Arc lengths of an analogy's samples, spread evenly over `length` (it resamples so). */
+std::vector<double> evenly(double length, std::size_t count) {
+  std::vector<double> s;
+  for (std::size_t i = 0; i < count; ++i) s.push_back(length * static_cast<double>(i) / static_cast<double>(count - 1));
+  return s;
+}
+
+/** A closed slice is filtered as an open curve from its first sample round to it again, so B'
+ *  would jump at that seam. A second, short analogy runs across the seam (from `reach` before
+ *  it to `reach` after), and near the seam the displacements blend into its own, wholly at the
+ *  seam itself: the filtered slice closes, and convex blends keep bumps on their side. */
+void closeSeam(const Slice& slice, const Planar& p, const Polyline2& a, const Polyline2& aPrime, const AnalogyOptions& o,
+               std::vector<Eigen::Vector3d>& d) {
+  const double length = p.s.back(), reach = std::min(kSeamShareOfLoop * length, kSeamReachSpacings * o.spacing);
+  Planar run;  // the loop's points from length - reach round to reach
+  for (std::size_t k = 0; k + 1 < p.points.size(); ++k)
+    if (p.s[k] >= length - reach) run.points.push_back(p.points[k]), run.normals.push_back(p.normals[k]);
+  const double seamAt = length - p.s[p.points.size() - 1 - run.points.size()];  // the seam's arc length along the run
+  for (std::size_t k = 0; k < p.points.size() && p.s[k] <= reach; ++k) run.points.push_back(p.points[k]), run.normals.push_back(p.normals[k]);
+  if (std::lround((seamAt + reach) / o.spacing) + 1 < 2 * o.halfWidth + 1) return;  // a loop too short for a second run
+  AnalogyOptions across = o;
+  across.targetNormals = run.normals;
+  const AnalogyResult r = applyCurveAnalogy(a, aPrime, run.points, across);
+  const std::vector<Eigen::Vector3d> seam = offsetsOf(slice, r);
+  const std::vector<double> sSeam = evenly(polylineLength(r.target), seam.size()), s = evenly(length, d.size());
+  const double blend = 0.5 * reach;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const double t = s[i] <= 0.5 * length ? s[i] : s[i] - length;  // signed distance from the seam
+    if (std::abs(t) >= blend) continue;
+    const double toSeam = 0.5 * (1 + std::cos(std::numbers::pi * t / blend));
+    d[i] = (1 - toSeam) * d[i] + toSeam * atLength(sSeam, seam, seamAt + t);
+  }
+}
+
+/** The slice's displacements and its curves before and after, from B' - B at the analogy's samples. */
+void carryBack(const Slice& slice, const Planar& p, const std::vector<Eigen::Vector3d>& d, SliceDisplacement& move,
+               SliceCurve& curve) {
+  const std::vector<double> sr = evenly(p.s.back(), d.size());
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    curve.before.push_back(atLength(p.s, p.positions, sr[i]));
+    curve.after.push_back(curve.before.back() + d[i]);
   }
   for (std::size_t k = 0; k < slice.samples.size(); ++k) move.displacement.push_back(atLength(sr, d, p.s[k]));
   curve.closed = slice.closed;
@@ -124,7 +168,9 @@ Filtered filterSlice(const Slice& slice, const std::vector<Eigen::Vector3d>& nor
   const AnalogyResult r = applyCurveAnalogy(a, aPrime, p.points, withNormals);
   f.used = true;
   f.move.radius = radius;
-  carryBack(slice, p, r, f.move, f.curve);
+  std::vector<Eigen::Vector3d> d = offsetsOf(slice, r);
+  if (slice.closed) closeSeam(slice, p, a, aPrime, o, d);
+  carryBack(slice, p, d, f.move, f.curve);
   return f;
 }
 
@@ -173,6 +219,8 @@ void checkSliceAnalogy(const ControlMesh& mesh, const Polyline2& a, const Polyli
   for (const SliceFamily& f : o.families)
     if (!(f.kind == SliceFamilyKind::Silhouette)) slicePlanes(mesh, f);  // throws for a bad count or direction
   if (!(o.exampleLength >= 0) || !std::isfinite(o.exampleLength)) throw InputError("the example length must be a positive number");
+  if (!(o.analogy.spacing >= 0) || !std::isfinite(o.analogy.spacing))
+    throw InputError("the sample spacing must be a positive number (or 0 for the default)");
   if (!o.region.empty() && o.region.size() != static_cast<std::size_t>(mesh.vertexCount()))
     throw InputError("the region has " + std::to_string(o.region.size()) + " vertex flags for a mesh of " +
                      std::to_string(mesh.vertexCount()) + " vertices");

@@ -30,6 +30,7 @@ struct SliceAnalogyMode::Job {
   core::Network network{0};
   std::shared_ptr<const core::LimitSurface> from;
   Settings settings;
+  core::LibraryCurve exampleA, exampleAPrime;
   std::shared_ptr<const Outcome> outcome;
   QString error;
 };
@@ -41,6 +42,7 @@ struct SliceAnalogyMode::Outcome {
   core::Network network{0}, networkBefore{0};
   Settings settings;
   std::vector<char> region;
+  core::LibraryCurve exampleA, exampleAPrime;  ///< as they were when it ran
   double seconds = 0;
 };
 
@@ -55,8 +57,8 @@ void SliceAnalogyMode::activate(ModeContext& context) {
   context_ = &context;
   commands::Document* doc = context.document;
   auto surfaceGone = [this] {
-    cancel();
-    clearPreview();
+    painting_ = false;  // a stroke in progress was on the mesh that went
+    invalidate();
     if (!document()) return;
     if (!region_.empty()) {  // painted on the mesh that goes: kept for it, in case it comes back
       savedRegion_ = region_;
@@ -69,7 +71,14 @@ void SliceAnalogyMode::activate(ModeContext& context) {
   };
   connections_.push_back(connect(doc, &commands::Document::meshChanged, this, surfaceGone));
   connections_.push_back(connect(doc, &commands::Document::documentReset, this, surfaceGone));
-  connections_.push_back(connect(doc, &commands::Document::libraryReset, this, &SliceAnalogyMode::stateChanged));
+  connections_.push_back(connect(doc, &commands::Document::libraryReset, this, [this] {
+    invalidate();
+    emit stateChanged();
+  }));
+  connections_.push_back(connect(doc, &commands::Document::libraryChanged, this, [this](int curve) {
+    if (curve == settings_.exampleA || curve == settings_.exampleAPrime) invalidate();
+  }));
+  connections_.push_back(connect(doc, &commands::Document::networkChanged, this, [this] { invalidate(); }));
   showRegion();
   showPreview();
   emit stateChanged();
@@ -98,9 +107,15 @@ void SliceAnalogyMode::status(const QString& s) const {
 }
 
 void SliceAnalogyMode::setSettings(const Settings& s) {
+  if (s == settings_) return;
   settings_ = s;
-  clearPreview();
+  invalidate();
   emit stateChanged();
+}
+
+void SliceAnalogyMode::invalidate() {
+  if (job_) cancel();
+  clearPreview();
 }
 
 core::SliceAnalogyOptions SliceAnalogyMode::options() const {
@@ -128,7 +143,7 @@ void SliceAnalogyMode::addShippedExample(const QString& name) {
     const int a = document()->addAnalogyExample(name);
     settings_.exampleA = a;
     settings_.exampleAPrime = a + 1;
-    clearPreview();
+    invalidate();
   } catch (const core::InputError& e) {
     status(tr("Slice Analogies: %1").arg(QString::fromUtf8(e.what())));
   }
@@ -171,17 +186,18 @@ bool SliceAnalogyMode::release(const ViewEvent&) {
 
 void SliceAnalogyMode::paintAt(const Eigen::Vector3d& at) {
   const core::ControlMesh& mesh = document()->mesh();
+  if (region_.size() != static_cast<std::size_t>(mesh.vertexCount())) return;  // the mesh changed under the stroke
   const char value = tool_ == RegionTool::Paint ? 1 : 0;
   for (int v = 0; v < mesh.vertexCount(); ++v)
     if ((Eigen::Vector3d(mesh.vertices.row(v)) - at).norm() <= brushRadius_) region_[static_cast<std::size_t>(v)] = value;
-  clearPreview();
+  invalidate();
   showRegion();
 }
 
 void SliceAnalogyMode::clearRegion() {
   region_.clear();
   savedRegion_.clear();
-  clearPreview();
+  invalidate();
   showRegion();
   emit stateChanged();
 }
@@ -214,16 +230,20 @@ bool SliceAnalogyMode::preview() {
   job->network = doc->network();
   job->from = doc->surface();
   job->settings = settings_;
+  job->exampleA = lib.curves[static_cast<std::size_t>(settings_.exampleA)];
+  job->exampleAPrime = lib.curves[static_cast<std::size_t>(settings_.exampleAPrime)];
   job_ = job;
   pool_.start([this, job] {
     const auto start = std::chrono::steady_clock::now();
     try {
       auto out = std::make_shared<Outcome>();
       out->result = core::applySliceAnalogy(job->mesh, job->a, job->aPrime, job->options, [this, job](double f) {
-        QMetaObject::invokeMethod(this, [this, f] { emit progressed(f); }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(this, [this, job, f] {
+          if (job == job_) emit progressed(f);  // not a cancelled run's
+        }, Qt::QueuedConnection);
         return !job->cancelled.load();
       });
-      if (!out->result.cancelled) {
+      if (!out->result.cancelled && !job->cancelled) {
         out->surface = std::make_shared<const core::LimitSurface>(out->result.deformed);
         out->network = job->network.curveCount() > 0 ? core::transferNetwork(job->network, *job->from, *out->surface)
                                                       : core::Network(out->result.deformed.faceCount());
@@ -231,6 +251,8 @@ bool SliceAnalogyMode::preview() {
         out->from = job->from;
         out->settings = job->settings;
         out->region = job->options.region;
+        out->exampleA = job->exampleA;
+        out->exampleAPrime = job->exampleAPrime;
         out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         job->outcome = out;
       }
@@ -265,12 +287,19 @@ void SliceAnalogyMode::finish(std::shared_ptr<Job> job) {
   emit stateChanged();
 }
 
+bool SliceAnalogyMode::outcomeIsCurrent() const {
+  const commands::Document* doc = document();
+  if (!doc || !outcome_) return false;
+  const core::CurveLibrary& lib = doc->library();
+  const auto same = [&](int i, const core::LibraryCurve& c) { return i >= 0 && i < lib.size() && lib.curves[static_cast<std::size_t>(i)] == c; };
+  return outcome_->from == doc->surface() && outcome_->networkBefore == doc->network() && outcome_->region == region_ &&
+         outcome_->settings == settings_ && same(settings_.exampleA, outcome_->exampleA) &&
+         same(settings_.exampleAPrime, outcome_->exampleAPrime);
+}
+
 bool SliceAnalogyMode::apply() {
-  commands::Document* doc = document();
-  if (!doc) return false;
-  const bool current = outcome_ && outcome_->from == doc->surface() && outcome_->networkBefore == doc->network() &&
-                       outcome_->region == region_;
-  if (current) {
+  if (!document()) return false;
+  if (outcomeIsCurrent()) {
     commit();
     return true;
   }
@@ -282,10 +311,16 @@ bool SliceAnalogyMode::apply() {
 
 void SliceAnalogyMode::commit() {
   const std::shared_ptr<const Outcome> out = outcome_;
+  if (!outcomeIsCurrent()) {  // the document or the settings moved on while it ran
+    status(tr("Slice Analogies: the preview is out of date; preview again"));
+    clearPreview();
+    emit stateChanged();
+    return;
+  }
   try {
     document()->reshapeSurface(out->result.deformed, out->surface, out->network, tr("Slice Analogy"));
     status(tr("Surface reshaped: %1 vertices, %2 moved").arg(out->result.deformed.vertexCount()).arg(out->result.moved));
-  } catch (const core::InputError& e) {
+  } catch (const std::exception& e) {
     status(tr("Slice Analogies: %1").arg(QString::fromUtf8(e.what())));
   }
   clearPreview();

@@ -35,6 +35,7 @@ public:
     core::SliceFamilyKind kind = core::SliceFamilyKind::Parallel;
     int axis = 0;  ///< 0, 1, 2: x, y, z (the planes' normal, the rotation axis or the view direction)
     int count = 20;
+    bool operator==(const Family&) const = default;
   };
   struct Settings {
     Family first{true, core::SliceFamilyKind::Parallel, 0, 20};
@@ -44,6 +45,7 @@ public:
     double exampleLength = 0;  ///< 0: a quarter of the surface's diagonal
     double radius = 0;         ///< 0: half the plane spacing
     bool keepSide = true;
+    bool operator==(const Settings&) const = default;
   };
 
   SliceAnalogyMode();
@@ -106,7 +108,11 @@ private:
   void showRegion() const;
   void showPreview() const;
   void finish(std::shared_ptr<Job> job);
+  /** Whether the preview was made of what the document, the settings and the region are now. */
+  bool outcomeIsCurrent() const;
   void commit();
+  /** Settings, region or document changed: a preview on its way or shown is of the past. */
+  void invalidate();
   void clearPreview();
 
   ModeContext* context_ = nullptr;

@@ -143,7 +143,7 @@ TEST(MeshSlices, aFamilyThatMissesIsRefusedByName) {
   away.count = 3;
   away.centre = Eigen::Vector3d(5, 5, 0);  // the planes about this axis pass beside the sphere
   SliceFamily fine;
-  EXPECT_THAT(errorOf([&] { sliceMesh(sphere(), {fine, away}); }), HasSubstr("slice family 1 (rotating along 0,0,1) misses the mesh"));
+  EXPECT_THAT(errorOf([&] { sliceMesh(sphere(), {fine, away}); }), HasSubstr("slice family 2 (rotating along 0,0,1) misses the mesh"));
   std::vector<char> pole(static_cast<std::size_t>(sphere().vertexCount()), 0);
   pole[0] = 1;  // one vertex: no whole face
   EXPECT_THAT(errorOf([&] { sliceMesh(sphere(), {fine}, pole); }), HasSubstr("misses the region"));
@@ -174,6 +174,11 @@ TEST(MeshSlices, familiesAreReadFromText) {
   SliceFamily dense = every;
   dense.spacing = 1e-6;
   EXPECT_THAT(errorOf([&] { slicePlanes(sphere(), dense); }), HasSubstr("more than 10000 planes"));
+  dense.spacing = 5;
+  EXPECT_THAT(errorOf([&] { slicePlanes(sphere(), dense); }), HasSubstr("larger than the mesh (2.000000 across)"));
+  SliceFamily many;
+  many.count = 2000000000;
+  EXPECT_THAT(errorOf([&] { slicePlanes(sphere(), many); }), HasSubstr("at most 10000 planes, not 2000000000"));
   EXPECT_THAT(errorOf([] { parseSliceFamily("spiral:z:3"); }), HasSubstr("not a slice family"));
   EXPECT_THAT(errorOf([] { parseSliceFamily("parallel:w:3"); }), HasSubstr("direction \"w\""));
   EXPECT_THAT(errorOf([] { parseSliceFamily("parallel:z:0"); }), HasSubstr("plane count \"0\""));

@@ -110,16 +110,24 @@ TEST(SliceAnalogy, aSmoothingPairSmoothsAWavySurface) {
   const double eb = turningEnergy(before), ea = turningEnergy(after);
   std::printf("the equator's slice: turning energy %.4g before, %.4g after the analogy (%.3f)\n", eb, ea, ea / eb);
   EXPECT_LT(ea, 0.4 * eb);
-  // The surface: its waves near the equator (the largest distance from the unit sphere).
-  double waveBefore = 0, waveAfter = 0;
+  // The surface: its waves near the equator, as the root mean square distance from the unit sphere.
+  double before2 = 0, after2 = 0;
+  int near = 0;
   for (int v = 0; v < r.refined.vertexCount(); ++v)
     if (std::abs(r.refined.vertices(v, 2)) < 0.05) {
-      waveBefore = std::max(waveBefore, std::abs(r.refined.vertices.row(v).norm() - 1));
-      waveAfter = std::max(waveAfter, std::abs(r.deformed.vertices.row(v).norm() - 1));
+      before2 += std::pow(r.refined.vertices.row(v).norm() - 1, 2);
+      after2 += std::pow(r.deformed.vertices.row(v).norm() - 1, 2);
+      ++near;
     }
-  std::printf("the surface's waves near the equator: %.4g before, %.4g after (%.3f)\n", waveBefore, waveAfter, waveAfter / waveBefore);
-  EXPECT_LT(waveAfter, 0.6 * waveBefore);
+  const double waveBefore = std::sqrt(before2 / near), waveAfter = std::sqrt(after2 / near);
+  std::printf("the surface's waves near the equator (rms): %.4g before, %.4g after (%.3f)\n", waveBefore, waveAfter, waveAfter / waveBefore);
+  EXPECT_LT(waveAfter, 0.5 * waveBefore);
   EXPECT_NO_THROW(validateControlMesh(r.deformed));
+  // Every slice is closed, and its filtered curve closes too: no jump at the seam.
+  for (const SliceCurve& c : r.curves) {
+    ASSERT_TRUE(c.closed);
+    EXPECT_LT(((c.after.back() - c.before.back()) - (c.after.front() - c.before.front())).norm(), 1e-12);
+  }
 }
 
 TEST(SliceAnalogy, aSpikePairRaisesSpikesInThePaintedRegionOnly) {
