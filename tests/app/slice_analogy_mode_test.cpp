@@ -120,6 +120,13 @@ void SliceAnalogyModeTest::spikesInAPaintedRegionThenUndoThenSmoothing() {
   QVERIFY(view.sliceCurvesShown() > 10);
   QCOMPARE(doc.mesh(), original);
   cw::test::saveShot(w, "slice-1-preview.png");
+  // A changed setting makes the preview stale: it goes, and comes back for the same settings.
+  child<QSpinBox>(w, "sliceFamily1Count")->setValue(31);
+  QVERIFY(!mode->hasPreview());
+  QCOMPARE(view.sliceCurvesShown(), 0);
+  child<QSpinBox>(w, "sliceFamily1Count")->setValue(30);
+  QTest::mouseClick(child<QPushButton>(w, "slicePreview"), Qt::LeftButton);
+  QVERIFY(waitFor([&] { return mode->hasPreview(); }, 60000));
   // Apply: one undo step; the refined mesh moved only in the region.
   const int steps = doc.undoStack()->count();
   QTest::mouseClick(child<QPushButton>(w, "sliceApply"), Qt::LeftButton);
