@@ -85,8 +85,13 @@ public:
 
   /** Neighbourhood i of B (and the first `built` samples of B') against neighbourhood j of A. */
   Match compare(int i, int j, const Polyline2& bPrime, int built) const {
-    std::vector<Eigen::Vector2d> p, q;
-    std::vector<double> w;
+    // The scratch lists keep their capacity from call to call: this runs for every candidate.
+    std::vector<Eigen::Vector2d>& p = p_;
+    std::vector<Eigen::Vector2d>& q = q_;
+    std::vector<double>& w = w_;
+    p.clear();
+    q.clear();
+    w.clear();
     const int na = static_cast<int>(a_.p.size()), nb = static_cast<int>(b_.p.size()), hw = o_.halfWidth;
     for (int k = -hw; k <= hw; ++k) {
       if (i + k < 0 || i + k >= nb || j + k < 0 || j + k >= na) continue;
@@ -139,6 +144,8 @@ private:
   const AnalogyOptions& o_;
   double h2_, side_;
   std::vector<double> weight_;
+  mutable std::vector<Eigen::Vector2d> p_, q_;
+  mutable std::vector<double> w_;
 };
 
 /** An example pair as matched: A framed, A', and which side of A its changes lie on. */

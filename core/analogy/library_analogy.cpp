@@ -84,7 +84,7 @@ LibraryCurve analogyOfCurve(const LibraryCurve& a, const LibraryCurve& aPrime, c
   const AnalogyResult r = applyCurveAnalogy(pa, pap, analogyTarget(b), o);
   LibraryCurve result = b;
   result.name = b.name + " analogy";
-  result.spline = SplineType::CatmullRom;
+  result.spline = SplineType::BSpline;  // C2 through the samples: their sample-to-sample jitter does not show in the curvature
   result.controlPoints.clear();
   const std::size_t end = b.closed ? r.filtered.size() - 1 : r.filtered.size();  // a closed curve's last sample is its first
   for (std::size_t i = 0; i < end; ++i) result.controlPoints.push_back(r.filtered[i]);

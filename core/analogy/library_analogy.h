@@ -18,7 +18,7 @@ std::pair<Polyline2, Polyline2> examplePolylines(const LibraryCurve& a, const Li
 /** A complete curve sampled densely (a closed one's first point repeated at its end). */
 Polyline2 analogyTarget(const LibraryCurve& b);
 
-/** B' of the library curve B by the pair A : A', as a new Catmull-Rom curve through its
+/** B' of the library curve B by the pair A : A', as a new cubic B-spline on its
  *  samples named "<B> analogy" (closed as B is). Spacing 0 means 1/100 of A's length. The
  *  analogy's samples go to `detail` when given. Throws InputError as applyCurveAnalogy does. */
 LibraryCurve analogyOfCurve(const LibraryCurve& a, const LibraryCurve& aPrime, const LibraryCurve& b,
