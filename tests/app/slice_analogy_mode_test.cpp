@@ -118,6 +118,7 @@ void SliceAnalogyModeTest::spikesInAPaintedRegionThenUndoThenSmoothing() {
   QTest::mouseClick(child<QPushButton>(w, "slicePreview"), Qt::LeftButton);
   QVERIFY(waitFor([&] { return mode->hasPreview(); }, 60000));
   QVERIFY(view.sliceCurvesShown() > 10);
+  cw::test::saveShot(*mode->panel(), "slice-0-panel.png");
   QCOMPARE(doc.mesh(), original);
   cw::test::saveShot(w, "slice-1-preview.png");
   // A changed setting makes the preview stale: it goes, and comes back for the same settings.
