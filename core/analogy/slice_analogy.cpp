@@ -53,14 +53,13 @@ double familyRadius(const ControlMesh& mesh, const SliceFamily& f, double forced
     const Eigen::VectorXd along = mesh.vertices * d;
     return kRadiusShareOfSpacing * (f.spacing > 0 ? f.spacing : (along.maxCoeff() - along.minCoeff()) / f.count);
   }
-  const std::vector<SlicePlane> planes = slicePlanes(mesh, f);  // the axis passes through n . x = offset
   const Eigen::Vector3d c = f.centre.allFinite() ? f.centre : Eigen::Vector3d(0.5 * (mesh.vertices.colwise().maxCoeff() + mesh.vertices.colwise().minCoeff()).transpose());
   double mean = 0;
   for (int v = 0; v < mesh.vertexCount(); ++v) {
     const Eigen::Vector3d r = mesh.vertices.row(v).transpose() - c;
     mean += (r - r.dot(d) * d).norm() / mesh.vertexCount();
   }
-  return kRadiusShareOfSpacing * std::numbers::pi * mean / static_cast<double>(planes.size());
+  return kRadiusShareOfSpacing * std::numbers::pi * mean / f.count;
 }
 
 /** A slice drawn in its plane: points (a closed slice's first repeated at its end), its surface
@@ -217,7 +216,7 @@ void checkSliceAnalogy(const ControlMesh& mesh, const Polyline2& a, const Polyli
   if (o.level < 0 || o.level > kMaxLevel) throw InputError("the refinement level must be 0 to " + std::to_string(kMaxLevel));
   if (!(o.radius >= 0) || !std::isfinite(o.radius)) throw InputError("the radius of influence must be a positive number");
   for (const SliceFamily& f : o.families)
-    if (!(f.kind == SliceFamilyKind::Silhouette)) slicePlanes(mesh, f);  // throws for a bad count or direction
+    if (f.kind != SliceFamilyKind::Silhouette) slicePlanes(mesh, f);  // throws for a bad count or direction
   if (!(o.exampleLength >= 0) || !std::isfinite(o.exampleLength)) throw InputError("the example length must be a positive number");
   if (!(o.analogy.spacing >= 0) || !std::isfinite(o.analogy.spacing))
     throw InputError("the sample spacing must be a positive number (or 0 for the default)");

@@ -98,10 +98,6 @@ QWidget* SliceAnalogyMode::panel() {
   return panel_;
 }
 
-void SliceAnalogyMode::settle() {
-  // Nothing runs that changes the document: a preview on its way stays on its way.
-}
-
 void SliceAnalogyMode::status(const QString& s) const {
   if (context_ && context_->showStatus) context_->showStatus(s);
 }

@@ -63,7 +63,6 @@ public:
   bool drag(const ViewEvent& e) override;
   bool release(const ViewEvent& e) override;
   QWidget* panel() override;
-  void settle() override;
 
   const Settings& settings() const { return settings_; }
   /** New settings make the preview stale (it is cleared). */
