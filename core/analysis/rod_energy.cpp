@@ -1,6 +1,7 @@
 #include "core/analysis/rod_energy.h"
 
 #include "core/analysis/rod_kernels.h"
+#include "core/analysis/rod_strain_jacobian.h"
 #include "core/util/input_error.h"
 
 #include <Eigen/Geometry>
@@ -160,44 +161,30 @@ void evaluateChained(const ZFn& zOf, int m, const Inner& inner, const LocalDofs&
   throw std::logic_error("rod element with more than 20 local variables");
 }
 
-/** J^T C J of a bend-twist element at the current state (see rodGaussNewtonHessian): the
- *  Jacobian J of its three strains in the N local variables, chained through the M <= 8 inner
- *  ones, and C their stiffnesses. */
-template <int N, class ZFn, class Strains>
-void gaussNewtonChained(const ZFn& zOf, int m, const Strains& strains, const Eigen::Vector3d& stiffness,
-                        const LocalDofs& l, Accumulator& acc) {
-  constexpr int M = 8;
-  std::array<ad::Dual1<N>, N> q;
-  for (int i = 0; i < N; ++i) q[i] = ad::Dual1<N>::variable(0.0, i);
-  std::array<ad::Dual1<N>, M> z;
-  zOf(q.data(), z.data());
-  std::array<ad::Dual1<M>, M> w;
-  for (int k = 0; k < M; ++k) w[k] = ad::Dual1<M>::variable(k < m ? z[k].v : 0.0, k);
-  std::array<ad::Dual1<M>, 3> e;
-  strains(w.data(), e.data());
-  Eigen::Matrix<double, M, N> jac = Eigen::Matrix<double, M, N>::Zero();
-  for (int k = 0; k < m; ++k) jac.row(k) = z[k].g.transpose();
-  Eigen::Matrix<double, 3, N> j;
-  for (int r = 0; r < 3; ++r) j.row(r) = e[r].g.transpose() * jac;
-  const Eigen::Matrix<double, N, N> h = j.transpose() * stiffness.asDiagonal() * j;
-  for (int c = 0; c < l.count; ++c)
-    for (int i = 0; i < l.count; ++i) acc.triplets->emplace_back(l.global[i], l.global[c], h(i, c));
-}
-
-template <class ZFn, class Strains>
-void gaussNewton(const ZFn& zOf, int m, const Strains& strains, const Eigen::Vector3d& stiffness, const LocalDofs& l,
-                 Accumulator& acc) {
-#define CW_ROD_GAUSS_NEWTON(N)                                       \
-  if (l.count <= N) {                                                \
-    gaussNewtonChained<N>(zOf, m, strains, stiffness, l, acc);       \
-    return;                                                          \
+/** A bend-twist element to first order (energy and gradient), or its Gauss-Newton tangent
+ *  J^T C J (see rodGaussNewtonHessian), from the hand-derived Jacobian of its three strains
+ *  (rodkernel::ElementStrains): one reverse pass for the gradient, three for J. */
+void bendTwistFirstOrder(const BendTwistElement& el, const FrameSlot& a, const Eigen::Vector3d& edgeA,
+                         const FrameSlot& b, const Eigen::Vector3d& edgeB, const Eigen::Vector3d& stiffness,
+                         const LocalDofs& l, const Eigen::VectorXd& delta, Accumulator& acc) {
+  std::array<double, LocalDofs::kMax> q{};
+  for (int i = 0; i < l.count; ++i) q[i] = localValue(delta, l, i);
+  const rodkernel::ElementStrains strains(a, edgeA, b, edgeB, el.restTwist, q.data());
+  if (acc.gaussNewton) {
+    rodkernel::LocalRows<3> j = rodkernel::LocalRows<3>::Zero();
+    strains.chain<3>(Eigen::Matrix3d::Identity(), j);
+    const int n = l.count;
+    const Eigen::MatrixXd h = j.leftCols(n).transpose() * stiffness.asDiagonal() * j.leftCols(n);
+    for (int c = 0; c < n; ++c)
+      for (int i = 0; i < n; ++i) acc.triplets->emplace_back(l.global[i], l.global[c], h(i, c));
+    return;
   }
-  CW_ROD_GAUSS_NEWTON(8)
-  CW_ROD_GAUSS_NEWTON(12)
-  CW_ROD_GAUSS_NEWTON(16)
-  CW_ROD_GAUSS_NEWTON(20)
-#undef CW_ROD_GAUSS_NEWTON
-  throw std::logic_error("rod element with more than 20 local variables");
+  const Eigen::Vector3d& s = strains.value();
+  const double d1 = s[0] - el.restCurvature[0], d2 = s[1] - el.restCurvature[1], tw = s[2];
+  acc.energy += 0.5 * stiffness[0] * (d1 * d1 + d2 * d2) + 0.5 * stiffness[2] * (tw * tw);
+  rodkernel::LocalRows<1> g = rodkernel::LocalRows<1>::Zero();
+  strains.chain<1>(Eigen::RowVector3d(stiffness[0] * d1, stiffness[1] * d2, stiffness[2] * tw), g);
+  for (int i = 0; i < l.count; ++i) (*acc.gradient)[l.global[i]] += g[i];
 }
 
 Eigen::Vector3d edgeVector(const RodModel& m, const RodState& s, int edge) {
@@ -239,12 +226,10 @@ void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::Vector
       rodkernel::innerOf(a, edgeA, q, z);
       rodkernel::innerOf(b, edgeB, q, z + ma);
     };
-    if (acc.gaussNewton) {
-      const auto strains = [&](const auto* z, auto* e) {
-        rodkernel::bendTwistStrains(rodkernel::innerFrameAt(a, edgeA, z, 0), rodkernel::innerFrameAt(b, edgeB, z, ma),
-                                    el.restTwist, e[0], e[1], e[2]);
-      };
-      gaussNewton(inner, ma + mb, strains, Eigen::Vector3d(ei, ei, gj) / el.length, l, acc);
+    // The gradient and the Gauss-Newton tangent from the strains' Jacobian; values alone and the
+    // exact Hessian (second derivatives of the strains) by the element's energy.
+    if (acc.gradient && (!acc.triplets || acc.gaussNewton)) {
+      bendTwistFirstOrder(el, a, edgeA, b, edgeB, Eigen::Vector3d(ei, ei, gj) / el.length, l, delta, acc);
       continue;
     }
     evaluateChained<8>(
