@@ -173,10 +173,9 @@ void bendTwistFirstOrder(const BendTwistElement& el, const FrameSlot& a, const E
   if (acc.gaussNewton) {
     rodkernel::LocalRows<3> j = rodkernel::LocalRows<3>::Zero();
     strains.chain<3>(Eigen::Matrix3d::Identity(), j);
-    const int n = l.count;
-    const Eigen::MatrixXd h = j.leftCols(n).transpose() * stiffness.asDiagonal() * j.leftCols(n);
-    for (int c = 0; c < n; ++c)
-      for (int i = 0; i < n; ++i) acc.triplets->emplace_back(l.global[i], l.global[c], h(i, c));
+    const rodkernel::LocalRows<3> cj = stiffness.asDiagonal() * j;
+    for (int c = 0; c < l.count; ++c)
+      for (int i = 0; i < l.count; ++i) acc.triplets->emplace_back(l.global[i], l.global[c], j.col(i).dot(cj.col(c)));
     return;
   }
   const Eigen::Vector3d& s = strains.value();
@@ -185,6 +184,36 @@ void bendTwistFirstOrder(const BendTwistElement& el, const FrameSlot& a, const E
   rodkernel::LocalRows<1> g = rodkernel::LocalRows<1>::Zero();
   strains.chain<1>(Eigen::RowVector3d(stiffness[0] * d1, stiffness[1] * d2, stiffness[2] * tw), g);
   for (int i = 0; i < l.count; ++i) (*acc.gradient)[l.global[i]] += g[i];
+}
+
+/** A stretching element's energy, gradient and (with triplets) exact Hessian, by hand:
+ *  E(e) = EA l / 2 (|e| / l - 1)^2 of the edge vector e = x_b - x_a, whose Hessian in e is
+ *  E_rr u u^T + E_r / r (I - u u^T), chained to the local variables (with the body arms'
+ *  curvature where a node rides on a junction). Forward AD of it in 8 to 12 local variables was
+ *  half of a Gauss-Newton tangent. */
+void stretchDerivatives(const NodeSlot& a, const NodeSlot& b, const Eigen::Vector3d& current, double rest, double ea,
+                        const LocalDofs& l, const Eigen::VectorXd& delta, Accumulator& acc) {
+  std::array<double, LocalDofs::kMax> q{};
+  for (int i = 0; i < l.count; ++i) q[i] = localValue(delta, l, i);
+  const ad::Vec3<double> z = rodkernel::nodePosition(b, q.data()) - rodkernel::nodePosition(a, q.data()) - ad::vec(current);
+  const Eigen::Vector3d e = current + Eigen::Vector3d(z.x, z.y, z.z);
+  acc.energy += rodkernel::stretchFromEdge(ad::vec(e), rest, ea);
+  const double r = e.norm(), er = ea * (r / rest - 1.0), err = ea / rest;
+  const Eigen::Vector3d u = e / r, ge = er * u;
+  rodkernel::LocalRows<3> de = rodkernel::LocalRows<3>::Zero();  // d e / d q
+  rodkernel::chainNode<3>(b, q.data(), Eigen::Matrix3d::Identity(), de);
+  rodkernel::chainNode<3>(a, q.data(), -Eigen::Matrix3d::Identity(), de);
+  const rodkernel::LocalRows<1> g = ge.transpose() * de;
+  for (int i = 0; i < l.count; ++i) (*acc.gradient)[l.global[i]] += g[i];
+  if (!acc.triplets) return;
+  const Eigen::Matrix3d he = err * u * u.transpose() + (er / r) * (Eigen::Matrix3d::Identity() - u * u.transpose());
+  const rodkernel::LocalRows<3> hde = he * de;
+  Eigen::Matrix<double, LocalDofs::kMax, LocalDofs::kMax> h;
+  h.topLeftCorner(l.count, l.count).noalias() = de.leftCols(l.count).transpose().lazyProduct(hde.leftCols(l.count));
+  for (const auto& [slot, sign] : {std::pair{&b, 1.0}, std::pair{&a, -1.0}})
+    if (slot->rot >= 0) h.block<3, 3>(slot->rot, slot->rot) += rodkernel::armCurvature(*slot, q.data(), sign * ge);
+  for (int c = 0; c < l.count; ++c)
+    for (int i = 0; i < l.count; ++i) acc.triplets->emplace_back(l.global[i], l.global[c], h(i, c));
 }
 
 Eigen::Vector3d edgeVector(const RodModel& m, const RodState& s, int edge) {
@@ -202,6 +231,10 @@ void accumulateElastic(const RodModel& m, const RodState& s, const Eigen::Vector
     const NodeSlot a = nodeSlot(m, s, e.a, l), b = nodeSlot(m, s, e.b, l);
     const double rest = e.restLength;
     const Eigen::Vector3d current = edgeVector(m, s, i);
+    if (acc.gradient) {
+      stretchDerivatives(a, b, current, rest, ea, l, delta, acc);
+      continue;
+    }
     evaluateChained<4>(
         [&](const auto* q, auto* z) {
           const auto d = rodkernel::nodePosition(b, q) - rodkernel::nodePosition(a, q) - ad::vec(current);

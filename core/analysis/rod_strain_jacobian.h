@@ -10,29 +10,83 @@
 
 namespace cw::core::rodkernel {
 
-/** A frame's vectors and their derivatives in its inner variables (innerFrame): columns of
- *  `d` are the inner variables, rows t, m1, m2 (three each). Bodies use three columns. */
-struct FrameJacobian {
-  Frame<double> value;
-  Eigen::Matrix<double, 9, 4> d = Eigen::Matrix<double, 9, 4>::Zero();
-};
+/** A frame from its inner variables z (innerFrame), and the reverse pass that takes adjoints of
+ *  its vectors t, m1, m2 (stacked, 9 entries) to adjoints of z. An edge's frame is
+ *  differentiated by hand (forward AD of it in its four variables was a sixth of a probe's load
+ *  cases); a body's, rarer, by forward AD in its three rotation variables. */
+class FramePass {
+public:
+  using V = Eigen::Vector3d;
 
-inline FrameJacobian innerFrameJacobian(const FrameSlot& f, const Eigen::Vector3d& edge, const double* z) {
-  using Small = ad::Dual1<4>;
-  std::array<Small, 4> w;
-  for (int k = 0; k < innerCount(f); ++k) w[k] = Small::variable(z[k], k);
-  const Frame<Small> s = innerFrame(f, edge, w.data());
-  FrameJacobian out;
-  const Vec3<Small>* rows[3] = {&s.t, &s.m1, &s.m2};
-  Vec3<double>* values[3] = {&out.value.t, &out.value.m1, &out.value.m2};
-  for (int r = 0; r < 3; ++r) {
-    *values[r] = Vec3<double>(rows[r]->x.v, rows[r]->y.v, rows[r]->z.v);
-    out.d.row(3 * r) = rows[r]->x.g.transpose();
-    out.d.row(3 * r + 1) = rows[r]->y.g.transpose();
-    out.d.row(3 * r + 2) = rows[r]->z.g.transpose();
+  FramePass(const FrameSlot& f, const Eigen::Vector3d& edge, const double* z) : body_(f.body) {
+    value_ = innerFrame(f, edge, z);  // the value exactly as the energy's own evaluation has it
+    if (body_) {
+      using Small = ad::Dual1<3>;
+      std::array<Small, 4> w;
+      for (int k = 0; k < 3; ++k) w[k] = Small::variable(z[k], k);
+      const Frame<Small> s = innerFrame(f, edge, w.data());
+      const Vec3<Small>* rows[3] = {&s.t, &s.m1, &s.m2};
+      for (int r = 0; r < 3; ++r) {
+        bodyJacobian_.row(3 * r) = rows[r]->x.g.transpose();
+        bodyJacobian_.row(3 * r + 1) = rows[r]->y.g.transpose();
+        bodyJacobian_.row(3 * r + 2) = rows[r]->z.g.transpose();
+      }
+      return;
+    }
+    // The intermediate values of edgeFrame.
+    const V e = edge + V(z[0], z[1], z[2]);
+    length_ = e.norm();
+    t_ = e / length_;
+    tangent0_ = f.tangent;
+    director0_ = f.director;
+    beta_ = tangent0_.cross(t_);
+    g_ = 1.0 / (1.0 + tangent0_.dot(t_));
+    w_ = beta_.cross(director0_);
+    zz_ = beta_.cross(w_);
+    a1_ = director0_ + w_ + g_ * zz_;
+    a2_ = t_.cross(a1_);
+    cos_ = std::cos(z[3]);
+    sin_ = std::sin(z[3]);
+    m1_ = cos_ * a1_ + sin_ * a2_;
   }
-  return out;
-}
+
+  const Frame<double>& value() const { return value_; }
+
+  /** Adjoints of z (innerCount entries used) from those of (t, m1, m2). */
+  Eigen::Matrix<double, 1, 4> adjoint(const Eigen::Matrix<double, 9, 1>& bar) const {
+    Eigen::Matrix<double, 1, 4> out = Eigen::Matrix<double, 1, 4>::Zero();
+    if (body_) {
+      out.leftCols<3>() = bar.transpose() * bodyJacobian_;
+      return out;
+    }
+    // m2 = t x m1; m1 = cos a1 + sin a2; a2 = t x a1.
+    V tBar = V(bar.segment<3>(0)) + m1_.cross(V(bar.segment<3>(6)));
+    const V m1Bar = V(bar.segment<3>(3)) + V(bar.segment<3>(6)).cross(t_);
+    out[3] = m1Bar.dot(-sin_ * a1_ + cos_ * a2_);
+    V a1Bar = cos_ * m1Bar;
+    const V a2Bar = sin_ * m1Bar;
+    tBar += a1_.cross(a2Bar);
+    a1Bar += a2Bar.cross(t_);
+    // a1 = transport(tangent0, t, director0) = d0 + w + g zz, zz = beta x w, w = beta x d0.
+    const double gBar = a1Bar.dot(zz_);
+    const V zBar = g_ * a1Bar;
+    V betaBar = w_.cross(zBar);
+    const V wBar = a1Bar + zBar.cross(beta_);
+    betaBar += director0_.cross(wBar);
+    const double cBar = -g_ * g_ * gBar;  // g = 1 / (1 + c), c = tangent0 . t
+    tBar += betaBar.cross(tangent0_) + cBar * tangent0_;
+    // t = e / |e|.
+    out.leftCols<3>() = ((tBar - tBar.dot(t_) * t_) / length_).transpose();
+    return out;
+  }
+
+private:
+  bool body_;
+  Frame<double> value_;
+  Eigen::Matrix<double, 9, 3> bodyJacobian_ = Eigen::Matrix<double, 9, 3>::Zero();
+  V t_, tangent0_, director0_, beta_, w_, zz_, a1_, a2_, m1_;
+  double length_ = 1, g_ = 1, cos_ = 1, sin_ = 0;
+};
 
 /** Strains (k1, k2, twist) of frames A -> B, exactly as bendTwistStrains computes them, with
  *  the intermediate values the reverse pass needs. */
@@ -58,8 +112,8 @@ public:
 
   const V& strains() const { return strains_; }
 
-  /** seed . d(strains)/d(frame vectors): the adjoints of A's and B's t, m1, m2 (rows as in
-   *  FrameJacobian::d). */
+  /** seed . d(strains)/d(frame vectors): the adjoints of A's and B's t, m1, m2 (t, m1, m2
+   *  stacked, as FramePass::adjoint takes them). */
   void adjoint(const V& seed, Eigen::Matrix<double, 9, 1>& a, Eigen::Matrix<double, 9, 1>& b) const {
     V tA = V::Zero(), m1A = V::Zero(), m2A = V::Zero(), tB = V::Zero(), m1B = V::Zero(), m2B = V::Zero();
     // Bending: k1 = (m2A + m2B) . kb / 2, k2 = -(m1A + m1B) . kb / 2, kb = f beta.
@@ -114,6 +168,15 @@ inline Eigen::Matrix3d armJacobian(const NodeSlot& s, const double* q) {
   return out;
 }
 
+/** sum_k g_k d2(node position)_k / d(rotation variables)^2 at the local values q: the
+ *  curvature of the arm's Cayley rotation, weighted by g. */
+inline Eigen::Matrix3d armCurvature(const NodeSlot& s, const double* q, const Eigen::Vector3d& g) {
+  using Small = ad::Dual2<3>;
+  const Vec3<Small> w(Small::variable(q[s.rot], 0), Small::variable(q[s.rot + 1], 1), Small::variable(q[s.rot + 2], 2));
+  const Vec3<Small> r = cayleyRotate(w, ad::vec(s.arm));
+  return g.x() * r.x.h + g.y() * r.y.h + g.z() * r.z.h;
+}
+
 /** Rows of derivatives in the local variables of an element (at most LocalDofs::kMax). */
 template <int R>
 using LocalRows = Eigen::Matrix<double, R, LocalDofs::kMax>;
@@ -145,7 +208,8 @@ class ElementStrains {
 public:
   ElementStrains(const FrameSlot& a, const Eigen::Vector3d& edgeA, const FrameSlot& b, const Eigen::Vector3d& edgeB,
                  double restTwist, const double* q)
-      : a_(a), b_(b), q_(q), fa_(frameAt(a, edgeA, q)), fb_(frameAt(b, edgeB, q)), pass_(fa_.value, fb_.value, restTwist) {}
+      : a_(a), b_(b), q_(q), fa_(frameAt(a, edgeA, q)), fb_(frameAt(b, edgeB, q)),
+        pass_(fa_.value(), fb_.value(), restTwist) {}
 
   const Eigen::Vector3d& value() const { return pass_.strains(); }
 
@@ -156,23 +220,23 @@ public:
     Eigen::Matrix<double, 9, 1> sa, sb;
     for (int r = 0; r < R; ++r) {
       pass_.adjoint(seeds.row(r).transpose(), sa, sb);
-      za.row(r) = sa.transpose() * fa_.d;
-      zb.row(r) = sb.transpose() * fb_.d;
+      za.row(r) = fa_.adjoint(sa);
+      zb.row(r) = fb_.adjoint(sb);
     }
     chainFrame<R>(a_, q_, za, out);
     chainFrame<R>(b_, q_, zb, out);
   }
 
 private:
-  static FrameJacobian frameAt(const FrameSlot& f, const Eigen::Vector3d& edge, const double* q) {
+  static FramePass frameAt(const FrameSlot& f, const Eigen::Vector3d& edge, const double* q) {
     double z[4] = {0, 0, 0, 0};
     innerOf(f, edge, q, z);
-    return innerFrameJacobian(f, edge, z);
+    return FramePass(f, edge, z);
   }
   const FrameSlot& a_;
   const FrameSlot& b_;
   const double* q_;
-  FrameJacobian fa_, fb_;
+  FramePass fa_, fb_;
   StrainPass pass_;
 };
 

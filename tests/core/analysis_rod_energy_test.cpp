@@ -94,6 +94,23 @@ TEST_F(RodEnergyTest, GradientMatchesFiniteDifferences) {
   EXPECT_LT(worst, 1e-6 * g.lpNorm<Eigen::Infinity>());
 }
 
+TEST_F(RodEnergyTest, HandDerivedGradientMatchesForwardAutomaticDifferentiation) {
+  // The gradient alone takes the hand-derived reverse passes through the bend-twist strains and
+  // the stretching; with the exact Hessian the bend-twist gradient comes from forward AD of the
+  // element energies. Independent derivations, equal to rounding.
+  const RodState s = applyIncrement(model, restState(model), randomIncrement(model, 0.05, 0.03, 11));
+  for (const Eigen::VectorXd& d0 : {Eigen::VectorXd(Eigen::VectorXd::Zero(model.dofCount())),
+                                    Eigen::VectorXd(randomIncrement(model, 0.01, 0.01, 12))}) {
+    Eigen::VectorXd hand, forward;
+    Eigen::SparseMatrix<double> H;
+    const double e = rodEnergy(model, s, d0, &hand);
+    const double eForward = rodEnergy(model, s, d0, &forward, &H);
+    ASSERT_GT(hand.lpNorm<Eigen::Infinity>(), 1.0);
+    EXPECT_LT((hand - forward).lpNorm<Eigen::Infinity>(), 1e-11 * hand.lpNorm<Eigen::Infinity>());
+    EXPECT_NEAR(e, eForward, 1e-12 * std::abs(e));
+  }
+}
+
 TEST_F(RodEnergyTest, HessianMatchesFiniteDifferencesOfTheGradient) {
   const RodState s = applyIncrement(model, restState(model), randomIncrement(model, 0.05, 0.03, 3));
   for (const Eigen::VectorXd& d0 : {Eigen::VectorXd(Eigen::VectorXd::Zero(model.dofCount())),
