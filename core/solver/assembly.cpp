@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <numeric>
 
 namespace cw::core {
@@ -322,6 +323,17 @@ bool HessianAssembler::finish() {
 }
 
 bool HessianAssembler::commitPattern() { return merge(false); }
+
+void HessianAssembler::reserve(const Slot* slotList, int slotCount) {
+  constexpr int kMaxVariables = 3 * 6;  // six slots (a connection's), three variables each
+  static const std::array<double, kMaxVariables * kMaxVariables> zeros{};
+  // A spring term: no surface second-derivative part, whose Gauss-Newton models would skip it.
+  addLocal(slotList, slotCount, zeros.data(), zeros.data(), 3 * slotCount, true, 0);
+}
+
+bool HessianAssembler::hasPendingEntries() const {
+  return std::any_of(lanes_.begin(), lanes_.end(), [](const Lane& l) { return !l.pending.empty(); });
+}
 
 bool HessianAssembler::merge(bool shrink) {
   const int nnz = static_cast<int>(matrix_.nonZeros());

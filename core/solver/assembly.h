@@ -105,6 +105,11 @@ public:
    *  (also across pattern changes, which move the recorded positions along). */
   void beginFixedBlock(int lane = 0);
   void endFixedBlock(int lane = 0);
+  /** Makes room in the pattern for a term over these slots (its entries wherever addLocal
+   *  would put them, value 0), to be merged by commitPattern(); values are unchanged. */
+  void reserve(const Slot* slotList, int slotCount);
+  /** Whether terms added so far fell outside the pattern (commitPattern() would change it). */
+  bool hasPendingEntries() const;
   /** Merges entries that fell outside the pattern; shrinks a pattern that has become mostly
    *  unused. Returns true when the pattern changed. */
   bool finish();

@@ -317,4 +317,45 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
   return out;
 }
 
+void NetworkEnergy::couplingPattern(const Network& network, const NetworkState& state,
+                                    const std::vector<Eigen::Vector3d>& x, const std::vector<EdgePair>& pairs,
+                                    const std::function<void(const Slot*, int)>& visit) const {
+  const NetworkParameters& P = network.parameters();
+  const Stiffness& mu = P.stiffness;
+  const auto X = SlotKind::Position, S = SlotKind::Scalar;
+  const auto vertexOf = [&](int curve, int v) { return vertexBase_[curve] + v; };
+  if (mu.pull > 0)
+    for (const Pull& p : network.pulls()) {
+      const RestShape& rest = network.curves()[p.curve].rest;
+      const CurveLocation loc = locateOnCurve(rest, p.t);
+      const Slot slots[2] = {{X, vertexOf(p.curve, rest.edgeStart(loc.edge))}, {X, vertexOf(p.curve, rest.edgeEnd(loc.edge))}};
+      visit(slots, 2);
+    }
+  for (std::size_t k = 0; k < network.connections().size(); ++k) {
+    const Connection& cn = network.connections()[k];
+    const RestShape& ra = network.curves()[cn.curveA].rest;
+    const RestShape& rb = network.curves()[cn.curveB].rest;
+    const CurveLocation la = locateOnCurve(ra, state.t[2 * k]), lb = locateOnCurve(rb, state.t[2 * k + 1]);
+    const Slot a0{X, vertexOf(cn.curveA, ra.edgeStart(la.edge))}, a1{X, vertexOf(cn.curveA, ra.edgeEnd(la.edge))};
+    const Slot b0{X, vertexOf(cn.curveB, rb.edgeStart(lb.edge))}, b1{X, vertexOf(cn.curveB, rb.edgeEnd(lb.edge))};
+    if (mu.contact > 0) {
+      const Slot slots[6] = {a0, a1, b0, b1, {S, tScalar(int(k), 0)}, {S, tScalar(int(k), 1)}};
+      visit(slots, 6);
+    }
+    if (cn.angle && mu.tangent > 0) {
+      const Slot slots[4] = {a0, a1, b0, b1};
+      visit(slots, 4);
+    }
+  }
+  const double dMin = P.dMin(), dMax = P.dMax;
+  for (const EdgePair& pr : pairs) {
+    const auto [p0, p1] = edges_.vertices[pr.a];
+    const auto [q0, q1] = edges_.vertices[pr.b];
+    const double h = energy::segmentDistanceSquared(x[p0], x[p1], x[q0], x[q1], nullptr);
+    if (h >= dMax * dMax || (mu.intersection <= 0 && h > dMin * dMin)) continue;
+    const Slot slots[4] = {{X, p0}, {X, p1}, {X, q0}, {X, q1}};
+    visit(slots, 4);
+  }
+}
+
 }  // namespace cw::core

@@ -4,6 +4,7 @@
 #include "core/solver/network.h"
 
 #include <limits>
+#include <functional>
 #include <vector>
 
 namespace cw::core {
@@ -77,6 +78,12 @@ public:
   EnergyBreakdown evaluate(const Network& network, const NetworkState& state, const std::vector<VertexFrame>& frames,
                            const std::vector<EdgePair>& pairs, HessianAssembler* assembler, WorkPool* pool = nullptr,
                            Terms terms = Terms::All) const;
+  /** Calls visit(slots, n) for every coupling term that evaluate() would add to an assembler
+   *  at `state` (positions x): pulls, connections (their tangent terms on the edges the next
+   *  step fixes) and the pairs closer than d_max, so that the pattern of the next Hessian can
+   *  be reserved and analysed before it is assembled. */
+  void couplingPattern(const Network& network, const NetworkState& state, const std::vector<Eigen::Vector3d>& x,
+                       const std::vector<EdgePair>& pairs, const std::function<void(const Slot*, int)>& visit) const;
   /** Chunks of curves evaluate() splits the curves' own terms into. */
   int chunkCount() const { return static_cast<int>(chunkStart_.size()) - 1; }
 

@@ -59,6 +59,13 @@ struct NetworkSolver::Internals {
   std::vector<double> regularized;  // the Hessian's values plus the regulariser
   SupernodalCholesky ldlt;
   bool analyzed = false;
+  /** The next step's pattern analysis, started on the helper when a step is accepted
+   *  (startNextAnalysis) and waited for by the next assembly. */
+  struct Analysis {
+    Internals* self;
+    void operator()() const { self->ldlt.analyze(self->assembler.lower()); }  // reads only the pattern
+  } analysisTask{this};
+  bool analysisInFlight = false;
   std::optional<int> lastRegularization;
   int holdRegularization = 0;   // steps to wait before trying a weaker regulariser again
   int holdLength = 2;           // doubles with each failed try, back to 2 after a success
@@ -121,6 +128,12 @@ struct NetworkSolver::Internals {
    *  helper meanwhile); returns the energy. */
   double assemble(const Network& net, const std::vector<EdgePair>& pairs, const std::vector<RegEntry>& reg,
                   HessianModel model);
+  /** After an accepted step: reserves the next Hessian's pattern (the coupling terms at the new
+   *  state) and, when it changed, starts its analysis on the helper, which then overlaps
+   *  everything up to the next factorisation instead of the curves' own terms alone. */
+  void startNextAnalysis(const Network& net);
+  /** Waits for an analysis started by startNextAnalysis, if any. */
+  void settleAnalysis();
   /** Holds sliding parameters at an open curve's end that the descent would push past it:
    *  their Hessian rows become the identity and their gradient entries 0. */
   void holdSlidingEnds(const Network& net, Eigen::VectorXd& g);

@@ -55,28 +55,45 @@ double NetworkSolver::Internals::assemble(const Network& net, const std::vector<
                                           const std::vector<RegEntry>& reg, HessianModel model) {
   // The coupling terms first: only they can bring new entries (pairs coming within d_max), so
   // the pattern is then known and analysed on the helper thread while the curves' own terms
-  // are added.
+  // are added. Usually the analysis has been running since the last step was accepted
+  // (startNextAnalysis) and the pattern has stayed what it reserved.
   const NetworkEnergy& E = energy;
   assembler.begin(E.layout(), frames, model);
   EnergyBreakdown e0 = E.evaluate(net, state, frames, pairs, &assembler, nullptr, NetworkEnergy::Terms::Coupling);
   for (const RegEntry& q : reg) assembler.addEntry(q.row, q.col, 0.0);
-  auto analysis = [&] { ldlt.analyze(assembler.lower()); };  // reads only the pattern
   struct Waiting {  // for the analysis on the helper, also if the evaluation throws
-    WorkPool* pool;
+    Internals* in;
     ~Waiting() {
-      if (pool) pool->waitAsync();
+      if (in) in->settleAnalysis();
     }
-  } waiting{nullptr};
-  if (assembler.commitPattern() || !analyzed) {
-    pool.startAsync(analysis);
-    waiting.pool = &pool;
+  } waiting{this};
+  if (analysisInFlight && assembler.hasPendingEntries()) settleAnalysis();  // before the pattern changes under it
+  if (assembler.commitPattern() || (!analyzed && !analysisInFlight)) {
+    pool.startAsync(analysisTask);
+    analysisInFlight = true;
   }
   const EnergyBreakdown own = E.evaluate(net, state, frames, pairs, &assembler, &pool, NetworkEnergy::Terms::Curves);
   e0.bending = own.bending, e0.stretching = own.stretching, e0.scale = own.scale;
-  if (waiting.pool) std::exchange(waiting.pool, nullptr)->waitAsync();
-  if (assembler.finish()) analysis();  // the first assembly, or a pattern that shrank
+  std::exchange(waiting.in, nullptr)->settleAnalysis();
+  if (assembler.finish()) analysisTask();  // the first assembly, or a pattern that shrank
   analyzed = true;
   return e0.total();
+}
+
+void NetworkSolver::Internals::startNextAnalysis(const Network& net) {
+  // Also on one thread (the analysis then runs here), so that the patterns, and with them the
+  // results, are the same for any thread count.
+  if (!analyzed || analysisInFlight) return;
+  energy.couplingPattern(net, state, positions, pairs, [&](const Slot* s, int n) { assembler.reserve(s, n); });
+  if (!assembler.commitPattern()) return;  // unchanged: the last analysis holds
+  pool.startAsync(analysisTask);
+  analysisInFlight = true;
+}
+
+void NetworkSolver::Internals::settleAnalysis() {
+  if (!analysisInFlight) return;
+  analysisInFlight = false;
+  pool.waitAsync();
 }
 
 void NetworkSolver::Internals::holdSlidingEnds(const Network& net, Eigen::VectorXd& g) {
@@ -344,6 +361,7 @@ StepReport NetworkSolver::step() {
       I.positions = std::move(trial.positions);
       energy_ = et;
       E.storeState(I.state, network_);
+      I.startNextAnalysis(network_);
       minDistance_ = std::min(minDistance_, et.minDistance);
       if (r.intersectionCut) ++cuts_;
       r.status = StepReport::Status::Accepted;

@@ -186,8 +186,10 @@ private:
 
   void helperLoop() {
     std::uint32_t seen = 0;
+    // Stopping counts as work: the stop's generation may have been taken up already on the way
+    // out of an async task, and the helper must not go back to sleep then.
     auto work = [&] {
-      return generation(state_.load(std::memory_order_acquire)) != seen ||
+      return stop_.load(std::memory_order_relaxed) || generation(state_.load(std::memory_order_acquire)) != seen ||
              async_.load(std::memory_order_acquire) == kAsyncWaiting;
     };
     for (;;) {

@@ -545,3 +545,48 @@ TEST(SolverChainRule, AssemblyInParallelChunksEqualsSerial) {
     EXPECT_EQ(Eigen::MatrixXd(one.lower()), Eigen::MatrixXd(two.lower()));
   }
 }
+
+TEST(SolverChainRule, TheReservedCouplingPatternHoldsTheNextAssembly) {
+  // The solver reserves the next Hessian's pattern when a step is accepted and analyses it
+  // before the assembly: the coupling terms (here the barrier pairs of touching circles) must
+  // then find every entry in place, and the values must be those of a fresh assembly.
+  PackSphereOptions o;
+  o.curves = 13;
+  const PackSphereSetup set = makePackSphere(o);
+  std::vector<int> all(o.curves);
+  for (int i = 0; i < o.curves; ++i) all[i] = i;
+  NetworkSolver solver(*set.surface, set.network, all);
+  solver.run(150);
+  const Network& net = solver.network();
+  const NetworkEnergy E(net, all);
+  const NetworkState s = E.stateOf(net);
+  std::vector<SurfaceEval> evals(s.points.size());
+  set.surface->evaluate(s.points, evals);
+  std::vector<VertexFrame> frames;
+  std::vector<Vector3d> x;
+  for (const SurfaceEval& e : evals) frames.push_back(makeVertexFrame(e)), x.push_back(e.x);
+  const std::vector<EdgePair> pairs =
+      findEdgePairs(E.edges(), x, x, 0.5 * net.parameters().dMax, {}, E.exemptions(net, s, x, {}));
+  HessianAssembler reserved, fresh;
+  reserved.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
+  E.evaluate(net, s, frames, pairs, &reserved, nullptr, NetworkEnergy::Terms::Curves);
+  reserved.finish();
+  int terms = 0;
+  E.couplingPattern(net, s, x, pairs, [&](const Slot* slots, int n) { reserved.reserve(slots, n), ++terms; });
+  EXPECT_GT(terms, 0);
+  EXPECT_TRUE(reserved.hasPendingEntries());
+  EXPECT_TRUE(reserved.commitPattern());
+  reserved.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
+  fresh.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
+  const EnergyBreakdown e = E.evaluate(net, s, frames, pairs, &reserved);
+  EXPECT_GT(e.barrier, 0);
+  EXPECT_FALSE(reserved.hasPendingEntries());
+  EXPECT_FALSE(reserved.finish());  // nothing outside the reserved pattern
+  E.evaluate(net, s, frames, pairs, &fresh);
+  fresh.finish();
+  // Equal up to the order in which entries met outside the pattern are summed.
+  const Eigen::MatrixXd a(reserved.lower()), b(fresh.lower());
+  EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-13 * b.cwiseAbs().maxCoeff());
+  EXPECT_LE((reserved.gradient() - fresh.gradient()).lpNorm<Eigen::Infinity>(),
+            1e-13 * fresh.gradient().lpNorm<Eigen::Infinity>());
+}

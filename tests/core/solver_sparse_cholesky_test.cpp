@@ -191,6 +191,26 @@ TEST(WorkPool, AnAsyncTaskRunsOnceWhileLoopsGoOn) {
   }
 }
 
+TEST(WorkPool, IsDestroyedWhileAnAsyncTaskRunsWithoutWaitingForever) {
+  // A solver may end with the next step's analysis still on the helper (started when its last
+  // step was accepted). The helper finishes it and then has to see the stop, not sleep.
+  for (int round = 0; round < 200; ++round) {
+    std::atomic<bool> started{false};
+    auto task = [&] {
+      started.store(true);
+      const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+      while (std::chrono::steady_clock::now() < until) {
+      }
+    };
+    {
+      WorkPool pool(2);
+      pool.startAsync(task);
+      if (round % 2 == 0)
+        while (!started.load()) std::this_thread::yield();  // destroyed while it runs
+    }  // a hang here fails the test by its timeout
+  }
+}
+
 TEST(WorkPool, ATaskThatThrowsReachesTheCallerAndThePoolGoesOn) {
   for (int threads : {1, 2, 3, 8}) {
     WorkPool pool(threads);
