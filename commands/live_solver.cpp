@@ -1,6 +1,7 @@
 #include "commands/live_solver.h"
 
 #include "core/solver/embedding_surface.h"
+#include "core/solver/network_queries.h"
 #include "core/surface/limit_surface.h"
 #include "core/util/input_error.h"
 
@@ -94,6 +95,33 @@ std::optional<SolverSnapshot> LiveSolver::latestSnapshot() const {
   return latest_;
 }
 
+std::shared_ptr<const std::vector<Eigen::Vector3d>> LiveSolver::displayPointsFor(int curve, const core::EmbeddedCurve& now,
+                                                                                 const core::LimitSurface* surface,
+                                                                                 double rodRadius) const {
+  std::lock_guard lock(mutex_);
+  if (!latest_ || latest_->surface != surface || curve < 0 || curve >= static_cast<int>(latest_->displayPoints.size()) ||
+      latest_->network.parameters().rodRadius != rodRadius || !latest_->displayPoints[curve] ||
+      latest_->network.curve(curve).points != now.points)
+    return nullptr;
+  return latest_->displayPoints[curve];
+}
+
+void LiveSolver::addDisplayPoints(const WorkerState& state, const SolverSnapshot* previous, SolverSnapshot& s) {
+  const core::Network& net = s.network;
+  const double radius = net.parameters().rodRadius;
+  const bool reuse = previous && previous->surface == s.surface && previous->network.curveCount() == net.curveCount() &&
+                     previous->network.parameters().rodRadius == radius;
+  s.displayPoints.resize(net.curveCount());
+  for (int c = 0; c < net.curveCount(); ++c) {
+    if (reuse && previous->displayPoints[c] && previous->network.curve(c).points == net.curve(c).points) {
+      s.displayPoints[c] = previous->displayPoints[c];
+      continue;
+    }
+    s.displayPoints[c] = std::make_shared<const std::vector<Eigen::Vector3d>>(
+        core::liftedCurvePositions(*state.embedding, net.curve(c), 0.5 * radius));
+  }
+}
+
 void LiveSolver::publish(SolverSnapshot snapshot) {
   bool notify = false;
   {
@@ -146,6 +174,7 @@ void LiveSolver::runSteps(WorkerState& state) {
   std::deque<Clock::time_point> recent;  // end times of the last steps, for a live rate
   std::deque<double> energies;           // energies of the last steps, to see it has settled
   bool converged = false;
+  std::optional<SolverSnapshot> published;  // the last one, whose display points the next reuses
   for (;;) {
     std::optional<std::vector<core::Pull>> pulls;
     std::deque<std::function<void(core::Network&)>> edits;
@@ -209,6 +238,9 @@ void LiveSolver::runSteps(WorkerState& state) {
       const double span = std::chrono::duration<double>(recent.back() - recent.front()).count();
       s.iterationsPerSecond = span > 0 ? (recent.size() - 1) / span : 0.0;
     }
+    s.surface = state.surface.get();
+    addDisplayPoints(state, published ? &*published : nullptr, s);
+    published = s;
     publish(std::move(s));
   }
 }

@@ -30,6 +30,11 @@ struct SolverSnapshot {
   core::StepReport last;
   bool converged = false;
   int threads = 0;  ///< the solver's threads (one core is left to the GUI when settings leave it open)
+  /** Per curve, its points as the view draws them (liftedCurvePositions by half the rod
+   *  radius), evaluated on the worker so that the GUI thread need not evaluate the surface for
+   *  the curves a step moved; shared with earlier snapshots for curves that did not move. */
+  std::vector<std::shared_ptr<const std::vector<Eigen::Vector3d>>> displayPoints;
+  const core::LimitSurface* surface = nullptr;  ///< the surface displayPoints were evaluated on
 };
 
 /** Runs the network solver in a worker thread, step by step, while the GUI stays responsive.
@@ -70,6 +75,12 @@ public:
 
   /** The newest published state, if any step or the start has published one. */
   std::optional<SolverSnapshot> latestSnapshot() const;
+  /** The latest snapshot's display points of `curve` when they belong to exactly these surface
+   *  points on this surface at this rod radius, else null: the GUI's cheap way to draw what the
+   *  worker already evaluated. */
+  std::shared_ptr<const std::vector<Eigen::Vector3d>> displayPointsFor(int curve, const core::EmbeddedCurve& now,
+                                                                       const core::LimitSurface* surface,
+                                                                       double rodRadius) const;
 
 signals:
   /** A newer snapshot is available (queued to the receiver's thread). */
@@ -95,6 +106,9 @@ private:
   void run(WorkerState state);
   void runSteps(WorkerState& state);
   void publish(SolverSnapshot snapshot);
+  /** Fills the snapshot's display points, evaluating only the curves whose points differ from
+   *  those of `previous` (the last snapshot published). */
+  static void addDisplayPoints(const WorkerState& state, const SolverSnapshot* previous, SolverSnapshot& s);
   /** On the GUI thread: emits stepped, or waits until kSnapshotInterval has passed since the
    *  last time it did. */
   void notifyStepped();

@@ -45,6 +45,11 @@ vtkSmartPointer<vtkPolyData> toPolyData(const core::ControlMesh& m) {
 
 constexpr int kScalarBarTitlePoints = 15;
 constexpr double kPreviewOpacity = 0.65;  // a curve about to be placed shows the surface through it
+/** Sides of a curve's tube, still and while things move (with the coarse surface). The tubes
+ *  are most of the scene's triangles (40 curves of the bunny: about 80,000 against the coarse
+ *  surface's 15,000), and a software renderer shades vertices on the GUI thread. */
+constexpr int kTubeSides = 10;
+constexpr int kInteractiveTubeSides = 5;
 constexpr int kScalarBarLabelPoints = 13;
 
 std::string formatScore(double v) {
@@ -212,7 +217,7 @@ void SurfaceScene::rebuildCurves(const NetworkDisplay& network) {
     t.tube = vtkSmartPointer<vtkTubeFilter>::New();
     t.tube->SetInputData(poly);
     t.tube->SetRadius(network.radius);
-    t.tube->SetNumberOfSides(10);
+    t.tube->SetNumberOfSides(coarse_ ? kInteractiveTubeSides : kTubeSides);
     t.tube->CappingOn();
     vtkNew<vtkPolyDataMapper> mapper;
     mapper->SetInputConnection(t.tube->GetOutputPort());
@@ -371,6 +376,7 @@ void SurfaceScene::setSurface(const core::LimitSurface* surface, int level, std:
 void SurfaceScene::setCoarseSurface(bool coarse) {
   coarse_ = coarse;
   if (fullSurface_) surface_->SetMapper(coarse ? coarseSurface_ : fullSurface_);
+  for (CurveTube& t : curveTubes_) t.tube->SetNumberOfSides(coarse ? kInteractiveTubeSides : kTubeSides);
 }
 
 bool SurfaceScene::coarseSurfaceShown() const {

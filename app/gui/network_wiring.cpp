@@ -51,7 +51,7 @@ void NetworkWiring::onNetworkChanged(const commands::NetworkChange& change) {
 void NetworkWiring::draw() {
   auto surface = doc_.surface();
   const core::Network& network = doc_.network();
-  lastEvaluated_ = 0;
+  lastEvaluated_ = lastTakenFromSolver_ = 0;
   if (!surface || network.curveCount() == 0 || network.faceCount() != surface->faceCount()) {
     views::NetworkDisplay none;
     none.marker = highlight_.marker;
@@ -67,8 +67,15 @@ void NetworkWiring::draw() {
     pointsSurface_ = surface;
     pointsRadius_ = radius;
   }
+  // Curves the live solver moved come with their points evaluated on its worker; the rest (an
+  // edit, an undo, a new surface) are evaluated here.
   for (int c = 0; c < network.curveCount(); ++c)
     if (points_[c].empty()) {
+      if (const auto fromSolver = solver_.displayPointsFor(c, network.curve(c), surface.get(), radius)) {
+        points_[c] = *fromSolver;
+        ++lastTakenFromSolver_;
+        continue;
+      }
       points_[c] = views::displayPoints(network.curve(c), *surface, radius);
       ++lastEvaluated_;
     }

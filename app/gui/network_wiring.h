@@ -26,8 +26,10 @@ public:
   void setHighlight(const plugins::NetworkHighlight& highlight);
   /** Redraws the network from the document, every curve evaluated anew. */
   void refresh();
-  /** How many curves the last redraw evaluated on the surface (a solver step: those it moved). */
+  /** How many curves the last redraw evaluated on the surface here (an edit: those it moved). */
   int curvesEvaluatedByLastDraw() const { return lastEvaluated_; }
+  /** How many moved curves the last redraw took as the live solver's worker evaluated them. */
+  int curvesTakenFromSolverByLastDraw() const { return lastTakenFromSolver_; }
 
 private:
   void onNetworkChanged(const commands::NetworkChange& change);
@@ -49,6 +51,7 @@ private:
   std::shared_ptr<const core::LimitSurface> pointsSurface_;
   double pointsRadius_ = 0.0;
   int lastEvaluated_ = 0;
+  int lastTakenFromSolver_ = 0;
 };
 
 }  // namespace cw::app

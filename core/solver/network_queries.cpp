@@ -14,6 +14,16 @@ std::vector<Eigen::Vector3d> curvePositions(const EmbeddingSurface& surface, con
   return out;
 }
 
+std::vector<Eigen::Vector3d> liftedCurvePositions(const EmbeddingSurface& surface, const EmbeddedCurve& curve,
+                                                  double lift) {
+  std::vector<SurfaceEval> evals(curve.points.size());
+  surface.evaluate(curve.points, evals);
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(evals.size());
+  for (const auto& e : evals) out.push_back(e.x + lift * e.normal);
+  return out;
+}
+
 double nearestCurveParameter(const EmbeddedCurve& curve, const std::vector<Eigen::Vector3d>& positions,
                              const Eigen::Vector3d& q) {
   const RestShape& rest = curve.rest;

@@ -11,6 +11,11 @@ namespace cw::core {
 /** 3D positions of a curve's vertices on the surface. */
 std::vector<Eigen::Vector3d> curvePositions(const EmbeddingSurface& surface, const EmbeddedCurve& curve);
 
+/** The curve's points on the surface, lifted by `lift` along the normal (the view draws tubes
+ *  of radius r through the points lifted by r / 2, so they sit on the surface). */
+std::vector<Eigen::Vector3d> liftedCurvePositions(const EmbeddingSurface& surface, const EmbeddedCurve& curve,
+                                                  double lift);
+
 /** The rest arc-length parameter t of the point of the curve's polyline nearest to q (the
  *  polyline through `positions`, the curve's vertices in 3D). */
 double nearestCurveParameter(const EmbeddedCurve& curve, const std::vector<Eigen::Vector3d>& positions,

@@ -5,6 +5,7 @@
 #include "app/gui/network_wiring.h"
 #include "app/gui/surface_display.h"
 #include "commands/document.h"
+#include "commands/live_solver.h"
 #include "core/surface/limit_surface.h"
 #include "views/network_display.h"
 #include "views/surface_view.h"
@@ -29,6 +30,17 @@ bool sameDisplay(const cw::views::NetworkDisplay& a, const cw::views::NetworkDis
   for (std::size_t c = 0; c < a.curves.size(); ++c)
     if (a.curves[c].points != b.curves[c].points || a.curves[c].state != b.curves[c].state) return false;
   return a.radius == b.radius;
+}
+
+/** As sameDisplay, the points within `tolerance` (evaluated by another path: the solver's). */
+bool closeDisplay(const cw::views::NetworkDisplay& a, const cw::views::NetworkDisplay& b, double tolerance) {
+  if (a.curves.size() != b.curves.size() || a.radius != b.radius) return false;
+  for (std::size_t c = 0; c < a.curves.size(); ++c) {
+    if (a.curves[c].points.size() != b.curves[c].points.size() || a.curves[c].state != b.curves[c].state) return false;
+    for (std::size_t i = 0; i < a.curves[c].points.size(); ++i)
+      if ((a.curves[c].points[i] - b.curves[c].points[i]).norm() > tolerance) return false;
+  }
+  return true;
 }
 
 /** The first curve without pins (its points may all move). */
@@ -100,6 +112,55 @@ private slots:
     QVERIFY(sameDisplay(w.view().network(), evaluatedAnew(doc)));
     QCOMPARE(w.view().network().curves[(c + 1) % curves].state, cw::views::CurveState::Locked);
 
+    doc.undoStack()->clear();
+    doc.newDocument();
+  }
+
+  void curvesTheSolverMovedComeEvaluatedByItsWorker() {
+    // The GUI thread only draws: a live-solver snapshot brings the moved curves' points
+    // evaluated on the worker, and drawing them evaluates nothing here.
+    cw::app::MainWindow w(recovery_.path());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QString error;
+    QVERIFY2(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk"), &error),
+             qPrintable(error));
+    cw::commands::Document& doc = w.document();
+    const int c = unpinnedCurve(doc.network());
+    QVERIFY(c >= 0);
+    cw::core::Network moved = doc.network();
+    std::vector<cw::core::SurfacePoint> points = moved.curve(c).points;
+    for (auto& p : points) {
+      p.u = 0.9 * p.u + 0.1 / 3.0;
+      p.v = 0.9 * p.v + 0.1 / 3.0;
+    }
+    moved.setCurveState(c, points, moved.curve(c).scale);
+    doc.setNetworkLive(moved);
+    cw::commands::LiveSolver& solver = w.solver();
+    int folds = 0, taken = 0, evaluatedHere = 0;
+    QObject::connect(&solver, &cw::commands::LiveSolver::stepped, &w, [&] {
+      const auto snap = solver.latestSnapshot();
+      if (!snap || snap->network == doc.network()) return;
+      doc.setNetworkLive(snap->network);
+      ++folds;
+      taken += w.networkWiring().curvesTakenFromSolverByLastDraw();
+      evaluatedHere += w.networkWiring().curvesEvaluatedByLastDraw();
+    });
+    solver.start(doc.surface(), doc.network(), {c});
+    QElapsedTimer t;
+    t.start();
+    const auto settled = [&] {
+      const auto snap = solver.latestSnapshot();
+      return snap && snap->converged && snap->network == doc.network();
+    };
+    while (!settled() && t.elapsed() < 20000) QTest::qWait(10);
+    solver.stop();
+    QVERIFY(settled());
+    QVERIFY(folds >= 1);
+    QCOMPARE(taken, folds);  // one moved curve a step, taken as the worker evaluated it
+    QCOMPARE(evaluatedHere, 0);
+    const double size = doc.surface()->scale();
+    QVERIFY(closeDisplay(w.view().network(), evaluatedAnew(doc), 1e-9 * size));
     doc.undoStack()->clear();
     doc.newDocument();
   }

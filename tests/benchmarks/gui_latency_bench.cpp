@@ -1,6 +1,6 @@
 // How the workstation feels while the live solver runs: opens a project (the bundled bunny
 // network, or argv[1]) in the main window, drags a curve with the Select tool for a few seconds
-// (a pointer move every 16 ms, as a hand makes them) and prints JSON: the event loop's lateness
+// (a pointer move every 16 ms, as a hand makes them, back and forth over the surface) and prints JSON: the event loop's lateness
 // (a 5 ms timer's ticks against when they were due: median and maximum, ms) and the solver
 // snapshots received and drawn per second (a snapshot is drawn when a frame follows it). A
 // benchmark, not a test: run it under a display
@@ -21,6 +21,7 @@
 #include <QTimer>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstdio>
 #include <optional>
 #include <vector>
@@ -31,6 +32,10 @@ constexpr int kProbeMs = 5;          // the lateness probe's period
 constexpr int kMoveMs = 16;          // one pointer move per frame of a 60 Hz mouse
 constexpr int kDragMs = 4000;        // how long the hand drags
 constexpr int kDragPixelsPerMove = 1;
+/** The hand moves back and forth this far from where it grabbed: a straight drag of 4 s left
+ *  the bunny's silhouette after about a second, and a pointer off the surface pulls nothing, so
+ *  the solver settled and the rest of the run measured an idle window. */
+constexpr int kDragReachPixels = 24;
 constexpr int kFrames = 15;          // repaints timed before the drag
 
 QPoint onCurve(cw::app::MainWindow& w, int curve, int vertex) {
@@ -128,9 +133,11 @@ int main(int argc, char** argv) {
   const QPoint grab = *picked;
   QTest::mousePress(view, Qt::LeftButton, {}, grab);
   QPoint at = grab;
+  int direction = 1;
   QTimer hand;
   QObject::connect(&hand, &QTimer::timeout, [&] {
-    at += QPoint(0, kDragPixelsPerMove);
+    if (std::abs(at.y() + direction * kDragPixelsPerMove - grab.y()) > kDragReachPixels) direction = -direction;
+    at += QPoint(0, direction * kDragPixelsPerMove);
     moveTo(view, at);
   });
   drawn = received = 0;
