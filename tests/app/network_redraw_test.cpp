@@ -53,6 +53,18 @@ int unpinnedCurve(const cw::core::Network& n) {
   return -1;
 }
 
+/** The network with curve c's vertices each moved toward the middle of its face, as a step. */
+cw::core::Network withCurveMoved(const cw::core::Network& n, int c) {
+  cw::core::Network moved = n;
+  std::vector<cw::core::SurfacePoint> points = moved.curve(c).points;
+  for (auto& p : points) {
+    p.u = 0.9 * p.u + 0.1 / 3.0;
+    p.v = 0.9 * p.v + 0.1 / 3.0;
+  }
+  moved.setCurveState(c, points, moved.curve(c).scale);
+  return moved;
+}
+
 }  // namespace
 
 class NetworkRedrawTest : public QObject {
@@ -81,14 +93,7 @@ private slots:
     // A step that moves one curve's vertices (each toward the middle of its face).
     const int c = unpinnedCurve(doc.network());
     QVERIFY(c >= 0);
-    cw::core::Network moved = doc.network();
-    std::vector<cw::core::SurfacePoint> points = moved.curve(c).points;
-    for (auto& p : points) {
-      p.u = 0.9 * p.u + 0.1 / 3.0;
-      p.v = 0.9 * p.v + 0.1 / 3.0;
-    }
-    moved.setCurveState(c, points, moved.curve(c).scale);
-    doc.setNetworkLive(moved);
+    doc.setNetworkLive(withCurveMoved(doc.network(), c));
     QCOMPARE(w.networkWiring().curvesEvaluatedByLastDraw(), 1);
     QVERIFY(sameDisplay(w.view().network(), evaluatedAnew(doc)));
     QCOMPARE(w.view().lastNetworkUpdate().moved, 1);
@@ -128,14 +133,7 @@ private slots:
     cw::commands::Document& doc = w.document();
     const int c = unpinnedCurve(doc.network());
     QVERIFY(c >= 0);
-    cw::core::Network moved = doc.network();
-    std::vector<cw::core::SurfacePoint> points = moved.curve(c).points;
-    for (auto& p : points) {
-      p.u = 0.9 * p.u + 0.1 / 3.0;
-      p.v = 0.9 * p.v + 0.1 / 3.0;
-    }
-    moved.setCurveState(c, points, moved.curve(c).scale);
-    doc.setNetworkLive(moved);
+    doc.setNetworkLive(withCurveMoved(doc.network(), c));
     cw::commands::LiveSolver& solver = w.solver();
     int folds = 0, taken = 0, evaluatedHere = 0;
     QObject::connect(&solver, &cw::commands::LiveSolver::stepped, &w, [&] {

@@ -505,30 +505,47 @@ TEST(SolverChainRule, StretchingShortcutMatchesTheGeneralChainRule) {
   }
 }
 
+/** The 13 circles of pack-sphere grown for 150 steps, until they touch (barrier terms), with
+ *  everything an assembly at that state needs. */
+struct TouchingCircles {
+  PackSphereSetup set;
+  std::vector<int> all;
+  Network net{0};
+  std::vector<VertexFrame> frames;
+  std::vector<Vector3d> x;
+
+  TouchingCircles() {
+    PackSphereOptions o;
+    o.curves = 13;
+    set = makePackSphere(o);
+    for (int i = 0; i < o.curves; ++i) all.push_back(i);
+    SolverSettings serial;
+    serial.threads = 1;
+    NetworkSolver solver(*set.surface, set.network, all, serial);
+    solver.run(150);
+    net = solver.network();
+  }
+  /** The state of `E` (built on net) with its frames, positions and candidate pairs. */
+  std::vector<EdgePair> prepare(const NetworkEnergy& E, NetworkState& s) {
+    s = E.stateOf(net);
+    std::vector<SurfaceEval> evals(s.points.size());
+    set.surface->evaluate(s.points, evals);
+    for (const SurfaceEval& e : evals) frames.push_back(makeVertexFrame(e)), x.push_back(e.x);
+    return findEdgePairs(E.edges(), x, x, 0.5 * net.parameters().dMax, {}, E.exemptions(net, s, x, {}));
+  }
+};
+
 TEST(SolverChainRule, AssemblyInParallelChunksEqualsSerial) {
   // The circles of pack-sphere grown until they touch (barrier terms): each chunk of curves on
   // its own assembler lane, on two threads, against one thread; first assembly (positions
   // searched and recorded) and second (replayed).
-  PackSphereOptions o;
-  o.curves = 13;
-  const PackSphereSetup set = makePackSphere(o);
-  std::vector<int> all(o.curves);
-  for (int i = 0; i < o.curves; ++i) all[i] = i;
-  SolverSettings serial;
-  serial.threads = 1;
-  NetworkSolver solver(*set.surface, set.network, all, serial);
-  solver.run(150);
-  const Network& net = solver.network();
-  const NetworkEnergy E(net, all);
+  TouchingCircles c;
+  const Network& net = c.net;
+  const NetworkEnergy E(net, c.all);
   EXPECT_GT(E.chunkCount(), 1);
-  const NetworkState s = E.stateOf(net);
-  std::vector<SurfaceEval> evals(s.points.size());
-  set.surface->evaluate(s.points, evals);
-  std::vector<VertexFrame> frames;
-  std::vector<Vector3d> x;
-  for (const SurfaceEval& e : evals) frames.push_back(makeVertexFrame(e)), x.push_back(e.x);
-  const std::vector<EdgePair> pairs =
-      findEdgePairs(E.edges(), x, x, 0.5 * net.parameters().dMax, {}, E.exemptions(net, s, x, {}));
+  NetworkState s;
+  const std::vector<EdgePair> pairs = c.prepare(E, s);
+  const std::vector<VertexFrame>& frames = c.frames;
   WorkPool pool(2);
   HessianAssembler one, two;
   for (int pass = 0; pass < 2; ++pass) {
@@ -550,23 +567,13 @@ TEST(SolverChainRule, TheReservedCouplingPatternHoldsTheNextAssembly) {
   // The solver reserves the next Hessian's pattern when a step is accepted and analyses it
   // before the assembly: the coupling terms (here the barrier pairs of touching circles) must
   // then find every entry in place, and the values must be those of a fresh assembly.
-  PackSphereOptions o;
-  o.curves = 13;
-  const PackSphereSetup set = makePackSphere(o);
-  std::vector<int> all(o.curves);
-  for (int i = 0; i < o.curves; ++i) all[i] = i;
-  NetworkSolver solver(*set.surface, set.network, all);
-  solver.run(150);
-  const Network& net = solver.network();
-  const NetworkEnergy E(net, all);
-  const NetworkState s = E.stateOf(net);
-  std::vector<SurfaceEval> evals(s.points.size());
-  set.surface->evaluate(s.points, evals);
-  std::vector<VertexFrame> frames;
-  std::vector<Vector3d> x;
-  for (const SurfaceEval& e : evals) frames.push_back(makeVertexFrame(e)), x.push_back(e.x);
-  const std::vector<EdgePair> pairs =
-      findEdgePairs(E.edges(), x, x, 0.5 * net.parameters().dMax, {}, E.exemptions(net, s, x, {}));
+  TouchingCircles c;
+  const Network& net = c.net;
+  const NetworkEnergy E(net, c.all);
+  NetworkState s;
+  const std::vector<EdgePair> pairs = c.prepare(E, s);
+  const std::vector<VertexFrame>& frames = c.frames;
+  const std::vector<Vector3d>& x = c.x;
   HessianAssembler reserved, fresh;
   reserved.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
   E.evaluate(net, s, frames, pairs, &reserved, nullptr, NetworkEnergy::Terms::Curves);
