@@ -31,7 +31,8 @@ void HessianAssembler::addProjectedSurfaceTerms() {
     const int dof = layout_->vertexDof[v];
     if (dof < 0) continue;
     const Eigen::Matrix2d S = exactSurfaceTerm(surfaceGradient_[v], (*frames_)[v]);
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(S);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig;
+    eig.computeDirect(S);  // closed form for 2 x 2, not the iterative QR
     const Eigen::Vector2d kept = eig.eigenvalues().cwiseMax(0.0);
     if (kept.isZero()) continue;
     addBlockTo(dof, dof, eig.eigenvectors() * kept.asDiagonal() * eig.eigenvectors().transpose(), lanes_[0]);
