@@ -214,8 +214,10 @@ double processSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_
 TEST(Probe, CancellingStopsEveryThread) {
   const Hemispheres h = twoHemispheres();
   const Probed p = prepare(h.input, h.radius);
+  // Enough loads that the whole run is long against what starting the threads and each one's
+  // first tangent cost (the cancelled runs below pay those too).
   ProbeOptions o;
-  o.loadCount = 20;
+  o.loadCount = 60;
   o.force = 0.0005;
   o.threads = 1;
   double t0 = processSeconds();
