@@ -65,6 +65,13 @@ cw::core::Network withCurveMoved(const cw::core::Network& n, int c) {
   return moved;
 }
 
+/** Shows the window and opens the bundled bunny network in it; false (and `error`) otherwise. */
+bool showBunnyNetwork(cw::app::MainWindow& w, QString* error) {
+  w.show();
+  if (!QTest::qWaitForWindowExposed(&w)) return false;
+  return w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk"), error);
+}
+
 }  // namespace
 
 class NetworkRedrawTest : public QObject {
@@ -79,11 +86,8 @@ private slots:
 
   void redrawsOnlyWhatChanged() {
     cw::app::MainWindow w(recovery_.path());
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
     QString error;
-    QVERIFY2(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk"), &error),
-             qPrintable(error));
+    QVERIFY2(showBunnyNetwork(w, &error), qPrintable(error));
     cw::commands::Document& doc = w.document();
     const int curves = doc.network().curveCount();
     QVERIFY(curves >= 3);
@@ -125,11 +129,8 @@ private slots:
     // The GUI thread only draws: a live-solver snapshot brings the moved curves' points
     // evaluated on the worker, and drawing them evaluates nothing here.
     cw::app::MainWindow w(recovery_.path());
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
     QString error;
-    QVERIFY2(w.openPath(QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/bunny-network.cwk"), &error),
-             qPrintable(error));
+    QVERIFY2(showBunnyNetwork(w, &error), qPrintable(error));
     cw::commands::Document& doc = w.document();
     const int c = unpinnedCurve(doc.network());
     QVERIFY(c >= 0);
