@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CurveworkArchitecture)
 
 # ./build.sh fuzz: only the loaders, with clang's libFuzzer and sanitizers (tests/fuzz).
 option(CURVEWORK_FUZZ "Build only the loaders' fuzz targets (clang, libFuzzer)" OFF)

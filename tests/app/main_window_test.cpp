@@ -40,6 +40,23 @@ namespace {
 
 QString sample(const char* name) { return QStringLiteral(CURVEWORK_RESOURCES_DIR "/samples/") + name; }
 
+/** The presets as a file written by another build holds them: the same curves, control points
+ *  equal up to the rounding of that build's instruction set (FMA or not: 1e-12 of the unit
+ *  frame the presets are drawn in). */
+bool holdsThePresets(const std::vector<cw::core::LibraryCurve>& curves) {
+  const std::vector<cw::core::LibraryCurve> presets = cw::core::allPresets();
+  if (curves.size() != presets.size()) return false;
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    const auto &a = curves[i], &b = presets[i];
+    if (a.name != b.name || a.closed != b.closed || a.spline != b.spline || a.sampleCount != b.sampleCount ||
+        a.controlPoints.size() != b.controlPoints.size())
+      return false;
+    for (std::size_t k = 0; k < a.controlPoints.size(); ++k)
+      if ((a.controlPoints[k] - b.controlPoints[k]).lpNorm<Eigen::Infinity>() > 1e-12) return false;
+  }
+  return true;
+}
+
 using cw::test::saveShot;
 
 /** Share of pixels whose colour differs noticeably between two same-sized images. */
@@ -210,7 +227,7 @@ private slots:
     QString error;
     QVERIFY2(w.openPath(sample("bunny-network.cwk"), &error), qPrintable(error));
     QVERIFY(w.document().network().curveCount() >= 20);
-    QCOMPARE(w.document().library().curves, cw::core::allPresets());
+    QVERIFY(holdsThePresets(w.document().library().curves));
     QTest::qWait(100);
     const QImage shot = cw::views::grabWidget(w);
     saveShot(shot, "main_window_sample_project.png");

@@ -101,7 +101,9 @@ TEST(SketchSculpt, theDraggerMovesOnlyItsDiscAndItsCentreByTheOffset) {
   for (std::size_t i = 0; i < a.points.size(); ++i) {
     if (a.domain[i].norm() >= 0.25) EXPECT_EQ(a.points[i], b.points[i]) << i;
     else ++inside;
-    if (a.domain[i].norm() < 1e-15) EXPECT_LT((b.points[i] - a.points[i] - offset).norm(), 1e-15);
+    if (a.domain[i].norm() < 1e-15) {
+      EXPECT_LT((b.points[i] - a.points[i] - offset).norm(), 1e-15);
+    }
   }
   EXPECT_GT(inside, 4);
 }

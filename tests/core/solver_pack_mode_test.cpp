@@ -340,7 +340,9 @@ TEST(PackMode, StopsOnceTheEnergySettles) {
   EXPECT_TRUE(r.settled || r.converged);
   ASSERT_LT(int(r.energy.size()), 400);
   const std::size_t k = r.energy.size();
-  if (r.settled) EXPECT_LT(r.energy[k - 1 - kPackSettleWindow] - r.energy[k - 1], 1e-3 * std::abs(r.energy[k - 1]));
+  if (r.settled) {
+    EXPECT_LT(r.energy[k - 1 - kPackSettleWindow] - r.energy[k - 1], 1e-3 * std::abs(r.energy[k - 1]));
+  }
 }
 
 TEST(PackMode, CurvatureOrientationFollowsThePrincipalDirection) {
