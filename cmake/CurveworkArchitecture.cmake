@@ -19,8 +19,8 @@ if(CURVEWORK_ARCH STREQUAL "auto")
   file(WRITE ${_cw_probe} [=[
 int main() {
   __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2") &&
-                 __builtin_cpu_supports("movbe") ? 0 : 1;
+  // The features x86-64-v3 adds that both GCC and clang can ask for (clang 14 has no "movbe").
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2") ? 0 : 1;
 }
 ]=])
   try_run(_cw_arch_runs _cw_arch_compiles ${CMAKE_BINARY_DIR}/curvework_arch_probe ${_cw_probe}
