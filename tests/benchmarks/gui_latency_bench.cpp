@@ -134,7 +134,11 @@ int main(int argc, char** argv) {
   QTest::mousePress(view, Qt::LeftButton, {}, grab);
   QPoint at = grab;
   int direction = 1;
+  // A mouse reports at its own pace whatever the window is doing: a precise timer keeps to its
+  // schedule, where a coarse one re-arms from each late tick and slows the hand down with the
+  // window it measures (about 28 moves a second instead of 60 while frames take 25 ms).
   QTimer hand;
+  hand.setTimerType(Qt::PreciseTimer);
   QObject::connect(&hand, &QTimer::timeout, [&] {
     if (std::abs(at.y() + direction * kDragPixelsPerMove - grab.y()) > kDragReachPixels) direction = -direction;
     at += QPoint(0, direction * kDragPixelsPerMove);
