@@ -1,8 +1,9 @@
 # The instruction set the build targets. The dense kernels of the Cholesky factorisation
-# (Eigen's matrix products) are most of a Newton step at scale; built for x86-64-v3 (AVX2 and
-# FMA) instead of the plain x86-64 baseline, one factorisation of the 3000-circle Hessian
-# (237,000 DOFs) took 142 ms instead of 313 ms on the 2-core build machine, and a whole step of
-# that packing 0.37 s instead of 0.48 s (docs/benchmarks.md, "Instruction set").
+# (Eigen's matrix products) are most of a Newton step at scale. With AVX2 and FMA (-mavx2 -mfma,
+# the part of x86-64-v3 that matters here) instead of the plain x86-64 baseline, one
+# factorisation of the 3000-circle Hessian (237,000 DOFs) took 142 ms instead of 313 ms on the
+# 2-core build machine; built for x86-64-v3, a whole step of that packing took 0.37 s instead of
+# 0.48 s (docs/benchmarks.md, "Instruction set").
 #
 # CURVEWORK_ARCH:
 #   auto      x86-64-v3 when the building machine runs it (the build runs where it is built),
