@@ -22,6 +22,7 @@ if(CURVEWORK_FUZZ)
 endif()
 include(CurveworkDependencies)
 include(CurveworkSanitizers)
+include(CurveworkPrecompiledHeaders)
 
 # Our code builds warning-free with these; third-party headers come in as system headers.
 add_compile_options(-Wall -Wextra)

@@ -1,6 +1,7 @@
 # app/: the two executables, wiring only.
 add_library(curvework_app_gui STATIC gui/main_window.cpp gui/main_window_files.cpp gui/library_wiring.cpp gui/network_wiring.cpp gui/analysis_wiring.cpp gui/export_wiring.cpp gui/window_layout.cpp gui/help_dialogs.cpp gui/edit_relaxation.cpp gui/preferences.cpp gui/background_open.cpp gui/surface_display.cpp gui/sketch_wiring.cpp)
 set_target_properties(curvework_app_gui PROPERTIES AUTOMOC ON)
+curvework_precompile(curvework_app_gui ${CURVEWORK_PCH_QT_WIDGETS})
 target_link_libraries(curvework_app_gui PUBLIC curvework_views curvework_commands curvework_plugins Qt6::Widgets)
 
 add_executable(curvework gui/main.cpp)
@@ -12,3 +13,6 @@ target_link_libraries(curvework-cli PRIVATE curvework_core curvework_views Qt6::
 target_compile_definitions(curvework-cli PRIVATE
   CURVEWORK_VERSION="${PROJECT_VERSION}"
   CURVEWORK_SOURCE_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}")
+# Both have every macro of the GUI library and a few of their own: its header fits them.
+curvework_precompile_like(curvework curvework_app_gui)
+curvework_precompile_like(curvework-cli curvework_app_gui)

@@ -26,6 +26,8 @@ endif()
 # swap and never read, so only that check is off, only where the heat method is compiled.
 function(curvework_cgal_heat_method_sanitizer_exception source)
   if(CURVEWORK_SANITIZE STREQUAL "address")
-    set_source_files_properties(${source} PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool)
+    # Its own flags: the target's precompiled header (built with -fsanitize=bool) would not fit.
+    set_source_files_properties(${source} PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool
+                                SKIP_PRECOMPILE_HEADERS ON)
   endif()
 endfunction()

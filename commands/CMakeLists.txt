@@ -13,4 +13,5 @@ add_library(curvework_commands STATIC
   document_sketch.cpp
 )
 set_target_properties(curvework_commands PROPERTIES AUTOMOC ON)
+curvework_precompile(curvework_commands ${CURVEWORK_PCH_QT_CORE})
 target_link_libraries(curvework_commands PUBLIC curvework_core Qt6::Core Qt6::Gui)

@@ -116,6 +116,7 @@ add_library(curvework_core STATIC
 )
 curvework_cgal_heat_method_sanitizer_exception(surface/geodesic_distance.cpp)
 target_include_directories(curvework_core PUBLIC ${PROJECT_SOURCE_DIR})
+curvework_precompile(curvework_core ${CURVEWORK_PCH_CORE})
 target_link_libraries(curvework_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL CGAL::Eigen3_support OpenSubdiv::osdCPU Spectra::Spectra tinyxml2::tinyxml2

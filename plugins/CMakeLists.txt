@@ -17,4 +17,5 @@ add_library(curvework_plugins STATIC
   slicing/slice_analogy_panel.cpp
 )
 set_target_properties(curvework_plugins PROPERTIES AUTOMOC ON)
+curvework_precompile(curvework_plugins ${CURVEWORK_PCH_QT_WIDGETS})
 target_link_libraries(curvework_plugins PUBLIC curvework_core curvework_commands Qt6::Widgets)

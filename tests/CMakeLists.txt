@@ -14,6 +14,7 @@ function(curvework_test name label)
     CURVEWORK_TEST_DATA_DIR="${CURVEWORK_TEST_DATA_DIR}"
     CURVEWORK_RESOURCES_DIR="${CURVEWORK_RESOURCES_DIR}")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${label}")
+  curvework_share_test_pch(${name} CURVEWORK_CORE_TEST_PCH_OWNER ${CURVEWORK_PCH_CORE_TESTS})
 endfunction()
 
 add_subdirectory(core)

@@ -25,6 +25,8 @@ add_library(curvework_views STATIC
   print_panel.cpp
 )
 set_target_properties(curvework_views PROPERTIES AUTOMOC ON)
+curvework_precompile(curvework_views ${CURVEWORK_PCH_QT_WIDGETS}
+  <vtkSmartPointer.h> <vtkNew.h> <vtkActor.h> <vtkPolyData.h> <vtkPoints.h> <vtkRenderer.h>)
 target_link_libraries(curvework_views
   PUBLIC curvework_core Qt6::Widgets Qt6::OpenGL
   PRIVATE ${VTK_LIBRARIES})

@@ -70,9 +70,12 @@ std::string sectionTag(char section, int sequence) {
   return section + rightJustified(integer(sequence), kNumberColumns);
 }
 
-std::string padded(std::string data, int width) {
-  data.resize(static_cast<std::size_t>(width), ' ');
-  return data;
+// Copies rather than resizing a by-value argument: GCC 12 misreads the moved-from short string
+// of the latter as an overflow (-Wstringop-overflow).
+std::string padded(const std::string& data, int width) {
+  std::string out = data.substr(0, static_cast<std::size_t>(width));
+  out.append(static_cast<std::size_t>(width) - out.size(), ' ');
+  return out;
 }
 
 /** Packs parameters, each followed by its delimiter, into lines of `width` columns. A number

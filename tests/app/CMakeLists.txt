@@ -14,6 +14,8 @@ function(curvework_gui_test name)
   # Serial: windows of tests running side by side in one X server steal each other's
   # keyboard focus, and shortcuts reach only the active window.
   set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
+  curvework_share_test_pch(${name} CURVEWORK_GUI_TEST_PCH_OWNER ${CURVEWORK_PCH_QT_WIDGETS} <QTest>
+    <QSignalSpy> <QTemporaryDir> <QStandardPaths> <QDir> <QFile>)
 endfunction()
 
 curvework_gui_test(test_app_main_window main_window_test.cpp)
@@ -38,6 +40,8 @@ function(curvework_cli_test name source timeout)
   add_dependencies(${name} curvework-cli)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS app TIMEOUT ${timeout})
+  curvework_share_test_pch(${name} CURVEWORK_CLI_TEST_PCH_OWNER ${CURVEWORK_PCH_STD} <QTest>
+    <QProcess> <QTemporaryDir> <QDir> <QFile> <QJsonDocument> <QJsonObject> <QJsonArray>)
 endfunction()
 
 add_executable(test_app_cli cli_test.cpp)
