@@ -46,6 +46,8 @@ build() {
   install_missing
   local launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  # Lets ccache cache the files that use a precompiled header (cmake/CurveworkPrecompiledHeaders.cmake).
+  export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
   cmake --build "$BUILD_DIR" -j "$(nproc)"
 }
