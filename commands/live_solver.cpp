@@ -54,6 +54,7 @@ void LiveSolver::start(std::shared_ptr<const core::LimitSurface> surface, const 
     std::lock_guard lock(mutex_);
     pendingPulls_.reset();
     pendingEdits_.clear();
+    heldTime_ = {};
     SolverSnapshot s;
     s.network = network;
     latest_ = std::move(s);
@@ -149,6 +150,35 @@ void LiveSolver::notifyStepped() {
   emit stepped();
 }
 
+void LiveSolver::holdSteps(bool hold) {
+  {
+    std::lock_guard lock(mutex_);
+    if (hold == held_) return;
+    held_ = hold;
+    if (hold) heldSince_ = std::chrono::steady_clock::now();
+  }
+  if (!hold) wake_.notify_all();
+}
+
+bool LiveSolver::holding() const {
+  std::lock_guard lock(mutex_);
+  return held_;
+}
+
+std::chrono::nanoseconds LiveSolver::heldTime() const {
+  std::lock_guard lock(mutex_);
+  return heldTime_;
+}
+
+void LiveSolver::waitOutHold() {
+  std::unique_lock lock(mutex_);
+  if (!held_) return;
+  const auto start = std::chrono::steady_clock::now();
+  // Measured from when the hold began: a hold set long ago (a lost release) is already over.
+  wake_.wait_until(lock, heldSince_ + kFrameHoldLimit, [&] { return !held_ || stopRequested_; });
+  heldTime_ += std::chrono::steady_clock::now() - start;
+}
+
 void LiveSolver::run(WorkerState state) {
   QString why;
   try {
@@ -205,6 +235,7 @@ void LiveSolver::runSteps(WorkerState& state) {
       }
     }
     if (pulls || !edits.empty()) energies.clear();  // a changed problem: watch it anew
+    waitOutHold();
     core::StepReport report = solver->step();
     converged = report.status == core::StepReport::Status::Converged;
     // The gradient test alone may never pass in floating point (barrier and surface noise

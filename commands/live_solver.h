@@ -73,6 +73,19 @@ public:
    *  through `editFailed` and leaves the worker's network as it was. */
   void postEdit(std::function<void(core::Network&)> edit);
 
+  /** Holds the worker before its next step while a frame is drawn (true) and lets it go on
+   *  (false). With a software renderer the frame's rasteriser threads need the cores the
+   *  solver steps on; a hold never lasts longer than kFrameHoldLimit, so a frame whose end is
+   *  never reported costs steps, not the solve. Thread-safe. */
+  void holdSteps(bool hold);
+  bool holding() const;
+  /** How long the worker has waited in holds since start() (for the benchmarks and tests). */
+  std::chrono::nanoseconds heldTime() const;
+  /** The longest a hold keeps the worker: a software frame takes 15 to 30 ms of the
+   *  rasterisers' time (the 40-circle bunny on two cores), so a frame that never reports its
+   *  end costs at most this much solver time. */
+  static constexpr std::chrono::milliseconds kFrameHoldLimit{40};
+
   /** The newest published state, if any step or the start has published one. */
   std::optional<SolverSnapshot> latestSnapshot() const;
   /** The latest snapshot's display points of `curve` when they belong to exactly these surface
@@ -112,6 +125,8 @@ private:
   /** On the GUI thread: emits stepped, or waits until kSnapshotInterval has passed since the
    *  last time it did. */
   void notifyStepped();
+  /** On the worker, before a step: waits while a hold is on, at most kFrameHoldLimit. */
+  void waitOutHold();
 
   std::thread worker_;
   std::atomic<bool> running_{false};
@@ -123,6 +138,9 @@ private:
   std::deque<std::function<void(core::Network&)>> pendingEdits_;
   std::optional<SolverSnapshot> latest_;
   bool notificationPending_ = false;
+  bool held_ = false;
+  std::chrono::steady_clock::time_point heldSince_;
+  std::chrono::nanoseconds heldTime_{0};
   std::chrono::steady_clock::time_point lastNotified_;  ///< GUI thread only
 };
 

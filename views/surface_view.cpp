@@ -125,6 +125,7 @@ SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), d_(std::make_unique
   setMinimumSize(200, 150);
   d_->glWindow = new SurfaceViewWindow(this, {[this] { initializeGL(); }, [this] { paintGL(); },
                                               [this](int w, int h) { resizeGL(w, h); }});
+  connect(d_->glWindow, &QOpenGLWindow::frameSwapped, this, &SurfaceView::frameShown);
   auto* container = QWidget::createWindowContainer(d_->glWindow, this);
   container->setFocusPolicy(Qt::NoFocus);
   container->setAttribute(Qt::WA_TransparentForMouseEvents);
@@ -219,6 +220,7 @@ void SurfaceView::paintGL() {
   QElapsedTimer frame;
   frame.start();
   d_->window->Render();
+  emit frameSubmitted();
   if (!d_->scene.coarseSurfaceShown()) d_->fullFrameMs = static_cast<double>(frame.nsecsElapsed()) * 1e-6;
   blitFrame(d_->glWindow->defaultFramebufferObject(), QSize(width(), height()) * devicePixelRatioF());
   emit frameDrawn();

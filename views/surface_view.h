@@ -165,6 +165,11 @@ signals:
   void cameraChanged();
   /** A frame was drawn (for benchmarks: how many of the network's changes reach the screen). */
   void frameDrawn();
+  /** VTK has issued a frame (the renderer's threads draw it now), and the frame is on screen
+   *  (after the swap, when a software renderer's threads are done with it): the live solver
+   *  leaves them the cores in between. */
+  void frameSubmitted();
+  void frameShown();
 
 protected:
   void mousePressEvent(QMouseEvent* e) override;

@@ -29,6 +29,12 @@ NetworkWiring::NetworkWiring(commands::Document& doc, commands::LiveSolver& solv
           [this](const QString& why) { status_.setText(tr("edit refused: %1").arg(why)); });
   connect(&solver_, &commands::LiveSolver::failed, this,
           [this](const QString& why) { status_.setText(tr("solver failed: %1").arg(why)); });
+  // A frame has the cores while the renderer draws it: on two cores with a software renderer
+  // the drag's snapshots drawn went from 23-26 to 28.5-30 a second, for a quarter of the solver's
+  // steps (docs/benchmarks.md, "The workstation while the live solver runs"); with a GPU the
+  // hold is the moment the swap waits for it.
+  connect(&view_, &views::SurfaceView::frameSubmitted, this, [this] { solver_.holdSteps(true); });
+  connect(&view_, &views::SurfaceView::frameShown, this, [this] { solver_.holdSteps(false); });
 }
 
 void NetworkWiring::setHighlight(const plugins::NetworkHighlight& highlight) {

@@ -164,6 +164,30 @@ private slots:
     doc.newDocument();
   }
 
+  void aFrameHoldsTheLiveSolverUntilItIsOnScreen() {
+    // While the renderer draws a frame the live solver waits (a software renderer's threads
+    // need the cores); once the frame is shown it goes on.
+    cw::app::MainWindow w(recovery_.path());
+    QString error;
+    QVERIFY2(showBunnyNetwork(w, &error), qPrintable(error));
+    cw::commands::LiveSolver& solver = w.solver();
+    int submitted = 0, heldWhileDrawn = 0;
+    // Connected after the window's own wiring, so it sees the hold that wiring set.
+    QObject::connect(&w.view(), &cw::views::SurfaceView::frameSubmitted, &w, [&] {
+      ++submitted;
+      heldWhileDrawn += solver.holding();
+    });
+    QVERIFY(!solver.holding());
+    w.view().requestFrame();
+    QTRY_VERIFY_WITH_TIMEOUT(submitted >= 1, 10000);
+    QCOMPARE(heldWhileDrawn, submitted);
+    QTRY_VERIFY_WITH_TIMEOUT(!solver.holding(), 10000);  // lifted when the frame was shown
+    w.view().requestFrame();
+    QTRY_VERIFY_WITH_TIMEOUT(submitted >= 2, 10000);
+    QCOMPARE(heldWhileDrawn, submitted);
+    QTRY_VERIFY_WITH_TIMEOUT(!solver.holding(), 10000);
+  }
+
   void aNewDisplayLevelIsBuiltOffTheGuiThread() {
     cw::app::MainWindow w(recovery_.path());
     w.show();

@@ -7,6 +7,7 @@
 // (`xvfb-run -a ./build/tests/benchmarks/bench_gui_latency`).
 #include "app/gui/main_window.h"
 #include "commands/document.h"
+#include "commands/live_solver.h"
 #include "core/surface/limit_surface.h"
 #include "plugins/manual/manual_mode.h"
 #include "views/surface_view.h"
@@ -21,6 +22,7 @@
 #include <QTimer>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <cstdio>
 #include <optional>
@@ -66,11 +68,13 @@ int main(int argc, char** argv) {
   cw::views::SurfaceView::useVtkSurfaceFormat();
   QApplication app(argc, argv);
   QStandardPaths::setTestModeEnabled(true);
-  // Arguments: [--full-detail] [--window WxH] [project.cwk]; --full-detail keeps the full
-  // surface while the network moves (no coarse stand-in for slow frames), for comparison;
-  // --window sets the main window's size (default 1600x1000).
+  // Arguments: [--full-detail] [--no-frame-hold] [--window WxH] [project.cwk]; --full-detail
+  // keeps the full surface while the network moves (no coarse stand-in for slow frames), for
+  // comparison; --no-frame-hold lets the solver step while frames are drawn; --window sets the
+  // main window's size (default 1600x1000).
   QStringList args = app.arguments().mid(1);
   const bool fullDetail = args.removeAll("--full-detail") > 0;
+  const bool frameHold = args.removeAll("--no-frame-hold") == 0;
   QSize windowSize(1600, 1000);
   if (const int at = args.indexOf("--window"); at >= 0 && at + 1 < args.size()) {
     const QStringList wh = args[at + 1].split('x');
@@ -89,6 +93,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (fullDetail) w.view().setInteractiveFrameBudget(1e9);
+  if (!frameHold)  // connected after the window's own hold, so each frame's hold is lifted at once
+    QObject::connect(&w.view(), &cw::views::SurfaceView::frameSubmitted, &w, [&w] { w.solver().holdSteps(false); });
   w.activateMode("manual");
   auto* mode = dynamic_cast<cw::plugins::ManualMode*>(w.modes().active());
   if (!mode) return 1;
@@ -145,11 +151,15 @@ int main(int argc, char** argv) {
     moveTo(view, at);
   });
   drawn = received = 0;
+  const auto heldBefore = w.solver().heldTime();
+  const int iterationBefore = w.solver().latestSnapshot() ? w.solver().latestSnapshot()->iteration : 0;
   probe.start(kProbeMs);
   hand.start(kMoveMs);
   QTest::qWait(kDragMs);
   hand.stop();
   probe.stop();
+  const double held = std::chrono::duration<double>(w.solver().heldTime() - heldBefore).count();
+  const int steps = (w.solver().latestSnapshot() ? w.solver().latestSnapshot()->iteration : 0) - iterationBefore;
   QTest::mouseRelease(view, Qt::LeftButton, {}, at);
   w.settleMode();
 
@@ -163,8 +173,10 @@ int main(int argc, char** argv) {
   std::printf("{\n \"project\": \"%s\",\n \"full_detail\": %s,\n \"curves\": %d,\n \"drag_seconds\": %.1f,\n"
               " \"event_loop_lateness_median_ms\": %.1f,\n \"event_loop_lateness_max_ms\": %.1f,\n"
               " \"snapshots_received_per_second\": %.1f,\n \"snapshots_drawn_per_second\": %.1f,\n"
-              " \"full_frame_ms_median\": %.1f\n}\n",
+              " \"full_frame_ms_median\": %.1f,\n \"frame_hold\": %s,\n \"solver_held_fraction\": %.2f,\n"
+              " \"solver_steps_per_second\": %.0f\n}\n",
               qPrintable(QFileInfo(path).fileName()), fullDetail ? "true" : "false", w.document().network().curveCount(), kDragMs / 1000.0, median,
-              worst, received / (kDragMs / 1000.0), drawn / (kDragMs / 1000.0), frames[frames.size() / 2]);
+              worst, received / (kDragMs / 1000.0), drawn / (kDragMs / 1000.0), frames[frames.size() / 2],
+              frameHold ? "true" : "false", held / (kDragMs / 1000.0), steps / (kDragMs / 1000.0));
   return 0;
 }

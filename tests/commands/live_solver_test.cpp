@@ -157,6 +157,39 @@ TEST(LiveSolver, AFailureInTheWorkerIsReportedNotFatal) {
   solver.stop();
 }
 
+TEST(LiveSolver, AHoldNobodyLiftsEndsAtItsLimitAndTheSolveGoesOn) {
+  // A frame holds the worker before its next step; were the frame's end never reported, the
+  // solve would still go on after kFrameHoldLimit.
+  Scene scene;
+  commands::LiveSolver solver;
+  using Clock = std::chrono::steady_clock;
+  std::vector<Clock::time_point> stepEnds;  // written by the worker only, read after stop()
+  constexpr int kHeldAfter = 3, kLast = 6;
+  solver.start(scene.surface, scene.network, scene.all(), {},
+               [&](core::NetworkSolver&, const core::StepReport&, int iteration) {
+                 stepEnds.push_back(Clock::now());
+                 if (iteration == kHeldAfter) solver.holdSteps(true);
+                 return iteration < kLast;
+               });
+  QElapsedTimer t;
+  t.start();
+  while ((!solver.latestSnapshot() || !solver.latestSnapshot()->converged) && t.elapsed() < 20000)
+    QCoreApplication::processEvents();
+  EXPECT_TRUE(solver.holding());  // nobody lifted it
+  solver.stop();
+  ASSERT_EQ(static_cast<int>(stepEnds.size()), kLast);
+  const auto held = stepEnds[kHeldAfter] - stepEnds[kHeldAfter - 1];
+  EXPECT_GE(held, commands::LiveSolver::kFrameHoldLimit);
+  EXPECT_GE(solver.heldTime(), commands::LiveSolver::kFrameHoldLimit / 2);
+  // Only that step waited: the hold, begun long ago, is over for the later ones.
+  for (int i = kHeldAfter + 1; i < kLast; ++i)
+    EXPECT_LT(stepEnds[i] - stepEnds[i - 1], held) << "step " << i + 1;
+  const auto snap = solver.latestSnapshot();
+  ASSERT_TRUE(snap.has_value());
+  EXPECT_EQ(snap->iteration, kLast);
+  EXPECT_TRUE(scene.consistent(snap->network));
+}
+
 TEST(LiveSolver, ABadStartThrowsAndRunsNothing) {
   Scene scene;
   commands::LiveSolver solver;
