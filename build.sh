@@ -101,8 +101,9 @@ MSG
       sanitized address "${CURVEWORK_ASAN_DIR:-build-asan}" 'core|commands' 'test_core_.*|test_commands.*|crash_helper'
     ;;
   tsan)
-    # Qt is not instrumented: its queued-call handoff is suppressed (tests/sanitizers/tsan.supp).
-    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/sanitizers/tsan.supp" \
+    # Qt is not instrumented: its queued-call handoff is suppressed (tests/sanitizers/tsan.supp);
+    # the longest history, so that the worker's side of a report keeps the stack those name.
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 history_size=7 suppressions=$PWD/tests/sanitizers/tsan.supp" \
       sanitized thread "${CURVEWORK_TSAN_DIR:-build-tsan}" 'core|commands' "$THREADED_TESTS"
     ;;
   build) build ;;

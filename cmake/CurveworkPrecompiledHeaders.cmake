@@ -5,7 +5,14 @@
 #
 # A file compiled against a header it could not use (other flags) falls back to reading the header
 # text, so a group mismatch costs time, never correctness; -Winvalid-pch says when it happens.
-option(CURVEWORK_PCH "Precompile the heavy third-party headers" ON)
+# Off under the sanitizers: ThreadSanitizer's reports then lose the inlined Qt header frames its
+# suppressions name (tests/sanitizers/tsan.supp), and those builds are not the ones kept short.
+if(CURVEWORK_SANITIZE)
+  set(_cw_pch_default OFF)
+else()
+  set(_cw_pch_default ON)
+endif()
+option(CURVEWORK_PCH "Precompile the heavy third-party headers" ${_cw_pch_default})
 
 set(CURVEWORK_PCH_STD
   <algorithm> <array> <atomic> <cmath> <cstdint> <filesystem> <functional> <limits> <map>
