@@ -1,12 +1,12 @@
 # Precompiled headers: the standard library, Eigen, nlohmann-json, GoogleTest and Qt are parsed
 # once per target group instead of once per source file. Parsing them took 3 to 5 s of each
-# file's 5 to 40 s compile on the 2-core build machine, so a clean build is several minutes shorter
+# file's 5 to 40 s compile on the 2-core build machine; a clean build compiles about a fifth less
 # (figures in docs/benchmarks.md, "Build time").
 #
 # A file compiled against a header it could not use (other flags) falls back to reading the header
 # text, so a group mismatch costs time, never correctness; -Winvalid-pch says when it happens.
-# Off under the sanitizers: ThreadSanitizer's reports then lose the inlined Qt header frames its
-# suppressions name (tests/sanitizers/tsan.supp), and those builds are not the ones kept short.
+# Off by default under the sanitizers: those builds are not the ones kept short, and they are
+# compared with the sanitizer runs before the headers (docs/hardening.md).
 if(CURVEWORK_SANITIZE)
   set(_cw_pch_default OFF)
 else()
