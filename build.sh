@@ -6,6 +6,7 @@
 #   ./build.sh fuzz [SECONDS]  the loaders' libFuzzer targets (clang, sanitizers), SECONDS each (default 60)
 #   ./build.sh asan   the core and commands suites under AddressSanitizer + UBSan (build-asan/)
 #   ./build.sh tsan   the threaded suites under ThreadSanitizer (build-tsan/)
+# CURVEWORK_CCACHE=1 compiles through ccache (worth it when build directories are made anew often).
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -44,10 +45,15 @@ install_missing() {
 
 build() {
   install_missing
-  local launcher=()
-  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-  # Lets ccache cache the files that use a precompiled header (cmake/CurveworkPrecompiledHeaders.cmake).
-  export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+  # ccache only when asked (CURVEWORK_CCACHE=1): with the precompiled headers a cold cache made
+  # compiling 22 to 27% slower (it hashes each file's 180 MB header), and a fresh machine's cache
+  # is always cold; ninja already rebuilds only what changed.
+  local launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER= -DCMAKE_C_COMPILER_LAUNCHER=)
+  if [ "${CURVEWORK_CCACHE:-0}" = 1 ] && command -v ccache >/dev/null; then
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+    # Lets ccache cache the files that use a precompiled header.
+    export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+  fi
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
   cmake --build "$BUILD_DIR" -j "$(nproc)"
 }
