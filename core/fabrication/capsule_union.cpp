@@ -44,6 +44,8 @@ constexpr double kMaxProjectionVoxels = 0.25;
 /** A crease: a second surface within this many voxels whose normal differs by over 25 degrees. */
 constexpr double kCreaseBandVoxels = 0.5;
 const double kCreaseCosine = std::cos(25.0 * M_PI / 180.0);
+/** How far toward its neighbours' centroid a vertex that shares its cell moves (separateSheets). */
+constexpr double kSheetSeparation = 0.5;
 
 double segmentDistance(const Vector3d& x, const Vector3d& a, const Vector3d& ab, double len2) {
   const double t = len2 > 0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
@@ -238,6 +240,26 @@ std::vector<bool> sharesItsCell(const SolidMesh& m, const VoxelMeshOptions& o) {
   return shared;
 }
 
+/** Moves each vertex that shares its cell a part of the way toward the centroid of its
+ *  neighbours. The mesher can put a cell's two vertices (one per sheet) at the same point, as
+ *  it did where two tubes of a packed sphere came within a voxel of each other; the faces
+ *  around them then meet at that point and the solid fails its self-intersection check on
+ *  every lattice. Each vertex's neighbours lie on its own sheet, so the move takes the two
+ *  apart. */
+void separateSheets(SolidMesh& m, const std::vector<bool>& shared) {
+  std::vector<Vector3d> sum(m.vertices.size(), Vector3d::Zero());
+  std::vector<int> count(m.vertices.size(), 0);
+  for (const Eigen::Vector3i& t : m.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<std::size_t>(t[k]);
+      if (!shared[v]) continue;
+      sum[v] += m.vertices[static_cast<std::size_t>(t[(k + 1) % 3])] + m.vertices[static_cast<std::size_t>(t[(k + 2) % 3])];
+      count[v] += 2;
+    }
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
+    if (count[v] > 0) m.vertices[v] += kSheetSeparation * (sum[v] / count[v] - m.vertices[v]);
+}
+
 /** Moves each vertex onto the exact union of capsules (a few Newton steps on its distance).
  *  The contour's vertices average the crossings of a cell's edges, which lies inside a convex
  *  surface: at r / 5 voxels a tube came out 0.75% thin (1.5% of the torus volume), after the
@@ -246,8 +268,8 @@ std::vector<bool> sharesItsCell(const SolidMesh& m, const VoxelMeshOptions& o) {
  *  other, and the surface would cross itself. So do vertices farther than a fraction of a voxel
  *  from the surface (a bridge across a gap finer than the grid), and vertices that share their
  *  cell with another. */
-void projectOntoCapsules(SolidMesh& m, const LeafIndex& index, const VoxelMeshOptions& o) {
-  const std::vector<bool> shared = sharesItsCell(m, o);
+void projectOntoCapsules(SolidMesh& m, const LeafIndex& index, const VoxelMeshOptions& o,
+                         const std::vector<bool>& shared) {
   tbb::parallel_for(std::size_t{0}, m.vertices.size(), [&](std::size_t v) {
     if (shared[v]) return;
     Vector3d x = m.vertices[v] / o.voxelSize - o.gridOffset;  // index space
@@ -322,7 +344,9 @@ std::optional<SolidMesh> meshCapsuleUnion(const std::vector<Capsule>& capsules, 
     if (!grid) return;
     out = contour(*grid, options.adaptivity);
     grid.reset();
-    if (options.projectToSurface) projectOntoCapsules(*out, index, options);
+    const std::vector<bool> shared = sharesItsCell(*out, options);
+    separateSheets(*out, shared);
+    if (options.projectToSurface) projectOntoCapsules(*out, index, options, shared);
   });
   if (out && progress && !progress(1.0)) out.reset();
   return out;

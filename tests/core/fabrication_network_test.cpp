@@ -3,6 +3,7 @@
 #include "core/fabrication/fabrication.h"
 #include "core/fabrication/space_curves.h"
 #include "core/mesh/mesh_import.h"
+#include "core/project/project.h"
 #include "core/solver/pack_sphere.h"
 #include "core/solver/pack_surface.h"
 #include "tests/test_paths.h"
@@ -103,6 +104,21 @@ TEST(NetworkSolid, APackedBunnyIsPrintable) {
   f.modelSizeMm = 60;
   f.rodRadiusMm = 0.4;
   expectSolidOfNetwork(packed.network, LimitSurfaceEmbedding(limit), f);
+}
+
+TEST(NetworkSolid, TubesWithinAVoxelOfEachOtherMeshOnTheFirstLattice) {
+  // A 13-circle sphere packing where two tubes come within a voxel of each other: the mesher put
+  // a cell's two vertices (one per sheet) at the same point, and the faces meeting there failed
+  // the self-intersection check on every lattice, projected or not.
+  const Project p = loadProject(test::dataFile("regressions/packed-sphere-coincident-sheets.cwk"));
+  const LimitSurface limit(p.mesh);
+  FabricationOptions f;
+  f.modelSizeMm = 60;
+  const auto solid = fabricateSolid(p.network, LimitSurfaceEmbedding(limit), p.parameters, f);
+  ASSERT_TRUE(solid.has_value());
+  EXPECT_EQ(solid->check.problem(), "");
+  EXPECT_EQ(solid->report.attempts, 1);
+  EXPECT_TRUE(solid->report.projected);
 }
 
 TEST(NetworkSolid, ConnectingEveryTouchingPairLeavesOnePartPerGroup) {
