@@ -83,6 +83,7 @@ add_library(curvework_core STATIC
   solver/newton_solver.cpp
   solver/newton_step.cpp
   solver/supernodal_block_solve.cpp
+  solver/supernodal_analysis.cpp
   solver/supernodal_cholesky.cpp
   solver/network_queries.cpp
   solver/pack_sphere.cpp
