@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <numeric>
+#include <stdexcept>
 
 namespace cw::core {
 namespace {
@@ -326,10 +327,30 @@ bool HessianAssembler::finish() {
 bool HessianAssembler::commitPattern() { return merge(false); }
 
 void HessianAssembler::reserve(const Slot* slotList, int slotCount) {
-  constexpr int kMaxVariables = 3 * 6;  // six slots (a connection's), three variables each
-  static const std::array<double, kMaxVariables * kMaxVariables> zeros{};
-  // A spring term: no surface second-derivative part, whose Gauss-Newton models would skip it.
-  addLocal(slotList, slotCount, zeros.data(), zeros.data(), 3 * slotCount, true, 0);
+  // The entries a local term on these slots would add, looked up directly: through addLocal
+  // with zero derivatives the chain rule ran on zeros (reserving the next pattern took 0.46
+  // instead of 0.39 ms a step at 83 circles).
+  struct Group {
+    int dof, width;
+  } grp[kMaxReserveSlots];
+  if (slotCount > kMaxReserveSlots) throw std::invalid_argument("HessianAssembler::reserve: too many slots");
+  int q = 0;
+  for (int s = 0; s < slotCount; ++s) {
+    const Slot& slot = slotList[s];
+    const bool scalar = slot.kind == SlotKind::Scalar;
+    const int dof = scalar ? layout_->scalarDof[slot.id] : layout_->vertexDof[slot.id];
+    if (dof < 0 || std::any_of(grp, grp + q, [&](const Group& g) { return g.dof == dof; })) continue;
+    grp[q++] = {dof, scalar ? 1 : 2};
+  }
+  Lane& lane = lanes_[0];
+  for (int a = 0; a < q; ++a)
+    for (int b = 0; b <= a; ++b) {
+      const Group& R = grp[a].dof >= grp[b].dof ? grp[a] : grp[b];
+      const Group& C = grp[a].dof >= grp[b].dof ? grp[b] : grp[a];
+      for (int c = C.dof; c < C.dof + C.width; ++c)
+        for (int r = std::max(R.dof, c); r < R.dof + R.width; ++r)
+          if (find(r, c) < 0) lane.pending.emplace_back(r, c, 0.0);
+    }
 }
 
 bool HessianAssembler::hasPendingEntries() const {

@@ -108,6 +108,7 @@ public:
   /** Makes room in the pattern for a term over these slots (its entries wherever addLocal
    *  would put them, value 0), to be merged by commitPattern(); values are unchanged. */
   void reserve(const Slot* slotList, int slotCount);
+  static constexpr int kMaxReserveSlots = 6;  ///< a connection's: the most a coupling term has
   /** Whether terms added so far fell outside the pattern (commitPattern() would change it). */
   bool hasPendingEntries() const;
   /** Merges entries that fell outside the pattern; shrinks a pattern that has become mostly
