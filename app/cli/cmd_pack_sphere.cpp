@@ -25,9 +25,15 @@ int runPackSphere(const QStringList& args) {
   const QCommandLineOption level("mesh-level", "Icosphere subdivision of the control mesh (default 3).", "L", "3");
   const QCommandLineOption rod("rod-radius", "Printed rod radius; d_min is half of it (default 0.01).", "R", "0.01");
   const QCommandLineOption dmax("d-max", "Barrier range d_max (default 0.02).", "D", "0.02");
+  const QCommandLineOption hessian(
+      "hessian",
+      "The Newton step's model of the surface term: 'projected' (the default, for any surface: projected per vertex "
+      "onto its positive part) or 'surface-exact' (kept whole, as the seed paper's solver does; the regulariser "
+      "answers where it is indefinite).",
+      "MODEL", "projected");
   const QCommandLineOption out("out", "Project file to write (.cwk).", "result.cwk");
   const QCommandLineOption stats("stats", "Statistics file to write (JSON).", "stats.json");
-  parser.addOptions({curves, iterations, coverage, vertices, level, rod, dmax, out, stats});
+  parser.addOptions({curves, iterations, coverage, vertices, level, rod, dmax, hessian, out, stats});
   if (int rc = parseOrExit(parser, "pack-sphere", args, 0, 0); rc >= 0) return rc;
   if (!parser.isSet(curves)) {
     std::fprintf(stderr, "curvework-cli pack-sphere: --curves N is required (see --help)\n");
@@ -41,6 +47,13 @@ int runPackSphere(const QStringList& args) {
       !readNumber(parser, level, lv, true, error) || !readNumber(parser, rod, o.rodRadius, false, error) ||
       !readNumber(parser, dmax, o.dMax, false, error)) {
     std::fprintf(stderr, "curvework-cli pack-sphere: %s\n", error.c_str());
+    return 2;
+  }
+  if (parser.value(hessian) == "surface-exact") {
+    o.hessianModel = core::HessianModel::SpringsGaussNewton;
+  } else if (parser.value(hessian) != "projected") {
+    std::fprintf(stderr, "curvework-cli pack-sphere: --hessian must be 'projected' or 'surface-exact', not '%s'\n",
+                 qPrintable(parser.value(hessian)));
     return 2;
   }
   o.curves = int(n);

@@ -120,7 +120,9 @@ PackSphereResult packSphere(const PackSphereOptions& o, const std::function<bool
   res.dMin = set.network.parameters().dMin();
   std::vector<int> all(o.curves);
   for (int i = 0; i < o.curves; ++i) all[i] = i;
-  NetworkSolver solver(*set.surface, set.network, all);
+  SolverSettings settings;
+  settings.hessianModel = o.hessianModel;
+  NetworkSolver solver(*set.surface, set.network, all, settings);
   res.dofs = solver.dofCount();
   for (int it = 0; it < o.iterations; ++it) {
     const auto t0 = std::chrono::steady_clock::now();

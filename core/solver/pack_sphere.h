@@ -21,6 +21,7 @@ struct PackSphereOptions {
   double dMax = 0.02;
   /** Start radius as a fraction of half the smallest distance between two circle centres. */
   double startFraction = 0.5;
+  HessianModel hessianModel = SolverSettings{}.hessianModel;
 };
 
 struct PackSphereResult {
