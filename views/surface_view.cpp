@@ -125,7 +125,10 @@ SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), d_(std::make_unique
   setMinimumSize(200, 150);
   d_->glWindow = new SurfaceViewWindow(this, {[this] { initializeGL(); }, [this] { paintGL(); },
                                               [this](int w, int h) { resizeGL(w, h); }});
-  connect(d_->glWindow, &QOpenGLWindow::frameSwapped, this, &SurfaceView::frameShown);
+  connect(d_->glWindow, &QOpenGLWindow::frameSwapped, this, [this] {
+    emit frameShown();
+    if (d_->changed) scheduleIssue();
+  });
   auto* container = QWidget::createWindowContainer(d_->glWindow, this);
   container->setFocusPolicy(Qt::NoFocus);
   container->setAttribute(Qt::WA_TransparentForMouseEvents);
@@ -182,7 +185,42 @@ SurfaceView::~SurfaceView() {
 
 QOpenGLContext* SurfaceView::glContext() const { return d_->glWindow->context(); }
 
-void SurfaceView::requestFrame() { d_->glWindow->update(); }
+void SurfaceView::requestFrame() {
+  // A frame is issued ahead of its paint (issueFrame), so that the renderer's threads draw it
+  // while the event loop goes on; one at a time, the next after the swap that shows it.
+  d_->changed = true;
+  if (!d_->glReady) return d_->glWindow->update();
+  if (!d_->frameIssued) scheduleIssue();
+}
+
+void SurfaceView::scheduleIssue() {
+  if (d_->issueQueued) return;
+  d_->issueQueued = true;
+  QMetaObject::invokeMethod(this, &SurfaceView::issueFrame, Qt::QueuedConnection);
+}
+
+void SurfaceView::issueFrame() {
+  d_->issueQueued = false;
+  if (d_->frameIssued || !d_->changed) return;
+  if (!d_->glReady || !d_->glWindow->isExposed()) return d_->glWindow->update();
+  d_->glWindow->makeCurrent();
+  renderScene();
+  glContext()->functions()->glFlush();  // the renderer's threads start on it now
+  d_->glWindow->doneCurrent();
+  d_->frameIssued = true;
+  d_->glWindow->update();
+}
+
+void SurfaceView::renderScene() {
+  if (d_->resolution != d_->appliedResolution) applyRenderSize();
+  d_->window->GetState()->ResetFramebufferBindings();  // Qt may have bound its own meanwhile
+  QElapsedTimer frame;
+  frame.start();
+  d_->changed = false;
+  d_->window->Render();
+  emit frameSubmitted();
+  if (!d_->scene.coarseSurfaceShown()) d_->fullFrameMs = static_cast<double>(frame.nsecsElapsed()) * 1e-6;
+}
 
 void SurfaceView::initializeGL() {
   d_->window->SetReadyForRendering(true);
@@ -215,13 +253,10 @@ void SurfaceView::applyRenderSize() {
 
 void SurfaceView::paintGL() {
   if (!d_->glReady) return;
-  if (d_->resolution != d_->appliedResolution) applyRenderSize();
-  d_->window->GetState()->ResetFramebufferBindings();  // Qt may have bound its own meanwhile
-  QElapsedTimer frame;
-  frame.start();
-  d_->window->Render();
-  emit frameSubmitted();
-  if (!d_->scene.coarseSurfaceShown()) d_->fullFrameMs = static_cast<double>(frame.nsecsElapsed()) * 1e-6;
+  // An expose or a resize paints what is there now; a frame issued ahead is shown as it is.
+  if (!d_->frameIssued || d_->resolution != d_->appliedResolution) renderScene();
+  d_->frameIssued = false;
+  d_->window->GetState()->ResetFramebufferBindings();
   blitFrame(d_->glWindow->defaultFramebufferObject(), QSize(width(), height()) * devicePixelRatioF());
   emit frameDrawn();
   // Slow full frames mean the stand-in will be drawn once things move: prepare it now, while

@@ -183,6 +183,9 @@ private:
   void initializeGL();
   void resizeGL(int w, int h);
   void paintGL();
+  void issueFrame();
+  void scheduleIssue();
+  void renderScene();
   void blitFrame(unsigned int framebuffer, const QSize& pixels);
   double renderScale() const;  // VTK pixels per widget pixel
   void applyRenderSize();

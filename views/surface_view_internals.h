@@ -34,6 +34,9 @@ struct SurfaceView::Internals {
   double resolution = 1.0;         ///< the fraction of the view's pixels to draw (below 1 while things move)
   double appliedResolution = 1.0;  ///< the fraction VTK's window has now (set when the context is current)
   QTimer* idle = nullptr;          ///< back to the full surface when nothing moved for a while
+  bool changed = false;            ///< something to draw has changed since the last frame was issued
+  bool issueQueued = false;        ///< issueFrame is posted
+  bool frameIssued = false;        ///< VTK has issued a frame that no paint has shown yet
 };
 
 }  // namespace cw::views

@@ -10,6 +10,7 @@
 #include <QMouseEvent>
 #include <QSurfaceFormat>
 #include <QTest>
+#include <QTimer>
 
 namespace {
 
@@ -68,6 +69,37 @@ private slots:
     for (int y = 0; y < wire.height(); y += 2)
       for (int x = 0; x < wire.width(); x += 2) changed += wire.pixel(x, y) != sphere.pixel(x, y);
     QVERIFY(changed > 50);
+  }
+
+  void aFrameIsIssuedAheadOfItsPaintAndRequestsMeanwhileGiveOneMore() {
+    cw::views::SurfaceView v;
+    QVERIFY(showSphere(v));
+    QVERIFY(drawOneFrame(v));
+    // Between VTK issuing a frame and the paint that shows it, the event loop runs (the
+    // renderer's threads draw meanwhile).
+    bool loopRan = false, loopRanBeforePaint = false;
+    int submitted = 0, drawn = 0;
+    std::vector<int> submittedAtDraw;
+    QObject::connect(&v, &cw::views::SurfaceView::frameSubmitted, &v, [&] {
+      ++submitted;
+      loopRan = false;
+      QTimer::singleShot(0, &v, [&] { loopRan = true; });
+      if (submitted == 1)  // requests while that frame is on its way: one more frame, not five
+        for (int k = 0; k < 5; ++k) v.requestFrame();
+    });
+    QObject::connect(&v, &cw::views::SurfaceView::frameDrawn, &v, [&] {
+      ++drawn;
+      if (drawn == 1) loopRanBeforePaint = loopRan;
+      submittedAtDraw.push_back(submitted);
+    });
+    v.requestFrame();
+    QTRY_COMPARE_WITH_TIMEOUT(drawn, 2, 5000);
+    QTest::qWait(300);  // nothing left to draw: no further frame
+    QVERIFY(loopRanBeforePaint);
+    QCOMPARE(submitted, 2);
+    QCOMPARE(drawn, 2);
+    // The second frame was issued after the first was shown, with the requests' state.
+    QCOMPARE(submittedAtDraw, (std::vector<int>{1, 2}));
   }
 
   void hoveringMovesPickOnlyWhenAsked() {
