@@ -61,7 +61,30 @@ private slots:
     }
   }
 
+  void theWholeSurfaceTermTakesOtherStepsThanTheProjectedOne() {
+    // On 13 circles the exact surface term is indefinite at some vertices: the two models take
+    // different steps, and both keep the curves apart.
+    QTemporaryDir dir;
+    auto run = [&](const QString& model) {
+      const QString stats = dir.filePath(model + ".json");
+      const Run r = cli({"pack-sphere", "--curves", "13", "--iterations", "60", "--hessian", model, "--stats", stats});
+      QFile f(stats);
+      if (r.exitCode != 0 || !f.open(QIODevice::ReadOnly)) return QJsonObject{};
+      return QJsonDocument::fromJson(f.readAll()).object();
+    };
+    const QJsonObject projected = run("projected"), exact = run("surface-exact");
+    QVERIFY(!projected.isEmpty() && !exact.isEmpty());
+    QVERIFY(exact["min_curve_distance"].toDouble() > exact["d_min"].toDouble());
+    QVERIFY(projected["min_curve_distance"].toDouble() > projected["d_min"].toDouble());
+    const double a = projected["energy"].toArray().last().toDouble(), b = exact["energy"].toArray().last().toDouble();
+    QVERIFY(a != b);
+    QVERIFY(b < exact["energy"].toArray().first().toDouble());
+  }
+
   void refusesBadOptions() {
+    const Run model = cli({"pack-sphere", "--curves", "3", "--hessian", "newton"});
+    QCOMPARE(model.exitCode, 2);
+    QVERIFY(model.err.contains("--hessian must be 'projected' or 'surface-exact', not 'newton'"));
     QCOMPARE(cli({"pack-sphere"}).exitCode, 2);  // --curves is required
     QCOMPARE(cli({"pack-sphere", "--curves", "many"}).exitCode, 2);
     const Run none = cli({"pack-sphere", "--curves", "0"});
