@@ -317,6 +317,7 @@ void SurfaceView::prepareStandIn() {
   d_->resolution = 1.0;
   applyRenderSize();
   d_->glWindow->doneCurrent();
+  d_->frameIssued = false;  // that frame was drawn over: the paint draws the scene again
 }
 
 QImage grabWidget(QWidget& widget) {
@@ -353,6 +354,7 @@ QImage SurfaceView::grabView() {
   d_->window->GetState()->ResetFramebufferBindings();
   image.setDevicePixelRatio(devicePixelRatioF());
   d_->glWindow->doneCurrent();
+  d_->frameIssued = false;  // drawn over, as in prepareStandIn
   requestFrame();
   return image;
 }
