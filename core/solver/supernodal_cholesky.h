@@ -34,7 +34,9 @@ struct Postorder;
  *  Measured on pack-sphere (CPU time per Newton step): against Eigen's SimplicialLDLT with AMD
  *  the same at 37 circles, 10% less at 83 and 28% less at 304. Keeping an ordering across
  *  pattern changes was also tried (with the simplicial factorisation) and rejected: even while
- *  the pattern had grown by under 2%, the extra fill cost more than reordering saved. */
+ *  the pattern had grown by under 2%, the extra fill cost more than reordering saved. Tried
+ *  again with this one, kept only while L grew by at most 0 to 10% per entry of A: no faster at
+ *  83 circles (docs/benchmarks.md, "Both models of the surface term"). */
 class SupernodalCholesky {
 public:
   /** Ordering and symbolic factorisation for the pattern of `lower` (values ignored). */
