@@ -326,14 +326,12 @@ bool HessianAssembler::finish() {
 
 bool HessianAssembler::commitPattern() { return merge(false); }
 
-void HessianAssembler::reserve(const Slot* slotList, int slotCount) {
-  // The entries a local term on these slots would add, looked up directly: through addLocal
-  // with zero derivatives the chain rule ran on zeros (reserving the next pattern took 0.46
-  // instead of 0.39 ms a step at 83 circles).
+template <class Visit>
+bool HessianAssembler::forEachEntry(const Slot* slotList, int slotCount, Visit&& visit) const {
+  if (slotCount > kMaxReserveSlots) throw std::invalid_argument("HessianAssembler: too many slots in one term");
   struct Group {
     int dof, width;
   } grp[kMaxReserveSlots];
-  if (slotCount > kMaxReserveSlots) throw std::invalid_argument("HessianAssembler::reserve: too many slots");
   int q = 0;
   for (int s = 0; s < slotCount; ++s) {
     const Slot& slot = slotList[s];
@@ -342,15 +340,50 @@ void HessianAssembler::reserve(const Slot* slotList, int slotCount) {
     if (dof < 0 || std::any_of(grp, grp + q, [&](const Group& g) { return g.dof == dof; })) continue;
     grp[q++] = {dof, scalar ? 1 : 2};
   }
-  Lane& lane = lanes_[0];
   for (int a = 0; a < q; ++a)
     for (int b = 0; b <= a; ++b) {
       const Group& R = grp[a].dof >= grp[b].dof ? grp[a] : grp[b];
       const Group& C = grp[a].dof >= grp[b].dof ? grp[b] : grp[a];
       for (int c = C.dof; c < C.dof + C.width; ++c)
         for (int r = std::max(R.dof, c); r < R.dof + R.width; ++r)
-          if (find(r, c) < 0) lane.pending.emplace_back(r, c, 0.0);
+          if (!visit(r, c)) return false;
     }
+  return true;
+}
+
+void HessianAssembler::reserve(const Slot* slotList, int slotCount) {
+  // The entries a local term on these slots would add, looked up directly: through addLocal
+  // with zero derivatives the chain rule ran on zeros (reserving the next pattern took 0.46
+  // instead of 0.39 ms a step at 83 circles).
+  Lane& lane = lanes_[0];
+  forEachEntry(slotList, slotCount, [&](int r, int c) {
+    if (find(r, c) < 0) lane.pending.emplace_back(r, c, 0.0);
+    return true;
+  });
+}
+
+bool HessianAssembler::covers(const Slot* slotList, int slotCount) const {
+  return forEachEntry(slotList, slotCount, [&](int r, int c) { return find(r, c) >= 0; });
+}
+
+void HessianAssembler::addGradientOnly(const Slot* slotList, int slotCount, const double* g) {
+  int offset = 0;
+  for (int s = 0; s < slotCount; ++s) {
+    const Slot& slot = slotList[s];
+    if (slot.kind == SlotKind::Scalar) {
+      if (const int dof = layout_->scalarDof[slot.id]; dof >= 0) gradient_(dof) += g[offset];
+      offset += 1;
+      continue;
+    }
+    if (const int dof = layout_->vertexDof[slot.id]; dof >= 0) {
+      const VertexFrame& f = (*frames_)[slot.id];
+      const Mat32& M = slot.kind == SlotKind::Position ? f.J : f.N;
+      const Eigen::Vector2d G = M.transpose() * Eigen::Map<const Eigen::Vector3d>(g + offset);
+      gradient_(dof) += G(0);
+      gradient_(dof + 1) += G(1);
+    }
+    offset += 3;
+  }
 }
 
 bool HessianAssembler::hasPendingEntries() const {

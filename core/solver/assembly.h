@@ -86,6 +86,8 @@ public:
   void add(const Slot* slotList, int slotCount, const energy::Derivatives<N>& d, bool spring = false, int lane = 0) {
     addLocal(slotList, slotCount, d.gradient.data(), d.hessian.data(), N, spring, lane);
   }
+  /** A term's gradient (g in the slots' variables, as for add) without its Hessian; on lane 0. */
+  void addGradientOnly(const Slot* slotList, int slotCount, const double* g);
   /** The bending term's shape, given in its own variables y = (e0, e1, n) with
    *  e0 = x_m - x_a, e1 = x_b - x_m and n the normal at m (energy::bendingInEdges): the chain
    *  rule to (p_a, p_m, p_b) in one pass, written out by hand because this term is a third of
@@ -109,6 +111,8 @@ public:
    *  would put them, value 0), to be merged by commitPattern(); values are unchanged. */
   void reserve(const Slot* slotList, int slotCount);
   static constexpr int kMaxReserveSlots = 6;  ///< a connection's: the most a coupling term has
+  /** Whether the pattern holds every entry a term over these slots would add. */
+  bool covers(const Slot* slotList, int slotCount) const;
   /** Whether terms added so far fell outside the pattern (commitPattern() would change it). */
   bool hasPendingEntries() const;
   /** Merges entries that fell outside the pattern; shrinks a pattern that has become mostly
@@ -154,6 +158,10 @@ private:
   const DofLayout* layout_ = nullptr;
   const std::vector<VertexFrame>* frames_ = nullptr;
   HessianModel model_ = HessianModel::Exact;
+  // Calls visit(row, col) for each lower-triangle entry of a term over the slots; stops, and
+  // returns false, when visit does.
+  template <class Visit>
+  bool forEachEntry(const Slot* slotList, int slotCount, Visit&& visit) const;
   Eigen::VectorXd gradient_;
   Eigen::SparseMatrix<double> matrix_;
   std::vector<char> touched_;

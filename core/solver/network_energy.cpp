@@ -312,6 +312,11 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
     const double v = h <= dMin * dMin ? kInf
                                       : energy::barrier(x(p0), x(p1), x(q0), x(q1), dMin, dMax, mu.intersection,
                                                         assembler ? &d : nullptr);
+    if (assembler && std::isfinite(v) && shallowPair(h, dMin, dMax) && !assembler->covers(slots, 4)) {
+      out.barrier += v;
+      assembler->addGradientOnly(slots, 4, d.gradient.data());
+      continue;
+    }
     if (!term(out.barrier, v, slots, 4, d)) return out;
   }
   return out;
@@ -319,7 +324,7 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
 
 void NetworkEnergy::couplingPattern(const Network& network, const NetworkState& state,
                                     const std::vector<Eigen::Vector3d>& x, const std::vector<EdgePair>& pairs,
-                                    const std::function<void(const Slot*, int)>& visit) const {
+                                    const std::function<void(const Slot*, int, bool)>& visit) const {
   const NetworkParameters& P = network.parameters();
   const Stiffness& mu = P.stiffness;
   const auto X = SlotKind::Position, S = SlotKind::Scalar;
@@ -329,7 +334,7 @@ void NetworkEnergy::couplingPattern(const Network& network, const NetworkState& 
       const RestShape& rest = network.curves()[p.curve].rest;
       const CurveLocation loc = locateOnCurve(rest, p.t);
       const Slot slots[2] = {{X, vertexOf(p.curve, rest.edgeStart(loc.edge))}, {X, vertexOf(p.curve, rest.edgeEnd(loc.edge))}};
-      visit(slots, 2);
+      visit(slots, 2, false);
     }
   for (std::size_t k = 0; k < network.connections().size(); ++k) {
     const Connection& cn = network.connections()[k];
@@ -340,11 +345,11 @@ void NetworkEnergy::couplingPattern(const Network& network, const NetworkState& 
     const Slot b0{X, vertexOf(cn.curveB, rb.edgeStart(lb.edge))}, b1{X, vertexOf(cn.curveB, rb.edgeEnd(lb.edge))};
     if (mu.contact > 0) {
       const Slot slots[6] = {a0, a1, b0, b1, {S, tScalar(int(k), 0)}, {S, tScalar(int(k), 1)}};
-      visit(slots, 6);
+      visit(slots, 6, false);
     }
     if (cn.angle && mu.tangent > 0) {
       const Slot slots[4] = {a0, a1, b0, b1};
-      visit(slots, 4);
+      visit(slots, 4, false);
     }
   }
   const double dMin = P.dMin(), dMax = P.dMax;
@@ -354,7 +359,7 @@ void NetworkEnergy::couplingPattern(const Network& network, const NetworkState& 
     const double h = energy::segmentDistanceSquared(x[p0], x[p1], x[q0], x[q1], nullptr);
     if (h >= dMax * dMax || (mu.intersection <= 0 && h > dMin * dMin)) continue;
     const Slot slots[4] = {{X, p0}, {X, p1}, {X, q0}, {X, q1}};
-    visit(slots, 4);
+    visit(slots, 4, shallowPair(h, dMin, dMax));
   }
 }
 

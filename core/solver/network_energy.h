@@ -78,12 +78,28 @@ public:
   EnergyBreakdown evaluate(const Network& network, const NetworkState& state, const std::vector<VertexFrame>& frames,
                            const std::vector<EdgePair>& pairs, HessianAssembler* assembler, WorkPool* pool = nullptr,
                            Terms terms = Terms::All) const;
-  /** Calls visit(slots, n) for every coupling term that evaluate() would add to an assembler
-   *  at `state` (positions x): pulls, connections (their tangent terms on the edges the next
-   *  step fixes) and the pairs closer than d_max, so that the pattern of the next Hessian can
-   *  be reserved and analysed before it is assembled. */
+  /** Calls visit(slots, n, shallow) for every coupling term that evaluate() would add to an
+   *  assembler at `state` (positions x): pulls, connections (their tangent terms on the edges
+   *  the next step fixes) and the pairs closer than d_max, so that the pattern of the next
+   *  Hessian can be reserved and analysed before it is assembled. `shallow`: a pair whose gap
+   *  is over kShallowPairGap (see there). */
   void couplingPattern(const Network& network, const NetworkState& state, const std::vector<Eigen::Vector3d>& x,
-                       const std::vector<EdgePair>& pairs, const std::function<void(const Slot*, int)>& visit) const;
+                       const std::vector<EdgePair>& pairs,
+                       const std::function<void(const Slot*, int, bool shallow)>& visit) const;
+  /** A pair of edges at distance d is shallow when (d - d_min) > kShallowPairGap (d_max - d_min):
+   *  the barrier's second derivative there is under a quarter of mu / (d_max - d_min)^2, against
+   *  99 of those a tenth of the way from d_min (the barrier and its derivatives vanish at d_max).
+   *  Where the Hessian's pattern does not hold a shallow pair's entries, evaluate() adds its
+   *  energy and gradient and leaves its Hessian out; so pairs coming within d_max do not change
+   *  the pattern, and make the solver analyse it again, on nearly every step (402 of 500 steps
+   *  at 83 circles; docs/benchmarks.md, "Shallow pairs"). Keeping the Hessian's blocks within
+   *  each curve instead (those the pattern holds) slowed the packings down. */
+  static constexpr double kShallowPairGap = 0.9;
+  /** Whether a pair at squared distance h is shallow (see kShallowPairGap). */
+  static bool shallowPair(double h, double dMin, double dMax) {
+    const double d = dMin + kShallowPairGap * (dMax - dMin);
+    return h > d * d;
+  }
   /** Chunks of curves evaluate() splits the curves' own terms into. */
   int chunkCount() const { return static_cast<int>(chunkStart_.size()) - 1; }
 

@@ -84,7 +84,23 @@ void NetworkSolver::Internals::startNextAnalysis(const Network& net) {
   // Also on one thread (the analysis then runs here), so that the patterns, and with them the
   // results, are the same for any thread count.
   if (!analyzed || analysisInFlight) return;
-  energy.couplingPattern(net, state, positions, pairs, [&](const Slot* s, int n) { assembler.reserve(s, n); });
+  // The pattern changes only when a term that must have its Hessian (all but shallow pairs) is
+  // missing from it; then every term is reserved, shallow pairs included, so that those coming
+  // closer later are in it already.
+  struct Term {
+    std::array<Slot, HessianAssembler::kMaxReserveSlots> slots;
+    int count;
+  };
+  std::vector<Term> terms;
+  bool missing = false;
+  energy.couplingPattern(net, state, positions, pairs, [&](const Slot* s, int n, bool shallow) {
+    Term& t = terms.emplace_back();
+    std::copy(s, s + n, t.slots.begin());
+    t.count = n;
+    missing = missing || (!shallow && !assembler.covers(s, n));
+  });
+  if (!missing) return;
+  for (const Term& t : terms) assembler.reserve(t.slots.data(), t.count);
   if (!assembler.commitPattern()) return;  // unchanged: the last analysis holds
   pool.startAsync(analysisTask);
   analysisInFlight = true;

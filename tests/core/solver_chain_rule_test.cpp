@@ -13,6 +13,8 @@
 #include "tests/test_paths.h"
 
 #include <gtest/gtest.h>
+
+#include <array>
 #include <random>
 #include <sstream>
 
@@ -563,6 +565,50 @@ TEST(SolverChainRule, AssemblyInParallelChunksEqualsSerial) {
   }
 }
 
+TEST(SolverChainRule, ShallowPairsOutsideThePatternGiveTheirGradientButNotTheirHessian) {
+  // A shallow pair (NetworkEnergy::kShallowPairGap), whose entries the pattern does not hold,
+  // adds its energy and gradient only; the deeper pairs' entries join the pattern. The
+  // energy and gradient are those of a full assembly.
+  TouchingCircles c;
+  const Network& net = c.net;
+  const NetworkEnergy E(net, c.all);
+  NetworkState s;
+  const std::vector<EdgePair> pairs = c.prepare(E, s);
+  const std::vector<VertexFrame>& frames = c.frames;
+  std::vector<std::array<Slot, 4>> shallow, deep;
+  E.couplingPattern(net, s, c.x, pairs, [&](const Slot* slots, int n, bool isShallow) {
+    if (n == 4) (isShallow ? shallow : deep).push_back({slots[0], slots[1], slots[2], slots[3]});
+  });
+  ASSERT_FALSE(shallow.empty());
+  ASSERT_FALSE(deep.empty());
+
+  HessianAssembler lagged, full;
+  lagged.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
+  E.evaluate(net, s, frames, pairs, &lagged, nullptr, NetworkEnergy::Terms::Curves);
+  lagged.finish();  // the curves' own pattern, no pair in it
+  lagged.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
+  const EnergyBreakdown e = E.evaluate(net, s, frames, pairs, &lagged);
+  lagged.finish();
+  // Every term reserved first, as the solver does once a term that needs its Hessian is missing.
+  full.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
+  E.evaluate(net, s, frames, pairs, &full, nullptr, NetworkEnergy::Terms::Curves);
+  full.finish();
+  E.couplingPattern(net, s, c.x, pairs, [&](const Slot* slots, int n, bool) { full.reserve(slots, n); });
+  full.commitPattern();
+  full.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
+  E.evaluate(net, s, frames, pairs, &full);
+  EXPECT_FALSE(full.finish());
+  EXPECT_EQ(e.total(), E.evaluate(net, s, frames, pairs, nullptr).total());
+  EXPECT_LE((lagged.gradient() - full.gradient()).lpNorm<Eigen::Infinity>(),
+            1e-13 * full.gradient().lpNorm<Eigen::Infinity>());
+  for (const auto& p : deep) EXPECT_TRUE(lagged.covers(p.data(), 4));
+  EXPECT_TRUE(std::any_of(shallow.begin(), shallow.end(), [&](const auto& p) { return !lagged.covers(p.data(), 4); }));
+  for (const auto& p : shallow) EXPECT_TRUE(full.covers(p.data(), 4));
+  // The shallow pairs' Hessians are what the lagged assembly leaves out.
+  const Eigen::MatrixXd a(lagged.lower()), b(full.lower());
+  EXPECT_GT((b - a).cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(SolverChainRule, TheReservedCouplingPatternHoldsTheNextAssembly) {
   // The solver reserves the next Hessian's pattern when a step is accepted and analyses it
   // before the assembly: the coupling terms (here the barrier pairs of touching circles) must
@@ -579,7 +625,7 @@ TEST(SolverChainRule, TheReservedCouplingPatternHoldsTheNextAssembly) {
   E.evaluate(net, s, frames, pairs, &reserved, nullptr, NetworkEnergy::Terms::Curves);
   reserved.finish();
   int terms = 0;
-  E.couplingPattern(net, s, x, pairs, [&](const Slot* slots, int n) { reserved.reserve(slots, n), ++terms; });
+  E.couplingPattern(net, s, x, pairs, [&](const Slot* slots, int n, bool) { reserved.reserve(slots, n), ++terms; });
   EXPECT_GT(terms, 0);
   EXPECT_TRUE(reserved.hasPendingEntries());
   EXPECT_TRUE(reserved.commitPattern());
@@ -589,6 +635,11 @@ TEST(SolverChainRule, TheReservedCouplingPatternHoldsTheNextAssembly) {
   EXPECT_GT(e.barrier, 0);
   EXPECT_FALSE(reserved.hasPendingEntries());
   EXPECT_FALSE(reserved.finish());  // nothing outside the reserved pattern
+  // A fresh assembler with every coupling term reserved up front (without, it would leave the
+  // shallow pairs' Hessians out: see the test above).
+  E.couplingPattern(net, s, x, pairs, [&](const Slot* slots, int n, bool) { fresh.reserve(slots, n); });
+  fresh.commitPattern();
+  fresh.begin(E.layout(), frames, HessianModel::SpringsGaussNewton);
   E.evaluate(net, s, frames, pairs, &fresh);
   fresh.finish();
   // Equal up to the order in which entries met outside the pattern are summed.
