@@ -299,6 +299,17 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
     }
   }
 
+  barrierTerms(network, frames, pairs, assembler, out);
+  return out;
+}
+
+void NetworkEnergy::barrierTerms(const Network& network, const std::vector<VertexFrame>& frames,
+                                 const std::vector<EdgePair>& pairs, HessianAssembler* assembler,
+                                 EnergyBreakdown& out) const {
+  const NetworkParameters& P = network.parameters();
+  const double mu = P.stiffness.intersection;
+  const auto X = SlotKind::Position;
+  auto x = [&](int v) -> const Eigen::Vector3d& { return frames[v].x; };
   const double dMin = P.dMin(), dMax = P.dMax;
   for (const EdgePair& pr : pairs) {
     const auto [p0, p1] = edges_.vertices[pr.a];
@@ -307,19 +318,22 @@ EnergyBreakdown NetworkEnergy::evaluate(const Network& network, const NetworkSta
     if (h >= dMax * dMax) continue;
     out.minDistance = std::min(out.minDistance, std::sqrt(h));
     const Slot slots[4] = {{X, p0}, {X, p1}, {X, q0}, {X, q1}};
-    if (mu.intersection <= 0 && h > dMin * dMin) continue;
+    if (mu <= 0 && h > dMin * dMin) continue;
     energy::Derivatives<12> d;
     const double v = h <= dMin * dMin ? kInf
-                                      : energy::barrier(x(p0), x(p1), x(q0), x(q1), dMin, dMax, mu.intersection,
+                                      : energy::barrier(x(p0), x(p1), x(q0), x(q1), dMin, dMax, mu,
                                                         assembler ? &d : nullptr);
-    if (assembler && std::isfinite(v) && shallowPair(h, dMin, dMax) && !assembler->covers(slots, 4)) {
-      out.barrier += v;
-      assembler->addGradientOnly(slots, 4, d.gradient.data());
-      continue;
+    if (!std::isfinite(v)) {
+      out.barrier = kInf;
+      return;
     }
-    if (!term(out.barrier, v, slots, 4, d)) return out;
+    out.barrier += v;
+    if (!assembler) continue;
+    if (shallowPair(h, dMin, dMax) && !assembler->covers(slots, 4))
+      assembler->addGradientOnly(slots, 4, d.gradient.data());
+    else
+      assembler->add(slots, 4, d);
   }
-  return out;
 }
 
 void NetworkEnergy::couplingPattern(const Network& network, const NetworkState& state,

@@ -110,6 +110,9 @@ private:
   // The own terms of curves [c0, c1) into `out` on assembler lane `lane`; false at an infinite one.
   bool curveTerms(const Network& network, const NetworkState& state, const std::vector<VertexFrame>& frames, int c0,
                   int c1, HessianAssembler* assembler, int lane, EnergyBreakdown& out) const;
+  // The barrier of every pair closer than d_max into `out` (infinite at one within d_min).
+  void barrierTerms(const Network& network, const std::vector<VertexFrame>& frames, const std::vector<EdgePair>& pairs,
+                    HessianAssembler* assembler, EnergyBreakdown& out) const;
 
   int curveCount_ = 0;
   std::vector<int> chunkStart_;  // first curve of each chunk, and curveCount_
