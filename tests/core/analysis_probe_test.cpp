@@ -217,7 +217,7 @@ TEST(Probe, CancellingStopsEveryThread) {
   // Enough loads that the whole run is long against what starting the threads and each one's
   // first tangent cost (the cancelled runs below pay those too).
   ProbeOptions o;
-  o.loadCount = 60;
+  o.loadCount = 150;
   o.force = 0.0005;
   o.threads = 1;
   double t0 = processSeconds();
